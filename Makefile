@@ -1,0 +1,54 @@
+# UrbanWB set-up and jobs. `make demo` and `make test` do all set-up on a fresh Debian 12 machine.
+SHELL := /bin/bash
+VENV := .venv
+PY := $(VENV)/bin/python
+SYSPY := /usr/bin/python3
+FREECAD_LIB ?= /usr/lib/freecad-python3/lib
+APT_PKGS := freecad-python3 freecad xvfb xauth python3-venv python3-pip python3-numpy python3-lxml python3-matplotlib
+SAMPLE := samples/lavra-sp.osm
+OUT := out
+
+.PHONY: demo test test-core test-freecad test-gui system venv mod clean
+
+demo: venv mod
+	$(PY) -m UrbanWB generate $(SAMPLE) -o $(OUT)
+
+test: venv mod
+	$(PY) -m pytest -q tests
+
+test-core: venv
+	$(PY) -m pytest -q tests/core
+
+# Debian packages: installed only when one is missing (needs root, or sudo).
+system:
+	@if ! dpkg -s $(APT_PKGS) >/dev/null 2>&1; then \
+	  SUDO=""; [ "$$(id -u)" = 0 ] || SUDO=sudo; \
+	  echo "Installing Debian packages: $(APT_PKGS)"; \
+	  $$SUDO apt-get update -q && \
+	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -q --no-install-recommends $(APT_PKGS); \
+	fi
+
+venv: system $(VENV)/.stamp
+
+# The venv is built on Debian's Python (the one FreeCAD is linked against) and sees Debian's
+# site-packages, with numpy pinned to Debian's numpy, so FreeCAD and the venv share one numpy.
+$(VENV)/.stamp: requirements.txt requirements-dev.txt Makefile
+	test -x $(PY) || $(SYSPY) -m venv --system-site-packages $(VENV)
+	$(SYSPY) -c 'import numpy; print("numpy==" + numpy.__version__)' > $(VENV)/constraints.txt
+	$(PY) -m pip install -q --disable-pip-version-check -c $(VENV)/constraints.txt \
+	    -r requirements.txt -r requirements-dev.txt
+	$(PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])' > $(VENV)/.purelib
+	echo "$(FREECAD_LIB)" > "$$(cat $(VENV)/.purelib)/freecad.pth"
+	$(PY) -c 'import FreeCAD, Part, shapely, pyproj, pyogrio, osmium, ifcopenshell'
+	touch $@
+
+# Link the repository into FreeCAD's user Mod folder so `freecad` shows the Urban workbench.
+mod: system
+	@moddir="$$(freecadcmd -c 'import FreeCAD; print("MODDIR=" + FreeCAD.getUserAppDataDir() + "Mod")' 2>/dev/null | sed -n 's/^MODDIR=//p')"; \
+	[ -n "$$moddir" ] || moddir="$$HOME/.local/share/FreeCAD/Mod"; \
+	mkdir -p "$$moddir"; \
+	if [ -L "$$moddir/UrbanWB" ] || [ ! -e "$$moddir/UrbanWB" ]; then ln -sfn "$(CURDIR)" "$$moddir/UrbanWB"; \
+	else echo "note: $$moddir/UrbanWB exists and is not a link; left alone"; fi
+
+clean:
+	rm -rf $(OUT) .pytest_cache
