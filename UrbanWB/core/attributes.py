@@ -102,7 +102,7 @@ def resolve(attrs, mapping, storey_height=None):
     if roof_height is None:
         roof_height = 0.0
         defaulted.append("roof_height")
-    elif roof_height >= height - min_height:
+    elif roof_height > height - min_height + 1e-6:  # all-roof parts (domes, spires) are fine
         warnings.append(f"roof height {roof_height:g} m exceeds the building's "
                         f"{height - min_height:g} m; set to 0")
         roof_height = 0.0

@@ -13,6 +13,7 @@ from shapely.geometry import MultiPolygon, Polygon
 from shapely.geometry.polygon import orient
 
 MIN_AREA_M2 = 1.0  # smaller footprints are slivers or digitising noise, not buildings
+MIN_PART_AREA_M2 = 0.1  # building parts may be real columns or pinnacles of under 1 m2
 DUPLICATE_TOL_M = 1e-4  # 0.1 mm: points closer than this are one point
 COLLINEAR_TOL_M = 1e-6  # a vertex this close to its neighbours' chord adds nothing
 

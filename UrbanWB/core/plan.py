@@ -1,0 +1,184 @@
+"""The pure planning stage: source features -> projected, repaired, resolved building specs.
+
+No FreeCAD here. The FreeCAD layer turns each BuildingSpec into a Building object.
+"""
+
+from dataclasses import dataclass, field
+from typing import Dict, List
+
+import numpy as np
+import shapely
+from shapely.strtree import STRtree
+
+from . import attributes
+from .crs import CRSError, Frame, looks_geographic
+from .mapping import load_mapping
+from .model import ROLE_BUILDING, ROLE_PART, BuildingSpec, Georeference
+from .repair import MIN_AREA_M2, MIN_PART_AREA_M2, repair_footprint
+from .report import Report, ReportEntry
+
+
+class PlanError(ValueError):
+    """A whole-file planning problem (no usable CRS)."""
+
+
+@dataclass
+class CityPlan:
+    georeference: Georeference
+    buildings: List[BuildingSpec]  # top level; parts hang below their building
+    report: Report
+    specs_by_id: Dict[str, BuildingSpec] = field(default_factory=dict)
+
+
+def _all_xy(features):
+    chunks = [np.asarray(r, dtype=float).reshape(-1, 2)
+              for f in features for poly in f.polygons for r in poly if len(r)]
+    return np.vstack(chunks) if chunks else np.zeros((0, 2))
+
+
+def make_frame(read_result, target_crs=None):
+    xy = _all_xy(read_result.features)
+    src = read_result.crs
+    if src is None:
+        if looks_geographic(xy):
+            src = "EPSG:4326"
+            read_result.notes.append("file states no CRS; coordinates look like lon/lat, "
+                                     "EPSG:4326 assumed")
+        else:
+            raise PlanError("the file states no CRS; pass --crs EPSG:N")
+    finite = xy[np.all(np.isfinite(xy), axis=1)] if len(xy) else xy
+    try:
+        frame = Frame(src, target_crs, sample_xy=finite)
+    except CRSError as e:
+        raise PlanError(str(e)) from None
+    frame.set_origin_from(frame.project(finite) if len(finite) else finite)
+    return frame
+
+
+def _project_polygons(frame, polygons):
+    out = []
+    for poly in polygons:
+        rings = []
+        for ring in poly:
+            pts = np.asarray(ring, dtype=float).reshape(-1, 2)
+            rings.append(frame.to_local(frame.project(pts)) if len(pts) else pts)
+        out.append(rings)
+    return out
+
+
+def plan_city(read_result, source_name="", target_crs=None, mapping=None, storey_height=None):
+    """Plan every feature of a ReadResult. Per-feature problems go to the report."""
+    frame = make_frame(read_result, target_crs)
+    mp = mapping if mapping is not None else load_mapping(read_result.mapping)
+    if isinstance(mp, str):
+        mp = load_mapping(mp)
+    report = Report(source=source_name, format=read_result.format,
+                    notes=list(read_result.notes), ignored=dict(read_result.ignored))
+    geo = frame.georeference()
+    report.georeference = {"crs": geo.crs, "crs_name": geo.crs_name, "source_crs": geo.source_crs,
+                           "origin_e": geo.origin_e, "origin_n": geo.origin_n,
+                           "mapping": mp.name}
+    specs, entries = {}, {}
+    seen = {}
+    for f in read_result.features:
+        fid = f.id
+        if fid in seen:  # ids must be unique: they name objects and report lines
+            seen[fid] += 1
+            fid = f"{f.id}#{seen[f.id]}"
+        else:
+            seen[fid] = 1
+        entry = ReportEntry(id=fid, status="built", role=f.role, parent=f.parent_id,
+                            warnings=list(f.warnings))
+        entries[fid] = entry
+        report.entries.append(entry)
+        if f.skip_reason:
+            entry.status, entry.reason = "skipped", f.skip_reason
+            continue
+        if f.fail_reason:
+            entry.status, entry.reason = "failed", f.fail_reason
+            continue
+        resolved = attributes.resolve(f.attrs, mp, storey_height)
+        entry.warnings += resolved.warnings
+        entry.defaulted = resolved.defaulted
+        geom = None
+        if f.polygons:
+            min_area = MIN_PART_AREA_M2 if f.role == ROLE_PART else MIN_AREA_M2
+            fixed = repair_footprint(_project_polygons(frame, f.polygons), min_area)
+            entry.repairs = fixed.repairs
+            entry.warnings += fixed.warnings
+            if fixed.skip_reason or fixed.fail_reason:
+                entry.status = "skipped" if fixed.skip_reason else "failed"
+                entry.reason = fixed.skip_reason or fixed.fail_reason
+                continue
+            geom = fixed.geometry
+        specs[fid] = BuildingSpec(
+            id=fid, role=f.role, footprint_wkt=geom.wkt if geom is not None else "",
+            area_m2=geom.area if geom is not None else 0.0, heights=resolved.heights,
+            roof_shape=resolved.roof_shape, building_type=resolved.building_type,
+            roof_direction=resolved.roof_direction, roof_orientation=resolved.roof_orientation,
+            building_colour=resolved.building_colour, roof_colour=resolved.roof_colour,
+            attrs={k: str(v) for k, v in f.attrs.items() if not k.startswith("_")},
+            parent_id=f.parent_id, ground_z=f.ground_z, warnings=entry.warnings,
+            repairs=entry.repairs, defaulted=entry.defaulted)
+        if resolved.name:
+            specs[fid].attrs.setdefault("name", resolved.name)
+
+    _attach_parts(specs, entries)
+    top = []
+    for fid, spec in specs.items():
+        entry = entries[fid]
+        if spec.parent_id is not None:
+            continue
+        if not spec.footprint_wkt and not spec.parts:
+            entry.status, entry.reason = "failed", "no footprint and no building parts with one"
+            continue
+        if not spec.footprint_wkt:  # CityGML/CityJSON building made only of parts
+            union = shapely.union_all([shapely.from_wkt(p.footprint_wkt) for p in spec.parts])
+            spec.footprint_wkt, spec.area_m2 = union.wkt, union.area
+        top.append(spec)
+    for spec in top:
+        _fill_entry(entries[spec.id], spec)
+        for part in spec.parts:
+            _fill_entry(entries[part.id], part)
+    return CityPlan(georeference=geo, buildings=top, report=report, specs_by_id=specs)
+
+
+def _fill_entry(entry, spec):
+    entry.height_m = round(spec.heights.height, 3)
+    entry.area_m2 = round(spec.area_m2, 3)
+    entry.roof_shape = spec.roof_shape
+    entry.footprint_class = spec.footprint_class
+    entry.storeys = spec.heights.storeys
+
+
+def _attach_parts(specs, entries):
+    """Hang each part below its building: the parent the file names, else the building whose
+    footprint holds most of the part (OSM links parts to buildings only by position)."""
+    buildings = [s for s in specs.values() if s.role == ROLE_BUILDING and s.footprint_wkt]
+    tree = STRtree([shapely.from_wkt(b.footprint_wkt) for b in buildings]) if buildings else None
+    geoms = [shapely.from_wkt(b.footprint_wkt) for b in buildings]
+    for spec in list(specs.values()):
+        if spec.role != ROLE_PART:
+            continue
+        parent = specs.get(spec.parent_id) if spec.parent_id else None
+        if parent is None and spec.parent_id:
+            entries[spec.id].warnings.append(f"parent {spec.parent_id} was not built; "
+                                             "part stands alone")
+        if parent is None and tree is not None and spec.footprint_wkt:
+            g = shapely.from_wkt(spec.footprint_wkt)
+            best, best_share = None, 0.5
+            for i in tree.query(g):
+                share = geoms[i].intersection(g).area / g.area if g.area else 0.0
+                if share > best_share:
+                    best, best_share = buildings[i], share
+            parent = best
+        if parent is None:
+            spec.parent_id = None
+            entries[spec.id].parent = None
+            if not spec.footprint_wkt:
+                continue
+            entries[spec.id].warnings.append("building:part inside no building; built on its own")
+            continue
+        spec.parent_id = parent.id
+        entries[spec.id].parent = parent.id
+        parent.parts.append(spec)

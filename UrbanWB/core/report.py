@@ -1,0 +1,76 @@
+"""The run report: one entry per input feature, so nothing is ever silently dropped."""
+
+import json
+from collections import Counter
+from dataclasses import asdict, dataclass, field
+from typing import List, Optional
+
+STATUSES = ("built", "fallback", "failed", "skipped")
+
+
+@dataclass
+class ReportEntry:
+    id: str
+    status: str
+    reason: Optional[str] = None
+    role: str = "building"
+    parent: Optional[str] = None
+    volume_m3: Optional[float] = None
+    height_m: Optional[float] = None
+    area_m2: Optional[float] = None
+    roof_shape: Optional[str] = None
+    footprint_class: Optional[str] = None
+    storeys: Optional[int] = None
+    warnings: List[str] = field(default_factory=list)
+    repairs: List[str] = field(default_factory=list)
+    defaulted: List[str] = field(default_factory=list)
+
+
+@dataclass
+class Report:
+    source: str
+    format: str
+    entries: List[ReportEntry] = field(default_factory=list)
+    georeference: dict = field(default_factory=dict)
+    notes: List[str] = field(default_factory=list)
+    ignored: dict = field(default_factory=dict)
+    timings_s: dict = field(default_factory=dict)
+    outputs: dict = field(default_factory=dict)
+
+    def entry(self, fid):
+        for e in self.entries:
+            if e.id == fid:
+                return e
+        return None
+
+    def summary(self):
+        status = Counter(e.status for e in self.entries)
+        roles = Counter(e.role for e in self.entries)
+        built = [e for e in self.entries if e.status in ("built", "fallback") and e.parent is None]
+        return {
+            "features": len(self.entries),
+            **{s: status.get(s, 0) for s in STATUSES},
+            "buildings": roles.get("building", 0),
+            "building_parts": roles.get("building:part", 0),
+            "top_level_solids": len(built),
+            "repaired": sum(1 for e in self.entries if e.repairs),
+            "with_warnings": sum(1 for e in self.entries if e.warnings),
+            "volume_m3": round(sum(e.volume_m3 or 0.0 for e in built), 3),
+        }
+
+    def to_dict(self):
+        return {
+            "source": self.source,
+            "format": self.format,
+            "summary": self.summary(),
+            "georeference": self.georeference,
+            "notes": self.notes,
+            "ignored": self.ignored,
+            "timings_s": self.timings_s,
+            "outputs": self.outputs,
+            "buildings": [asdict(e) for e in self.entries],
+        }
+
+    def write(self, path):
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump(self.to_dict(), f, indent=1, ensure_ascii=False)
