@@ -1,0 +1,5 @@
+import sys
+
+from UrbanWB.cli import main
+
+sys.exit(main())

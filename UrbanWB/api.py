@@ -1,0 +1,199 @@
+"""The public API: the toolbar commands, the batch (`python -m UrbanWB`) and FreeCADCmd scripts
+all call these functions. Works headless; view providers are added only when the GUI is up.
+
+    import UrbanWB.api as urban
+    report = urban.generate("city.osm", "out/")             # files, as the batch does
+    city, report = urban.import_footprints("city.osm", doc)  # into an open document
+"""
+
+import os
+import time
+
+import FreeCAD
+
+from .core.model import ROLE_PART
+from .core.plan import PlanError, plan_city
+from .readers import read_features
+from .readers.errors import InputError
+from .core.mapping import MappingError, load_mapping
+from .core.values import colour_to_rgb
+
+MM = 1000.0
+DEFAULT_FORMATS = ("fcstd", "step", "png")
+KNOWN_FORMATS = ("fcstd", "step", "png")
+
+
+class UrbanError(Exception):
+    """A whole-run problem, shown to the user as one line."""
+
+
+def _attach_view(obj, kind):
+    if FreeCAD.GuiUp:
+        from .gui import view_providers
+
+        view_providers.attach(obj, kind)
+
+
+def make_city(doc, georeference, source_file="", source_format="", mapping="", name="City"):
+    """A City group carrying the CRS and the local origin."""
+    from .objects.city import City
+
+    obj = doc.addObject("App::DocumentObjectGroupPython", name)
+    City(obj)
+    obj.CRS = georeference.crs
+    obj.CRSName = georeference.crs_name
+    obj.SourceCRS = georeference.source_crs
+    obj.OriginEasting = georeference.origin_e
+    obj.OriginNorthing = georeference.origin_n
+    obj.SourceFile = source_file
+    obj.SourceFormat = source_format
+    obj.Mapping = mapping
+    _attach_view(obj, "city")
+    return obj
+
+
+def make_building(doc, spec):
+    """One Building object from a BuildingSpec (parts become Building objects of their own)."""
+    from .objects.building import Building
+
+    obj = doc.addObject("Part::FeaturePython", "BuildingPart" if spec.role == ROLE_PART else "Building")
+    Building(obj)
+    obj.Label = spec.id
+    obj.SourceId = spec.id
+    obj.Role = spec.role
+    obj.SourceAttributes = {str(k): str(v) for k, v in spec.attrs.items()}
+    obj.Footprint = spec.footprint_wkt
+    obj.FootprintArea = spec.area_m2 * MM * MM
+    obj.FootprintClass = spec.footprint_class
+    h = spec.heights
+    obj.StoreyHeight = h.storey_height * MM
+    obj.MinHeight = h.min_height * MM
+    obj.RoofHeight = h.roof_height * MM
+    obj.Storeys = h.storeys
+    obj.Height = h.height * MM  # after Storeys: a given height wins over storeys x storey height
+    obj.RoofShape = spec.roof_shape
+    if spec.roof_direction is not None:
+        obj.RoofDirection = spec.roof_direction
+    obj.BuildingType = spec.building_type
+    if spec.building_colour:
+        obj.BuildingColour = colour_to_rgb(spec.building_colour)
+    if spec.roof_colour:
+        obj.RoofColour = colour_to_rgb(spec.roof_colour)
+    if spec.parts:
+        obj.Parts = [make_building(doc, p) for p in spec.parts]
+    _attach_view(obj, "building")
+    return obj
+
+
+def plan_file(path, crs=None, target_crs=None, mapping=None, layer=None, storey_height=None):
+    """Read and plan a file (pure core). Raises UrbanError for whole-file problems."""
+    try:
+        read = read_features(path, crs=crs, layer=layer)
+        mp = load_mapping(mapping) if mapping else None
+        return plan_city(read, source_name=path, target_crs=target_crs, mapping=mp,
+                         storey_height=storey_height)
+    except (InputError, PlanError, MappingError) as e:
+        raise UrbanError(str(e)) from None
+
+
+def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=None,
+                      layer=None, storey_height=None, progress=None):
+    """Read a GIS file and build its buildings in `doc` (the active or a new document).
+
+    Returns (city object, Report). `progress(done, total)` is called while building; it may
+    return False to stop, keeping the buildings made so far (the rest are reported failed).
+    """
+    if lod != 1:
+        raise UrbanError(f"level of detail {lod} is not available yet (only 1)")
+    t0 = time.perf_counter()
+    plan = plan_file(path, crs, target_crs, mapping, layer, storey_height)
+    t1 = time.perf_counter()
+    if doc is None:
+        doc = FreeCAD.ActiveDocument or FreeCAD.newDocument("City")
+    city = make_city(doc, plan.georeference, os.path.abspath(path), plan.report.format,
+                     plan.report.georeference.get("mapping", ""))
+    report = plan.report
+    built = []
+    total = len(plan.buildings)
+    cancelled = False
+    for i, spec in enumerate(plan.buildings):
+        if cancelled:
+            for s in [spec] + spec.parts:
+                e = report.entry(s.id)
+                e.status, e.reason = "failed", "run cancelled before this building"
+            continue
+        obj = make_building(doc, spec)
+        for part in obj.Parts:
+            part.recompute()
+        obj.recompute()
+        _record(report, obj)
+        if obj.BuildStatus == "built":
+            built.append(obj)
+        else:
+            _remove(doc, obj)
+        if progress is not None and progress(i + 1, total) is False:
+            cancelled = True
+    city.Group = built
+    doc.recompute()
+    t2 = time.perf_counter()
+    report.timings_s.update({"read_and_plan": round(t1 - t0, 3), "solids": round(t2 - t1, 3)})
+    return city, report
+
+
+def _record(report, obj):
+    """Copy a built object's result into its report entry (and its parts')."""
+    for o in list(obj.Parts) + [obj]:
+        e = report.entry(o.SourceId)
+        if e is None:
+            continue
+        if o.BuildStatus == "built":
+            e.volume_m3 = round(o.Shape.Volume / MM ** 3, 3)
+            e.height_m = round(o.Height.Value / MM, 3)
+        else:
+            e.status = "failed"
+            e.reason = "; ".join(o.BuildProblems) or "shape could not be built"
+    if obj.BuildStatus != "built":
+        for p in obj.Parts:
+            e = report.entry(p.SourceId)
+            if e is not None and e.status == "built":
+                e.status, e.reason = "failed", f"its building {obj.SourceId} failed"
+
+
+def _remove(doc, obj):
+    for p in list(obj.Parts):
+        doc.removeObject(p.Name)
+    doc.removeObject(obj.Name)
+
+
+def generate(input_path, outdir, crs=None, target_crs=None, lod=1, formats=DEFAULT_FORMATS,
+             jobs=1, mapping=None, layer=None, storey_height=None, progress=None):
+    """The batch job: build a file's city and write OUTDIR/<stem>.FCStd, .step, .png and
+    report.json. Returns the Report."""
+    formats = [f.strip().lower() for f in formats if f.strip()]
+    unknown = [f for f in formats if f not in KNOWN_FORMATS]
+    if unknown:
+        raise UrbanError(f"unknown output format(s): {', '.join(unknown)} "
+                         f"(known: {', '.join(KNOWN_FORMATS)})")
+    if jobs < 1:
+        raise UrbanError("--jobs must be at least 1")
+    os.makedirs(outdir, exist_ok=True)
+    stem = os.path.basename(input_path).split(".")[0] or "city"
+    doc = FreeCAD.newDocument(_doc_name(stem))
+    try:
+        city, report = import_footprints(input_path, doc, crs, target_crs, lod, mapping, layer,
+                                         storey_height, progress)
+        from .export import write_outputs
+
+        report_path = os.path.join(outdir, "report.json")
+        city.ReportFile = os.path.abspath(report_path)
+        report.outputs = write_outputs(doc, city, outdir, stem, formats, report)
+        report.write(report_path)
+        report.outputs["report"] = report_path
+        return report
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+
+
+def _doc_name(stem):
+    name = "".join(c if c.isalnum() else "_" for c in stem)
+    return name if name and not name[0].isdigit() else "City_" + name

@@ -1,0 +1,1 @@
+"""FreeCAD Part builders: metres in, millimetre shapes out. Headless (no FreeCADGui)."""

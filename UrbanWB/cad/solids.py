@@ -1,0 +1,59 @@
+"""Footprint prisms and the solid checks every shape of the project goes through."""
+
+import FreeCAD
+import Part
+
+MM_PER_M = 1000.0
+
+
+def _wire(coords, z_mm):
+    pts = [FreeCAD.Vector(x * MM_PER_M, y * MM_PER_M, z_mm) for x, y in coords]
+    if pts[0] != pts[-1]:
+        pts.append(pts[0])
+    return Part.makePolygon(pts)
+
+
+def polygon_face(polygon, z_m=0.0):
+    """A planar face (mm) from a shapely Polygon in metres, holes kept."""
+    z = z_m * MM_PER_M
+    wires = [_wire(polygon.exterior.coords, z)] + [_wire(r.coords, z) for r in polygon.interiors]
+    face = Part.makeFace(wires, "Part::FaceMakerBullseye")
+    if face.isNull() or not face.Faces:
+        raise ValueError("footprint gives no face")
+    return face.Faces[0]
+
+
+def prism(geometry, base_m, top_m):
+    """Extrude a shapely (Multi)Polygon from base_m to top_m: one solid per polygon."""
+    if top_m <= base_m:
+        raise ValueError(f"top {top_m:g} m is not above base {base_m:g} m")
+    solids = []
+    for poly in getattr(geometry, "geoms", [geometry]):
+        face = polygon_face(poly, base_m)
+        solid = face.extrude(FreeCAD.Vector(0, 0, (top_m - base_m) * MM_PER_M))
+        solids.extend(solid.Solids)
+    if len(solids) == 1:
+        return solids[0]
+    return Part.makeCompound(solids)
+
+
+def solid_problems(shape):
+    """What is wrong with a shape that should be one or more valid closed solids ([] if fine)."""
+    if shape is None or shape.isNull():
+        return ["empty shape"]
+    problems = []
+    if not shape.Solids:
+        problems.append("no solid")
+    if not shape.isValid():
+        problems.append("invalid B-rep")
+    for i, solid in enumerate(shape.Solids):
+        label = f"solid {i + 1}: " if len(shape.Solids) > 1 else ""
+        if not all(sh.isClosed() for sh in solid.Shells):
+            problems.append(label + "open shell")
+        if solid.Volume <= 0:
+            problems.append(label + f"volume {solid.Volume:g} mm3 is not positive")
+    return problems
+
+
+def is_valid_solid(shape):
+    return not solid_problems(shape)

@@ -1,0 +1,74 @@
+"""`python -m UrbanWB generate INPUT -o OUTDIR`: the batch entry (the same API as the GUI)."""
+
+import argparse
+import json
+import sys
+
+
+def _parser():
+    p = argparse.ArgumentParser(prog="python -m UrbanWB",
+                                description="3-D city models of CAD solids from GIS footprints.")
+    sub = p.add_subparsers(dest="command", required=True)
+    g = sub.add_parser("generate", help="build a city from a GIS file and write its files")
+    g.add_argument("input", help="GeoJSON, GeoPackage, Shapefile, OSM XML/PBF, CityGML, "
+                                 "FG-GML or CityJSON file")
+    g.add_argument("-o", "--output", required=True, help="output folder")
+    g.add_argument("--crs", help="CRS of the input, overriding the file's (EPSG:N)")
+    g.add_argument("--target-crs", help="metric CRS to build in (default: the file's own if "
+                                        "projected, else the UTM zone of the data)")
+    g.add_argument("--lod", type=int, default=1, choices=(1,), help="level of detail")
+    g.add_argument("--format", default="fcstd,step,png",
+                   help="comma list of outputs (fcstd, step, png)")
+    g.add_argument("--jobs", type=int, default=1, help="worker processes")
+    g.add_argument("--mapping", help="attribute mapping: a name in templates/mapping or a JSON file")
+    g.add_argument("--layer", help="layer of a multi-layer file (GeoPackage)")
+    g.add_argument("--storey-height", type=float, help="default storey height in metres")
+    g.add_argument("--quiet", action="store_true", help="no progress bar")
+    return p
+
+
+def _progress_bar(quiet):
+    if quiet:
+        return None, None
+    from tqdm import tqdm
+
+    bar = tqdm(total=0, unit="bldg", desc="building", file=sys.stderr, dynamic_ncols=True)
+
+    def progress(done, total):
+        if bar.total != total:
+            bar.total = total
+        bar.update(done - bar.n)
+        return True
+
+    return bar, progress
+
+
+def main(argv=None):
+    args = _parser().parse_args(argv)
+    from . import deps
+
+    deps.add_dependency_paths()
+    try:
+        import FreeCAD  # noqa: F401
+    except ImportError:
+        print("error: FreeCAD's Python module is not importable; run `make demo` or add "
+              "/usr/lib/freecad-python3/lib to PYTHONPATH", file=sys.stderr)
+        return 2
+    from .api import UrbanError, generate
+
+    bar, progress = _progress_bar(args.quiet)
+    try:
+        report = generate(args.input, args.output, crs=args.crs, target_crs=args.target_crs,
+                          lod=args.lod, formats=args.format.split(","), jobs=args.jobs,
+                          mapping=args.mapping, layer=args.layer,
+                          storey_height=args.storey_height, progress=progress)
+    except UrbanError as e:
+        if bar:
+            bar.close()
+        print(f"error: {e}", file=sys.stderr)
+        return 1
+    if bar:
+        bar.close()
+    s = report.summary()
+    print(json.dumps({"summary": s, "outputs": report.outputs}, indent=1))
+    return 0

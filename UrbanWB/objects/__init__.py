@@ -1,0 +1,1 @@
+"""Document-object proxies. Saved documents record these class paths: never move them."""

@@ -1,0 +1,84 @@
+"""The Building document object: a footprint with typed heights, built as one solid.
+
+`execute` reads the properties, asks the core for what to build and makes the shape; it
+stores nothing else. A building with parts is the compound of its parts' solids.
+"""
+
+import FreeCAD
+
+from ..core.attributes import ROOF_SHAPES
+from .properties import READ_ONLY, ensure
+
+SCHEMA_VERSION = 1
+
+
+class Building:
+    """Proxy of Part::FeaturePython objects with Role 'building' or 'building:part'."""
+
+    def __init__(self, obj):
+        obj.Proxy = self
+        self.set_properties(obj)
+
+    def set_properties(self, obj):
+        g = "Source"
+        ensure(obj, "App::PropertyString", "SourceId", g, "Id of the input feature (way/123, gml:id)")
+        ensure(obj, "App::PropertyString", "Role", g, "building or building:part", "building")
+        ensure(obj, "App::PropertyMap", "SourceAttributes", g, "Attributes of the input feature")
+        g = "Footprint"
+        ensure(obj, "App::PropertyString", "Footprint", g,
+               "Footprint rings with holes, as WKT in local metres (see the City's origin)")
+        ensure(obj, "App::PropertyArea", "FootprintArea", g, "Area of the footprint", mode=READ_ONLY)
+        ensure(obj, "App::PropertyString", "FootprintClass", g, "Shape class of the footprint",
+               "polygon", mode=READ_ONLY)
+        g = "Building"
+        ensure(obj, "App::PropertyInteger", "Storeys", g, "Storeys above the base", 2)
+        ensure(obj, "App::PropertyLength", "StoreyHeight", g, "Height of one storey", 3000.0)
+        ensure(obj, "App::PropertyLength", "Height", g,
+               "Top of the building above ground (ridge for pitched roofs)", 6000.0)
+        ensure(obj, "App::PropertyLength", "MinHeight", g, "Bottom of the building above ground", 0.0)
+        ensure(obj, "App::PropertyEnumeration", "RoofShape", g, "Roof shape (OSM roof:shape)")
+        if not obj.getEnumerationsOfProperty("RoofShape"):
+            obj.RoofShape = list(ROOF_SHAPES)
+        ensure(obj, "App::PropertyLength", "RoofHeight", g, "Height of the roof above the eaves", 0.0)
+        ensure(obj, "App::PropertyAngle", "RoofDirection", g,
+               "Compass direction of the roof slope (0 = north)", 0.0)
+        ensure(obj, "App::PropertyString", "BuildingType", g, "Building type (OSM building=*)", "yes")
+        ensure(obj, "App::PropertyInteger", "Detail", g, "Level of detail (1: extruded block)", 1)
+        ensure(obj, "App::PropertyColor", "BuildingColour", "Appearance", "Wall colour",
+               (0.85, 0.82, 0.76))
+        ensure(obj, "App::PropertyColor", "RoofColour", "Appearance", "Roof colour", (0.6, 0.3, 0.25))
+        ensure(obj, "App::PropertyLinkList", "Parts", "Structure", "Building parts of this building")
+        g = "Result"
+        ensure(obj, "App::PropertyString", "BuildStatus", g, "built or failed", "", mode=READ_ONLY)
+        ensure(obj, "App::PropertyStringList", "BuildProblems", g, "Why the last build failed",
+               mode=READ_ONLY)
+        ensure(obj, "App::PropertyInteger", "SchemaVersion", g, "UrbanWB object version",
+               SCHEMA_VERSION, mode=READ_ONLY)
+
+    def onDocumentRestored(self, obj):
+        self.set_properties(obj)
+
+    def onChanged(self, obj, prop):
+        # Editing the storeys moves the top with them; an edited Height stands as given.
+        if prop in ("Storeys", "StoreyHeight") and "Restore" not in obj.State \
+                and "Height" in obj.PropertiesList and "RoofHeight" in obj.PropertiesList:
+            top = obj.MinHeight.Value + obj.Storeys * obj.StoreyHeight.Value + obj.RoofHeight.Value
+            if abs(obj.Height.Value - top) > 1e-6:
+                obj.Height = top
+
+    def execute(self, obj):
+        from ..cad.builder import build_building_shape
+
+        shape, problems = build_building_shape(obj)
+        obj.BuildProblems = problems
+        obj.BuildStatus = "failed" if problems else "built"
+        if shape is not None:
+            obj.Shape = shape
+        if problems:
+            FreeCAD.Console.PrintWarning(f"UrbanWB: {obj.SourceId}: {'; '.join(problems)}\n")
+
+    def dumps(self):
+        return None
+
+    def loads(self, state):
+        return None

@@ -1,0 +1,38 @@
+"""The City object: a Site-like group holding the buildings and the georeference.
+
+Local coordinates in the document are metres (millimetres in FreeCAD) from the origin
+(OriginEasting, OriginNorthing) in the CRS named by `CRS`; exports add the origin back.
+"""
+
+from .properties import READ_ONLY, ensure
+
+
+class City:
+    def __init__(self, obj):
+        obj.Proxy = self
+        self.set_properties(obj)
+
+    def set_properties(self, obj):
+        g = "Georeference"
+        ensure(obj, "App::PropertyString", "CRS", g, "Projected CRS of the local frame (EPSG:N or WKT)")
+        ensure(obj, "App::PropertyString", "CRSName", g, "Name of the CRS", mode=READ_ONLY)
+        ensure(obj, "App::PropertyString", "SourceCRS", g, "CRS of the input file")
+        ensure(obj, "App::PropertyFloat", "OriginEasting", g, "Easting of the local origin, metres")
+        ensure(obj, "App::PropertyFloat", "OriginNorthing", g, "Northing of the local origin, metres")
+        g = "Source"
+        ensure(obj, "App::PropertyString", "SourceFile", g, "Input file")
+        ensure(obj, "App::PropertyString", "SourceFormat", g, "Input format")
+        ensure(obj, "App::PropertyString", "Mapping", g, "Attribute mapping used")
+        ensure(obj, "App::PropertyString", "ReportFile", g, "report.json of the run", mode=READ_ONLY)
+
+    def onDocumentRestored(self, obj):
+        self.set_properties(obj)
+
+    def execute(self, obj):
+        pass
+
+    def dumps(self):
+        return None
+
+    def loads(self, state):
+        return None
