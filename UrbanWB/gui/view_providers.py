@@ -1,0 +1,124 @@
+"""View providers for Building and City; `attach` also repairs documents saved headless."""
+
+import os
+
+import FreeCAD
+import FreeCADGui
+
+ICONS = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                     "icons")
+
+
+def icon(name):
+    return os.path.join(ICONS, name + ".svg")
+
+
+class ViewProviderBuilding:
+    def __init__(self, vobj):
+        vobj.Proxy = self
+
+    def attach(self, vobj):
+        self.Object = vobj.Object
+
+    def getIcon(self):
+        return icon("UrbanWB_Building")
+
+    def claimChildren(self):
+        obj = getattr(self, "Object", None)
+        return list(obj.Parts) if obj is not None and "Parts" in obj.PropertiesList else []
+
+    def updateData(self, obj, prop):
+        if prop in ("Shape", "BuildingColour", "RoofColour"):
+            apply_colours(obj)
+
+    def onChanged(self, vobj, prop):
+        pass
+
+    def dumps(self):
+        return None
+
+    def loads(self, state):
+        return None
+
+
+class ViewProviderCity:
+    def __init__(self, vobj):
+        vobj.Proxy = self
+
+    def attach(self, vobj):
+        self.Object = vobj.Object
+
+    def getIcon(self):
+        return icon("UrbanWB_City")
+
+    def dumps(self):
+        return None
+
+    def loads(self, state):
+        return None
+
+
+def apply_colours(obj):
+    """Walls in the building colour, upward faces in the roof colour."""
+    vobj = getattr(obj, "ViewObject", None)
+    if vobj is None or obj.Shape.isNull():
+        return
+    wall = tuple(obj.BuildingColour)[:3]
+    roof = tuple(obj.RoofColour)[:3]
+    colours = []
+    for face in obj.Shape.Faces:
+        try:
+            n = face.normalAt(*face.Surface.parameter(face.CenterOfMass))
+            up = n.z > 0.3
+        except Exception:
+            up = False
+        colours.append(roof + (0.0,) if up else wall + (0.0,))
+    try:
+        vobj.DiffuseColor = colours
+    except Exception:
+        vobj.ShapeColor = wall
+
+
+def attach(obj, kind):
+    vobj = obj.ViewObject
+    if vobj is None:
+        return
+    if kind == "city":
+        ViewProviderCity(vobj)
+    else:
+        ViewProviderBuilding(vobj)
+        apply_colours(obj)
+    vobj.Visibility = True
+
+
+def is_urban(obj):
+    proxy = getattr(obj, "Proxy", None)
+    return proxy is not None and type(proxy).__module__.startswith("UrbanWB.objects")
+
+
+class _RestoreObserver:
+    """A document saved without the GUI opens with every object hidden and no view proxies;
+    give UrbanWB objects theirs back and show them."""
+
+    def slotFinishRestoreDocument(self, doc):
+        for obj in doc.Objects:
+            if not is_urban(obj):
+                continue
+            vobj = obj.ViewObject
+            if vobj is None:
+                continue
+            if getattr(vobj, "Proxy", None) is None:
+                attach(obj, "city" if type(obj.Proxy).__name__ == "City" else "building")
+            else:
+                vobj.Visibility = True
+
+
+_observer = None
+
+
+def install_restore_observer():
+    global _observer
+    if _observer is None:
+        _observer = _RestoreObserver()
+        FreeCAD.addDocumentObserver(_observer)
+    return _observer
