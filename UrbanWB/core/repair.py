@@ -117,7 +117,11 @@ def repair_footprint(polygons, min_area=MIN_AREA_M2):
         if not flat:
             result.skip_reason = f"invalid geometry ({why}) with no area after repair"
             return result
-        geom = flat[0] if len(flat) == 1 else MultiPolygon(flat)
+        # Pieces of a repaired ring can share edges; their union is one valid footprint.
+        geom = flat[0] if len(flat) == 1 else shapely.union_all(flat)
+        if not geom.is_valid or geom.geom_type not in ("Polygon", "MultiPolygon"):
+            result.fail_reason = f"invalid geometry ({why}) that make_valid could not repair"
+            return result
         result.repairs.append(f"invalid geometry ({why}) repaired with make_valid")
 
     # Winding: outer counter-clockwise, holes clockwise (as OGC and shapely expect).

@@ -1,0 +1,37 @@
+import os
+import sys
+
+import pytest
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+if REPO not in sys.path:
+    sys.path.insert(0, REPO)
+
+SHARED = os.environ.get("URBANWB_SHARED_DATA",
+                        os.path.join(os.path.dirname(REPO), "shared", "data"))
+ARTIFACTS = os.path.join(REPO, "tests", "artifacts")
+
+# Every shared dataset, with the CRS a user must give where the file states none.
+SHARED_DATASETS = {
+    "osm/lavra-sp.osm": None,
+    "osm/MID_building.osm": None,
+    "nrw-lod2/LoD2_32_326_5727_1_NW.gml": None,
+    "plateau/53392633_bldg_6697_2_op.gml": None,
+    "plateau/52397519_bldg_6697_op.gml": None,
+    "gsi/BldA.xml": None,
+    "cityjson/zurich_subset_lod2.json": None,
+    "cityjson/DH_01_subs.city.json": "EPSG:28992",
+}
+
+
+def shared(rel):
+    path = os.path.join(SHARED, rel)
+    if not os.path.exists(path):
+        pytest.skip(f"shared dataset {rel} not found under {SHARED}")
+    return path
+
+
+@pytest.fixture(scope="session")
+def artifacts():
+    os.makedirs(ARTIFACTS, exist_ok=True)
+    return ARTIFACTS
