@@ -1,0 +1,194 @@
+"""Headless FreeCAD: buildings as parametric solids, the batch outputs, saved documents."""
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
+import Part  # noqa: E402
+
+from conftest import REPO, SHARED_DATASETS, shared
+from UrbanWB import api
+from UrbanWB.cad.solids import solid_problems
+
+LON, LAT = 38.13, 56.31
+D = 0.0002
+
+
+def _geojson(tmp_path, features):
+    path = tmp_path / "city.geojson"
+    path.write_text(json.dumps({"type": "FeatureCollection", "features": features}))
+    return str(path)
+
+
+def _feature(fid, coords, **props):
+    return {"type": "Feature", "id": fid, "properties": props,
+            "geometry": {"type": "Polygon", "coordinates": coords}}
+
+
+def _square(x0, y0, d=D):
+    return [[x0, y0], [x0 + d, y0], [x0 + d, y0 + d], [x0, y0 + d], [x0, y0]]
+
+
+def _assert_valid_solids(objs):
+    assert objs
+    for o in objs:
+        assert solid_problems(o.Shape) == [], o.SourceId
+        assert o.Shape.Volume > 0
+
+
+@pytest.fixture
+def doc():
+    d = FreeCAD.newDocument("T")
+    yield d
+    FreeCAD.closeDocument(d.Name)
+
+
+def test_building_is_a_parametric_extrusion(tmp_path, doc):
+    hole = [[LON + D / 4, LAT + D / 4], [LON + D / 2, LAT + D / 4], [LON + D / 2, LAT + D / 2],
+            [LON + D / 4, LAT + D / 2], [LON + D / 4, LAT + D / 4]]
+    path = _geojson(tmp_path, [_feature("court", [_square(LON, LAT), hole],
+                                        **{"building": "yes", "building:levels": "3"})])
+    city, report = api.import_footprints(path, doc)
+    (b,) = city.Group
+    _assert_valid_solids([b])
+    area = b.FootprintArea.Value / 1e6
+    assert b.Shape.Volume / 1e9 == pytest.approx(area * 9.0, rel=1e-9)
+    assert report.entry("court").volume_m3 == pytest.approx(area * 9.0, rel=1e-6)
+    b.Storeys = 5
+    doc.recompute()
+    assert b.Height.Value == pytest.approx(15000.0)
+    assert b.Shape.Volume / 1e9 == pytest.approx(area * 15.0, rel=1e-9)
+    b.Height = 20000
+    doc.recompute()
+    assert b.Shape.Volume / 1e9 == pytest.approx(area * 20.0, rel=1e-9)
+    _assert_valid_solids([b])
+    assert len(b.Shape.Faces) == 4 + 4 + 2  # outer walls, courtyard walls, bottom, top
+    assert city.CRS == "EPSG:32637" and city.OriginEasting > 100_000
+
+
+def test_georeference_on_the_city_brings_vertices_back(tmp_path, doc):
+    from pyproj import Transformer
+
+    path = _geojson(tmp_path, [_feature("a", [_square(LON, LAT)], building="yes")])
+    city, _ = api.import_footprints(path, doc)
+    b = city.Group[0]
+    t = Transformer.from_crs("EPSG:4326", city.CRS, always_xy=True)
+    expected = sorted(t.transform(x, y) for x, y in _square(LON, LAT)[:4])
+    got = sorted((v.X / 1000 + city.OriginEasting, v.Y / 1000 + city.OriginNorthing)
+                 for v in b.Shape.Vertexes if abs(v.Z) < 1e-6)
+    assert len(got) == 4
+    for (ex, ey), (gx, gy) in zip(expected, got):
+        assert abs(ex - gx) < 1e-3 and abs(ey - gy) < 1e-3
+
+
+def test_parts_make_a_compound_of_valid_solids(doc):
+    city, report = api.import_footprints(shared("nrw-lod2/LoD2_32_326_5727_1_NW.gml"), doc)
+    with_parts = [b for b in city.Group if b.Parts]
+    assert with_parts
+    for b in with_parts:
+        assert len(b.Shape.Solids) == len(b.Parts)
+        _assert_valid_solids(list(b.Parts) + [b])
+    s = report.summary()
+    assert s["built"] == s["features"]  # the official tile is clean
+
+
+@pytest.mark.parametrize("rel", sorted(SHARED_DATASETS))
+def test_generate_on_every_shared_dataset(rel, tmp_path):
+    path = shared(rel)
+    out = tmp_path / "out"
+    report = api.generate(path, str(out), crs=SHARED_DATASETS[rel])
+    data = json.loads((out / "report.json").read_text())
+    assert data["summary"]["features"] == len(data["buildings"])
+    for e in data["buildings"]:
+        assert e["status"] in ("built", "fallback", "failed", "skipped")
+        if e["status"] == "built":
+            assert e["volume_m3"] > 0 and e["height_m"] > 0 and e["footprint_class"]
+        else:
+            assert e["reason"]
+    stem = os.path.basename(path).split(".")[0]
+    for ext in ("FCStd", "step", "png"):
+        assert (out / f"{stem}.{ext}").stat().st_size > 0
+    # The STEP holds one named solid per built top-level building.
+    shape = Part.read(str(out / f"{stem}.step"))
+    assert len(shape.Solids) >= data["summary"]["top_level_solids"]
+    assert shape.isValid()
+    text = (out / f"{stem}.step").read_text(errors="replace")
+    first = next(e for e in data["buildings"] if e["status"] == "built" and e["parent"] is None)
+    assert f"'{first['id']}'" in text
+    assert report.summary() == data["summary"]
+
+
+def test_saved_document_reopens_headless_and_recomputes(tmp_path):
+    out = tmp_path / "out"
+    path = shared("gsi/BldA.xml")
+    api.generate(path, str(out), formats=["fcstd"])
+    fcstd = out / "BldA.FCStd"
+    script = tmp_path / "reopen.py"
+    result = tmp_path / "reopen.json"
+    script.write_text(f"""
+import json, sys
+sys.path.insert(0, {REPO!r})
+import FreeCAD
+doc = FreeCAD.openDocument({str(fcstd)!r})
+bs = [o for o in doc.Objects if getattr(o, 'SourceId', '')]
+before = [o.Shape.Volume for o in bs]
+for o in bs:
+    o.touch()
+    o.Storeys = o.Storeys + 1
+doc.recompute()
+after = [o.Shape.Volume for o in bs]
+json.dump({{"n": len(bs), "before": before, "after": after,
+           "valid": all(o.Shape.isValid() for o in bs),
+           "proxy": type(bs[0].Proxy).__module__}}, open({str(result)!r}, "w"))
+""")
+    r = subprocess.run(["freecadcmd", str(script)], capture_output=True, text=True, timeout=300)
+    assert result.exists(), r.stdout + r.stderr
+    data = json.loads(result.read_text())
+    assert data["n"] == 3 and data["valid"]
+    assert data["proxy"] == "UrbanWB.objects.building"
+    assert all(a > b > 0 for a, b in zip(data["after"], data["before"]))
+
+
+def test_cli_errors_are_one_line_without_traceback(tmp_path):
+    broken = tmp_path / "broken.geojson"
+    broken.write_text('{"type": "FeatureCollection", "features": [')
+    cases = [[str(tmp_path / "missing.osm")], [str(broken)],
+             [str(broken), "--format", "dwg"]]
+    for args in cases:
+        r = subprocess.run([sys.executable, "-m", "UrbanWB", "generate", *args, "-o",
+                            str(tmp_path / "o"), "--quiet"], cwd=REPO, capture_output=True,
+                           text=True, timeout=120)
+        assert r.returncode != 0
+        assert "Traceback" not in r.stderr
+        assert r.stderr.strip().startswith("error:") and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_cli_builds_and_reports(tmp_path):
+    path = _geojson(tmp_path, [_feature("a", [_square(LON, LAT)], building="yes"),
+                               _feature("b", [_square(LON + 0.001, LAT)], height="abc",
+                                        building="yes")])
+    r = subprocess.run([sys.executable, "-m", "UrbanWB", "generate", path, "-o",
+                        str(tmp_path / "o"), "--format", "fcstd,step"], cwd=REPO,
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert "bldg/s" in r.stderr  # the progress bar
+    summary = json.loads(r.stdout)["summary"]
+    assert summary["built"] == 2 and summary["with_warnings"] == 1
+
+
+def test_freecadcmd_script_calls_the_same_function(tmp_path):
+    path = _geojson(tmp_path, [_feature("a", [_square(LON, LAT)], building="yes")])
+    script = tmp_path / "batch.py"
+    script.write_text(f"""
+import sys
+sys.path.insert(0, {REPO!r})
+import UrbanWB.api as urban
+report = urban.generate({path!r}, {str(tmp_path / 'o')!r})
+open({str(tmp_path / 'done.txt')!r}, 'w').write(str(report.summary()['built']))
+""")
+    r = subprocess.run(["freecadcmd", str(script)], capture_output=True, text=True, timeout=300)
+    assert (tmp_path / "done.txt").read_text() == "1", r.stdout + r.stderr

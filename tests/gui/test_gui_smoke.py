@@ -1,0 +1,42 @@
+"""Real FreeCAD under Xvfb: activate the workbench, run Import on the sample, look at the view."""
+
+import json
+import os
+import shutil
+import subprocess
+
+import pytest
+
+from conftest import REPO
+
+SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "gui_smoke_script.py")
+
+
+@pytest.mark.skipif(not shutil.which("freecad") or not shutil.which("xvfb-run"),
+                    reason="needs the freecad GUI and xvfb-run")
+def test_import_command_in_a_real_window(tmp_path, artifacts):
+    shot = os.path.join(artifacts, "gui_import.png")
+    if os.path.exists(shot):
+        os.remove(shot)
+    env = dict(os.environ, QTWEBENGINE_CHROMIUM_FLAGS="--no-sandbox",
+               URBANWB_GUI_RESULT=str(tmp_path / "gui.json"),
+               URBANWB_GUI_SAMPLE=os.path.join(REPO, "samples", "lavra-sp.osm"),
+               URBANWB_GUI_SHOT=shot, HOME=os.environ.get("HOME", "/root"))
+    r = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24", "freecad", SCRIPT],
+                       env=env, capture_output=True, text=True, timeout=600)
+    result_file = tmp_path / "gui.json"
+    assert result_file.exists(), r.stdout[-3000:] + r.stderr[-3000:]
+    result = json.loads(result_file.read_text())
+    assert result["ok"], result.get("error")
+    assert result["workbench"] == "Urban"
+    assert "UrbanWB_Import" in result["commands"]
+    assert result["deps"] and result["valid"] and result["visible"] and result["view_proxies"]
+    assert result["buildings"] > 500
+    # The screenshot shows a city: plenty of non-white pixels in the middle of the view.
+    import matplotlib.image as mpimg
+
+    img = mpimg.imread(shot)[..., :3]
+    h, w = img.shape[:2]
+    centre = img[h // 4: 3 * h // 4, w // 4: 3 * w // 4]
+    drawn = (centre.sum(axis=2) < 2.8).mean()
+    assert drawn > 0.05, f"only {drawn:.1%} of the view's centre is drawn"
