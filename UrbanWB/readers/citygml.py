@@ -14,7 +14,6 @@ from .xml_safe import children, descendants, iter_elements, local, sniff
 
 _SIMPLE_ATTRS = ("measuredHeight", "storeysAboveGround", "storeysBelowGround", "roofType",
                  "function", "usage", "class", "yearOfConstruction", "name")
-_GML_ID = "{http://www.opengis.net/gml}id"
 
 
 def _gml_id(el):
@@ -54,22 +53,20 @@ def _own(el, name):
     return out
 
 
+# Footprint sources, best first. The solids and surfaces come last: their walls project to
+# lines, so the 2-D union of their polygons is the outline of floors and roofs.
+_FOOTPRINT_SOURCES = ("lod0FootPrint", "GroundSurface", "lod0RoofEdge", "lod1Solid", "lod2Solid",
+                      "lod1MultiSurface", "lod2MultiSurface")
+
+
 def _footprint(el, swap, tol):
     """(polygons, source element name, ground z) for one Building or BuildingPart."""
-    for name in ("lod0FootPrint", "GroundSurface", "lod0RoofEdge"):
+    for name in _FOOTPRINT_SOURCES:
         found = []
         for holder in _own(el, name):
             found += polygons_in(holder, 3, swap)
         if found:
             zs = [z for _, z in found if z is not None]
-            return union_2d([r for r, _ in found], tol), name, (min(zs) if zs else None)
-    for name in ("lod1Solid", "lod2Solid", "lod1MultiSurface", "lod2MultiSurface"):
-        found = []
-        for holder in _own(el, name):
-            found += polygons_in(holder, 3, swap)
-        if found:
-            zs = [z for _, z in found if z is not None]
-            # Walls project to lines, so the union is the outline of floors and roofs.
             return union_2d([r for r, _ in found], tol), name, (min(zs) if zs else None)
     return [], None, None
 
