@@ -97,11 +97,12 @@ def plan_file(path, crs=None, target_crs=None, mapping=None, layer=None, storey_
 
 
 def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=None,
-                      layer=None, storey_height=None, progress=None):
+                      layer=None, storey_height=None, progress=None, jobs=1):
     """Read a GIS file and build its buildings in `doc` (the active or a new document).
 
     Returns (city object, Report). `progress(done, total)` is called while building; it may
     return False to stop, keeping the buildings made so far (the rest are reported failed).
+    With jobs > 1 the solids are made in that many worker processes.
     """
     if lod != 1:
         raise UrbanError(f"level of detail {lod} is not available yet (only 1)")
@@ -113,6 +114,7 @@ def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=
     city = make_city(doc, plan.georeference, os.path.abspath(path), plan.report.format,
                      plan.report.georeference.get("mapping", ""))
     report = plan.report
+    shapes = _shapes_in_workers(plan.buildings, jobs, report)
     built = []
     total = len(plan.buildings)
     cancelled = False
@@ -123,9 +125,11 @@ def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=
                 e.status, e.reason = "failed", "run cancelled before this building"
             continue
         obj = make_building(doc, spec)
-        for part in obj.Parts:
-            part.recompute()
-        obj.recompute()
+        for o in list(obj.Parts) + [obj]:
+            if o.SourceId in shapes:
+                _set_shape(o, *shapes[o.SourceId])
+            else:
+                o.recompute()
         _record(report, obj)
         if obj.BuildStatus == "built":
             built.append(obj)
@@ -138,6 +142,35 @@ def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=
     t2 = time.perf_counter()
     report.timings_s.update({"read_and_plan": round(t1 - t0, 3), "solids": round(t2 - t1, 3)})
     return city, report
+
+
+def _shapes_in_workers(specs, jobs, report):
+    """{id: (brep, problems)} for every footprint solid, made by `jobs` workers; {} for 1."""
+    import sys
+
+    if jobs <= 1:
+        return {}
+    if not os.path.basename(sys.executable).startswith("python"):
+        report.notes.append(f"--jobs {jobs} needs a Python executable; built in one process")
+        return {}
+    from .cad.parallel import build_footprint_shapes
+
+    leaves = [s for spec in specs for s in (spec.parts or [spec])]
+    items = [(s.id, s.footprint_wkt, s.heights.min_height, s.heights.height) for s in leaves]
+    return build_footprint_shapes(items, jobs)
+
+
+def _set_shape(obj, brep, problems):
+    """Put a worker's solid on its object, as its own execute() would have."""
+    import Part
+
+    if brep is not None:
+        shape = Part.Shape()
+        shape.importBrepFromString(brep)
+        obj.Shape = shape
+    obj.BuildProblems = problems
+    obj.BuildStatus = "failed" if problems or brep is None else "built"
+    obj.purgeTouched()
 
 
 def _record(report, obj):
@@ -181,7 +214,7 @@ def generate(input_path, outdir, crs=None, target_crs=None, lod=1, formats=DEFAU
     doc = FreeCAD.newDocument(_doc_name(stem))
     try:
         city, report = import_footprints(input_path, doc, crs, target_crs, lod, mapping, layer,
-                                         storey_height, progress)
+                                         storey_height, progress, jobs)
         from .export import write_outputs
 
         report_path = os.path.join(outdir, "report.json")

@@ -1,4 +1,5 @@
-"""From a Building object's properties to its shape (the thin part of `execute`)."""
+"""From a Building's parameters to its shape: the thin part of `execute`, also run by the
+batch's worker processes on the same parameters, so both give the same solid."""
 
 import Part
 import shapely
@@ -6,14 +7,18 @@ import shapely
 from .solids import MM_PER_M, prism, solid_problems
 
 
-def building_plan(obj):
-    """(footprint geometry, base m, top m) from the properties; raises ValueError."""
-    if not obj.Footprint:
-        raise ValueError("no footprint")
-    geom = shapely.from_wkt(obj.Footprint)
-    if geom.is_empty or not geom.is_valid:
-        raise ValueError("footprint is empty or invalid")
-    return geom, obj.MinHeight.Value / MM_PER_M, obj.Height.Value / MM_PER_M
+def footprint_shape(footprint_wkt, base_m, top_m):
+    """(shape or None, problems) for a footprint extruded from base_m to top_m."""
+    try:
+        if not footprint_wkt:
+            raise ValueError("no footprint")
+        geom = shapely.from_wkt(footprint_wkt)
+        if geom.is_empty or not geom.is_valid:
+            raise ValueError("footprint is empty or invalid")
+        shape = prism(geom, base_m, top_m)
+    except (ValueError, Part.OCCError, shapely.errors.GEOSException) as e:
+        return None, [str(e)]
+    return shape, solid_problems(shape)
 
 
 def build_building_shape(obj):
@@ -25,9 +30,5 @@ def build_building_shape(obj):
             return None, ["no part has a solid"]
         shape = Part.makeCompound(solids)
         return shape, solid_problems(shape)
-    try:
-        geom, base, top = building_plan(obj)
-        shape = prism(geom, base, top)
-    except (ValueError, Part.OCCError) as e:
-        return None, [str(e)]
-    return shape, solid_problems(shape)
+    return footprint_shape(obj.Footprint, obj.MinHeight.Value / MM_PER_M,
+                           obj.Height.Value / MM_PER_M)

@@ -1,5 +1,6 @@
 """STEP AP214 export: one named product per building (its source id)."""
 
+import FreeCAD  # noqa: F401  (before Import)
 import Import
 
 

@@ -192,3 +192,21 @@ open({str(tmp_path / 'done.txt')!r}, 'w').write(str(report.summary()['built']))
 """)
     r = subprocess.run(["freecadcmd", str(script)], capture_output=True, text=True, timeout=300)
     assert (tmp_path / "done.txt").read_text() == "1", r.stdout + r.stderr
+
+
+def test_worker_processes_build_the_same_city(tmp_path):
+    path = shared("nrw-lod2/LoD2_32_326_5727_1_NW.gml")
+    one = api.generate(path, str(tmp_path / "j1"), formats=["fcstd"], jobs=1)
+    two = api.generate(path, str(tmp_path / "j2"), formats=["fcstd"], jobs=2)
+    assert [(e.id, e.status, e.volume_m3) for e in one.entries] == \
+        [(e.id, e.status, e.volume_m3) for e in two.entries]
+    # The workers' solids are on parametric objects that still rebuild themselves.
+    doc = FreeCAD.openDocument(str(tmp_path / "j2" / "LoD2_32_326_5727_1_NW.FCStd"))
+    try:
+        b = next(o for o in doc.Objects if getattr(o, "SourceId", "") and not o.Parts)
+        v = b.Shape.Volume
+        b.Height = b.Height.Value * 2
+        doc.recompute()
+        assert b.Shape.Volume > v and solid_problems(b.Shape) == []
+    finally:
+        FreeCAD.closeDocument(doc.Name)
