@@ -98,19 +98,41 @@ def is_urban(obj):
 
 class _RestoreObserver:
     """A document saved without the GUI opens with every object hidden and no view proxies;
-    give UrbanWB objects theirs back and show them."""
+    give UrbanWB objects theirs back and show them. FreeCAD 0.20 has no restore signal for
+    Python, so this runs when an opened document first becomes active."""
 
-    def slotFinishRestoreDocument(self, doc):
-        for obj in doc.Objects:
-            if not is_urban(obj):
-                continue
-            vobj = obj.ViewObject
-            if vobj is None:
-                continue
-            if getattr(vobj, "Proxy", None) is None:
-                attach(obj, "city" if type(obj.Proxy).__name__ == "City" else "building")
-            else:
-                vobj.Visibility = True
+    def __init__(self):
+        self.seen = set()
+
+    def slotActivateDocument(self, doc):
+        if doc.Name in self.seen:
+            return
+        self.seen.add(doc.Name)
+        # The GUI document applies its view defaults after this, so act on the next event.
+        from PySide import QtCore
+
+        name = doc.Name
+        QtCore.QTimer.singleShot(0, lambda: show_document(name))
+
+    def slotDeletedDocument(self, doc):
+        self.seen.discard(doc.Name)
+
+
+def show_document(name):
+    doc = FreeCAD.getDocument(name) if name in FreeCAD.listDocuments() else None
+    if doc is None:
+        return
+    for obj in doc.Objects:
+        if not is_urban(obj) or obj.ViewObject is None:
+            continue
+        # Saved headless, the view proxy reads back as None or a placeholder int, not ours.
+        if not isinstance(getattr(obj.ViewObject, "Proxy", None),
+                          (ViewProviderBuilding, ViewProviderCity)):
+            attach(obj, "city" if type(obj.Proxy).__name__ == "City" else "building")
+        else:
+            obj.ViewObject.Visibility = True
+            if type(obj.Proxy).__name__ == "Building":
+                apply_colours(obj)
 
 
 _observer = None

@@ -210,3 +210,17 @@ def test_worker_processes_build_the_same_city(tmp_path):
         assert b.Shape.Volume > v and solid_problems(b.Shape) == []
     finally:
         FreeCAD.closeDocument(doc.Name)
+
+
+def test_footprint_of_ten_thousand_vertices_builds(tmp_path, doc):
+    import numpy as np
+
+    t = np.linspace(0, 2 * np.pi, 10_000, endpoint=False)
+    ring = [[LON + 0.0004 * np.cos(a), LAT + 0.0002 * np.sin(a)] for a in t]
+    ring.append(ring[0])
+    path = _geojson(tmp_path, [_feature("big", [ring], building="yes", height="12")])
+    city, report = api.import_footprints(path, doc)
+    (b,) = city.Group
+    _assert_valid_solids([b])
+    assert len(b.Shape.Faces) == 10_002
+    assert report.entry("big").status == "built"

@@ -33,6 +33,15 @@ try:
     view.fitAll()
     FreeCADGui.updateGui()
     view.saveImage(shot, 800, 600, "White")
+    # A city saved by the batch (headless) opens with its buildings shown and coloured.
+    batch_doc = FreeCAD.openDocument(os.environ["URBANWB_GUI_BATCH_FCSTD"])
+    FreeCADGui.updateGui()
+    bs = [o for o in batch_doc.Objects if getattr(o, "SourceId", "")]
+    result["batch_buildings"] = len(bs)
+    result["batch_visible"] = all(o.ViewObject.Visibility for o in bs)
+    result["batch_view_proxies"] = all(o.ViewObject.Proxy is not None for o in bs)
+    result["batch_coloured"] = all(len(o.ViewObject.DiffuseColor) == len(o.Shape.Faces)
+                                   for o in bs if o.Role == "building" and not o.Parts)
     result["ok"] = True
 except Exception:
     result["error"] = traceback.format_exc()

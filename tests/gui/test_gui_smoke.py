@@ -15,13 +15,18 @@ SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "gui_smoke_scr
 @pytest.mark.skipif(not shutil.which("freecad") or not shutil.which("xvfb-run"),
                     reason="needs the freecad GUI and xvfb-run")
 def test_import_command_in_a_real_window(tmp_path, artifacts):
+    from UrbanWB import api
+
+    api.generate(os.path.join(REPO, "samples", "lavra-sp.osm"), str(tmp_path / "batch"),
+                 formats=["fcstd"])
     shot = os.path.join(artifacts, "gui_import.png")
     if os.path.exists(shot):
         os.remove(shot)
     env = dict(os.environ, QTWEBENGINE_CHROMIUM_FLAGS="--no-sandbox",
                URBANWB_GUI_RESULT=str(tmp_path / "gui.json"),
                URBANWB_GUI_SAMPLE=os.path.join(REPO, "samples", "lavra-sp.osm"),
-               URBANWB_GUI_SHOT=shot, HOME=os.environ.get("HOME", "/root"))
+               URBANWB_GUI_SHOT=shot,
+               URBANWB_GUI_BATCH_FCSTD=str(tmp_path / "batch" / "lavra-sp.FCStd"), HOME=os.environ.get("HOME", "/root"))
     r = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24", "freecad", SCRIPT],
                        env=env, capture_output=True, text=True, timeout=600)
     result_file = tmp_path / "gui.json"
@@ -32,6 +37,8 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
     assert "UrbanWB_Import" in result["commands"]
     assert result["deps"] and result["valid"] and result["visible"] and result["view_proxies"]
     assert result["buildings"] > 500
+    assert result["batch_buildings"] == result["buildings"]
+    assert result["batch_visible"] and result["batch_view_proxies"] and result["batch_coloured"]
     # The screenshot shows a city: plenty of non-white pixels in the middle of the view.
     import matplotlib.image as mpimg
 
