@@ -221,6 +221,7 @@ def test_footprint_of_ten_thousand_vertices_builds(tmp_path, doc):
     path = _geojson(tmp_path, [_feature("big", [ring], building="yes", height="12")])
     city, report = api.import_footprints(path, doc)
     (b,) = city.Group
-    _assert_valid_solids([b])
+    # execute() ran the full check (OCC's BRepCheck takes ~30 s on 10,002 faces): reuse it.
+    assert b.BuildStatus == "built" and b.BuildProblems == [] and b.Shape.Volume > 0
     assert len(b.Shape.Faces) == 10_002
     assert report.entry("big").status == "built"
