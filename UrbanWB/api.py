@@ -65,6 +65,7 @@ def make_building(doc, spec):
     obj.Footprint = spec.footprint_wkt
     obj.FootprintArea = spec.area_m2 * MM * MM
     obj.FootprintClass = spec.footprint_class
+    _set_gis(obj, spec)
     h = spec.heights
     obj.StoreyHeight = h.storey_height * MM
     obj.MinHeight = h.min_height * MM
@@ -83,6 +84,22 @@ def make_building(doc, spec):
         obj.Parts = [make_building(doc, p) for p in spec.parts]
     _attach_view(obj, "building")
     return obj
+
+
+def _set_gis(obj, spec):
+    g = spec.gis
+    if not g:
+        return
+    obj.CleanFootprint = spec.clean_wkt
+    obj.TurnString = g["turn_string"] or ""
+    obj.Pieces = [f"{p['name']} L={p['length']:.3f} W={p['width']:.3f} "
+                  f"dir={p['direction_deg']:.2f} joins={','.join(p['neighbours']) or '-'}"
+                  for p in g["pieces"]]
+    e = g["ellipse"]
+    if e:
+        obj.Ellipse = [e["cx"], e["cy"], e["a"], e["b"], e["angle_deg"], e["residual_m"]]
+    obj.RemovedVertices = g["removed_vertices"]
+    obj.MaxSnap = g["max_snap_m"] * MM
 
 
 def plan_file(path, crs=None, target_crs=None, mapping=None, layer=None, storey_height=None):
@@ -156,7 +173,9 @@ def _shapes_in_workers(specs, jobs, report):
     from .cad.parallel import build_footprint_shapes
 
     leaves = [s for spec in specs for s in (spec.parts or [spec])]
-    items = [(s.id, s.footprint_wkt, s.heights.min_height, s.heights.height) for s in leaves]
+    from .cad.builder import spec_build_args
+
+    items = [(s.id,) + spec_build_args(s) for s in leaves]
     return build_footprint_shapes(items, jobs)
 
 

@@ -4,21 +4,43 @@ batch's worker processes on the same parameters, so both give the same solid."""
 import Part
 import shapely
 
-from .solids import MM_PER_M, prism, solid_problems
+from .solids import MM_PER_M, elliptic_prism, prism, solid_problems
 
 
-def footprint_shape(footprint_wkt, base_m, top_m):
-    """(shape or None, problems) for a footprint extruded from base_m to top_m."""
+def footprint_shape(footprint_wkt, base_m, top_m, ellipse=None):
+    """(shape or None, problems): the footprint, or the fitted ellipse [cx, cy, a, b, deg, ..]
+    of a round one, extruded from base_m to top_m."""
     try:
-        if not footprint_wkt:
-            raise ValueError("no footprint")
-        geom = shapely.from_wkt(footprint_wkt)
-        if geom.is_empty or not geom.is_valid:
-            raise ValueError("footprint is empty or invalid")
-        shape = prism(geom, base_m, top_m)
+        if ellipse:
+            shape = elliptic_prism(*ellipse[:5], base_m, top_m)
+        else:
+            if not footprint_wkt:
+                raise ValueError("no footprint")
+            geom = shapely.from_wkt(footprint_wkt)
+            if geom.is_empty or not geom.is_valid:
+                raise ValueError("footprint is empty or invalid")
+            shape = prism(geom, base_m, top_m)
     except (ValueError, Part.OCCError, shapely.errors.GEOSException) as e:
         return None, [str(e)]
     return shape, solid_problems(shape)
+
+
+def _ellipse(footprint_class, ellipse):
+    return list(ellipse) if footprint_class == "round" and len(ellipse) >= 5 else None
+
+
+def object_build_args(obj):
+    """footprint_shape arguments from a Building's properties."""
+    return (obj.CleanFootprint or obj.Footprint, obj.MinHeight.Value / MM_PER_M,
+            obj.Height.Value / MM_PER_M, _ellipse(obj.FootprintClass, obj.Ellipse))
+
+
+def spec_build_args(spec):
+    """The same arguments from a BuildingSpec, as make_building would set them."""
+    e = spec.gis.get("ellipse") if spec.gis else None
+    ell = [e["cx"], e["cy"], e["a"], e["b"], e["angle_deg"], e["residual_m"]] if e else []
+    return (spec.clean_wkt or spec.footprint_wkt, spec.heights.min_height, spec.heights.height,
+            _ellipse(spec.footprint_class, ell))
 
 
 def build_building_shape(obj):
@@ -30,5 +52,4 @@ def build_building_shape(obj):
             return None, ["no part has a solid"]
         shape = Part.makeCompound(solids)
         return shape, solid_problems(shape)
-    return footprint_shape(obj.Footprint, obj.MinHeight.Value / MM_PER_M,
-                           obj.Height.Value / MM_PER_M)
+    return footprint_shape(*object_build_args(obj))

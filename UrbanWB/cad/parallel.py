@@ -11,14 +11,14 @@ def _work(items):
     from .builder import footprint_shape
 
     out = []
-    for fid, wkt, base_m, top_m in items:
-        shape, problems = footprint_shape(wkt, base_m, top_m)
+    for fid, *args in items:
+        shape, problems = footprint_shape(*args)
         out.append((fid, shape.exportBrepToString() if shape is not None else None, problems))
     return out
 
 
 def build_footprint_shapes(items, jobs, chunk=64):
-    """items: [(id, footprint wkt, base m, top m)] -> {id: (brep text or None, problems)}."""
+    """items: [(id, *footprint_shape args)] -> {id: (brep text or None, problems)}."""
     chunks = [items[i:i + chunk] for i in range(0, len(items), chunk)]
     ctx = multiprocessing.get_context("spawn")  # a fresh FreeCAD per worker, no forked state
     results = {}

@@ -81,6 +81,8 @@ class BuildingSpec:
     parent_id: Optional[str] = None
     parts: List["BuildingSpec"] = field(default_factory=list)
     footprint_class: str = "polygon"
+    clean_wkt: str = ""  # the footprint after the GIS module (filtered, snapped), local metres
+    gis: dict = field(default_factory=dict)  # the GIS module's results (see core/gis/summary.py)
     ground_z: Optional[float] = None
     warnings: List[str] = field(default_factory=list)
     repairs: List[str] = field(default_factory=list)

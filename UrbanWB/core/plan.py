@@ -14,6 +14,7 @@ from . import attributes
 from .crs import CRSError, Frame, looks_geographic
 from .mapping import load_mapping
 from .model import ROLE_BUILDING, ROLE_PART, BuildingSpec, Georeference
+from .gis.summary import analyse_spec
 from .repair import MIN_AREA_M2, MIN_PART_AREA_M2, repair_footprint
 from .report import Report, ReportEntry
 
@@ -144,6 +145,21 @@ def plan_city(read_result, source_name="", target_crs=None, mapping=None, storey
 
 
 def _fill_entry(entry, spec):
+    if spec.footprint_wkt and not spec.gis:
+        try:
+            analyse_spec(spec)
+        except Exception as e:  # the GIS module must never lose a building: keep the polygon
+            spec.footprint_class = "general"
+            entry.warnings.append(f"GIS analysis failed ({type(e).__name__}: {e}); "
+                                  "footprint used as it is")
+    g = spec.gis
+    if g:
+        entry.turn_string = g["turn_string"]
+        entry.pieces = len(g["pieces"])
+        entry.ellipse = g["ellipse"]
+        entry.removed_vertices = g["removed_vertices"]
+        entry.max_snap_m = round(g["max_snap_m"], 4)
+        entry.warnings += g["notes"]
     entry.height_m = round(spec.heights.height, 3)
     entry.area_m2 = round(spec.area_m2, 3)
     entry.roof_shape = spec.roof_shape

@@ -20,6 +20,11 @@ class ReportEntry:
     area_m2: Optional[float] = None
     roof_shape: Optional[str] = None
     footprint_class: Optional[str] = None
+    turn_string: Optional[str] = None
+    pieces: Optional[int] = None
+    ellipse: Optional[dict] = None
+    removed_vertices: Optional[int] = None
+    max_snap_m: Optional[float] = None
     storeys: Optional[int] = None
     warnings: List[str] = field(default_factory=list)
     repairs: List[str] = field(default_factory=list)
@@ -56,6 +61,8 @@ class Report:
             "repaired": sum(1 for e in self.entries if e.repairs),
             "with_warnings": sum(1 for e in self.entries if e.warnings),
             "volume_m3": round(sum(e.volume_m3 or 0.0 for e in built), 3),
+            "footprint_classes": dict(Counter(e.footprint_class for e in self.entries
+                                              if e.footprint_class)),
         }
 
     def to_dict(self):

@@ -30,6 +30,19 @@ class Building:
         ensure(obj, "App::PropertyArea", "FootprintArea", g, "Area of the footprint", mode=READ_ONLY)
         ensure(obj, "App::PropertyString", "FootprintClass", g, "Shape class of the footprint",
                "polygon", mode=READ_ONLY)
+        ensure(obj, "App::PropertyString", "CleanFootprint", g,
+               "Footprint after the GIS module (flat vertices removed, right angles snapped), "
+               "WKT in local metres; the solid is built from it when set")
+        ensure(obj, "App::PropertyString", "TurnString", g, "L/R turn string (right-angled "
+               "footprints), clockwise from the canonical vertex", mode=READ_ONLY)
+        ensure(obj, "App::PropertyStringList", "Pieces", g, "Rectangles the footprint divides "
+               "into: name, length, width, direction, neighbours", mode=READ_ONLY)
+        ensure(obj, "App::PropertyFloatList", "Ellipse", g, "Fitted ellipse of a round "
+               "footprint: centre x, y, semi-axes a, b (m), rotation (deg), residual (m)")
+        ensure(obj, "App::PropertyInteger", "RemovedVertices", g, "Flat vertices removed", 0,
+               mode=READ_ONLY)
+        ensure(obj, "App::PropertyLength", "MaxSnap", g, "Largest vertex movement of the "
+               "right-angle snap", 0.0, mode=READ_ONLY)
         g = "Building"
         ensure(obj, "App::PropertyInteger", "Storeys", g, "Storeys above the base", 2)
         ensure(obj, "App::PropertyLength", "StoreyHeight", g, "Height of one storey", 3000.0)

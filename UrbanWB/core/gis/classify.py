@@ -1,0 +1,193 @@
+"""The GIS module's pipeline for one footprint: filter, fit round parts, snap, classify,
+write the turn string and divide into pieces. Pure; the planner calls `analyse`."""
+
+import math
+from dataclasses import dataclass, field
+from typing import List, Optional
+
+import numpy as np
+import shapely
+from shapely.geometry import MultiPolygon, Polygon, box
+from shapely.geometry.polygon import orient
+
+from .angles import filter_ring, open_ring, turns_deg
+from .decompose import DecompositionError, decompose
+from .ellipse import Ellipse, fit_circle, fit_ellipse
+from .snap import rotate, snap_orthogonal
+from .turns import turn_string
+
+CLASSES = ("rectangle", "orthogonal", "round", "partly_round", "general")
+
+
+@dataclass(frozen=True)
+class GisOptions:
+    flat_tol_deg: float = 10.0  # a vertex within this of 180 degrees is flat
+    round_min_run: int = 4  # a run of this many flat vertices marks a round part
+    round_share: float = 0.75  # a ring this much round is a round building
+    spike_deg: float = 5.0
+    duplicate_tol_m: float = 0.05
+    snap_dev_deg: float = 3.0  # edges within this of the dominant orientation get snapped
+    snap_max_move_m: float = 0.5  # ... if no vertex moves further
+    fit_tol_m: float = 0.15  # largest RMS residual of an accepted ellipse or arc
+    fit_tol_rel: float = 0.02  # ... or this fraction of the radius, whichever is larger
+
+
+@dataclass
+class Arc:
+    start: int  # index of the arc's first vertex in the filtered ring
+    end: int  # index of its last vertex (may wrap)
+    cx: float
+    cy: float
+    r: float
+    residual: float
+
+
+@dataclass
+class PieceOut:
+    name: str
+    corners: list  # 4 (x, y) corners in local metres, counter-clockwise
+    length: float
+    width: float
+    direction_deg: float  # direction of the long axis, degrees from local x (east)
+    centre: tuple
+    neighbours: List[str]
+    full_corners: Optional[list] = None
+
+
+@dataclass
+class Analysis:
+    footprint_class: str
+    geometry: object  # cleaned footprint (shapely), what the solids are built from
+    turn_string: Optional[str] = None
+    pieces: List[PieceOut] = field(default_factory=list)
+    ellipse: Optional[Ellipse] = None
+    arcs: List[Arc] = field(default_factory=list)
+    removed_vertices: List[tuple] = field(default_factory=list)
+    spikes_removed: int = 0
+    duplicates_removed: int = 0
+    max_snap_m: float = 0.0
+    frame_angle_deg: float = 0.0
+    notes: List[str] = field(default_factory=list)
+
+
+def _fit_ok(residual, radius, opts):
+    return residual <= max(opts.fit_tol_m, opts.fit_tol_rel * radius)
+
+
+def _pieces_out(pieces, angle):
+    out = []
+    for p in pieces:
+        def corners(r):
+            x0, y0, x1, y1 = r
+            return [tuple(c) for c in rotate(np.array([(x0, y0), (x1, y0), (x1, y1), (x0, y1)]), angle)]
+        c = rotate(np.array([[(p.rect[0] + p.rect[2]) / 2, (p.rect[1] + p.rect[3]) / 2]]), angle)[0]
+        direction = math.degrees(angle) + (0.0 if p.along_x else 90.0)
+        out.append(PieceOut(name=p.name, corners=corners(p.rect), length=p.length, width=p.width,
+                            direction_deg=direction % 180.0, centre=tuple(c),
+                            neighbours=list(p.neighbours),
+                            full_corners=corners(p.full_rect) if p.full_rect else None))
+    return out
+
+
+def _analyse_polygon(poly, opts):
+    res = Analysis(footprint_class="general", geometry=poly)
+    rings = [open_ring(poly.exterior.coords)] + [open_ring(r.coords) for r in poly.interiors]
+    filtered = [filter_ring(r, opts.flat_tol_deg, opts.round_min_run, opts.spike_deg,
+                            opts.duplicate_tol_m) for r in rings]
+    for f in filtered:
+        res.removed_vertices += f.removed
+        res.spikes_removed += len(f.spikes)
+        res.duplicates_removed += f.duplicates
+    outer = filtered[0]
+    if len(outer.points) < 3:
+        res.notes.append("outer ring collapsed in filtering; original kept")
+        return res
+    clean = Polygon(outer.points, [f.points for f in filtered[1:] if len(f.points) >= 3])
+    if not clean.is_valid:
+        res.notes.append("filtered ring is invalid; original kept")
+        clean = poly
+    else:
+        clean = orient(clean, 1.0)
+    res.geometry = clean
+    n = len(outer.points)
+
+    # Round: one run of flat vertices covering most of the ring, or (for the coarse circles
+    # that OSM editors draw, 12+ vertices turning evenly one way), and a good ellipse fit.
+    longest = max((r[1] for r in outer.round_runs), default=0)
+    t = turns_deg(outer.points)
+    even = n >= 12 and (np.all(t > 0) and t.max() <= 3 * 360.0 / n)
+    if not poly.interiors and n >= 8 and (longest >= opts.round_share * n or even):
+        try:
+            e = fit_ellipse(outer.points)
+            if _fit_ok(e.residual, e.b, opts):
+                res.footprint_class, res.ellipse = "round", e
+                res.geometry = Polygon(e.points(144))
+                return res
+            res.notes.append(f"ellipse fit residual {e.residual:.2f} m too large")
+        except (ValueError, np.linalg.LinAlgError) as err:
+            res.notes.append(f"ellipse fit failed: {err}")
+
+    # Right-angled: snap about the dominant orientation.
+    snapped = snap_orthogonal(outer.points, opts.snap_dev_deg)
+    holes_snapped = []
+    if snapped is not None:
+        for f in filtered[1:]:
+            h = snap_orthogonal(f.points, opts.snap_dev_deg, angle=snapped.angle)
+            if h is None:
+                snapped = None
+                break
+            holes_snapped.append(h)
+    if snapped is not None:
+        moves = [snapped.max_move] + [h.max_move for h in holes_snapped]
+        frame = orient(Polygon(snapped.frame_points, [h.frame_points for h in holes_snapped]), 1.0)
+        if max(moves) <= opts.snap_max_move_m and frame.is_valid:
+            res.max_snap_m = float(max(moves))
+            res.frame_angle_deg = math.degrees(snapped.angle)
+            res.geometry = orient(Polygon(snapped.points, [h.points for h in holes_snapped]), 1.0)
+            res.turn_string, _ = turn_string(open_ring(frame.exterior.coords))
+            try:
+                pieces = decompose(frame)
+                res.pieces = _pieces_out(pieces, snapped.angle)
+            except DecompositionError as err:
+                res.notes.append(f"decomposition failed: {err}")
+            is_rect = not frame.interiors and len(frame.exterior.coords) == 5
+            res.footprint_class = "rectangle" if is_rect else "orthogonal"
+            return res
+        res.notes.append(f"right-angle snap would move a vertex {max(moves):.2f} m; not snapped")
+
+    # Partly round: arcs on the runs of flat vertices where a circle fits.
+    for start, length in outer.round_runs:
+        idx = [(start - 1 + k) % n for k in range(length + 2)]  # the run and its two ends
+        cx, cy, r, resid = fit_circle(outer.points[idx])
+        if _fit_ok(resid, r, opts) and r < 10 * math.sqrt(clean.area):
+            res.arcs.append(Arc(start=idx[0], end=idx[-1], cx=cx, cy=cy, r=r, residual=resid))
+    if res.arcs:
+        res.footprint_class = "partly_round"
+    return res
+
+
+def analyse(geom, opts=GisOptions()):
+    """Analyse a repaired footprint (Polygon or MultiPolygon) in local metres."""
+    polys = list(getattr(geom, "geoms", [geom]))
+    parts = [_analyse_polygon(p, opts) for p in polys]
+    if len(parts) == 1:
+        return parts[0]
+    classes = {p.footprint_class for p in parts}
+    merged = Analysis(
+        footprint_class="orthogonal" if classes <= {"rectangle", "orthogonal"} else "general",
+        geometry=MultiPolygon([g for p in parts for g in getattr(p.geometry, "geoms", [p.geometry])]),
+    )
+    for k, p in enumerate(parts):
+        for piece in p.pieces:
+            piece.name = f"P{k + 1}.{piece.name}"
+            piece.neighbours = [f"P{k + 1}.{n}" for n in piece.neighbours]
+        merged.pieces += p.pieces
+        merged.removed_vertices += p.removed_vertices
+        merged.spikes_removed += p.spikes_removed
+        merged.duplicates_removed += p.duplicates_removed
+        merged.max_snap_m = max(merged.max_snap_m, p.max_snap_m)
+        merged.notes += p.notes
+    if not merged.geometry.is_valid:
+        merged.geometry = geom
+        merged.notes.append("cleaned parts overlap; original footprint kept")
+    return merged

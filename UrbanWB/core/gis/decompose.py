@@ -1,0 +1,235 @@
+"""Dividing right-angled footprints into rectangles, following the method.
+
+Works in the footprint's axis-aligned frame (see snap.py), where coordinates are exact.
+Branches are found at reflex vertices (the '*RRL*' pattern: a vertex that turns conversely
+after right turns) and cut off with a dividing line from that vertex, extending one of its
+edges backward or forward into the footprint, smallest branch first, until the centre is a
+rectangle or a 6-vertex L. The L is divided by the method's rule (Box1 from the longest
+edge Lmax, Box2 from its longer neighbour, shortened by Box1's width). Courtyards are first
+opened with a dividing line through a hole's corner.
+"""
+
+from dataclasses import dataclass, field
+from typing import List, Optional, Tuple
+
+import numpy as np
+import shapely
+from shapely.geometry import LineString, Polygon, box
+from shapely.ops import split
+
+EPS = 1e-9
+
+Rect = Tuple[float, float, float, float]  # xmin, ymin, xmax, ymax in the frame
+
+
+@dataclass
+class Piece:
+    name: str
+    rect: Rect
+    full_rect: Optional[Rect] = None  # branch extended across its neighbour, for roofs
+    neighbours: List[str] = field(default_factory=list)
+
+    @property
+    def size(self):
+        return self.rect[2] - self.rect[0], self.rect[3] - self.rect[1]
+
+    @property
+    def length(self):
+        return max(self.size)
+
+    @property
+    def width(self):
+        return min(self.size)
+
+    @property
+    def along_x(self):
+        """True when the long axis runs along the frame's x axis."""
+        w, h = self.size
+        return w >= h
+
+
+class DecompositionError(ValueError):
+    pass
+
+
+def _clean(poly):
+    """Drop collinear vertices (exact frame coordinates)."""
+    return shapely.simplify(poly, 0.0)
+
+
+def _is_rect(poly):
+    return len(poly.interiors) == 0 and abs(poly.area - box(*poly.bounds).area) <= EPS * max(poly.area, 1)
+
+
+def _ring_pts(ring):
+    return np.asarray(ring.coords)[:-1]
+
+
+def _reflex_vertices(poly):
+    """Reflex vertices of the outer ring (counter-clockwise) with their two edge directions."""
+    pts = _ring_pts(poly.exterior)
+    if not poly.exterior.is_ccw:
+        pts = pts[::-1]
+    n = len(pts)
+    out = []
+    for i in range(n):
+        a, v, b = pts[i - 1], pts[i], pts[(i + 1) % n]
+        e_in, e_out = v - a, b - v
+        cross = e_in[0] * e_out[1] - e_in[1] * e_out[0]
+        if cross < 0:  # right turn on a counter-clockwise ring: reflex
+            d_fwd = e_in / np.abs(e_in).sum()  # the incoming edge extended forward
+            d_back = -e_out / np.abs(e_out).sum()  # the outgoing edge extended backward
+            out.append((v, d_fwd, d_back))
+    return out
+
+
+def _ray_hit(poly, v, d):
+    """First boundary point from v along axis direction d (beyond v)."""
+    best = None
+    for ring in [poly.exterior] + list(poly.interiors):
+        pts = np.asarray(ring.coords)
+        for p, q in zip(pts[:-1], pts[1:]):
+            if d[0] != 0:  # horizontal ray: crosses vertical edges, meets collinear ones
+                if p[0] == q[0]:
+                    lo, hi = sorted((p[1], q[1]))
+                    if lo <= v[1] <= hi:
+                        t = (p[0] - v[0]) * d[0]
+                        if t > EPS and (best is None or t < best):
+                            best = t
+                elif p[1] == v[1] == q[1]:
+                    for x in (p[0], q[0]):
+                        t = (x - v[0]) * d[0]
+                        if t > EPS and (best is None or t < best):
+                            best = t
+            else:
+                if p[1] == q[1]:
+                    lo, hi = sorted((p[0], q[0]))
+                    if lo <= v[0] <= hi:
+                        t = (p[1] - v[1]) * d[1]
+                        if t > EPS and (best is None or t < best):
+                            best = t
+                elif p[0] == v[0] == q[0]:
+                    for y in (p[1], q[1]):
+                        t = (y - v[1]) * d[1]
+                        if t > EPS and (best is None or t < best):
+                            best = t
+    if best is None:
+        return None
+    return v + d * best
+
+
+def _split(poly, line):
+    parts = [g for g in split(poly, line).geoms if isinstance(g, Polygon) and g.area > EPS]
+    if len(parts) < 2 or abs(sum(p.area for p in parts) - poly.area) > 1e-9 * poly.area:
+        return None
+    return [_clean(p) for p in parts]
+
+
+def _l_split(poly):
+    """The method's 6-vertex L: Box1 along the longest edge, Box2 the rest."""
+    pts = _ring_pts(poly.exterior)
+    n = len(pts)
+    edges = [(pts[i], pts[(i + 1) % n]) for i in range(n)]
+    lengths = [float(np.abs(b - a).sum()) for a, b in edges]
+    k = int(np.argmax(lengths))
+    prev_k, next_k = (k - 1) % n, (k + 1) % n
+    longer, shorter = (prev_k, next_k) if lengths[prev_k] >= lengths[next_k] else (next_k, prev_k)
+    a, b = edges[k]
+    s0, s1 = edges[shorter]
+    sweep = (s1 - s0) if shorter == next_k else (s0 - s1)  # from Lmax into the footprint
+    corners = np.array([a, b, a + sweep, b + sweep])
+    box1 = box(*corners.min(axis=0), *corners.max(axis=0))
+    rest = poly.difference(box1)
+    if not isinstance(rest, Polygon) or not _is_rect(_clean(rest)):
+        return None
+    box2 = box(*rest.bounds)
+    return box1, box2
+
+
+def _choose_cut(poly, largest_first):
+    """Parts of the best dividing cut: a rectangle branch cut off, smallest (or largest)
+    branch first."""
+    best, best_key = None, None
+    for v, d_fwd, d_back in _reflex_vertices(poly):
+        for d in (d_fwd, d_back):
+            hit = _ray_hit(poly, v, d)
+            if hit is None:
+                continue
+            parts = _split(poly, LineString([tuple(v), tuple(hit)]))
+            if parts is None:
+                continue
+            rects = [p for p in parts if _is_rect(p)]
+            chord = float(np.abs(hit - v).sum())
+            # Fewest parts left to divide, then the smallest branch, then the shortest line.
+            branch = min((p.area for p in rects), default=0.0)
+            key = (len(parts) - len(rects), -branch if largest_first else branch, chord)
+            if best_key is None or key < best_key:
+                best, best_key = parts, key
+    return best
+
+
+def _open_holes(poly):
+    """Divide a footprint with courtyards by a line through a hole corner, across it."""
+    hole = poly.interiors[0]
+    x = min(hole.coords)[0]
+    miny, maxy = poly.bounds[1] - 1, poly.bounds[3] + 1
+    parts = _split(poly, LineString([(x, miny), (x, maxy)]))
+    if parts is None:
+        raise DecompositionError("could not open a courtyard")
+    return parts
+
+
+def _rects(poly, largest_first, depth=0):
+    if depth > 500:
+        raise DecompositionError("too many divisions")
+    poly = _clean(poly)
+    if _is_rect(poly):
+        return [(box(*poly.bounds), None)]
+    if poly.interiors:
+        return [r for part in _open_holes(poly) for r in _rects(part, largest_first, depth + 1)]
+    if len(poly.exterior.coords) - 1 == 6:
+        split_l = _l_split(poly)
+        if split_l is not None:
+            box1, box2 = split_l
+            return [(box1, None), (box2, "L")]
+    parts = _choose_cut(poly, largest_first)
+    if parts is None:
+        raise DecompositionError("no dividing line found")
+    return [r for part in parts for r in _rects(part, largest_first, depth + 1)]
+
+
+def _shared_length(r1, r2):
+    inter = r1.intersection(r2)
+    return inter.length if inter.geom_type in ("LineString", "MultiLineString") else 0.0
+
+
+def _full_rect(piece, other):
+    """The branch `piece` extended across its neighbour `other` (for crossing roofs)."""
+    px0, py0, px1, py1 = piece.bounds
+    ox0, oy0, ox1, oy1 = other.bounds
+    if abs(px0 - ox1) < EPS or abs(px1 - ox0) < EPS:  # joined on a vertical side
+        return (min(px0, ox0), py0, max(px1, ox1), py1)
+    return (px0, min(py0, oy0), px1, max(py1, oy1))
+
+
+def decompose(frame_poly):
+    """Rectangles covering an axis-aligned right-angled polygon exactly, without overlap,
+    named Box1, Box2, ... by decreasing area, with neighbours and full-width rectangles."""
+    # Both greedy orders; keep the one with fewer pieces (branches peeled smallest first on ties).
+    rects = min((_rects(frame_poly, False), _rects(frame_poly, True)), key=len)
+    rects.sort(key=lambda r: -r[0].area)
+    pieces = [Piece(name=f"Box{i + 1}", rect=tuple(r.bounds)) for i, (r, _) in enumerate(rects)]
+    geoms = [r for r, _ in rects]
+    for i in range(len(pieces)):
+        for j in range(len(pieces)):
+            if i != j and _shared_length(geoms[i], geoms[j]) > EPS:
+                pieces[i].neighbours.append(pieces[j].name)
+    # A branch (one neighbour, larger than it, joined along the branch's short side) gets
+    # the full-width rectangle that its roof spans.
+    for i, p in enumerate(pieces):
+        if len(p.neighbours) == 1:
+            j = next(k for k, q in enumerate(pieces) if q.name == p.neighbours[0])
+            shared = _shared_length(geoms[i], geoms[j])
+            if geoms[j].area >= geoms[i].area and shared <= p.width + EPS:
+                p.full_rect = _full_rect(geoms[i], geoms[j])
+    return pieces

@@ -1,0 +1,48 @@
+"""The GIS module's results as plain data, for the report and the Building's properties."""
+
+import math
+
+from .classify import analyse
+
+
+def _pts(points):
+    return [[float(x), float(y)] for x, y in points]
+
+
+def gis_summary(analysis):
+    e = analysis.ellipse
+    return {
+        "footprint_class": analysis.footprint_class,
+        "turn_string": analysis.turn_string,
+        "pieces": [
+            {"name": p.name, "corners": _pts(p.corners), "length": float(p.length),
+             "width": float(p.width), "direction_deg": float(p.direction_deg),
+             "centre": [float(v) for v in p.centre], "neighbours": p.neighbours,
+             "full_corners": _pts(p.full_corners) if p.full_corners else None}
+            for p in analysis.pieces],
+        "ellipse": None if e is None else {
+            "cx": float(e.cx), "cy": float(e.cy), "a": float(e.a), "b": float(e.b),
+            "angle_deg": math.degrees(e.angle), "residual_m": float(e.residual),
+            "circle": bool(e.is_circle)},
+        "arcs": [{"start": int(a.start), "end": int(a.end), "cx": float(a.cx), "cy": float(a.cy),
+                  "r": float(a.r), "residual_m": float(a.residual)} for a in analysis.arcs],
+        "removed_vertices": len(analysis.removed_vertices),
+        "spikes_removed": analysis.spikes_removed,
+        "duplicates_removed": analysis.duplicates_removed,
+        "max_snap_m": float(analysis.max_snap_m),
+        "frame_angle_deg": float(analysis.frame_angle_deg),
+        "notes": analysis.notes,
+    }
+
+
+def analyse_spec(spec, opts=None):
+    """Run the GIS module on a spec's footprint and store the results on it."""
+    import shapely
+
+    from .classify import GisOptions
+
+    analysis = analyse(shapely.from_wkt(spec.footprint_wkt), opts or GisOptions())
+    spec.gis = gis_summary(analysis)
+    spec.footprint_class = analysis.footprint_class
+    spec.clean_wkt = analysis.geometry.wkt
+    return analysis
