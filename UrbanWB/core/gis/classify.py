@@ -111,12 +111,12 @@ def _analyse_polygon(poly, opts):
     res.geometry = clean
     n = len(outer.points)
 
-    # Round: one run of flat vertices covering most of the ring, or (for the coarse circles
-    # that OSM editors draw, 12+ vertices turning evenly one way), and a good ellipse fit.
-    longest = max((r[1] for r in outer.round_runs), default=0)
-    t = turns_deg(outer.points)
-    even = n >= 12 and (np.all(t > 0) and t.max() <= 3 * 360.0 / n)
-    if not poly.interiors and n >= 8 and (longest >= opts.round_share * n or even):
+    # Round: most of the ring in runs of flat vertices, or (coarse or noisy circles, as OSM
+    # editors and surveys give) a convex ring of 12+ vertices; accepted on the fit residual.
+    in_runs = sum(r[1] for r in outer.round_runs)
+    hull = Polygon(outer.points).convex_hull.area
+    even = n >= 12 and hull > 0 and clean.area / hull > 0.98
+    if not poly.interiors and n >= 8 and (in_runs >= opts.round_share * n or even):
         try:
             e = fit_ellipse(outer.points)
             if _fit_ok(e.residual, e.b, opts):
@@ -157,7 +157,7 @@ def _analyse_polygon(poly, opts):
 
     # Partly round: arcs on the runs of flat vertices where a circle fits.
     for start, length in outer.round_runs:
-        idx = [(start - 1 + k) % n for k in range(length + 2)]  # the run and its two ends
+        idx = [(start + k) % n for k in range(length)]
         cx, cy, r, resid = fit_circle(outer.points[idx])
         if _fit_ok(resid, r, opts) and r < 10 * math.sqrt(clean.area):
             res.arcs.append(Arc(start=idx[0], end=idx[-1], cx=cx, cy=cy, r=r, residual=resid))

@@ -84,38 +84,29 @@ def _reflex_vertices(poly):
 
 
 def _ray_hit(poly, v, d):
-    """First boundary point from v along axis direction d (beyond v)."""
-    best = None
+    """First boundary point from v along axis direction d (beyond v), with coordinates taken
+    from the polygon itself so that they are exact."""
+    best, hit = None, None
+    ax = 0 if d[0] != 0 else 1  # the axis the ray runs along
+    ox = 1 - ax
+    sign = d[ax]
     for ring in [poly.exterior] + list(poly.interiors):
         pts = np.asarray(ring.coords)
         for p, q in zip(pts[:-1], pts[1:]):
-            if d[0] != 0:  # horizontal ray: crosses vertical edges, meets collinear ones
-                if p[0] == q[0]:
-                    lo, hi = sorted((p[1], q[1]))
-                    if lo <= v[1] <= hi:
-                        t = (p[0] - v[0]) * d[0]
-                        if t > EPS and (best is None or t < best):
-                            best = t
-                elif p[1] == v[1] == q[1]:
-                    for x in (p[0], q[0]):
-                        t = (x - v[0]) * d[0]
-                        if t > EPS and (best is None or t < best):
-                            best = t
+            if p[ax] == q[ax]:  # edge across the ray
+                lo, hi = sorted((p[ox], q[ox]))
+                cands = [p[ax]] if lo <= v[ox] <= hi else []
+            elif p[ox] == v[ox] == q[ox]:  # edge on the ray's line
+                cands = [p[ax], q[ax]]
             else:
-                if p[1] == q[1]:
-                    lo, hi = sorted((p[0], q[0]))
-                    if lo <= v[0] <= hi:
-                        t = (p[1] - v[1]) * d[1]
-                        if t > EPS and (best is None or t < best):
-                            best = t
-                elif p[0] == v[0] == q[0]:
-                    for y in (p[1], q[1]):
-                        t = (y - v[1]) * d[1]
-                        if t > EPS and (best is None or t < best):
-                            best = t
-    if best is None:
-        return None
-    return v + d * best
+                cands = []
+            for c in cands:
+                t = (c - v[ax]) * sign
+                if t > EPS and (best is None or t < best):
+                    best = t
+                    hit = np.empty(2)
+                    hit[ax], hit[ox] = c, v[ox]
+    return hit
 
 
 def _split(poly, line):
@@ -136,8 +127,8 @@ def _l_split(poly):
     longer, shorter = (prev_k, next_k) if lengths[prev_k] >= lengths[next_k] else (next_k, prev_k)
     a, b = edges[k]
     s0, s1 = edges[shorter]
-    sweep = (s1 - s0) if shorter == next_k else (s0 - s1)  # from Lmax into the footprint
-    corners = np.array([a, b, a + sweep, b + sweep])
+    far = s1 if shorter == next_k else s0  # the shorter neighbour's end away from Lmax
+    corners = np.array([a, b, far])  # exact: every coordinate is a vertex's
     box1 = box(*corners.min(axis=0), *corners.max(axis=0))
     rest = poly.difference(box1)
     if not isinstance(rest, Polygon) or not _is_rect(_clean(rest)):

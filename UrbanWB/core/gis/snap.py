@@ -22,6 +22,28 @@ def rotate(pts, angle):
     return np.asarray(pts, dtype=float) @ np.array([[c, s], [-s, c]])
 
 
+LINE_TOL_M = 1e-6  # lines this close are one line: float noise, not geometry
+
+
+def _merge_close(lines):
+    """Give parallel lines within LINE_TOL_M one coordinate, so that edges meant to be on one
+    line are exactly on it (the decomposition compares coordinates exactly)."""
+    out = list(lines)
+    for horizontal in (True, False):
+        idx = sorted((i for i, l in enumerate(lines) if l[0] == horizontal), key=lambda i: lines[i][1])
+        group = []
+        for i in idx + [None]:
+            if i is not None and (not group or lines[i][1] - lines[group[-1]][1] <= LINE_TOL_M):
+                group.append(i)
+                continue
+            if group:
+                c = float(np.mean([lines[g][1] for g in group]))
+                for g in group:
+                    out[g] = (horizontal, c)
+            group = [i] if i is not None else []
+    return out
+
+
 @dataclass
 class Snapped:
     frame_points: np.ndarray  # exact axis-aligned ring in the frame rotated by -angle
@@ -56,6 +78,7 @@ def snap_orthogonal(pts, max_dev_deg=5.0, angle=None) -> Optional[Snapped]:
         axis = 1 if horizontal[s] else 0
         coord = float(np.sum(mids[:, axis] * seg_len) / max(np.sum(seg_len), 1e-12))
         lines.append((bool(horizontal[s]), coord))
+    lines = _merge_close(lines)
     m = len(lines)
     out = np.empty((m, 2))
     for k in range(m):

@@ -1,0 +1,127 @@
+"""Division of right-angled footprints into rectangles: properties and a hand-worked gallery."""
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+from shapely import affinity
+from shapely.geometry import Polygon, box
+from shapely.geometry.polygon import orient
+
+from UrbanWB.core.gis.classify import analyse
+from UrbanWB.core.gis.decompose import decompose
+
+
+def _piece_polys(analysis):
+    return [Polygon(p.corners) for p in analysis.pieces]
+
+
+def _check_cover(analysis, footprint):
+    pieces = _piece_polys(analysis)
+    union = shapely.union_all(pieces)
+    area = footprint.area
+    assert union.symmetric_difference(footprint).area < 1e-9 * area
+    for i in range(len(pieces)):
+        for j in range(i + 1, len(pieces)):
+            assert pieces[i].intersection(pieces[j]).area < 1e-9 * area
+    for p in analysis.pieces:  # four right-angled corners
+        c = np.array(p.corners)
+        for k in range(4):
+            a, b = c[k] - c[k - 1], c[(k + 1) % 4] - c[k]
+            assert abs(a @ b) < 1e-6 * (np.linalg.norm(a) * np.linalg.norm(b))
+        assert abs(Polygon(p.corners).area - p.length * p.width) < 1e-9 * area
+
+
+@st.composite
+def orthogonal_footprints(draw):
+    n = draw(st.integers(1, 9))
+    rects = []
+    for _ in range(n):
+        x, y = draw(st.integers(0, 30)), draw(st.integers(0, 30))
+        w, h = draw(st.integers(2, 15)), draw(st.integers(2, 15))
+        rects.append(box(x, y, x + w, y + h))
+    geom = shapely.union_all(rects)
+    poly = max(getattr(geom, "geoms", [geom]), key=lambda g: g.area)
+    poly = orient(shapely.simplify(poly, 0), 1.0)
+    nverts = len(poly.exterior.coords) - 1 + sum(len(r.coords) - 1 for r in poly.interiors)
+    assume(poly.is_valid and nverts <= 44)
+    angle = draw(st.floats(0, 90))
+    scale = draw(st.sampled_from([0.5, 1.0, 2.5]))
+    return affinity.rotate(affinity.scale(poly, scale, scale), angle, origin=(0, 0)), nverts
+
+
+@settings(max_examples=300, deadline=None)
+@given(orthogonal_footprints())
+def test_pieces_cover_the_footprint_exactly(case):
+    poly, nverts = case
+    a = analyse(poly)
+    assert a.footprint_class in ("rectangle", "orthogonal"), a.notes
+    assert a.max_snap_m < 1e-6  # exact right angles need no snapping
+    assert a.pieces
+    _check_cover(a, a.geometry)
+    assert a.turn_string.count("R") - a.turn_string.count("L") == 4
+
+
+def test_forty_vertex_staircase_and_beyond():
+    steps = [box(i * 3, 0, i * 3 + 3, 3 * (i + 1)) for i in range(20)]  # 42 vertices
+    poly = affinity.rotate(shapely.union_all(steps), 23, origin=(0, 0))
+    a = analyse(poly)
+    assert len(a.turn_string) == 42
+    _check_cover(a, a.geometry)
+    assert len(a.pieces) == 20
+
+
+def _names(pieces):
+    return sorted((p.rect, p.full_rect) for p in pieces)
+
+
+# Hand-worked divisions (frame coordinates): what a person cutting the branches would draw.
+GALLERY = {
+    "L": (Polygon([(0, 0), (10, 0), (10, 4), (4, 4), (4, 8), (0, 8)]),
+          [(0, 0, 10, 4), (0, 4, 4, 8)]),
+    "T": (shapely.union_all([box(0, 0, 12, 4), box(4, 4, 8, 10)]),
+          [(0, 0, 12, 4), (4, 4, 8, 10)]),
+    "U": (shapely.union_all([box(0, 0, 12, 4), box(0, 4, 3, 10), box(9, 4, 12, 10)]),
+          [(0, 0, 12, 4), (0, 4, 3, 10), (9, 4, 12, 10)]),
+    "H": (shapely.union_all([box(0, 0, 3, 12), box(9, 0, 12, 12), box(3, 4, 9, 8)]),
+          [(0, 0, 3, 12), (9, 0, 12, 12), (3, 4, 9, 8)]),
+    "Z": (shapely.union_all([box(0, 6, 6, 9), box(3, 0, 6, 9), box(3, 0, 9, 3)]),
+          [(0, 6, 3, 9), (3, 0, 6, 9), (6, 0, 9, 3)]),  # the stem with a branch each side
+    "comb": (shapely.union_all([box(0, 0, 20, 4)] + [box(x, 4, x + 2, 8) for x in (0, 6, 12, 18)]),
+             [(0, 0, 20, 4), (0, 4, 2, 8), (6, 4, 8, 8), (12, 4, 14, 8), (18, 4, 20, 8)]),
+    "staircase": (shapely.union_all([box(0, 0, 3, 3), box(0, 0, 6, 6 - 3), box(0, 0, 3, 9),
+                                     box(0, 0, 9, 3)]),
+                  None),
+    "courtyard": (box(0, 0, 20, 20).difference(box(5, 5, 15, 15)),
+                  [(0, 0, 5, 20), (15, 0, 20, 20), (5, 0, 15, 5), (5, 15, 15, 20)]),
+}
+
+
+@pytest.mark.parametrize("name", sorted(GALLERY))
+def test_gallery_matches_hand_worked_divisions(name):
+    poly, expected = GALLERY[name]
+    poly = orient(shapely.simplify(poly, 0), 1.0)
+    pieces = decompose(poly)
+    union = shapely.union_all([box(*p.rect) for p in pieces])
+    assert union.symmetric_difference(poly).area < 1e-9
+    if expected is not None:
+        assert sorted(p.rect for p in pieces) == sorted(tuple(map(float, r)) for r in expected)
+
+
+def test_l_shape_follows_the_method():
+    # Lmax = 10 (bottom): Box1 is 10 x W_box1, W_box1 = 4 (the shorter neighbour); L_box2 = 8
+    # (the longer neighbour), Box2 = (8 - 4) x 4 (the edge next to L_box2 that is not Lmax).
+    box1, box2 = decompose(Polygon([(0, 0), (10, 0), (10, 4), (4, 4), (4, 8), (0, 8)]))
+    assert (box1.name, box1.length, box1.width) == ("Box1", 10, 4)
+    assert (box2.name, box2.length, box2.width) == ("Box2", 4, 4)
+    assert box2.full_rect == (0, 0, 4, 8)  # Box2 across Box1, for the crossing gable
+    assert box1.neighbours == ["Box2"] and box2.neighbours == ["Box1"]
+
+
+def test_t_shape_branch_has_full_width_rectangle():
+    pieces = decompose(shapely.union_all([box(0, 0, 12, 4), box(4, 4, 8, 10)]))
+    stem = next(p for p in pieces if p.rect == (4, 4, 8, 10))
+    assert stem.full_rect == (4, 0, 8, 10) and stem.neighbours == ["Box1"]
