@@ -98,6 +98,7 @@ def _set_gis(obj, spec):
     e = g["ellipse"]
     if e:
         obj.Ellipse = [e["cx"], e["cy"], e["a"], e["b"], e["angle_deg"], e["residual_m"]]
+    obj.Arcs = [v for a in g.get("arcs", []) for v in (a["start"], a["end"], a["cx"], a["cy"], a["r"])]
     obj.RemovedVertices = g["removed_vertices"]
     obj.MaxSnap = g["max_snap_m"] * MM
 

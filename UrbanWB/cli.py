@@ -24,7 +24,44 @@ def _parser():
     g.add_argument("--layer", help="layer of a multi-layer file (GeoPackage)")
     g.add_argument("--storey-height", type=float, help="default storey height in metres")
     g.add_argument("--quiet", action="store_true", help="no progress bar")
+    pl = sub.add_parser("plan", help="draw one footprint's GIS analysis as a picture")
+    pl.add_argument("input")
+    pl.add_argument("--id", required=True, help="source id of the footprint (e.g. way/123)")
+    pl.add_argument("--png", required=True, help="picture to write")
+    pl.add_argument("--crs", help="CRS of the input, overriding the file's")
+    pl.add_argument("--target-crs", help="metric CRS to work in")
+    pl.add_argument("--wall", type=float, default=0.3, help="wall thickness for the contours, m")
     return p
+
+
+def plan_command(args):
+    """The `plan` subcommand: pure core, no FreeCAD needed."""
+    import shapely
+
+    from .core.gis.classify import GisOptions, analyse
+    from .core.gis.plot import plot_analysis
+    from .core.plan import PlanError, plan_city
+    from .readers import InputError, read_features
+
+    try:
+        plan = plan_city(read_features(args.input, crs=args.crs), args.input,
+                         target_crs=args.target_crs)
+    except (InputError, PlanError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 1
+    spec = plan.specs_by_id.get(args.id)
+    if spec is None or not spec.footprint_wkt:
+        entry = plan.report.entry(args.id)
+        why = f"{entry.status}: {entry.reason}" if entry else "no such id in the file"
+        print(f"error: {args.id}: no footprint to draw ({why})", file=sys.stderr)
+        return 1
+    source = shapely.from_wkt(spec.footprint_wkt)
+    analysis = analyse(source, GisOptions())
+    plot_analysis(source, analysis, args.png, title=f"{args.id} ({args.input})", wall=args.wall)
+    print(json.dumps({"id": args.id, "png": args.png, **{k: v for k, v in spec.gis.items()
+                                                        if k not in ("pieces",)},
+                      "pieces": [p["name"] for p in spec.gis["pieces"]]}, indent=1))
+    return 0
 
 
 def _progress_bar(quiet):
@@ -45,6 +82,8 @@ def _progress_bar(quiet):
 
 def main(argv=None):
     args = _parser().parse_args(argv)
+    if args.command == "plan":
+        return plan_command(args)
     from . import deps
 
     deps.add_dependency_paths()

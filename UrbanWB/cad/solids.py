@@ -13,23 +13,70 @@ def _wire(coords, z_mm):
     return Part.makePolygon(pts)
 
 
-def polygon_face(polygon, z_m=0.0):
-    """A planar face (mm) from a shapely Polygon in metres, holes kept."""
+def _arc_wire(coords, arcs, z_mm):
+    """Outer ring with arc edges: each arc [start, end, cx, cy, r] (vertex indices of the open
+    ring, inclusive, may wrap) becomes one circular edge through points projected onto the
+    fitted circle; the straight edges keep their vertices."""
+    import math
+
+    pts = [(x, y) for x, y in coords[:-1]] if coords[0] == coords[-1] else list(coords)
+    n = len(pts)
+    on_arc = {}
+    for a in arcs:
+        s, e = int(a[0]), int(a[1])
+        span = (e - s) % n
+        if span < 2:
+            continue
+        on_arc[s] = (e, a[2], a[3], a[4], span)
+    def project(i, cx, cy, r):
+        x, y = pts[i]
+        ang = math.atan2(y - cy, x - cx)
+        return (cx + r * math.cos(ang), cy + r * math.sin(ang)), ang
+    starts = sorted(on_arc)
+    moved = {}
+    for s in starts:
+        e, cx, cy, r, span = on_arc[s]
+        moved[s] = project(s, cx, cy, r)[0]
+        moved[e] = project(e, cx, cy, r)[0]
+    edges, i, steps = [], (starts[0] if starts else 0), 0
+    while steps < n:
+        if i in on_arc:
+            e, cx, cy, r, span = on_arc[i]
+            mid = (i + span // 2) % n
+            m = project(mid, cx, cy, r)[0]
+            a, b = moved[i], moved[e]
+            edges.append(Part.Arc(*(FreeCAD.Vector(x * MM_PER_M, y * MM_PER_M, z_mm)
+                                    for x, y in (a, m, b))).toShape())
+            i, steps = e, steps + span
+        else:
+            j = (i + 1) % n
+            a, b = moved.get(i, pts[i]), moved.get(j, pts[j])
+            edges.append(Part.makeLine(FreeCAD.Vector(a[0] * MM_PER_M, a[1] * MM_PER_M, z_mm),
+                                       FreeCAD.Vector(b[0] * MM_PER_M, b[1] * MM_PER_M, z_mm)))
+            i, steps = j, steps + 1
+    return Part.Wire(edges)
+
+
+def polygon_face(polygon, z_m=0.0, arcs=None):
+    """A planar face (mm) from a shapely Polygon in metres, holes kept; `arcs` turn runs of
+    the outer ring into circular edges."""
     z = z_m * MM_PER_M
-    wires = [_wire(polygon.exterior.coords, z)] + [_wire(r.coords, z) for r in polygon.interiors]
+    outer = _arc_wire(list(polygon.exterior.coords), arcs, z) if arcs else \
+        _wire(polygon.exterior.coords, z)
+    wires = [outer] + [_wire(r.coords, z) for r in polygon.interiors]
     face = Part.makeFace(wires, "Part::FaceMakerBullseye")
     if face.isNull() or not face.Faces:
         raise ValueError("footprint gives no face")
     return face.Faces[0]
 
 
-def prism(geometry, base_m, top_m):
+def prism(geometry, base_m, top_m, arcs=None):
     """Extrude a shapely (Multi)Polygon from base_m to top_m: one solid per polygon."""
     if top_m <= base_m:
         raise ValueError(f"top {top_m:g} m is not above base {base_m:g} m")
     solids = []
     for poly in getattr(geometry, "geoms", [geometry]):
-        face = polygon_face(poly, base_m)
+        face = polygon_face(poly, base_m, arcs if geometry.geom_type == "Polygon" else None)
         solid = face.extrude(FreeCAD.Vector(0, 0, (top_m - base_m) * MM_PER_M))
         solids.extend(solid.Solids)
     if len(solids) == 1:

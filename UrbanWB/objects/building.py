@@ -39,6 +39,9 @@ class Building:
                "into: name, length, width, direction, neighbours", mode=READ_ONLY)
         ensure(obj, "App::PropertyFloatList", "Ellipse", g, "Fitted ellipse of a round "
                "footprint: centre x, y, semi-axes a, b (m), rotation (deg), residual (m)")
+        ensure(obj, "App::PropertyFloatList", "Arcs", g, "Arc edges of a partly round "
+               "footprint, 5 numbers each: first and last vertex (outer ring of CleanFootprint), "
+               "centre x, y and radius (m)")
         ensure(obj, "App::PropertyInteger", "RemovedVertices", g, "Flat vertices removed", 0,
                mode=READ_ONLY)
         ensure(obj, "App::PropertyLength", "MaxSnap", g, "Largest vertex movement of the "

@@ -225,3 +225,49 @@ def test_footprint_of_ten_thousand_vertices_builds(tmp_path, doc):
     assert b.BuildStatus == "built" and b.BuildProblems == [] and b.Shape.Volume > 0
     assert len(b.Shape.Faces) == 10_002
     assert report.entry("big").status == "built"
+
+
+def _local_geojson(tmp_path, ring_m, **props):
+    """A GeoJSON feature in EPSG:32637 metres (so test shapes are exact in local metres)."""
+    x0, y0 = 500000.0, 6240000.0
+    coords = [[x0 + x, y0 + y] for x, y in ring_m] + [[x0 + ring_m[0][0], y0 + ring_m[0][1]]]
+    path = tmp_path / "m.geojson"
+    path.write_text(json.dumps({
+        "type": "FeatureCollection",
+        "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32637"}},
+        "features": [_feature("f", [coords], **props)]}))
+    return str(path)
+
+
+def test_round_footprint_is_an_elliptic_cylinder(tmp_path, doc):
+    import math
+
+    import numpy as np
+
+    t = np.linspace(0, 2 * math.pi, 60, endpoint=False)
+    ring = [(14 * math.cos(a), 9 * math.sin(a)) for a in t]
+    city, report = api.import_footprints(_local_geojson(tmp_path, ring, building="yes",
+                                                        height="10"), doc)
+    (b,) = city.Group
+    assert b.FootprintClass == "round" and len(b.Ellipse) == 6
+    _assert_valid_solids([b])
+    assert len(b.Shape.Faces) == 3  # one analytic side face, not 60 facets
+    assert b.Shape.Volume / 1e9 == pytest.approx(math.pi * 14 * 9 * 10, rel=2e-3)
+    assert report.entry("f").ellipse["a"] == pytest.approx(14, rel=2e-3)
+
+
+def test_apse_keeps_straight_edges_and_gets_an_arc_edge(tmp_path, doc):
+    import math
+
+    import numpy as np
+
+    t = np.linspace(-math.pi / 2, math.pi / 2, 25)
+    ring = [(0, 0)] + [(20 + 6 * math.cos(a), 6 + 6 * math.sin(a)) for a in t] + [(0, 12)]
+    city, _ = api.import_footprints(_local_geojson(tmp_path, ring, building="yes", height="8"), doc)
+    (b,) = city.Group
+    assert b.FootprintClass == "partly_round" and len(b.Arcs) == 5
+    _assert_valid_solids([b])
+    curved = [f for f in b.Shape.Faces if "Cylinder" in type(f.Surface).__name__
+              or "Extrusion" in type(f.Surface).__name__]
+    assert curved
+    assert b.Shape.Volume / 1e9 == pytest.approx((20 * 12 + math.pi * 36 / 2) * 8, rel=3e-3)

@@ -28,8 +28,9 @@ class GisOptions:
     duplicate_tol_m: float = 0.05
     snap_dev_deg: float = 3.0  # edges within this of the dominant orientation get snapped
     snap_max_move_m: float = 0.5  # ... if no vertex moves further
-    fit_tol_m: float = 0.15  # largest RMS residual of an accepted ellipse or arc
-    fit_tol_rel: float = 0.02  # ... or this fraction of the radius, whichever is larger
+    fit_tol_rel: float = 0.02  # an ellipse or arc is accepted with an RMS residual up to this
+    fit_tol_min_m: float = 0.03  # fraction of its (minor) radius, but never below this
+    fit_tol_m: float = 0.15  # ... nor above this
 
 
 @dataclass
@@ -71,7 +72,7 @@ class Analysis:
 
 
 def _fit_ok(residual, radius, opts):
-    return residual <= max(opts.fit_tol_m, opts.fit_tol_rel * radius)
+    return residual <= min(opts.fit_tol_m, max(opts.fit_tol_min_m, opts.fit_tol_rel * radius))
 
 
 def _pieces_out(pieces, angle):
