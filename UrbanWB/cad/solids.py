@@ -85,21 +85,25 @@ def prism(geometry, base_m, top_m, arcs=None):
 
 
 def elliptic_prism(cx, cy, a, b, angle_deg, base_m, top_m):
-    """An elliptic (or circular) cylinder: an analytic B-rep, not a faceted prism."""
+    """An elliptic (or circular) cylinder: an analytic B-rep, not a faceted prism. The
+    ellipse is made of two half arcs so that its side faces have seams, which STEP and IGES
+    readers need for a valid solid."""
+    import math
+
     if top_m <= base_m:
         raise ValueError(f"top {top_m:g} m is not above base {base_m:g} m")
     centre = FreeCAD.Vector(cx * MM_PER_M, cy * MM_PER_M, base_m * MM_PER_M)
+    height = (top_m - base_m) * MM_PER_M
     if abs(a - b) <= max(1e-6, 1e-9 * a):
-        curve = Part.Circle(centre, FreeCAD.Vector(0, 0, 1), a * MM_PER_M)
-    else:
-        import math
-
-        t = math.radians(angle_deg)
-        major = centre + FreeCAD.Vector(math.cos(t), math.sin(t), 0) * (a * MM_PER_M)
-        minor = centre + FreeCAD.Vector(-math.sin(t), math.cos(t), 0) * (b * MM_PER_M)
-        curve = Part.Ellipse(major, minor, centre)
-    face = Part.Face(Part.Wire([curve.toShape()]))
-    return face.extrude(FreeCAD.Vector(0, 0, (top_m - base_m) * MM_PER_M)).Solids[0]
+        return Part.makeCylinder(a * MM_PER_M, height, centre, FreeCAD.Vector(0, 0, 1))
+    t = math.radians(angle_deg)
+    major = centre + FreeCAD.Vector(math.cos(t), math.sin(t), 0) * (a * MM_PER_M)
+    minor = centre + FreeCAD.Vector(-math.sin(t), math.cos(t), 0) * (b * MM_PER_M)
+    ellipse = Part.Ellipse(major, minor, centre)
+    halves = [Part.ArcOfEllipse(ellipse, 0.0, math.pi).toShape(),
+              Part.ArcOfEllipse(ellipse, math.pi, 2 * math.pi).toShape()]
+    face = Part.Face(Part.Wire(halves))
+    return face.extrude(FreeCAD.Vector(0, 0, height)).Solids[0]
 
 
 def solid_problems(shape):

@@ -251,7 +251,7 @@ def test_round_footprint_is_an_elliptic_cylinder(tmp_path, doc):
     (b,) = city.Group
     assert b.FootprintClass == "round" and len(b.Ellipse) == 6
     _assert_valid_solids([b])
-    assert len(b.Shape.Faces) == 3  # one analytic side face, not 60 facets
+    assert len(b.Shape.Faces) == 4  # two analytic half-ellipse sides, not 60 facets
     assert b.Shape.Volume / 1e9 == pytest.approx(math.pi * 14 * 9 * 10, rel=2e-3)
     assert report.entry("f").ellipse["a"] == pytest.approx(14, rel=2e-3)
 
