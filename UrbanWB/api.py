@@ -103,6 +103,29 @@ def _set_gis(obj, spec):
     obj.MaxSnap = g["max_snap_m"] * MM
 
 
+def make_pieces(doc, building):
+    """An optional child object showing the pieces the footprint divides into (debug view):
+    one face per piece at the building's base, labelled '<id> pieces'."""
+    import Part
+    import shapely
+
+    from .cad.solids import polygon_face
+
+    from .core.gis.classify import GisOptions, analyse
+
+    faces = []
+    analysis = analyse(shapely.from_wkt(building.Footprint), GisOptions())
+    for p in analysis.pieces:
+        face = polygon_face(shapely.geometry.Polygon(p.corners), building.MinHeight.Value / MM)
+        faces.append(face)
+    if not faces:
+        return None
+    obj = doc.addObject("Part::Feature", "Pieces")
+    obj.Label = f"{building.SourceId} pieces"
+    obj.Shape = Part.makeCompound(faces)
+    return obj
+
+
 def plan_file(path, crs=None, target_crs=None, mapping=None, layer=None, storey_height=None):
     """Read and plan a file (pure core). Raises UrbanError for whole-file problems."""
     try:
@@ -115,12 +138,13 @@ def plan_file(path, crs=None, target_crs=None, mapping=None, layer=None, storey_
 
 
 def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=None,
-                      layer=None, storey_height=None, progress=None, jobs=1):
+                      layer=None, storey_height=None, progress=None, jobs=1, pieces=False):
     """Read a GIS file and build its buildings in `doc` (the active or a new document).
 
     Returns (city object, Report). `progress(done, total)` is called while building; it may
     return False to stop, keeping the buildings made so far (the rest are reported failed).
-    With jobs > 1 the solids are made in that many worker processes.
+    With jobs > 1 the solids are made in that many worker processes. With pieces=True a
+    "Pieces" group shows how each right-angled footprint divides (see make_pieces).
     """
     if lod != 1:
         raise UrbanError(f"level of detail {lod} is not available yet (only 1)")
@@ -156,6 +180,10 @@ def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=
         if progress is not None and progress(i + 1, total) is False:
             cancelled = True
     city.Group = built
+    if pieces:
+        group = doc.addObject("App::DocumentObjectGroup", "Pieces")
+        group.Group = [p for b in built for o in (list(b.Parts) or [b])
+                       if o.Pieces for p in [make_pieces(doc, o)] if p is not None]
     doc.recompute()
     t2 = time.perf_counter()
     report.timings_s.update({"read_and_plan": round(t1 - t0, 3), "solids": round(t2 - t1, 3)})
@@ -219,7 +247,7 @@ def _remove(doc, obj):
 
 
 def generate(input_path, outdir, crs=None, target_crs=None, lod=1, formats=DEFAULT_FORMATS,
-             jobs=1, mapping=None, layer=None, storey_height=None, progress=None):
+             jobs=1, mapping=None, layer=None, storey_height=None, progress=None, pieces=False):
     """The batch job: build a file's city and write OUTDIR/<stem>.FCStd, .step, .png and
     report.json. Returns the Report."""
     formats = [f.strip().lower() for f in formats if f.strip()]
@@ -234,7 +262,7 @@ def generate(input_path, outdir, crs=None, target_crs=None, lod=1, formats=DEFAU
     doc = FreeCAD.newDocument(_doc_name(stem))
     try:
         city, report = import_footprints(input_path, doc, crs, target_crs, lod, mapping, layer,
-                                         storey_height, progress, jobs)
+                                         storey_height, progress, jobs, pieces)
         from .export import write_outputs
 
         report_path = os.path.join(outdir, "report.json")

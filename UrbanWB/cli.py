@@ -23,6 +23,8 @@ def _parser():
     g.add_argument("--mapping", help="attribute mapping: a name in templates/mapping or a JSON file")
     g.add_argument("--layer", help="layer of a multi-layer file (GeoPackage)")
     g.add_argument("--storey-height", type=float, help="default storey height in metres")
+    g.add_argument("--pieces", action="store_true",
+                   help="add a Pieces group showing how each footprint divides (debug)")
     g.add_argument("--quiet", action="store_true", help="no progress bar")
     pl = sub.add_parser("plan", help="draw one footprint's GIS analysis as a picture")
     pl.add_argument("input")
@@ -100,7 +102,8 @@ def main(argv=None):
         report = generate(args.input, args.output, crs=args.crs, target_crs=args.target_crs,
                           lod=args.lod, formats=args.format.split(","), jobs=args.jobs,
                           mapping=args.mapping, layer=args.layer,
-                          storey_height=args.storey_height, progress=progress)
+                          storey_height=args.storey_height, progress=progress,
+                          pieces=args.pieces)
     except UrbanError as e:
         if bar:
             bar.close()

@@ -159,7 +159,7 @@ def _fill_entry(entry, spec):
         entry.ellipse = g["ellipse"]
         entry.removed_vertices = g["removed_vertices"]
         entry.max_snap_m = round(g["max_snap_m"], 4)
-        entry.warnings += g["notes"]
+        entry.warnings += g["notes"] + g["contours"]["notes"]
     entry.height_m = round(spec.heights.height, 3)
     entry.area_m2 = round(spec.area_m2, 3)
     entry.roof_shape = spec.roof_shape

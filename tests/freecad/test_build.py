@@ -271,3 +271,20 @@ def test_apse_keeps_straight_edges_and_gets_an_arc_edge(tmp_path, doc):
               or "Extrusion" in type(f.Surface).__name__]
     assert curved
     assert b.Shape.Volume / 1e9 == pytest.approx((20 * 12 + math.pi * 36 / 2) * 8, rel=3e-3)
+
+
+def test_building_carries_the_gis_results_and_shows_its_pieces(tmp_path, doc):
+    import shapely
+
+    ring = [(0, 0), (10, 0), (10, 4), (4, 4), (4, 8), (0, 8)]
+    city, report = api.import_footprints(_local_geojson(tmp_path, ring, building="yes"), doc,
+                                         pieces=True)
+    (b,) = city.Group
+    assert b.FootprintClass == "orthogonal" and b.TurnString == "LRRRRR"
+    assert [p.split()[0] for p in b.Pieces] == ["Box1", "Box2"]
+    e = report.entry("f")
+    assert (e.footprint_class, e.turn_string, e.pieces, e.max_snap_m) == ("orthogonal", "LRRRRR", 2, 0)
+    (pieces,) = doc.getObject("Pieces").Group
+    assert len(pieces.Shape.Faces) == 2
+    assert sum(f.Area for f in pieces.Shape.Faces) / 1e6 == pytest.approx(
+        shapely.from_wkt(b.Footprint).area)

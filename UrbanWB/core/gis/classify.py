@@ -188,7 +188,10 @@ def analyse(geom, opts=GisOptions()):
         merged.duplicates_removed += p.duplicates_removed
         merged.max_snap_m = max(merged.max_snap_m, p.max_snap_m)
         merged.notes += p.notes
-    if not merged.geometry.is_valid:
-        merged.geometry = geom
-        merged.notes.append("cleaned parts overlap; original footprint kept")
+    if all(p.turn_string for p in parts):
+        merged.turn_string = "|".join(p.turn_string for p in parts)  # one per polygon
+    if not merged.geometry.is_valid:  # separately snapped parts now overlap: keep the input
+        merged.geometry, merged.footprint_class = geom, "general"
+        merged.pieces, merged.turn_string = [], None
+        merged.notes.append("cleaned parts overlap; original footprint kept as general")
     return merged

@@ -3,6 +3,7 @@
 import math
 
 from .classify import analyse
+from .contours import contours
 
 
 def _pts(points):
@@ -35,6 +36,17 @@ def gis_summary(analysis):
     }
 
 
+WALL_THICKNESS_M = 0.3  # default until the parameter sets (CG module) give one
+
+
+def contour_summary(analysis, thickness=WALL_THICKNESS_M):
+    c = contours(analysis.geometry, thickness)
+    return {"thickness_m": thickness, "method": c.method, "bevelled": c.bevelled,
+            "outside_area_m2": float(c.outside.area) if c.outside is not None else 0.0,
+            "inside_area_m2": float(c.inside.area) if c.inside is not None else 0.0,
+            "notes": c.notes}
+
+
 def analyse_spec(spec, opts=None):
     """Run the GIS module on a spec's footprint and store the results on it."""
     import shapely
@@ -43,6 +55,7 @@ def analyse_spec(spec, opts=None):
 
     analysis = analyse(shapely.from_wkt(spec.footprint_wkt), opts or GisOptions())
     spec.gis = gis_summary(analysis)
+    spec.gis["contours"] = contour_summary(analysis)
     spec.footprint_class = analysis.footprint_class
     spec.clean_wkt = analysis.geometry.wkt
     return analysis
