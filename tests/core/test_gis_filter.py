@@ -104,3 +104,15 @@ def test_apse_is_partly_round():
     assert a.footprint_class == "partly_round"
     arc = a.arcs[0]
     assert abs(arc.r - 6) < 0.01 and abs(arc.cx - 20) < 0.01 and abs(arc.cy - 6) < 0.01
+
+
+def test_centimetre_steps_in_surveyed_outlines_are_taken_out():
+    # A 30 x 10 wall that steps out by 3 cm halfway: one wall, one rectangle, one piece.
+    ring = [(0, 0), (15, 0), (15, -0.03), (30, -0.03), (30, 10), (0, 10)]
+    a = analyse(Polygon(ring))
+    assert a.footprint_class == "rectangle" and len(a.pieces) == 1
+    assert a.turn_string == "RRRR" and a.max_snap_m <= 0.03
+    # A 40 cm step is a real one and stays.
+    ring = [(0, 0), (15, 0), (15, -0.4), (30, -0.4), (30, 10), (0, 10)]
+    a = analyse(Polygon(ring))
+    assert a.footprint_class == "orthogonal" and a.turn_string == "LRRRRR"

@@ -28,6 +28,7 @@ class GisOptions:
     duplicate_tol_m: float = 0.05
     snap_dev_deg: float = 3.0  # edges within this of the dominant orientation get snapped
     snap_max_move_m: float = 0.5  # ... if no vertex moves further
+    min_jog_m: float = 0.1  # steps shorter than this in a right-angled outline are noise
     fit_tol_rel: float = 0.02  # an ellipse or arc is accepted with an RMS residual up to this
     fit_tol_min_m: float = 0.03  # fraction of its (minor) radius, but never below this
     fit_tol_m: float = 0.15  # ... nor above this
@@ -129,11 +130,12 @@ def _analyse_polygon(poly, opts):
             res.notes.append(f"ellipse fit failed: {err}")
 
     # Right-angled: snap about the dominant orientation.
-    snapped = snap_orthogonal(outer.points, opts.snap_dev_deg)
+    snapped = snap_orthogonal(outer.points, opts.snap_dev_deg, min_jog=opts.min_jog_m)
     holes_snapped = []
     if snapped is not None:
         for f in filtered[1:]:
-            h = snap_orthogonal(f.points, opts.snap_dev_deg, angle=snapped.angle)
+            h = snap_orthogonal(f.points, opts.snap_dev_deg, angle=snapped.angle,
+                                min_jog=opts.min_jog_m)
             if h is None:
                 snapped = None
                 break

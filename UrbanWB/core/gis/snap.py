@@ -25,15 +25,15 @@ def rotate(pts, angle):
 LINE_TOL_M = 1e-6  # lines this close are one line: float noise, not geometry
 
 
-def _merge_close(lines):
-    """Give parallel lines within LINE_TOL_M one coordinate, so that edges meant to be on one
+def _merge_close(lines, tol=LINE_TOL_M):
+    """Give parallel lines within `tol` one coordinate, so that edges meant to be on one
     line are exactly on it (the decomposition compares coordinates exactly)."""
     out = list(lines)
     for horizontal in (True, False):
         idx = sorted((i for i, l in enumerate(lines) if l[0] == horizontal), key=lambda i: lines[i][1])
         group = []
         for i in idx + [None]:
-            if i is not None and (not group or lines[i][1] - lines[group[-1]][1] <= LINE_TOL_M):
+            if i is not None and (not group or lines[i][1] - lines[group[-1]][1] <= tol):
                 group.append(i)
                 continue
             if group:
@@ -52,9 +52,48 @@ class Snapped:
     max_move: float  # largest vertex movement, metres
 
 
-def snap_orthogonal(pts, max_dev_deg=5.0, angle=None) -> Optional[Snapped]:
+def _corners(lines):
+    out = np.empty((len(lines), 2))
+    for k in range(len(lines)):
+        (h1, c1), (h2, c2) = lines[k - 1], lines[k]
+        out[k] = (c2, c1) if h1 else (c1, c2)
+    return out
+
+
+def _remove_jogs(lines, min_jog):
+    """Drop edges shorter than min_jog between two parallel lines (a step of a few
+    centimetres in surveyed data is noise); the two lines become one, length-weighted."""
+    lines = list(lines)
+    changed = True
+    while changed and len(lines) > 4:
+        changed = False
+        pts = _corners(lines)
+        m = len(lines)
+        lengths = [float(np.abs(pts[(k + 1) % m] - pts[k]).sum()) for k in range(m)]
+        k = int(np.argmin(lengths))
+        if lengths[k] >= min_jog:
+            break
+        a, b = (k - 1) % m, (k + 1) % m
+        la, lb = lengths[a], lengths[b]
+        coord = (lines[a][1] * la + lines[b][1] * lb) / max(la + lb, 1e-12)
+        merged = (lines[a][0], coord)
+        keep = [i for i in range(m) if i not in (a, k, b)]
+        # Rebuild in ring order with the merged line where a was.
+        new = []
+        for i in range(m):
+            if i == a:
+                new.append(merged)
+            elif i in keep:
+                new.append(lines[i])
+        lines = new
+        changed = True
+    return lines
+
+
+def snap_orthogonal(pts, max_dev_deg=5.0, angle=None, min_jog=0.1) -> Optional[Snapped]:
     """Snap a ring whose every edge is within max_dev_deg of the dominant orientation (or
-    of `angle`) to exact right angles; None when some edge is not near-orthogonal."""
+    of `angle`) to exact right angles; None when some edge is not near-orthogonal. Steps
+    shorter than min_jog are taken out."""
     ang = dominant_orientation(pts) if angle is None else angle
     f = rotate(pts, -ang)
     e = np.roll(f, -1, axis=0) - f
@@ -78,21 +117,17 @@ def snap_orthogonal(pts, max_dev_deg=5.0, angle=None) -> Optional[Snapped]:
         axis = 1 if horizontal[s] else 0
         coord = float(np.sum(mids[:, axis] * seg_len) / max(np.sum(seg_len), 1e-12))
         lines.append((bool(horizontal[s]), coord))
-    lines = _merge_close(lines)
-    m = len(lines)
-    out = np.empty((m, 2))
-    for k in range(m):
-        (h1, c1), (h2, c2) = lines[k - 1], lines[k]
-        out[k] = (c2, c1) if h1 else (c1, c2)
+    # Parallel lines within min_jog become one line (surveyed outlines offset a few cm where
+    # one wall is meant); the steps that leaves between them are then taken out.
+    lines = _remove_jogs(_merge_close(lines, min_jog), min_jog)
+    lines = _merge_close(lines, LINE_TOL_M)
+    if len(lines) < 4:
+        return None
+    out = _corners(lines)
     back = rotate(out, ang)
-    # Movement: each original vertex to its snapped place (corner vertices) or line.
-    moves = []
-    for k, s in enumerate(starts):
-        moves.append(np.linalg.norm(pts[s] - back[k]))
-    for i in range(n):
-        if i in starts:
-            continue
-        k = max(j for j, s in enumerate(starts) if s <= i) if i >= starts[0] else len(starts) - 1
-        h, c = lines[k]
-        moves.append(abs(f[i][1] - c) if h else abs(f[i][0] - c))
+    # Movement: how far each original vertex lies from the snapped outline.
+    from shapely.geometry import LinearRing, Point
+
+    outline = LinearRing(back)
+    moves = [outline.distance(Point(p)) for p in pts]
     return Snapped(frame_points=out, points=back, angle=ang, max_move=float(max(moves)))
