@@ -12,6 +12,8 @@ import shapely
 from shapely.geometry import MultiPolygon, Polygon
 from shapely.geometry.polygon import orient
 
+from .gis.angles import remove_near_duplicates
+
 MIN_AREA_M2 = 1.0  # smaller footprints are slivers or digitising noise, not buildings
 MIN_PART_AREA_M2 = 0.1  # building parts may be real columns or pinnacles of under 1 m2
 DUPLICATE_TOL_M = 1e-4  # 0.1 mm: points closer than this are one point
@@ -33,17 +35,10 @@ def _clean_ring(ring, what, repairs):
     if len(pts) >= 2 and np.linalg.norm(pts[0] - pts[-1]) > DUPLICATE_TOL_M:
         repairs.append(f"{what}: unclosed ring closed")
         pts = np.vstack([pts, pts[:1]])
-    open_pts = pts[:-1]
     # Repeated points (including near-duplicates within 0.1 mm).
-    keep = [0]
-    for i in range(1, len(open_pts)):
-        if np.linalg.norm(open_pts[i] - open_pts[keep[-1]]) > DUPLICATE_TOL_M:
-            keep.append(i)
-    if len(keep) > 1 and np.linalg.norm(open_pts[keep[-1]] - open_pts[keep[0]]) <= DUPLICATE_TOL_M:
-        keep.pop()
-    if len(keep) < len(open_pts):
-        repairs.append(f"{what}: {len(open_pts) - len(keep)} repeated point(s) removed")
-    open_pts = open_pts[keep]
+    open_pts, dropped = remove_near_duplicates(pts[:-1], DUPLICATE_TOL_M)
+    if dropped:
+        repairs.append(f"{what}: {dropped} repeated point(s) removed")
     # Exactly collinear points (a straight edge split in two); near-flat ones stay for the
     # GIS module's flat-vertex filter, which knows round outlines from noise.
     removed = 0

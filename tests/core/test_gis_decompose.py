@@ -20,10 +20,14 @@ def _piece_polys(analysis):
 
 
 def _check_cover(analysis, footprint):
+    """Pieces inside the footprint, disjoint, and adding up to its area: so their union is
+    the footprint (symmetric difference under 1e-9 of the area). Checked this way because a
+    GEOS union of many float-rotated rectangles can itself go wrong."""
     pieces = _piece_polys(analysis)
-    union = shapely.union_all(pieces)
     area = footprint.area
-    assert union.symmetric_difference(footprint).area < 1e-9 * area
+    assert abs(sum(p.area for p in pieces) - area) < 1e-9 * area
+    for p in pieces:
+        assert p.area - p.intersection(footprint).area < 1e-9 * area
     for i in range(len(pieces)):
         for j in range(i + 1, len(pieces)):
             assert pieces[i].intersection(pieces[j]).area < 1e-9 * area
@@ -53,7 +57,7 @@ def orthogonal_footprints(draw):
     return affinity.rotate(affinity.scale(poly, scale, scale), angle, origin=(0, 0)), nverts
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=int(__import__("os").environ.get("URBANWB_EXAMPLES", "300")), deadline=None)
 @given(orthogonal_footprints())
 def test_pieces_cover_the_footprint_exactly(case):
     poly, nverts = case
@@ -118,6 +122,9 @@ def test_l_shape_follows_the_method():
     assert (box1.name, box1.length, box1.width) == ("Box1", 10, 4)
     assert (box2.name, box2.length, box2.width) == ("Box2", 4, 4)
     assert box2.full_rect == (0, 0, 4, 8)  # Box2 across Box1, for the crossing gable
+    # Roof2 runs to Box1's ridge: length L_box2 - W_box1 / 2 = 8 - 2, control point on it.
+    assert box2.roof_rect == (0, 2, 4, 8) and box2.roof_control == (2, 2)
+    assert box1.roof_rect is None
     assert box1.neighbours == ["Box2"] and box2.neighbours == ["Box1"]
 
 

@@ -216,15 +216,20 @@ def test_footprint_of_ten_thousand_vertices_builds(tmp_path, doc):
     import numpy as np
 
     t = np.linspace(0, 2 * np.pi, 10_000, endpoint=False)
-    ring = [[LON + 0.0004 * np.cos(a), LAT + 0.0002 * np.sin(a)] for a in t]
+    r = 1 + 0.08 * np.sin(40 * t)  # a wavy outline: neither round nor right-angled
+    ring = [[LON + 0.0004 * rr * np.cos(a), LAT + 0.0002 * rr * np.sin(a)] for rr, a in zip(r, t)]
     ring.append(ring[0])
     path = _geojson(tmp_path, [_feature("big", [ring], building="yes", height="12")])
     city, report = api.import_footprints(path, doc)
     (b,) = city.Group
     # execute() ran the full check (OCC's BRepCheck takes ~30 s on 10,002 faces): reuse it.
     assert b.BuildStatus == "built" and b.BuildProblems == [] and b.Shape.Volume > 0
-    assert len(b.Shape.Faces) == 10_002
     assert report.entry("big").status == "built"
+    import shapely
+
+    area = shapely.from_wkt(b.CleanFootprint).area
+    assert b.Shape.Volume / 1e9 == pytest.approx(area * 12, rel=5e-3)
+    assert len(b.Shape.Faces) > 100  # the waves are kept, as straight or arc edges
 
 
 def _local_geojson(tmp_path, ring_m, **props):

@@ -67,11 +67,12 @@ class FlatFilter:
 
 
 def remove_near_duplicates(pts, tol):
+    """(open ring without points within `tol` of the previous kept one, number dropped)."""
     keep = [0]
     for i in range(1, len(pts)):
         if np.linalg.norm(pts[i] - pts[keep[-1]]) > tol:
             keep.append(i)
-    if len(keep) > 2 and np.linalg.norm(pts[keep[-1]] - pts[keep[0]]) <= tol:
+    if len(keep) > 1 and np.linalg.norm(pts[keep[-1]] - pts[keep[0]]) <= tol:
         keep.pop()
     return pts[keep], len(pts) - len(keep)
 

@@ -54,6 +54,9 @@ class PieceOut:
     centre: tuple
     neighbours: List[str]
     full_corners: Optional[list] = None
+    roof_corners: Optional[list] = None  # the method's Roof2 extent (branches)
+    roof_length: Optional[float] = None
+    roof_control: Optional[tuple] = None
 
 
 @dataclass
@@ -72,6 +75,24 @@ class Analysis:
     notes: List[str] = field(default_factory=list)
 
 
+def _unify(rings, tol=1e-6):
+    """One value for frame coordinates within `tol` across all rings, so that a courtyard
+    wall and an outer wall meant to be on one line are exactly on it."""
+    rings = [np.array(r, dtype=float) for r in rings]
+    for axis in (0, 1):
+        values = np.sort(np.concatenate([r[:, axis] for r in rings]))
+        reps, start = {}, 0
+        for i in range(1, len(values) + 1):
+            if i == len(values) or values[i] - values[i - 1] > tol:
+                rep = float(np.mean(values[start:i]))
+                for v in values[start:i]:
+                    reps[v] = rep
+                start = i
+        for r in rings:
+            r[:, axis] = [reps[v] for v in r[:, axis]]
+    return rings
+
+
 def _fit_ok(residual, radius, opts):
     return residual <= min(opts.fit_tol_m, max(opts.fit_tol_min_m, opts.fit_tol_rel * radius))
 
@@ -84,10 +105,14 @@ def _pieces_out(pieces, angle):
             return [tuple(c) for c in rotate(np.array([(x0, y0), (x1, y0), (x1, y1), (x0, y1)]), angle)]
         c = rotate(np.array([[(p.rect[0] + p.rect[2]) / 2, (p.rect[1] + p.rect[3]) / 2]]), angle)[0]
         direction = math.degrees(angle) + (0.0 if p.along_x else 90.0)
-        out.append(PieceOut(name=p.name, corners=corners(p.rect), length=p.length, width=p.width,
-                            direction_deg=direction % 180.0, centre=tuple(c),
-                            neighbours=list(p.neighbours),
-                            full_corners=corners(p.full_rect) if p.full_rect else None))
+        roof = p.roof_rect
+        out.append(PieceOut(
+            name=p.name, corners=corners(p.rect), length=p.length, width=p.width,
+            direction_deg=direction % 180.0, centre=tuple(c), neighbours=list(p.neighbours),
+            full_corners=corners(p.full_rect) if p.full_rect else None,
+            roof_corners=corners(roof) if roof else None,
+            roof_length=max(roof[2] - roof[0], roof[3] - roof[1]) if roof else None,
+            roof_control=tuple(rotate(np.array([p.roof_control]), angle)[0]) if roof else None))
     return out
 
 
@@ -142,11 +167,13 @@ def _analyse_polygon(poly, opts):
             holes_snapped.append(h)
     if snapped is not None:
         moves = [snapped.max_move] + [h.max_move for h in holes_snapped]
-        frame = orient(Polygon(snapped.frame_points, [h.frame_points for h in holes_snapped]), 1.0)
+        rings = _unify([snapped.frame_points] + [h.frame_points for h in holes_snapped])
+        frame = orient(Polygon(rings[0], rings[1:]), 1.0)
         if max(moves) <= opts.snap_max_move_m and frame.is_valid:
             res.max_snap_m = float(max(moves))
             res.frame_angle_deg = math.degrees(snapped.angle)
-            res.geometry = orient(Polygon(snapped.points, [h.points for h in holes_snapped]), 1.0)
+            world = [rotate(r, snapped.angle) for r in rings]
+            res.geometry = orient(Polygon(world[0], world[1:]), 1.0)
             res.turn_string, _ = turn_string(open_ring(frame.exterior.coords))
             try:
                 pieces = decompose(frame)
@@ -156,7 +183,11 @@ def _analyse_polygon(poly, opts):
             is_rect = not frame.interiors and len(frame.exterior.coords) == 5
             res.footprint_class = "rectangle" if is_rect else "orthogonal"
             return res
-        res.notes.append(f"right-angle snap would move a vertex {max(moves):.2f} m; not snapped")
+        if not frame.is_valid:
+            res.notes.append("snapped outline is not a valid polygon; not snapped")
+        else:
+            res.notes.append(f"right-angle snap would move a vertex {max(moves):.2f} m; "
+                             "not snapped")
 
     # Partly round: arcs on the runs of flat vertices where a circle fits.
     for start, length in outer.round_runs:

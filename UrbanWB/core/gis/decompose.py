@@ -28,6 +28,11 @@ class Piece:
     rect: Rect
     full_rect: Optional[Rect] = None  # branch extended across its neighbour, for roofs
     neighbours: List[str] = field(default_factory=list)
+    # The method's Roof2: a branch's roof runs into its neighbour up to the neighbour's ridge
+    # (its centre line), so its length is the branch's + half the neighbour's width (for the
+    # L: L_box2 - W_box1 / 2); the control point is where the two ridges meet.
+    roof_rect: Optional[Rect] = None
+    roof_control: Optional[Tuple[float, float]] = None
 
     @property
     def size(self):
@@ -160,14 +165,24 @@ def _choose_cut(poly, largest_first):
 
 
 def _open_holes(poly):
-    """Divide a footprint with courtyards by a line through a hole corner, across it."""
-    hole = poly.interiors[0]
-    x = min(hole.coords)[0]
-    miny, maxy = poly.bounds[1] - 1, poly.bounds[3] + 1
-    parts = _split(poly, LineString([(x, miny), (x, maxy)]))
-    if parts is None:
-        raise DecompositionError("could not open a courtyard")
-    return parts
+    """Divide a footprint with courtyards along a line through a courtyard's side, across the
+    whole footprint. Done as two half-plane intersections, which stay exact where the line
+    runs along the courtyard's edge or the courtyard touches the outer ring."""
+    hx0, hy0, hx1, hy1 = poly.interiors[0].bounds
+    x0, y0, x1, y1 = poly.bounds
+    for axis, c in ((0, hx0), (0, hx1), (1, hy0), (1, hy1)):
+        if axis == 0:
+            halves = (box(x0 - 1, y0 - 1, c, y1 + 1), box(c, y0 - 1, x1 + 1, y1 + 1))
+        else:
+            halves = (box(x0 - 1, y0 - 1, x1 + 1, c), box(x0 - 1, c, x1 + 1, y1 + 1))
+        parts = []
+        for h in halves:
+            g = poly.intersection(h)
+            parts += [_clean(q) for q in getattr(g, "geoms", [g])
+                      if isinstance(q, Polygon) and q.area > EPS]
+        if len(parts) >= 2 and abs(sum(q.area for q in parts) - poly.area) <= 1e-9 * poly.area:
+            return parts
+    raise DecompositionError("could not open a courtyard")
 
 
 def _rects(poly, largest_first, depth=0):
@@ -203,6 +218,19 @@ def _full_rect(piece, other):
     return (px0, min(py0, oy0), px1, max(py1, oy1))
 
 
+def _roof_rect(piece, other):
+    """(roof rectangle, control point) of branch `piece` meeting `other`'s ridge."""
+    px0, py0, px1, py1 = piece.bounds
+    ox0, oy0, ox1, oy1 = other.bounds
+    if abs(px0 - ox1) < EPS or abs(px1 - ox0) < EPS:  # joined on a vertical side: runs in x
+        mid = (ox0 + ox1) / 2
+        rect = (min(px0, mid), py0, max(px1, mid), py1)
+        return rect, (mid, (py0 + py1) / 2)
+    mid = (oy0 + oy1) / 2
+    rect = (px0, min(py0, mid), px1, max(py1, mid))
+    return rect, ((px0 + px1) / 2, mid)
+
+
 def decompose(frame_poly):
     """Rectangles covering an axis-aligned right-angled polygon exactly, without overlap,
     named Box1, Box2, ... by decreasing area, with neighbours and full-width rectangles."""
@@ -223,4 +251,5 @@ def decompose(frame_poly):
             shared = _shared_length(geoms[i], geoms[j])
             if geoms[j].area >= geoms[i].area and shared <= p.width + EPS:
                 p.full_rect = _full_rect(geoms[i], geoms[j])
+                p.roof_rect, p.roof_control = _roof_rect(geoms[i], geoms[j])
     return pieces

@@ -19,7 +19,9 @@ def gis_summary(analysis):
             {"name": p.name, "corners": _pts(p.corners), "length": float(p.length),
              "width": float(p.width), "direction_deg": float(p.direction_deg),
              "centre": [float(v) for v in p.centre], "neighbours": p.neighbours,
-             "full_corners": _pts(p.full_corners) if p.full_corners else None}
+             "full_corners": _pts(p.full_corners) if p.full_corners else None,
+             "roof_length": float(p.roof_length) if p.roof_length else None,
+             "roof_control": [float(v) for v in p.roof_control] if p.roof_control else None}
             for p in analysis.pieces],
         "ellipse": None if e is None else {
             "cx": float(e.cx), "cy": float(e.cy), "a": float(e.a), "b": float(e.b),
