@@ -126,19 +126,26 @@ def make_pieces(doc, building):
     return obj
 
 
-def plan_file(path, crs=None, target_crs=None, mapping=None, layer=None, storey_height=None):
-    """Read and plan a file (pure core). Raises UrbanError for whole-file problems."""
+def plan_file(path, crs=None, target_crs=None, mapping=None, layer=None, storey_height=None,
+              gis_options=None):
+    """Read and plan a file (pure core). Raises UrbanError for whole-file problems.
+    `gis_options`: a GisOptions, or 'name=value' strings."""
+    from .core.gis.classify import GisOptions, parse_gis_options
+
     try:
+        if gis_options is not None and not isinstance(gis_options, GisOptions):
+            gis_options = parse_gis_options(gis_options)
         read = read_features(path, crs=crs, layer=layer)
         mp = load_mapping(mapping) if mapping else None
         return plan_city(read, source_name=path, target_crs=target_crs, mapping=mp,
-                         storey_height=storey_height)
-    except (InputError, PlanError, MappingError) as e:
+                         storey_height=storey_height, gis_options=gis_options)
+    except (InputError, PlanError, MappingError, ValueError) as e:
         raise UrbanError(str(e)) from None
 
 
 def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=None,
-                      layer=None, storey_height=None, progress=None, jobs=1, pieces=False):
+                      layer=None, storey_height=None, progress=None, jobs=1, pieces=False,
+                      gis_options=None):
     """Read a GIS file and build its buildings in `doc` (the active or a new document).
 
     Returns (city object, Report). `progress(done, total)` is called while building; it may
@@ -149,7 +156,7 @@ def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=
     if lod != 1:
         raise UrbanError(f"level of detail {lod} is not available yet (only 1)")
     t0 = time.perf_counter()
-    plan = plan_file(path, crs, target_crs, mapping, layer, storey_height)
+    plan = plan_file(path, crs, target_crs, mapping, layer, storey_height, gis_options)
     t1 = time.perf_counter()
     if doc is None:
         doc = FreeCAD.ActiveDocument or FreeCAD.newDocument("City")
@@ -247,7 +254,8 @@ def _remove(doc, obj):
 
 
 def generate(input_path, outdir, crs=None, target_crs=None, lod=1, formats=DEFAULT_FORMATS,
-             jobs=1, mapping=None, layer=None, storey_height=None, progress=None, pieces=False):
+             jobs=1, mapping=None, layer=None, storey_height=None, progress=None, pieces=False,
+             gis_options=None):
     """The batch job: build a file's city and write OUTDIR/<stem>.FCStd, .step, .png and
     report.json. Returns the Report."""
     formats = [f.strip().lower() for f in formats if f.strip()]
@@ -262,7 +270,7 @@ def generate(input_path, outdir, crs=None, target_crs=None, lod=1, formats=DEFAU
     doc = FreeCAD.newDocument(_doc_name(stem))
     try:
         city, report = import_footprints(input_path, doc, crs, target_crs, lod, mapping, layer,
-                                         storey_height, progress, jobs, pieces)
+                                         storey_height, progress, jobs, pieces, gis_options)
         from .export import write_outputs
 
         report_path = os.path.join(outdir, "report.json")

@@ -23,6 +23,8 @@ def _parser():
     g.add_argument("--mapping", help="attribute mapping: a name in templates/mapping or a JSON file")
     g.add_argument("--layer", help="layer of a multi-layer file (GeoPackage)")
     g.add_argument("--storey-height", type=float, help="default storey height in metres")
+    g.add_argument("--gis", action="append", metavar="NAME=VALUE",
+                   help="a GIS module tolerance, e.g. flat_tol_deg=8 (repeatable; see GisOptions)")
     g.add_argument("--pieces", action="store_true",
                    help="add a Pieces group showing how each footprint divides (debug)")
     g.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -33,6 +35,7 @@ def _parser():
     pl.add_argument("--crs", help="CRS of the input, overriding the file's")
     pl.add_argument("--target-crs", help="metric CRS to work in")
     pl.add_argument("--wall", type=float, default=0.3, help="wall thickness for the contours, m")
+    pl.add_argument("--gis", action="append", metavar="NAME=VALUE", help="a GIS module tolerance")
     return p
 
 
@@ -40,15 +43,16 @@ def plan_command(args):
     """The `plan` subcommand: pure core, no FreeCAD needed."""
     import shapely
 
-    from .core.gis.classify import GisOptions, analyse
+    from .core.gis.classify import analyse, parse_gis_options
     from .core.gis.plot import plot_analysis
     from .core.plan import PlanError, plan_city
     from .readers import InputError, read_features
 
     try:
+        opts = parse_gis_options(args.gis)
         plan = plan_city(read_features(args.input, crs=args.crs), args.input,
-                         target_crs=args.target_crs)
-    except (InputError, PlanError) as e:
+                         target_crs=args.target_crs, gis_options=opts)
+    except (InputError, PlanError, ValueError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 1
     spec = plan.specs_by_id.get(args.id)
@@ -58,7 +62,7 @@ def plan_command(args):
         print(f"error: {args.id}: no footprint to draw ({why})", file=sys.stderr)
         return 1
     source = shapely.from_wkt(spec.footprint_wkt)
-    analysis = analyse(source, GisOptions())
+    analysis = analyse(source, opts)
     plot_analysis(source, analysis, args.png, title=f"{args.id} ({args.input})", wall=args.wall)
     print(json.dumps({"id": args.id, "png": args.png, **{k: v for k, v in spec.gis.items()
                                                         if k not in ("pieces",)},
@@ -103,7 +107,7 @@ def main(argv=None):
                           lod=args.lod, formats=args.format.split(","), jobs=args.jobs,
                           mapping=args.mapping, layer=args.layer,
                           storey_height=args.storey_height, progress=progress,
-                          pieces=args.pieces)
+                          pieces=args.pieces, gis_options=args.gis)
     except UrbanError as e:
         if bar:
             bar.close()

@@ -67,8 +67,10 @@ def _project_polygons(frame, polygons):
     return out
 
 
-def plan_city(read_result, source_name="", target_crs=None, mapping=None, storey_height=None):
-    """Plan every feature of a ReadResult. Per-feature problems go to the report."""
+def plan_city(read_result, source_name="", target_crs=None, mapping=None, storey_height=None,
+              gis_options=None):
+    """Plan every feature of a ReadResult. Per-feature problems go to the report.
+    `gis_options` (a GisOptions) tunes the GIS module's tolerances."""
     frame = make_frame(read_result, target_crs)
     mp = mapping if mapping is not None else load_mapping(read_result.mapping)
     if isinstance(mp, str):
@@ -138,16 +140,16 @@ def plan_city(read_result, source_name="", target_crs=None, mapping=None, storey
             spec.footprint_wkt, spec.area_m2 = union.wkt, union.area
         top.append(spec)
     for spec in top:
-        _fill_entry(entries[spec.id], spec)
+        _fill_entry(entries[spec.id], spec, gis_options)
         for part in spec.parts:
-            _fill_entry(entries[part.id], part)
+            _fill_entry(entries[part.id], part, gis_options)
     return CityPlan(georeference=geo, buildings=top, report=report, specs_by_id=specs)
 
 
-def _fill_entry(entry, spec):
+def _fill_entry(entry, spec, gis_options=None):
     if spec.footprint_wkt and not spec.gis:
         try:
-            analyse_spec(spec)
+            analyse_spec(spec, gis_options)
         except Exception as e:  # the GIS module must never lose a building: keep the polygon
             spec.footprint_class = "general"
             entry.warnings.append(f"GIS analysis failed ({type(e).__name__}: {e}); "

@@ -116,3 +116,17 @@ def test_centimetre_steps_in_surveyed_outlines_are_taken_out():
     ring = [(0, 0), (15, 0), (15, -0.4), (30, -0.4), (30, 10), (0, 10)]
     a = analyse(Polygon(ring))
     assert a.footprint_class == "orthogonal" and a.turn_string == "LRRRRR"
+
+
+def test_tolerances_are_configurable():
+    from UrbanWB.core.gis.classify import GisOptions, parse_gis_options
+
+    ring = [(0, 0), (5, 0.05), (10, 0), (10, 10), (0, 10)]  # (5, 0.05) is 1.1 degrees off
+    assert len(analyse(Polygon(ring)).removed_vertices) == 1
+    strict = parse_gis_options(["flat_tol_deg=0.5", "round_min_run=6"])
+    assert strict == GisOptions(flat_tol_deg=0.5, round_min_run=6)
+    assert analyse(Polygon(ring), strict).removed_vertices == []
+    with pytest.raises(ValueError, match="unknown GIS option"):
+        parse_gis_options(["nope=1"])
+    with pytest.raises(ValueError, match="needs a number"):
+        parse_gis_options(["flat_tol_deg=abc"])

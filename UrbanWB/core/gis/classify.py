@@ -34,6 +34,24 @@ class GisOptions:
     fit_tol_m: float = 0.15  # ... nor above this
 
 
+def parse_gis_options(pairs):
+    """GisOptions from 'name=value' strings (the CLI's --gis); unknown names raise."""
+    import dataclasses
+
+    fields = {f.name: f.type for f in dataclasses.fields(GisOptions)}
+    values = {}
+    for pair in pairs or ():
+        name, sep, raw = pair.partition("=")
+        name = name.strip().replace("-", "_")
+        if not sep or name not in fields:
+            raise ValueError(f"unknown GIS option {pair!r} (known: {', '.join(fields)})")
+        try:
+            values[name] = int(raw) if fields[name] in (int, "int") else float(raw)
+        except ValueError:
+            raise ValueError(f"GIS option {name} needs a number, not {raw!r}") from None
+    return GisOptions(**values)
+
+
 @dataclass
 class Arc:
     start: int  # index of the arc's first vertex in the filtered ring
