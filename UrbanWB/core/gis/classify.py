@@ -72,6 +72,8 @@ class PieceOut:
     centre: tuple
     neighbours: List[str]
     full_corners: Optional[list] = None
+    frame_rect: Optional[tuple] = None  # (x0, y0, x1, y1) in the frame rotated by frame_angle
+    roof_frame_rect: Optional[tuple] = None
     roof_corners: Optional[list] = None  # the method's Roof2 extent (branches)
     roof_length: Optional[float] = None
     roof_control: Optional[tuple] = None
@@ -128,6 +130,7 @@ def _pieces_out(pieces, angle):
             name=p.name, corners=corners(p.rect), length=p.length, width=p.width,
             direction_deg=direction % 180.0, centre=tuple(c), neighbours=list(p.neighbours),
             full_corners=corners(p.full_rect) if p.full_rect else None,
+            frame_rect=tuple(p.rect), roof_frame_rect=tuple(roof) if roof else None,
             roof_corners=corners(roof) if roof else None,
             roof_length=max(roof[2] - roof[0], roof[3] - roof[1]) if roof else None,
             roof_control=tuple(rotate(np.array([p.roof_control]), angle)[0]) if roof else None))

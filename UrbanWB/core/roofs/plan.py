@@ -1,0 +1,108 @@
+"""Roof plans for right-angled footprints, as the method builds them: a box per piece with a
+wedge roof (gable, hipped, lean-to, pyramidal) at one roof gradient, branches' roofs running
+into their neighbour up to its ridge so that ridges and valleys meet when fused.
+
+All in the footprint's frame (see gis/snap.py), metres.
+"""
+
+import math
+from dataclasses import dataclass
+from typing import List, Optional, Tuple
+
+# Roof shapes the wedge builder makes; others fall back to flat at level 2 (reported).
+WEDGE_SHAPES = ("gabled", "hipped", "skillion", "pyramidal")
+DEFAULT_PITCH_DEG = {"gabled": 30.0, "hipped": 30.0, "skillion": 15.0, "pyramidal": 35.0}
+
+
+@dataclass(frozen=True)
+class PieceRoof:
+    name: str
+    body: Tuple[float, float, float, float]  # frame rect of the box
+    roof: Tuple[float, float, float, float]  # frame rect the roof spans (branches reach further)
+    ridge_along_x: bool  # ridge (or slope axis for skillion) along the frame's x axis
+    base: float
+    eave: float
+    ridge: float
+    shape: str
+    high_side_max: bool = True  # skillion: the high edge at the rect's max side
+
+
+@dataclass(frozen=True)
+class RoofPlan:
+    pieces: List[PieceRoof]
+    eave: float
+    pitch_deg: float
+    fallback: Optional[str] = None  # why a flat roof was built instead of the asked one
+
+
+def rise(shape, span, pitch_deg):
+    """Roof height over a piece of width `span` (across the ridge) at the given pitch."""
+    t = math.tan(math.radians(pitch_deg))
+    return span * t if shape == "skillion" else span / 2.0 * t
+
+
+def _compass_to_frame(direction_deg, frame_angle_deg):
+    """A compass bearing (0 = north, clockwise) as an angle in the frame, radians."""
+    east_ccw = math.radians(90.0 - direction_deg)
+    return east_ccw - math.radians(frame_angle_deg)
+
+
+def plan_roofs(pieces, heights, shape, frame_angle_deg=0.0, pitch_deg=None, orientation=None,
+               direction=None, given_height=True):
+    """RoofPlan for pieces with .name, .frame_rect and .roof_frame_rect.
+
+    Heights: with a roof height (given or from roof:levels) the eave is height - roof height;
+    without one the roof height follows from the pitch: under a given height (ridge), or on
+    top of the storeys' eave when the height itself was derived.
+    """
+    if shape not in WEDGE_SHAPES:
+        raise ValueError(f"no wedge roof for {shape!r}")
+    main = max(pieces, key=lambda p: (p.frame_rect[2] - p.frame_rect[0]) * (p.frame_rect[3] - p.frame_rect[1]))
+
+    def along_x(rect):
+        w, h = rect[2] - rect[0], rect[3] - rect[1]
+        if direction is not None:  # the slope faces `direction`: the ridge runs across it
+            a = _compass_to_frame(direction, frame_angle_deg)
+            return abs(math.sin(a)) >= abs(math.cos(a))
+        along = w >= h
+        return (not along) if orientation == "across" else along
+
+    def span(rect, ax):
+        return (rect[3] - rect[1]) if ax else (rect[2] - rect[0])
+
+    main_ax = along_x(main.frame_rect)
+    main_span = span(main.frame_rect, main_ax)
+    if shape == "pyramidal":
+        main_span = min(main.frame_rect[2] - main.frame_rect[0], main.frame_rect[3] - main.frame_rect[1])
+    top, base = heights.height, heights.min_height
+    if heights.roof_height > 0:
+        eave = top - heights.roof_height
+        pitch = math.degrees(math.atan2(heights.roof_height,
+                                        main_span if shape == "skillion" else main_span / 2))
+    else:
+        pitch = pitch_deg if pitch_deg is not None else DEFAULT_PITCH_DEG[shape]
+        r = rise(shape, main_span, pitch)
+        if given_height:
+            r = min(r, 0.5 * (top - base))  # keep at least half the wall under a given ridge
+            eave = top - r
+            pitch = math.degrees(math.atan2(r, main_span if shape == "skillion" else main_span / 2))
+        else:
+            eave = top
+    out = []
+    high_max = True
+    if direction is not None and shape == "skillion":
+        a = _compass_to_frame(direction, frame_angle_deg)
+        # The roof faces `direction` (downhill): its high edge is on the opposite side.
+        high_max = (math.cos(a) < 0) if main_ax is False else (math.sin(a) < 0)
+    for p in pieces:
+        rect = p.roof_frame_rect or p.frame_rect
+        ax = along_x(p.frame_rect) if p is main or p.roof_frame_rect is None else \
+            ((rect[2] - rect[0]) >= (rect[3] - rect[1]))
+        sp = span(p.frame_rect, ax)
+        if shape == "pyramidal":
+            sp = min(p.frame_rect[2] - p.frame_rect[0], p.frame_rect[3] - p.frame_rect[1])
+        ridge = eave + rise(shape, sp, pitch)
+        out.append(PieceRoof(name=p.name, body=tuple(p.frame_rect), roof=tuple(rect),
+                             ridge_along_x=ax, base=base, eave=eave, ridge=ridge, shape=shape,
+                             high_side_max=high_max))
+    return RoofPlan(pieces=out, eave=eave, pitch_deg=pitch)
