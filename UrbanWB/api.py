@@ -52,7 +52,7 @@ def make_city(doc, georeference, source_file="", source_format="", mapping="", n
     return obj
 
 
-def make_building(doc, spec):
+def make_building(doc, spec, detail=1):
     """One Building object from a BuildingSpec (parts become Building objects of their own)."""
     from .objects.building import Building
 
@@ -75,13 +75,17 @@ def make_building(doc, spec):
     obj.RoofShape = spec.roof_shape
     if spec.roof_direction is not None:
         obj.RoofDirection = spec.roof_direction
+        obj.HasRoofDirection = True
+    obj.RoofOrientation = spec.roof_orientation or ""
+    obj.HeightGiven = "height" not in spec.defaulted
+    obj.Detail = detail
     obj.BuildingType = spec.building_type
     if spec.building_colour:
         obj.BuildingColour = colour_to_rgb(spec.building_colour)
     if spec.roof_colour:
         obj.RoofColour = colour_to_rgb(spec.roof_colour)
     if spec.parts:
-        obj.Parts = [make_building(doc, p) for p in spec.parts]
+        obj.Parts = [make_building(doc, p, detail) for p in spec.parts]
     _attach_view(obj, "building")
     return obj
 
@@ -153,8 +157,8 @@ def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=
     With jobs > 1 the solids are made in that many worker processes. With pieces=True a
     "Pieces" group shows how each right-angled footprint divides (see make_pieces).
     """
-    if lod != 1:
-        raise UrbanError(f"level of detail {lod} is not available yet (only 1)")
+    if lod not in (1, 2):
+        raise UrbanError(f"level of detail {lod} is not available yet (1 or 2)")
     t0 = time.perf_counter()
     plan = plan_file(path, crs, target_crs, mapping, layer, storey_height, gis_options)
     t1 = time.perf_counter()
@@ -163,7 +167,7 @@ def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=
     city = make_city(doc, plan.georeference, os.path.abspath(path), plan.report.format,
                      plan.report.georeference.get("mapping", ""))
     report = plan.report
-    shapes = _shapes_in_workers(plan.buildings, jobs, report)
+    shapes = _shapes_in_workers(plan.buildings, jobs, report, lod)
     built = []
     total = len(plan.buildings)
     cancelled = False
@@ -173,14 +177,14 @@ def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=
                 e = report.entry(s.id)
                 e.status, e.reason = "failed", "run cancelled before this building"
             continue
-        obj = make_building(doc, spec)
+        obj = make_building(doc, spec, lod)
         for o in list(obj.Parts) + [obj]:
             if o.SourceId in shapes:
                 _set_shape(o, *shapes[o.SourceId])
             else:
                 o.recompute()
         _record(report, obj)
-        if obj.BuildStatus == "built":
+        if obj.BuildStatus in ("built", "fallback"):
             built.append(obj)
         else:
             _remove(doc, obj)
@@ -197,7 +201,7 @@ def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=
     return city, report
 
 
-def _shapes_in_workers(specs, jobs, report):
+def _shapes_in_workers(specs, jobs, report, lod=1):
     """{id: (brep, problems)} for every footprint solid, made by `jobs` workers; {} for 1."""
     import sys
 
@@ -209,13 +213,13 @@ def _shapes_in_workers(specs, jobs, report):
     from .cad.parallel import build_footprint_shapes
 
     leaves = [s for spec in specs for s in (spec.parts or [spec])]
-    from .cad.builder import spec_build_args
+    from .cad.builder import params_from_spec
 
-    items = [(s.id,) + spec_build_args(s) for s in leaves]
+    items = [(s.id, params_from_spec(s, lod)) for s in leaves]
     return build_footprint_shapes(items, jobs)
 
 
-def _set_shape(obj, brep, problems):
+def _set_shape(obj, brep, problems, note):
     """Put a worker's solid on its object, as its own execute() would have."""
     import Part
 
@@ -224,7 +228,8 @@ def _set_shape(obj, brep, problems):
         shape.importBrepFromString(brep)
         obj.Shape = shape
     obj.BuildProblems = problems
-    obj.BuildStatus = "failed" if problems or brep is None else "built"
+    obj.BuildNote = note or ""
+    obj.BuildStatus = "failed" if problems or brep is None else ("fallback" if note else "built")
     obj.purgeTouched()
 
 
@@ -234,13 +239,15 @@ def _record(report, obj):
         e = report.entry(o.SourceId)
         if e is None:
             continue
-        if o.BuildStatus == "built":
+        if o.BuildStatus in ("built", "fallback"):
             e.volume_m3 = round(o.Shape.Volume / MM ** 3, 3)
             e.height_m = round(o.Height.Value / MM, 3)
+            if o.BuildStatus == "fallback":
+                e.status, e.reason = "fallback", o.BuildNote
         else:
             e.status = "failed"
             e.reason = "; ".join(o.BuildProblems) or "shape could not be built"
-    if obj.BuildStatus != "built":
+    if obj.BuildStatus == "failed":
         for p in obj.Parts:
             e = report.entry(p.SourceId)
             if e is not None and e.status == "built":

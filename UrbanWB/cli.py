@@ -16,7 +16,8 @@ def _parser():
     g.add_argument("--crs", help="CRS of the input, overriding the file's (EPSG:N)")
     g.add_argument("--target-crs", help="metric CRS to build in (default: the file's own if "
                                         "projected, else the UTM zone of the data)")
-    g.add_argument("--lod", type=int, default=1, choices=(1,), help="level of detail")
+    g.add_argument("--lod", type=int, default=1, choices=(1, 2),
+                   help="level of detail: 1 extruded blocks, 2 bodies with roofs")
     g.add_argument("--format", default="fcstd,step,png",
                    help="comma list of outputs (fcstd, step, png)")
     g.add_argument("--jobs", type=int, default=1, help="worker processes")

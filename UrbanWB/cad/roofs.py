@@ -34,7 +34,7 @@ def _placed(solid, rect, along_x, z_m, frame_angle_deg):
         solid.translate(FreeCAD.Vector(x0 * MM_PER_M, y1 * MM_PER_M, z_m * MM_PER_M))
     else:
         solid.rotate(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1), 90)  # x -> y, -y -> x
-        solid.translate(FreeCAD.Vector(x1 * MM_PER_M, y0 * MM_PER_M, z_m * MM_PER_M))
+        solid.translate(FreeCAD.Vector(x0 * MM_PER_M, y0 * MM_PER_M, z_m * MM_PER_M))
     solid.rotate(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1), frame_angle_deg)
     return solid
 

@@ -55,13 +55,15 @@ def render_preview(objects, path, title="", azimuth=-60.0, elevation=35.0, size_
         # View direction and an orthographic projection onto the screen plane.
         right = np.array([math.cos(az), math.sin(az), 0.0])
         up = np.array([-math.sin(az) * math.sin(el), math.cos(az) * math.sin(el), math.cos(el)])
-        towards = np.cross(up, right)
+        towards = np.cross(right, up)  # from the scene to the viewer
         tris = np.array(polys)
-        depth = tris.reshape(-1, 3) @ towards
-        depth = depth.reshape(len(polys), 3).mean(axis=1)
-        order = np.argsort(depth)  # far first
+        normals = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
+        facing = normals @ towards > 0  # closed solids: faces turned away are hidden
+        tris, colours = tris[facing], np.array(shades)[facing]
+        depth = (tris.reshape(-1, 3) @ towards).reshape(len(tris), 3).mean(axis=1)
+        order = np.argsort(depth)  # far first, near painted over them
         screen = np.stack([tris @ right, tris @ up], axis=-1)[order]
-        colours = np.array(shades)[order]
+        colours = colours[order]
         ax.add_collection(PolyCollection(screen, facecolors=colours, edgecolors=colours,
                                          linewidths=0.2))
         lo, hi = screen.reshape(-1, 2).min(axis=0), screen.reshape(-1, 2).max(axis=0)

@@ -57,15 +57,26 @@ class Building:
             obj.RoofShape = list(ROOF_SHAPES)
         ensure(obj, "App::PropertyLength", "RoofHeight", g, "Height of the roof above the eaves", 0.0)
         ensure(obj, "App::PropertyAngle", "RoofDirection", g,
-               "Compass direction of the roof slope (0 = north)", 0.0)
+               "Compass direction the roof slope faces (0 = north), used if HasRoofDirection", 0.0)
+        ensure(obj, "App::PropertyBool", "HasRoofDirection", g, "RoofDirection is given", False)
+        ensure(obj, "App::PropertyString", "RoofOrientation", g,
+               "'along' (ridge along the longer side, default) or 'across'")
+        ensure(obj, "App::PropertyAngle", "RoofPitch", g,
+               "Roof gradient; 0 takes the shape's default or follows from RoofHeight", 0.0)
+        ensure(obj, "App::PropertyBool", "HeightGiven", g,
+               "Height is the given ridge height (else the roof sits on the storeys)", True)
         ensure(obj, "App::PropertyString", "BuildingType", g, "Building type (OSM building=*)", "yes")
-        ensure(obj, "App::PropertyInteger", "Detail", g, "Level of detail (1: extruded block)", 1)
+        ensure(obj, "App::PropertyInteger", "Detail", g,
+               "Level of detail (1: extruded block, 2: body and roof fused)", 1)
         ensure(obj, "App::PropertyColor", "BuildingColour", "Appearance", "Wall colour",
                (0.85, 0.82, 0.76))
         ensure(obj, "App::PropertyColor", "RoofColour", "Appearance", "Roof colour", (0.6, 0.3, 0.25))
         ensure(obj, "App::PropertyLinkList", "Parts", "Structure", "Building parts of this building")
         g = "Result"
-        ensure(obj, "App::PropertyString", "BuildStatus", g, "built or failed", "", mode=READ_ONLY)
+        ensure(obj, "App::PropertyString", "BuildStatus", g, "built, fallback or failed", "",
+               mode=READ_ONLY)
+        ensure(obj, "App::PropertyString", "BuildNote", g, "Why the roof fell back to flat",
+               mode=READ_ONLY)
         ensure(obj, "App::PropertyStringList", "BuildProblems", g, "Why the last build failed",
                mode=READ_ONLY)
         ensure(obj, "App::PropertyInteger", "SchemaVersion", g, "UrbanWB object version",
@@ -85,9 +96,10 @@ class Building:
     def execute(self, obj):
         from ..cad.builder import build_building_shape
 
-        shape, problems = build_building_shape(obj)
+        shape, problems, note = build_building_shape(obj)
         obj.BuildProblems = problems
-        obj.BuildStatus = "failed" if problems else "built"
+        obj.BuildNote = note or ""
+        obj.BuildStatus = "failed" if problems else ("fallback" if note else "built")
         if shape is not None:
             obj.Shape = shape
         if problems:

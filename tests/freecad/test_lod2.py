@@ -1,0 +1,158 @@
+"""Level 2: bodies with wedge roofs fused into one valid solid, exact volumes, fallbacks."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
+
+from UrbanWB import api  # noqa: E402
+from UrbanWB.cad.solids import solid_problems  # noqa: E402
+
+X0, Y0 = 500000.0, 6240000.0
+
+
+def _city(tmp_path, features):
+    feats = []
+    for fid, ring, props in features:
+        coords = [[X0 + x, Y0 + y] for x, y in ring] + [[X0 + ring[0][0], Y0 + ring[0][1]]]
+        feats.append({"type": "Feature", "id": fid, "properties": props,
+                      "geometry": {"type": "Polygon", "coordinates": [coords]}})
+    path = tmp_path / "c.geojson"
+    path.write_text(json.dumps({
+        "type": "FeatureCollection",
+        "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32637"}},
+        "features": feats}))
+    return str(path)
+
+
+@pytest.fixture
+def doc():
+    d = FreeCAD.newDocument("L2")
+    yield d
+    FreeCAD.closeDocument(d.Name)
+
+
+def _rotated_rect(L, W, deg):
+    c, s = math.cos(math.radians(deg)), math.sin(math.radians(deg))
+    return [(x * c - y * s, x * s + y * c) for x, y in [(0, 0), (L, 0), (L, W), (0, W)]]
+
+
+L, W, H, RH = 14.0, 8.0, 10.0, 3.0
+
+
+@pytest.mark.parametrize("deg", [0.0, 23.0, 90.0, 127.0])
+def test_gable_and_hipped_volumes_are_exact(tmp_path, doc, deg):
+    props = {"building": "house", "height": str(H), "roof:height": str(RH)}
+    city, report = api.import_footprints(_city(tmp_path, [
+        ("gable", _rotated_rect(L, W, deg), dict(props, **{"roof:shape": "gabled"})),
+        ("hip", [(x + 40, y) for x, y in _rotated_rect(L, W, deg)],
+         dict(props, **{"roof:shape": "hipped"})),
+        ("shed", [(x + 80, y) for x, y in _rotated_rect(L, W, deg)],
+         dict(props, **{"roof:shape": "skillion"})),
+        ("pyramid", [(x, y + 40) for x, y in _rotated_rect(L, W, deg)],
+         dict(props, **{"roof:shape": "pyramidal"})),
+    ]), doc, lod=2)
+    by = {o.SourceId: o for o in city.Group}
+    eave = H - RH
+    ridge_len = L - W  # hips of W/2 at both ends
+    expected = {
+        "gable": L * W * (eave + RH / 2),
+        "hip": L * W * eave + RH * W * (2 * L + ridge_len) / 6,
+        "shed": L * W * (eave + RH / 2),
+        "pyramid": L * W * (eave + RH / 3),
+    }
+    for fid, vol in expected.items():
+        o = by[fid]
+        assert o.BuildStatus == "built" and solid_problems(o.Shape) == []
+        assert len(o.Shape.Solids) == 1
+        assert o.Shape.Volume / 1e9 == pytest.approx(vol, rel=1e-9), fid
+        assert o.Shape.BoundBox.ZMax / 1000 == pytest.approx(H)
+        assert report.entry(fid).volume_m3 == pytest.approx(vol, rel=1e-6)
+    # The gable's ridge runs along the longer side.
+    top = [v.Point for v in by["gable"].Shape.Vertexes if abs(v.Point.z / 1000 - H) < 1e-6]
+    assert len(top) == 2
+    assert (top[0] - top[1]).Length / 1000 == pytest.approx(L)
+
+
+def _height_field_volume(shape, step=0.1):
+    """Volume of a solid that is a height field over z = 0, by vertical rays (independent of
+    OCC's volume integration)."""
+    bb = shape.BoundBox
+    xs = np.arange(bb.XMin / 1000 + step / 2, bb.XMax / 1000, step)
+    ys = np.arange(bb.YMin / 1000 + step / 2, bb.YMax / 1000, step)
+    total = 0.0
+    for x in xs:
+        for y in ys:
+            line = FreeCAD.Vector(x * 1000, y * 1000, -1000)
+            pt = None
+            if shape.isInside(FreeCAD.Vector(x * 1000, y * 1000, 1.0), 1e-6, True):
+                edge = __import__("Part").makeLine(line, FreeCAD.Vector(x * 1000, y * 1000, 1e6))
+                common = shape.common(edge)
+                if common.Edges:
+                    pt = max(v.Point.z for v in common.Vertexes)
+            if pt is not None:
+                total += pt / 1000 * step * step
+    return total
+
+
+def test_l_shaped_gable_has_crossing_ridges_and_a_valley(tmp_path, doc):
+    ring = [(0, 0), (16, 0), (16, 6), (6, 6), (6, 14), (0, 14)]  # arms 6 m wide
+    city, _ = api.import_footprints(_city(tmp_path, [
+        ("L", ring, {"building": "house", "height": "9", "roof:shape": "gabled",
+                     "roof:height": "3"})]), doc, lod=2)
+    (b,) = city.Group
+    assert b.BuildStatus == "built" and len(b.Shape.Solids) == 1
+    assert solid_problems(b.Shape) == []
+    # Both ridges at the full height: two crossing gables, not one ridge over the bounding box.
+    ridge_pts = [v.Point for v in b.Shape.Vertexes if abs(v.Point.z / 1000 - 9) < 1e-6]
+    assert len(ridge_pts) >= 3
+    # Exact: walls 6 m on 136 m2, plus two gables meeting at a valley.
+    # Height field: roof above each point = 9 - 1 * distance to the nearest eave of the arm(s).
+    area = 16 * 6 + 6 * 8
+    v = b.Shape.Volume / 1e9
+    assert _height_field_volume(b.Shape, 0.25) == pytest.approx(v, rel=0.02)
+    # The union is more than the two arms' gables alone and less than a flat roof at the ridge.
+    assert area * 6 + 0.5 * 3 * area < v < area * 9
+
+
+def test_unbuildable_roofs_fall_back_to_flat_with_a_reason(tmp_path, doc):
+    tri = [(0, 0), (20, 0), (5, 12)]
+    city, report = api.import_footprints(_city(tmp_path, [
+        ("tri", tri, {"building": "yes", "height": "8", "roof:shape": "gabled"}),
+        ("dome", _rotated_rect(10, 10, 0), {"building": "yes", "height": "8", "roof:shape": "dome"}),
+        ("flat", [(x + 40, y) for x, y in _rotated_rect(10, 10, 0)], {"building": "yes"}),
+    ]), doc, lod=2)
+    assert report.entry("tri").status == "fallback" and "general" in report.entry("tri").reason
+    assert report.entry("dome").status == "fallback" and "dome" in report.entry("dome").reason
+    assert report.entry("flat").status == "built"
+    assert all(solid_problems(o.Shape) == [] for o in city.Group)
+    assert report.summary()["fallback"] == 2
+
+
+def test_changing_the_roof_shape_rebuilds(tmp_path, doc):
+    city, _ = api.import_footprints(_city(tmp_path, [
+        ("h", _rotated_rect(L, W, 10), {"building": "house", "height": str(H),
+                                       "roof:height": str(RH), "roof:shape": "gabled"})]),
+        doc, lod=2)
+    (b,) = city.Group
+    gable = b.Shape.Volume
+    b.RoofShape = "hipped"
+    doc.recompute()
+    assert b.Shape.Volume < gable and solid_problems(b.Shape) == []
+    b.Detail = 1
+    doc.recompute()
+    assert b.Shape.Volume / 1e9 == pytest.approx(L * W * H, rel=1e-9)
+
+
+def test_roof_pitch_without_a_roof_height(tmp_path, doc):
+    city, _ = api.import_footprints(_city(tmp_path, [
+        ("p", _rotated_rect(L, W, 0), {"building": "house", "building:levels": "2",
+                                      "roof:shape": "gabled"})]), doc, lod=2)
+    (b,) = city.Group
+    # No height given: the roof sits on the storeys' eave at the default 30 degrees.
+    rise = W / 2 * math.tan(math.radians(30))
+    assert b.Shape.BoundBox.ZMax / 1000 == pytest.approx(6 + rise)
+    assert b.Shape.Volume / 1e9 == pytest.approx(L * W * (6 + rise / 2), rel=1e-9)
