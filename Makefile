@@ -11,7 +11,7 @@ OUT := out
 .PHONY: demo test test-core test-freecad test-gui system venv mod clean
 
 demo: venv mod
-	$(PY) -m UrbanWB generate $(SAMPLE) -o $(OUT)
+	$(PY) -m UrbanWB generate $(SAMPLE) -o $(OUT) --lod 2
 
 test: venv mod
 	$(PY) -m pytest -q tests
