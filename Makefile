@@ -8,13 +8,17 @@ APT_PKGS := freecad-python3 freecad xvfb xauth python3-venv python3-pip python3-
 SAMPLE := samples/lavra-sp.osm
 OUT := out
 
-.PHONY: demo test test-core test-freecad test-gui system venv mod clean
+.PHONY: demo test test-core fidelity system venv mod clean
 
 demo: venv mod
 	$(PY) -m UrbanWB generate $(SAMPLE) -o $(OUT) --lod 2
 
 test: venv mod
 	$(PY) -m pytest -q tests
+
+# Level 2 against the official NRW LoD2 tile (volume IoU per roof type).
+fidelity: venv
+	$(PY) tools/fidelity.py
 
 test-core: venv
 	$(PY) -m pytest -q tests/core

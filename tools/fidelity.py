@@ -1,0 +1,158 @@
+"""Fidelity of level 2 against the official NRW LoD2 tile (`make fidelity`).
+
+For every unit (Building without parts, or BuildingPart) of the tile, the inputs a GIS would
+hold are taken from it: the footprint (GroundSurface), the roof type, the height
+(measuredHeight) and the roof height (highest minus lowest roof point). Our level-2 solid
+is compared with the unit's official solid (its boundary surfaces sewn at 5 cm) by volume
+IoU = vol(A common B) / vol(A fuse B), next to plain LoD1 extrusions to the measured height
+and to mid-roof height. Prints a markdown table: median and 10th percentile per roof type.
+
+    .venv/bin/python tools/fidelity.py [TILE.gml]
+"""
+
+import collections
+import os
+import sys
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
+sys.path.insert(0, os.path.join(ROOT, "tests"))
+
+import FreeCAD  # noqa: E402,F401
+import Part  # noqa: E402
+import shapely  # noqa: E402
+
+from conftest import SHARED  # noqa: E402
+from UrbanWB.cad.builder import build_shape, params_from_spec  # noqa: E402
+from UrbanWB.cad.solids import prism  # noqa: E402
+from UrbanWB.core.plan import plan_city  # noqa: E402
+from UrbanWB.readers import read_features  # noqa: E402
+from UrbanWB.readers.citygml import _gml_id, _own  # noqa: E402
+from UrbanWB.readers.gml_geometry import polygons_in  # noqa: E402
+from UrbanWB.readers.xml_safe import iter_elements, local  # noqa: E402
+
+TILE = os.path.join(SHARED, "nrw-lod2", "LoD2_32_326_5727_1_NW.gml")
+SURFACES = ("WallSurface", "RoofSurface", "GroundSurface", "ClosureSurface")
+
+
+def _units(path):
+    """{gml id: {surface kind: [(n, 3) polygons]}} for every unit with surfaces."""
+    units = {}
+    for member in iter_elements(path, {"cityObjectMember"}):
+        for el in member.iter():
+            if not isinstance(el.tag, str) or local(el) not in ("Building", "BuildingPart"):
+                continue
+            found = collections.defaultdict(list)
+            for kind in SURFACES:
+                for s in _own(el, kind):
+                    for el_poly in s.iter():
+                        if isinstance(el_poly.tag, str) and local(el_poly) == "Polygon":
+                            pos = [p for p in el_poly.iter() if isinstance(p.tag, str)
+                                   and local(p) == "posList"]
+                            if pos:
+                                pts = np.array(pos[0].text.split(), float).reshape(-1, 3)
+                                found[kind].append(pts)
+            if found.get("GroundSurface") and found.get("RoofSurface"):
+                units[_gml_id(el)] = dict(found)
+    return units
+
+
+def _faces(pts3):
+    """Planar face of a polygon, or its constrained Delaunay triangles where the official
+    polygon is not quite planar (some gable walls)."""
+    vs = [FreeCAD.Vector(*p) for p in pts3]
+    try:
+        return [Part.Face(Part.makePolygon(vs))]
+    except Part.OCCError:
+        pass
+    p = np.asarray(pts3[:-1], float)
+    c = p.mean(axis=0)
+    _, _, vt = np.linalg.svd(p - c)
+    uv = (p - c) @ vt[:2].T  # the polygon in its best-fit plane
+    lookup = {tuple(np.round(q, 9)): i for i, q in enumerate(uv)}
+    tris = shapely.constrained_delaunay_triangles(shapely.geometry.Polygon(uv))
+    out = []
+    for t in tris.geoms:
+        idx = [lookup.get(tuple(np.round(q, 9))) for q in np.asarray(t.exterior.coords)[:3]]
+        if None in idx:
+            continue
+        tri = [FreeCAD.Vector(*p[i]) for i in idx]
+        out.append(Part.Face(Part.makePolygon(tri + [tri[0]])))
+    return out
+
+
+def _truth_solid(surfaces, origin, ground):
+    faces = []
+    for kind in SURFACES:
+        for pts in surfaces.get(kind, []):
+            local_pts = [((x - origin[0]) * 1000, (y - origin[1]) * 1000, (z - ground) * 1000)
+                         for x, y, z in pts]
+            faces += _faces(local_pts)
+    sewed = Part.makeCompound(faces)
+    try:
+        sewed.sewShape(50.0)  # 5 cm, in mm
+        shells = sewed.Shells
+        if len(shells) != 1 or not shells[0].isClosed():
+            return None
+        solid = Part.Solid(shells[0])
+    except Part.OCCError:
+        return None
+    if solid.Volume < 0:
+        solid.reverse()
+    return solid if solid.isValid() and solid.Volume > 0 else None
+
+
+def _iou(a, b):
+    inter = a.common(b).Volume
+    union = a.fuse(b).Volume
+    return inter / union if union > 0 else 0.0
+
+
+def main(path=TILE):
+    plan = plan_city(read_features(path), path)
+    origin = (plan.georeference.origin_e, plan.georeference.origin_n)
+    specs = plan.specs_by_id
+    rows = collections.defaultdict(lambda: collections.defaultdict(list))
+    skipped = collections.Counter()
+    for uid, surfaces in _units(path).items():
+        spec = specs.get(uid)
+        if spec is None or not spec.footprint_wkt:
+            skipped["no footprint"] += 1
+            continue
+        ground = min(p[:, 2].min() for p in surfaces["GroundSurface"])
+        roof_z = np.concatenate([p[:, 2] for p in surfaces["RoofSurface"]]) - ground
+        eave, ridge = float(roof_z.min()), float(roof_z.max())
+        truth = _truth_solid(surfaces, origin, ground)
+        if truth is None:
+            skipped["official surfaces do not sew into a solid"] += 1
+            continue
+        spec.heights.height = ridge
+        spec.heights.min_height = 0.0
+        spec.heights.roof_height = ridge - eave if spec.roof_shape != "flat" else 0.0
+        spec.defaulted = [d for d in spec.defaulted if d != "height"]
+        ours, problems, note = build_shape(params_from_spec(spec, detail=2))
+        if ours is None or problems:
+            skipped["ours failed"] += 1
+            continue
+        geom = shapely.from_wkt(spec.footprint_wkt)
+        lod1_top = prism(geom, 0.0, ridge)
+        lod1_mid = prism(geom, 0.0, (eave + ridge) / 2 if spec.roof_shape != "flat" else ridge)
+        kind = spec.roof_shape + (" (fallback)" if note else "")
+        rows[kind]["ours"].append(_iou(ours, truth))
+        rows[kind]["lod1_top"].append(_iou(lod1_top, truth))
+        rows[kind]["lod1_mid"].append(_iou(lod1_mid, truth))
+    print("| roof type | units | level 2 median | level 2 p10 | LoD1 to height median | "
+          "LoD1 to mid-roof median |")
+    print("|---|---|---|---|---|---|")
+    for kind in sorted(rows, key=lambda k: -len(rows[k]["ours"])):
+        r = rows[kind]
+        print(f"| {kind} | {len(r['ours'])} | {np.median(r['ours']):.3f} | "
+              f"{np.percentile(r['ours'], 10):.3f} | {np.median(r['lod1_top']):.3f} | "
+              f"{np.median(r['lod1_mid']):.3f} |")
+    print(f"\nnot compared: {dict(skipped)}")
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:])
