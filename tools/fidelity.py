@@ -110,7 +110,8 @@ def _iou(a, b):
     return inter / union if union > 0 else 0.0
 
 
-def main(path=TILE):
+def measure(path=TILE):
+    """({roof type: {"ours"|"lod1_top"|"lod1_mid": [IoU, ...]}}, {reason: units not compared})."""
     plan = plan_city(read_features(path), path)
     origin = (plan.georeference.origin_e, plan.georeference.origin_n)
     specs = plan.specs_by_id
@@ -143,6 +144,11 @@ def main(path=TILE):
         rows[kind]["ours"].append(_iou(ours, truth))
         rows[kind]["lod1_top"].append(_iou(lod1_top, truth))
         rows[kind]["lod1_mid"].append(_iou(lod1_mid, truth))
+    return rows, skipped
+
+
+def main(path=TILE):
+    rows, skipped = measure(path)
     print("| roof type | units | level 2 median | level 2 p10 | LoD1 to height median | "
           "LoD1 to mid-roof median |")
     print("|---|---|---|---|---|---|")
