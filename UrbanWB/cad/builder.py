@@ -84,6 +84,8 @@ def _roofed(p):
     shape = p["roof_shape"]
     if shape == "flat":
         return None, None
+    if p["ellipse"] and shape in ("dome", "cone"):
+        return _round_roofed(p, shape)
     if shape not in WEDGE_SHAPES:
         return None, f"{shape} roofs are not built yet; flat roof"
     if p["footprint_class"] not in ("rectangle", "orthogonal"):
@@ -102,6 +104,33 @@ def _roofed(p):
     if problems or len(solid.Solids) != 1:
         return None, f"fused roof is not one valid solid ({'; '.join(problems) or 'several solids'}); flat roof"
     return solid, None
+
+
+ROUND_ROOF_RISE = {"dome": 1.0, "cone": 1.0}  # default rise as a share of the minor semi-axis
+
+
+def _round_roofed(p, shape):
+    """Elliptic cylinder with a dome or cone on top, fused."""
+    from .roofs import round_roof
+
+    cx, cy, a, b, angle = p["ellipse"][:5]
+    if p["roof_height"] > 0:
+        rise, eave = p["roof_height"], p["top"] - p["roof_height"]
+    else:
+        rise = ROUND_ROOF_RISE[shape] * b
+        if p["height_given"]:
+            rise = min(rise, 0.5 * (p["top"] - p["base"]))
+            eave = p["top"] - rise
+        else:
+            eave = p["top"]
+    if eave <= p["base"]:
+        return None, "no wall left under the roof; flat roof"
+    body = elliptic_prism(cx, cy, a, b, angle, p["base"], eave)
+    solid = body.fuse(round_roof(shape, cx, cy, a, b, angle, eave, rise)).removeSplitter()
+    problems = solid_problems(solid)
+    if problems or len(solid.Solids) != 1:
+        return None, f"{shape} roof is not one valid solid; flat roof"
+    return solid.Solids[0], None
 
 
 def build_shape(p):

@@ -61,3 +61,40 @@ def fused_building(plan, frame_angle_deg):
     if len(shape.Solids) == 1:
         return shape.Solids[0]
     return shape
+
+
+def round_roof(shape, cx, cy, a, b, angle_deg, eave_m, rise_m):
+    """A dome (half spheroid) or cone over an ellipse (a circle when a == b), local mm.
+
+    Over circles both are exact analytic solids (a revolved quarter ellipse, a cone). Over
+    ellipses they are the exact rational B-spline images of the unit shapes under the axis
+    scaling; OCC integrates B-spline volumes only to about 1 %, though the surface is exact.
+    """
+    import math
+
+    o = FreeCAD.Vector(0, 0, 0)
+    z = FreeCAD.Vector(0, 0, 1)
+    ra, rb, h = a * MM_PER_M, b * MM_PER_M, rise_m * MM_PER_M
+    if abs(a - b) <= max(1e-6, 1e-9 * a):
+        if shape == "cone":
+            solid = Part.makeCone(ra, 0.0, h)
+        else:
+            quarter = Part.ArcOfEllipse(Part.Ellipse(FreeCAD.Vector(ra, 0, 0) if ra >= h else
+                                                     FreeCAD.Vector(0, 0, h),
+                                                     FreeCAD.Vector(0, 0, h) if ra >= h else
+                                                     FreeCAD.Vector(ra, 0, 0), o),
+                                        0, math.pi / 2)
+            edge = quarter.toShape()
+            ends = sorted((edge.Vertexes[0].Point, edge.Vertexes[-1].Point), key=lambda p: p.z)
+            profile = Part.Wire([edge, Part.makeLine(ends[1], o), Part.makeLine(o, ends[0])])
+            solid = Part.Face(profile).revolve(o, z, 360)
+            solid = solid.Solids[0] if solid.Solids else Part.Solid(Part.Shell(solid.Faces))
+    else:
+        unit = (Part.makeSphere(1.0, o, z, 0, 90, 360) if shape == "dome"
+                else Part.makeCone(1.0, 0.0, 1.0)).toNurbs()
+        m = FreeCAD.Matrix()
+        m.scale(ra, rb, h)
+        solid = unit.transformGeometry(m)
+    solid.rotate(o, z, angle_deg)
+    solid.translate(FreeCAD.Vector(cx * MM_PER_M, cy * MM_PER_M, eave_m * MM_PER_M))
+    return solid

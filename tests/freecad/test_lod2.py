@@ -156,3 +156,28 @@ def test_roof_pitch_without_a_roof_height(tmp_path, doc):
     rise = W / 2 * math.tan(math.radians(30))
     assert b.Shape.BoundBox.ZMax / 1000 == pytest.approx(6 + rise)
     assert b.Shape.Volume / 1e9 == pytest.approx(L * W * (6 + rise / 2), rel=1e-9)
+
+
+def _ellipse_ring(a, b, n=72):
+    t = np.linspace(0, 2 * math.pi, n, endpoint=False)
+    return [(a * math.cos(v), b * math.sin(v)) for v in t]
+
+
+@pytest.mark.parametrize("a, b", [(6.0, 6.0), (9.0, 5.0)])
+def test_round_buildings_get_domes_and_cones(tmp_path, doc, a, b):
+    props = {"building": "yes", "height": "12", "roof:height": "4"}
+    city, report = api.import_footprints(_city(tmp_path, [
+        ("dome", _ellipse_ring(a, b), dict(props, **{"roof:shape": "dome"})),
+        ("cone", [(x + 40, y) for x, y in _ellipse_ring(a, b)], dict(props, **{"roof:shape": "cone"})),
+    ]), doc, lod=2)
+    by = {o.SourceId: o for o in city.Group}
+    for fid, share in (("dome", 2 / 3), ("cone", 1 / 3)):
+        o = by[fid]
+        assert o.FootprintClass == "round" and o.BuildStatus == "built", o.BuildNote
+        assert solid_problems(o.Shape) == [] and len(o.Shape.Solids) == 1
+        e = o.Ellipse
+        expected = math.pi * e[2] * e[3] * (8 + 4 * share)
+        # Exact over circles; over ellipses the surface is an exact rational B-spline but OCC
+        # integrates its volume only to about 1 %.
+        assert o.Shape.Volume / 1e9 == pytest.approx(expected, rel=1e-6 if a == b else 2e-2), fid
+        assert o.Shape.BoundBox.ZMax / 1000 == pytest.approx(12, abs=1e-6)
