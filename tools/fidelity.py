@@ -29,9 +29,8 @@ from UrbanWB.cad.builder import build_shape, params_from_spec  # noqa: E402
 from UrbanWB.cad.solids import prism  # noqa: E402
 from UrbanWB.core.plan import plan_city  # noqa: E402
 from UrbanWB.readers import read_features  # noqa: E402
-from UrbanWB.readers.citygml import _gml_id, _own  # noqa: E402
-from UrbanWB.readers.gml_geometry import polygons_in  # noqa: E402
-from UrbanWB.readers.xml_safe import iter_elements, local  # noqa: E402
+from UrbanWB.readers.citygml import _own  # noqa: E402
+from UrbanWB.readers.xml_safe import gml_id, iter_elements, local  # noqa: E402
 
 TILE = os.path.join(SHARED, "nrw-lod2", "LoD2_32_326_5727_1_NW.gml")
 SURFACES = ("WallSurface", "RoofSurface", "GroundSurface", "ClosureSurface")
@@ -55,7 +54,7 @@ def _units(path):
                                 pts = np.array(pos[0].text.split(), float).reshape(-1, 3)
                                 found[kind].append(pts)
             if found.get("GroundSurface") and found.get("RoofSurface"):
-                units[_gml_id(el)] = dict(found)
+                units[gml_id(el)] = dict(found)
     return units
 
 

@@ -43,10 +43,11 @@ class Report:
     outputs: dict = field(default_factory=dict)
 
     def entry(self, fid):
-        for e in self.entries:
-            if e.id == fid:
-                return e
-        return None
+        """The entry of a feature id (indexed: this runs once per building)."""
+        index = self.__dict__.get("_index")
+        if index is None or len(index) != len(self.entries):
+            index = self.__dict__["_index"] = {e.id: e for e in self.entries}
+        return index.get(fid)
 
     def summary(self):
         status = Counter(e.status for e in self.entries)

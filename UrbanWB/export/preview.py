@@ -9,14 +9,16 @@ import math
 import numpy as np
 
 LIGHT = np.array([0.4, -0.5, 0.77])
-ROOF = np.array([0.62, 0.32, 0.27])
+WALL = (0.85, 0.82, 0.76)
+ROOF = (0.62, 0.32, 0.27)
 
 
 def _faces(objects, tolerance_mm):
     polys, shades = [], []
     for obj in objects:
-        wall = np.array(tuple(obj.BuildingColour)[:3]) if "BuildingColour" in obj.PropertiesList \
-            else np.array([0.85, 0.82, 0.76])
+        props = obj.PropertiesList
+        wall = np.array(tuple(obj.BuildingColour)[:3] if "BuildingColour" in props else WALL)
+        roof = np.array(tuple(obj.RoofColour)[:3] if "RoofColour" in props else ROOF)
         for face in obj.Shape.Faces:
             verts, tris = face.tessellate(tolerance_mm)
             if not tris:
@@ -29,9 +31,7 @@ def _faces(objects, tolerance_mm):
                 if norm == 0:
                     continue
                 n /= norm
-                base = ROOF if n[2] > 0.3 and "RoofColour" in obj.PropertiesList else wall
-                if n[2] > 0.3 and "RoofColour" in obj.PropertiesList:
-                    base = np.array(tuple(obj.RoofColour)[:3])
+                base = roof if n[2] > 0.3 else wall  # upward faces are roof
                 shade = 0.45 + 0.55 * max(0.0, float(np.dot(n, LIGHT / np.linalg.norm(LIGHT))))
                 polys.append(tri)
                 shades.append(np.clip(base * shade, 0, 1))

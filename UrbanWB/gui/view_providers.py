@@ -3,7 +3,6 @@
 import os
 
 import FreeCAD
-import FreeCADGui
 
 ICONS = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
                      "icons")
@@ -13,13 +12,23 @@ def icon(name):
     return os.path.join(ICONS, name + ".svg")
 
 
-class ViewProviderBuilding:
+class _ViewProvider:
+    """Shared part of the view providers; they keep no state to save."""
+
     def __init__(self, vobj):
         vobj.Proxy = self
 
     def attach(self, vobj):
         self.Object = vobj.Object
 
+    def dumps(self):
+        return None
+
+    def loads(self, state):
+        return None
+
+
+class ViewProviderBuilding(_ViewProvider):
     def getIcon(self):
         return icon("UrbanWB_Building")
 
@@ -34,28 +43,10 @@ class ViewProviderBuilding:
     def onChanged(self, vobj, prop):
         pass
 
-    def dumps(self):
-        return None
 
-    def loads(self, state):
-        return None
-
-
-class ViewProviderCity:
-    def __init__(self, vobj):
-        vobj.Proxy = self
-
-    def attach(self, vobj):
-        self.Object = vobj.Object
-
+class ViewProviderCity(_ViewProvider):
     def getIcon(self):
         return icon("UrbanWB_City")
-
-    def dumps(self):
-        return None
-
-    def loads(self, state):
-        return None
 
 
 def apply_colours(obj):

@@ -7,17 +7,13 @@ stores nothing else. A building with parts is the compound of its parts' solids.
 import FreeCAD
 
 from ..core.attributes import ROOF_SHAPES
-from .properties import READ_ONLY, ensure
+from .properties import READ_ONLY, Proxy, ensure
 
 SCHEMA_VERSION = 1
 
 
-class Building:
+class Building(Proxy):
     """Proxy of Part::FeaturePython objects with Role 'building' or 'building:part'."""
-
-    def __init__(self, obj):
-        obj.Proxy = self
-        self.set_properties(obj)
 
     def set_properties(self, obj):
         g = "Source"
@@ -82,9 +78,6 @@ class Building:
         ensure(obj, "App::PropertyInteger", "SchemaVersion", g, "UrbanWB object version",
                SCHEMA_VERSION, mode=READ_ONLY)
 
-    def onDocumentRestored(self, obj):
-        self.set_properties(obj)
-
     def onChanged(self, obj, prop):
         # Editing the storeys moves the top with them; an edited Height stands as given.
         if prop in ("Storeys", "StoreyHeight") and "Restore" not in obj.State \
@@ -104,9 +97,3 @@ class Building:
             obj.Shape = shape
         if problems:
             FreeCAD.Console.PrintWarning(f"UrbanWB: {obj.SourceId}: {'; '.join(problems)}\n")
-
-    def dumps(self):
-        return None
-
-    def loads(self, state):
-        return None

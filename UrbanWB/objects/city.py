@@ -4,14 +4,10 @@ Local coordinates in the document are metres (millimetres in FreeCAD) from the o
 (OriginEasting, OriginNorthing) in the CRS named by `CRS`; exports add the origin back.
 """
 
-from .properties import READ_ONLY, ensure
+from .properties import READ_ONLY, Proxy, ensure
 
 
-class City:
-    def __init__(self, obj):
-        obj.Proxy = self
-        self.set_properties(obj)
-
+class City(Proxy):
     def set_properties(self, obj):
         g = "Georeference"
         ensure(obj, "App::PropertyString", "CRS", g, "Projected CRS of the local frame (EPSG:N or WKT)")
@@ -25,14 +21,5 @@ class City:
         ensure(obj, "App::PropertyString", "Mapping", g, "Attribute mapping used")
         ensure(obj, "App::PropertyString", "ReportFile", g, "report.json of the run", mode=READ_ONLY)
 
-    def onDocumentRestored(self, obj):
-        self.set_properties(obj)
-
     def execute(self, obj):
         pass
-
-    def dumps(self):
-        return None
-
-    def loads(self, state):
-        return None

@@ -14,3 +14,24 @@ def ensure(obj, type_, name, group, doc, default=None, mode=None):
 
 
 READ_ONLY = 1
+
+
+class Proxy:
+    """Base of the document-object proxies: properties set on creation and again on
+    restore (so old documents gain new ones), and no state of its own to save."""
+
+    def __init__(self, obj):
+        obj.Proxy = self
+        self.set_properties(obj)
+
+    def set_properties(self, obj):
+        raise NotImplementedError
+
+    def onDocumentRestored(self, obj):
+        self.set_properties(obj)
+
+    def dumps(self):
+        return None
+
+    def loads(self, state):
+        return None

@@ -10,17 +10,11 @@ from ..core.model import ROLE_BUILDING, ROLE_PART, ReadResult, SourceFeature
 from .errors import InputError
 from .geometry import first_axis_is_north, gap_tolerance, union_2d
 from .gml_geometry import polygons_in
-from .xml_safe import children, descendants, iter_elements, local, sniff
+from .xml_safe import children, descendants, gml_id, iter_elements, local, sniff
 
 _SIMPLE_ATTRS = ("measuredHeight", "storeysAboveGround", "storeysBelowGround", "roofType",
                  "function", "usage", "class", "yearOfConstruction", "name")
 
-
-def _gml_id(el):
-    for key, value in el.attrib.items():
-        if key.endswith("}id") or key == "id":
-            return value
-    return None
 
 
 def _attributes(el):
@@ -72,7 +66,7 @@ def _footprint(el, swap, tol):
 
 
 def _building_features(el, swap, tol, parent_id=None):
-    fid = _gml_id(el) or f"building-{id(el)}"
+    fid = gml_id(el) or f"building-{id(el)}"
     role = ROLE_PART if local(el) == "BuildingPart" else ROLE_BUILDING
     attrs = _attributes(el)
     polygons, source, ground_z = _footprint(el, swap, tol)
@@ -116,7 +110,7 @@ def read_citygml(path, crs=None):
             if kind == "Building":
                 features += _building_features(obj, swap, tol)
             else:
-                fid = _gml_id(obj) or f"{kind}-{len(features)}"
+                fid = gml_id(obj) or f"{kind}-{len(features)}"
                 features.append(SourceFeature(id=fid, polygons=[], attrs={}, role="other",
                                               skip_reason=f"CityGML {kind} is not a building"))
     if not features:

@@ -9,7 +9,7 @@ from ..core.model import ROLE_BUILDING, ReadResult, SourceFeature
 from .errors import InputError
 from .geometry import first_axis_is_north
 from .gml_geometry import polygons_in
-from .xml_safe import local, parse_tree
+from .xml_safe import gml_id, local, parse_tree
 
 
 def _text(el, name):
@@ -19,12 +19,6 @@ def _text(el, name):
     return None
 
 
-def _gml_id(el):
-    for key, value in el.attrib.items():
-        if key.endswith("}id"):
-            return value
-    return None
-
 
 def read_fggml(path, crs=None):
     root = parse_tree(path).getroot()
@@ -33,7 +27,7 @@ def read_fggml(path, crs=None):
         kind = local(el)
         if kind in ("description", "name", "boundedBy"):
             continue
-        fid = _text(el, "fid") or _gml_id(el) or f"{kind}-{i}"
+        fid = _text(el, "fid") or gml_id(el) or f"{kind}-{i}"
         if kind != "BldA":
             features.append(SourceFeature(id=fid, polygons=[], attrs={}, role="other",
                                           skip_reason=f"FG-GML {kind} is not a building outline"))
@@ -44,7 +38,7 @@ def read_fggml(path, crs=None):
             swap = first_axis_is_north(parse_crs(srs))
         except CRSError as e:
             raise InputError(f"{path}: {e}") from None
-        attrs = {"type": _text(el, "type"), "gml_id": _gml_id(el)}
+        attrs = {"type": _text(el, "type"), "gml_id": gml_id(el)}
         attrs = {k: v for k, v in attrs.items() if v}
         polys = [rings for rings, _ in polygons_in(el, 2, swap)]
         feature = SourceFeature(id=fid, polygons=polys, attrs=attrs, role=ROLE_BUILDING)

@@ -26,6 +26,14 @@ def sniff(path, size=4096):
         return f.read(size).decode("utf-8", errors="replace")
 
 
+def gml_id(el):
+    """The element's gml:id (any GML version), or None."""
+    for key, value in el.attrib.items():
+        if key.endswith("}id") or key == "id":
+            return value
+    return None
+
+
 def local(el):
     return etree.QName(el).localname
 

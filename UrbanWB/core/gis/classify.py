@@ -6,11 +6,10 @@ from dataclasses import dataclass, field
 from typing import List, Optional
 
 import numpy as np
-import shapely
-from shapely.geometry import MultiPolygon, Polygon, box
+from shapely.geometry import MultiPolygon, Polygon
 from shapely.geometry.polygon import orient
 
-from .angles import filter_ring, open_ring, turns_deg
+from .angles import filter_ring, open_ring
 from .decompose import DecompositionError, decompose
 from .ellipse import Ellipse, fit_circle, fit_ellipse
 from .snap import rotate, snap_orthogonal

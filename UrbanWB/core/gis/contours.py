@@ -15,7 +15,7 @@ from typing import List
 
 import numpy as np
 import shapely
-from shapely.geometry import MultiPolygon, Polygon
+from shapely.geometry import Polygon
 
 from .angles import open_ring
 

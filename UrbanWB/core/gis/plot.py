@@ -2,7 +2,6 @@
 vertices, fitted ellipse or arcs, inside and outside contours, and the pieces by name."""
 
 import numpy as np
-import shapely
 
 from .contours import contours
 

@@ -55,7 +55,7 @@ class Snapped:
 def _corners(lines):
     out = np.empty((len(lines), 2))
     for k in range(len(lines)):
-        (h1, c1), (h2, c2) = lines[k - 1], lines[k]
+        (h1, c1), (_, c2) = lines[k - 1], lines[k]
         out[k] = (c2, c1) if h1 else (c1, c2)
     return out
 
