@@ -1,17 +1,16 @@
 """Division of right-angled footprints into rectangles: properties and a hand-worked gallery."""
 
-import math
 
 import numpy as np
 import pytest
 import shapely
-from hypothesis import assume, given, settings
-from hypothesis import strategies as st
+from hypothesis import given, settings
 from shapely import affinity
 from shapely.geometry import Polygon, box
 from shapely.geometry.polygon import orient
 
 from UrbanWB.core.gis.classify import analyse
+from strategies import orthogonal_footprints
 from UrbanWB.core.gis.decompose import decompose
 
 
@@ -37,24 +36,6 @@ def _check_cover(analysis, footprint):
             a, b = c[k] - c[k - 1], c[(k + 1) % 4] - c[k]
             assert abs(a @ b) < 1e-6 * (np.linalg.norm(a) * np.linalg.norm(b))
         assert abs(Polygon(p.corners).area - p.length * p.width) < 1e-9 * area
-
-
-@st.composite
-def orthogonal_footprints(draw):
-    n = draw(st.integers(1, 9))
-    rects = []
-    for _ in range(n):
-        x, y = draw(st.integers(0, 30)), draw(st.integers(0, 30))
-        w, h = draw(st.integers(2, 15)), draw(st.integers(2, 15))
-        rects.append(box(x, y, x + w, y + h))
-    geom = shapely.union_all(rects)
-    poly = max(getattr(geom, "geoms", [geom]), key=lambda g: g.area)
-    poly = orient(shapely.simplify(poly, 0), 1.0)
-    nverts = len(poly.exterior.coords) - 1 + sum(len(r.coords) - 1 for r in poly.interiors)
-    assume(poly.is_valid and nverts <= 44)
-    angle = draw(st.floats(0, 90))
-    scale = draw(st.sampled_from([0.5, 1.0, 2.5]))
-    return affinity.rotate(affinity.scale(poly, scale, scale), angle, origin=(0, 0)), nverts
 
 
 @settings(max_examples=int(__import__("os").environ.get("URBANWB_EXAMPLES", "300")), deadline=None)
