@@ -84,49 +84,105 @@ def _roofed(p):
     shape = p["roof_shape"]
     if shape == "flat":
         return None, None
-    if p["ellipse"] and shape in ("dome", "cone"):
+    if p["ellipse"] and shape in ("dome", "cone", "onion"):
         return _round_roofed(p, shape)
+    if shape in ("dome", "cone", "onion"):
+        return _drum_roofed(p, shape)
     if shape not in WEDGE_SHAPES:
         return None, f"{shape} roofs are not built yet; flat roof"
     if p["footprint_class"] not in ("rectangle", "orthogonal"):
-        return None, f"{shape} roof on a {p['footprint_class']} footprint is not built yet; flat roof"
+        return _general_roofed(p, shape)
     analysis = analyse(shapely.from_wkt(p["footprint"]))
     if not analysis.pieces:
-        return None, "footprint did not divide into pieces; flat roof"
+        return _general_roofed(p, shape, "footprint did not divide into pieces")
     heights = Heights(height=p["top"], min_height=p["base"], roof_height=p["roof_height"],
                       storeys=p["storeys"], storey_height=p["storey_height"])
     plan = plan_roofs(analysis.pieces, heights, shape, analysis.frame_angle_deg, p["pitch"],
                       p["orientation"], p["direction"], p["height_given"])
     if plan.eave <= p["base"]:
-        return None, "no wall left under the roof; flat roof"
+        return _general_roofed(p, shape, "no wall under the roof for the boxes")
     solid = fused_building(plan, analysis.frame_angle_deg)
     problems = solid_problems(solid)
     if problems or len(solid.Solids) != 1:
-        return None, f"fused roof is not one valid solid ({'; '.join(problems) or 'several solids'}); flat roof"
+        return _general_roofed(p, shape, "fused roof is not one valid solid "
+                               f"({'; '.join(problems) or 'several solids'})")
     return solid, None
 
 
-ROUND_ROOF_RISE = {"dome": 1.0, "cone": 1.0}  # default rise as a share of the minor semi-axis
+def _general_roofed(p, shape, why=None):
+    """The roof from the straight skeleton (or one plane, or an apex): every footprint,
+    not only right-angled ones. `why` says why the method's boxes were not used."""
+    from ..core.roofs.polyhedra import RoofError, general_building
+    from .polyhedra import polyhedron_solid
+
+    geom = shapely.from_wkt(p["footprint"])
+    solids, notes = [], []
+    try:
+        for poly in getattr(geom, "geoms", [geom]):
+            ph = general_building(poly, shape, p["base"], p["top"], p["roof_height"], p["pitch"],
+                                  p["height_given"], p["direction"])
+            solids.append(polyhedron_solid(ph))
+            if ph.note:
+                notes.append(ph.note)
+    except (RoofError, ValueError, Part.OCCError) as e:
+        reason = f"{why}; " if why else ""
+        return None, f"{reason}{shape} roof not built: {e}; flat roof"
+    solid = solids[0] if len(solids) == 1 else Part.makeCompound(solids)
+    problems = solid_problems(solid)
+    if problems:
+        return None, f"{shape} roof from the skeleton is not valid ({'; '.join(problems)}); flat roof"
+    return solid, ("; ".join(notes) or None)
+
+
+def _roof_split(p, natural):
+    """(eave, rise) by the method's rule: a given roof height wins; else the natural rise,
+    under a given top (at most half the wall) or on top of the storeys."""
+    if p["roof_height"] > 0:
+        return p["top"] - p["roof_height"], p["roof_height"]
+    if p["height_given"]:
+        rise = min(natural, 0.5 * (p["top"] - p["base"]))
+        return p["top"] - rise, rise
+    return p["top"], natural
+
+
+def _drum_roofed(p, shape):
+    """A dome, onion or cone on each polygon of a footprint, fused with its drum."""
+    from .domes import drum_radius, drum_roof, natural_rise
+
+    geom = shapely.from_wkt(p["footprint"])
+    solids = []
+    for poly in getattr(geom, "geoms", [geom]):
+        if poly.interiors:
+            return None, f"{shape} roof over a courtyard is not defined; flat roof"
+        eave, rise = _roof_split(p, natural_rise(shape, drum_radius(shape, poly)))
+        if eave < p["base"] - 1e-9 or rise <= 0:
+            return None, f"{shape} roof taller than the building; flat roof"
+        roof = drum_roof(shape, poly, eave, rise)
+        if eave > p["base"] + 1e-6:
+            roof = prism(poly, p["base"], eave).fuse(roof).removeSplitter()
+        solids.extend(roof.Solids)
+    solid = solids[0] if len(solids) == 1 else Part.makeCompound(solids)
+    problems = solid_problems(solid)
+    if problems or len(solids) != len(getattr(geom, "geoms", [geom])):
+        return None, f"{shape} roof is not one valid solid per polygon; flat roof"
+    return solid, None
+
+
+ROUND_ROOF_RISE = {"dome": 1.0, "cone": 1.0, "onion": 1.5}  # share of the minor semi-axis
 
 
 def _round_roofed(p, shape):
-    """Elliptic cylinder with a dome or cone on top, fused."""
+    """Elliptic cylinder with a dome, onion or cone on top, fused."""
     from .roofs import round_roof
 
     cx, cy, a, b, angle = p["ellipse"][:5]
-    if p["roof_height"] > 0:
-        rise, eave = p["roof_height"], p["top"] - p["roof_height"]
-    else:
-        rise = ROUND_ROOF_RISE[shape] * b
-        if p["height_given"]:
-            rise = min(rise, 0.5 * (p["top"] - p["base"]))
-            eave = p["top"] - rise
-        else:
-            eave = p["top"]
-    if eave <= p["base"]:
-        return None, "no wall left under the roof; flat roof"
-    body = elliptic_prism(cx, cy, a, b, angle, p["base"], eave)
-    solid = body.fuse(round_roof(shape, cx, cy, a, b, angle, eave, rise)).removeSplitter()
+    eave, rise = _roof_split(p, ROUND_ROOF_RISE[shape] * b)
+    if eave < p["base"] - 1e-9 or rise <= 0:
+        return None, f"{shape} roof taller than the building; flat roof"
+    solid = round_roof(shape, cx, cy, a, b, angle, eave, rise)
+    if eave > p["base"] + 1e-6:
+        body = elliptic_prism(cx, cy, a, b, angle, p["base"], eave)
+        solid = body.fuse(solid).removeSplitter()
     problems = solid_problems(solid)
     if problems or len(solid.Solids) != 1:
         return None, f"{shape} roof is not one valid solid; flat roof"
@@ -134,13 +190,13 @@ def _round_roofed(p, shape):
 
 
 def build_shape(p):
-    """(shape or None, problems, note). note says why a roof fell back to flat."""
+    """(shape or None, problems, note). note says why the roof is not the one asked for."""
     try:
         note = None
         if p["detail"] >= 2:
             solid, note = _roofed(p)
-            if solid is not None:
-                return solid, [], None
+            if solid is not None:  # note: a roof built, but not the one asked for
+                return solid, [], note
         shape = _block(p)
     except (ValueError, Part.OCCError, shapely.errors.GEOSException) as e:
         return None, [str(e)], None

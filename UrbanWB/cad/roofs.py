@@ -75,7 +75,16 @@ def round_roof(shape, cx, cy, a, b, angle_deg, eave_m, rise_m):
     o = FreeCAD.Vector(0, 0, 0)
     z = FreeCAD.Vector(0, 0, 1)
     ra, rb, h = a * MM_PER_M, b * MM_PER_M, rise_m * MM_PER_M
-    if abs(a - b) <= max(1e-6, 1e-9 * a):
+    circle = abs(a - b) <= max(1e-6, 1e-9 * a)
+    if shape == "onion":
+        from .domes import _revolved
+
+        solid = _revolved("onion", ra, h)
+        if not circle:
+            m = FreeCAD.Matrix()
+            m.scale(1.0, rb / ra, 1.0)
+            solid = solid.toNurbs().transformGeometry(m)
+    elif circle:
         if shape == "cone":
             solid = Part.makeCone(ra, 0.0, h)
         else:

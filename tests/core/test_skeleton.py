@@ -19,13 +19,17 @@ EXAMPLES = int(os.environ.get("URBANWB_EXAMPLES", "300"))
 
 def roof_volume(sk):
     """Volume under the unit-slope roof: each face's height is linear, so area x centroid height."""
-    return sum(f.area * sk.edges[e].height(f.centroid.coords[0]) for e, f in sk.faces.items())
+    total = 0.0
+    for e in sk.faces:
+        for f in getattr(sk.polygon(e), "geoms", [sk.polygon(e)]):
+            total += f.area * sk.edges[e].height(f.centroid.coords[0])
+    return total
 
 
 def check_roof(poly):
     sk = straight_skeleton(poly)
     area, scale = poly.area, math.sqrt(poly.area)
-    faces = sk.faces
+    faces = {e: sk.polygon(e) for e in sk.faces}
     assert len(faces) == len(sk.edges)
     assert abs(sum(f.area for f in faces.values()) - area) < 1e-7 * area
     assert shapely.unary_union(list(faces.values())).symmetric_difference(poly).area < 1e-7 * area
@@ -33,15 +37,15 @@ def check_roof(poly):
     for eid, f in faces.items():
         e = sk.edges[eid]
         # the face stands on its own edge, where its height is zero
-        assert f.exterior.distance(Point(e.a)) < 1e-6 * scale
-        assert f.exterior.distance(Point(e.b)) < 1e-6 * scale
-        for p in f.exterior.coords:
+        assert f.boundary.distance(Point(e.a)) < 1e-6 * scale
+        assert f.boundary.distance(Point(e.b)) < 1e-6 * scale
+        for p in [c for g in getattr(f, "geoms", [f]) for c in g.exterior.coords]:
             z = e.height(p)
             assert z > -1e-6 * scale
             # no point is reached later than a straight walk to the nearest boundary point
             assert z < boundary.distance(Point(p)) + 1e-6 * scale
             for other, g in faces.items():  # continuous: neighbours agree on the height
-                if other != eid and g.exterior.distance(Point(p)) < 1e-7 * scale:
+                if other != eid and g.boundary.distance(Point(p)) < 1e-7 * scale:
                     assert abs(sk.edges[other].height(p) - z) < 1e-6 * scale
     return sk
 
@@ -132,8 +136,10 @@ def test_every_general_footprint_in_the_shared_data(rel):
         if spec.gis and spec.gis["footprint_class"] in ("general", "partly_round"):
             g = shapely.from_wkt(spec.clean_wkt)
             polys += [(spec.id, p) for p in getattr(g, "geoms", [g])]
+    if not polys:
+        pytest.skip(f"{rel} has no general footprints")
     for fid, poly in polys:
         sk = straight_skeleton(poly)
         assert len(sk.faces) == len(sk.edges), fid
-        assert abs(sum(f.area for f in sk.faces.values()) - poly.area) < 1e-6 * poly.area, fid
+        assert abs(sum(sk.polygon(e).area for e in sk.faces) - poly.area) < 1e-6 * poly.area, fid
         assert sk.max_height > 0

@@ -118,18 +118,23 @@ def test_l_shaped_gable_has_crossing_ridges_and_a_valley(tmp_path, doc):
     assert area * 6 + 0.5 * 3 * area < v < area * 9
 
 
-def test_unbuildable_roofs_fall_back_to_flat_with_a_reason(tmp_path, doc):
+def test_unbuildable_roofs_fall_back_with_a_reason(tmp_path, doc):
     tri = [(0, 0), (20, 0), (5, 12)]
     city, report = api.import_footprints(_city(tmp_path, [
         ("tri", tri, {"building": "yes", "height": "8", "roof:shape": "gabled"}),
-        ("dome", _rotated_rect(10, 10, 0), {"building": "yes", "height": "8", "roof:shape": "dome"}),
+        ("mansard", [(x, y + 40) for x, y in _rotated_rect(10, 10, 0)],
+         {"building": "yes", "height": "8", "roof:shape": "mansard"}),
         ("flat", [(x + 40, y) for x, y in _rotated_rect(10, 10, 0)], {"building": "yes"}),
+        ("star", [(x + 80, y) for x, y in [(0, 0), (10, 0), (10, 10), (5, 1), (0, 10)]],
+         {"building": "yes", "height": "8", "roof:shape": "pyramidal"}),
     ]), doc, lod=2)
-    assert report.entry("tri").status == "fallback" and "general" in report.entry("tri").reason
-    assert report.entry("dome").status == "fallback" and "dome" in report.entry("dome").reason
+    # a triangle has no gable end: hipped (a pyramid) is nearer the truth than flat
+    assert report.entry("tri").status == "fallback" and "hipped" in report.entry("tri").reason
+    assert report.entry("mansard").status == "fallback" and "mansard" in report.entry("mansard").reason
+    assert report.entry("star").status == "fallback" and "hipped" in report.entry("star").reason
     assert report.entry("flat").status == "built"
     assert all(solid_problems(o.Shape) == [] for o in city.Group)
-    assert report.summary()["fallback"] == 2
+    assert report.summary()["fallback"] == 3
 
 
 def test_changing_the_roof_shape_rebuilds(tmp_path, doc):

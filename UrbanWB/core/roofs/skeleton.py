@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import Dict, List, Tuple
 
 import shapely
-from shapely.geometry import Polygon
+from shapely.geometry import MultiPolygon, Polygon
 
 EPS = 1e-9
 
@@ -44,20 +44,21 @@ class Edge:
 
 @dataclass
 class SkeletonRoof:
-    """Faces of the unit-slope roof: faces[eid] is the shapely Polygon over edge eid."""
+    """Faces of the unit-slope roof: faces[eid] holds the counter-clockwise rings over edge
+    eid (one, or two where the face is pinched at a point); corners shared exactly."""
 
     edges: List[Edge]
-    faces: Dict[int, Polygon]
+    faces: Dict[int, List[List[Tuple[float, float]]]]
     max_height: float  # at unit slope: the largest inset distance reached
 
+    def polygon(self, eid):
+        rings = self.faces[eid]
+        return Polygon(rings[0]) if len(rings) == 1 else MultiPolygon([Polygon(r) for r in rings])
+
     def face_rings_3d(self, slope=1.0, z0=0.0):
-        """(eid, [(x, y, z), ...]) per face, outer ring without the closing point, CCW."""
-        out = []
-        for eid, poly in sorted(self.faces.items()):
-            e = self.edges[eid]
-            ring = list(shapely.geometry.polygon.orient(poly, 1.0).exterior.coords)[:-1]
-            out.append((eid, [(x, y, z0 + slope * max(0.0, e.height((x, y)))) for x, y in ring]))
-        return out
+        """(eid, [(x, y, z), ...]) per face ring, counter-clockwise seen from above."""
+        return [(eid, [(x, y, z0 + slope * max(0.0, self.edges[eid].height((x, y)))) for x, y in ring])
+                for eid, rings in sorted(self.faces.items()) for ring in rings]
 
 
 def _make_edge(a, b):
@@ -231,9 +232,7 @@ def straight_skeleton(polygon, max_events=None):
                 if split_edge and split_edge[0] == ri and split_edge[1] == k:
                     quad.append(snap(split_edge[2], t1))
                 quad.append(tops[id(v)])
-                quad = _dedupe(quad, 1e-9 * scale)
-                if len(quad) >= 3 and abs(_ring_area(quad)) > 1e-12 * scale * scale:
-                    pieces[v.e_out].append(quad)
+                pieces[v.e_out].append(_dedupe(quad, 0.0))
         for ring in rings:
             for v in ring:
                 v.last = tops[id(v)]
@@ -290,16 +289,55 @@ def straight_skeleton(polygon, max_events=None):
         raise SkeletonError(f"no end after {limit} events")
     faces = {}
     for eid, quads in pieces.items():
-        if not quads:
+        rings = _boundary_rings(quads, scale)
+        if not rings:
             raise SkeletonError(f"edge {eid} has no roof face")
-        # On a fixed grid: GEOS can drop a piece that touches a T-junction in full floats
-        face = shapely.unary_union([shapely.make_valid(Polygon(q)) for q in quads],
-                                   grid_size=1e-9 * scale)
-        face = _one_polygon(face, scale)
-        if face is None:
-            raise SkeletonError(f"roof face of edge {eid} is not one polygon")
-        faces[eid] = face
+        faces[eid] = rings
     return SkeletonRoof(edges=edges, faces=faces, max_height=t)
+
+
+def _boundary_rings(quads, scale):
+    """Outline of the union of trapezoids that share exact corner points: edges met in both
+    directions are inner and cancel, the rest chain into counter-clockwise rings (a face
+    pinched at one point gives two rings)."""
+    count = {}
+    for q in quads:
+        for i in range(len(q)):
+            a, b = q[i], q[(i + 1) % len(q)]
+            if a == b:
+                continue
+            if count.get((b, a), 0) > 0:
+                count[(b, a)] -= 1
+            else:
+                count[(a, b)] = count.get((a, b), 0) + 1
+    out = {}
+    for (a, b), c in count.items():
+        for _ in range(c):
+            out.setdefault(a, []).append(b)
+    rings = []
+    while out:
+        start = next(iter(out))
+        ring, cur, prev = [start], start, None
+        while True:
+            nxt = out[cur]
+            if len(nxt) == 1 or prev is None:
+                b = nxt[0]
+            else:  # pinch point: keep to this lobe, the leftmost turn
+                din = (cur[0] - prev[0], cur[1] - prev[1])
+                b = max(nxt, key=lambda q: math.atan2(_cross(din, (q[0] - cur[0], q[1] - cur[1])),
+                                                      din[0] * (q[0] - cur[0]) + din[1] * (q[1] - cur[1])))
+            nxt.remove(b)
+            if not nxt:
+                del out[cur]
+            prev, cur = cur, b
+            if cur == start:
+                break
+            if cur not in out:
+                raise SkeletonError("roof face outline does not close")
+            ring.append(cur)
+        if len(ring) >= 3 and _ring_area(ring) > 1e-12 * scale * scale:
+            rings.append(ring)
+    return rings
 
 
 def _dedupe(points, tol):
@@ -310,22 +348,3 @@ def _dedupe(points, tol):
     while len(out) > 1 and math.dist(out[0], out[-1]) <= tol:
         out.pop()
     return out
-
-
-def _one_polygon(geom, scale):
-    """The face as one hole-free Polygon, closing float slivers of the union."""
-    polys = [g for g in getattr(geom, "geoms", [geom])
-             if isinstance(g, Polygon) and g.area > 1e-12 * scale * scale]
-    if not polys:
-        return None
-    if len(polys) > 1:
-        geom = shapely.unary_union(polys).buffer(1e-7 * scale, join_style="mitre").buffer(
-            -1e-7 * scale, join_style="mitre")
-        polys = sorted((g for g in getattr(geom, "geoms", [geom]) if isinstance(g, Polygon)),
-                       key=lambda g: -g.area)
-        if not polys or sum(g.area for g in polys[1:]) > 1e-6 * scale * scale:
-            return None  # a real second piece, not float crumbs of the wavefront
-    poly = polys[0]
-    if poly.interiors:
-        poly = Polygon(poly.exterior)
-    return poly
