@@ -88,6 +88,8 @@ def _roofed(p):
         return _round_roofed(p, shape)
     if shape in ("dome", "cone", "onion"):
         return _drum_roofed(p, shape)
+    if shape == "half-hipped":  # from the skeleton on every footprint, rectangles too
+        return _general_roofed(p, shape)
     if shape not in WEDGE_SHAPES:
         return None, f"{shape} roofs are not built yet; flat roof"
     if p["footprint_class"] not in ("rectangle", "orthogonal"):

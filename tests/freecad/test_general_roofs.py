@@ -13,7 +13,7 @@ from shapely.geometry import Polygon  # noqa: E402
 from UrbanWB import api  # noqa: E402
 from UrbanWB.cad.builder import build_shape  # noqa: E402
 from UrbanWB.cad.solids import solid_problems  # noqa: E402
-from UrbanWB.core.roofs.polyhedra import general_building  # noqa: E402
+from UrbanWB.core.roofs.polyhedra import HALF_HIP, general_building  # noqa: E402
 
 
 def _params(poly, shape, top=6.0, roof_height=3.0, base=0.0, given=True):
@@ -32,7 +32,9 @@ def _rect(L, W, deg, dx=0.0):
 def test_skeleton_roofs_on_a_rectangle_have_the_wedge_volumes(deg):
     """The general path, given a rectangle, must agree with the method's closed forms."""
     L, W, eave, rh = 10.0, 6.0, 3.0, 3.0
+    f = HALF_HIP  # the hipped share of a half-hipped gable: two pyramids cut off its top
     expected = {"hipped": L * W * eave + rh * W * (3 * L - W) / 6,
+                "half-hipped": L * W * (eave + rh / 2) - 2 / 3 * f * rh * (f * W / 2) ** 2,
                 "gabled": L * W * (eave + rh / 2),
                 "skillion": L * W * (eave + rh / 2),
                 "pyramidal": L * W * (eave + rh / 3)}
@@ -51,7 +53,7 @@ def test_skeleton_roofs_on_a_rectangle_have_the_wedge_volumes(deg):
 ])
 def test_general_polygons_give_valid_solids_with_the_core_volume(coords):
     poly = Polygon(coords)
-    for shape in ("hipped", "gabled", "skillion", "pyramidal"):
+    for shape in ("hipped", "gabled", "half-hipped", "skillion", "pyramidal"):
         solid, problems, note = build_shape(_params(poly, shape))
         assert problems == [] and solid_problems(solid) == [], shape
         if note is None:  # the asked roof was built: the CAD solid is the core polyhedron

@@ -14,7 +14,8 @@ from shapely.geometry.polygon import orient
 from .skeleton import SkeletonError, straight_skeleton
 
 P3 = Tuple[float, float, float]
-SKELETON_SHAPES = ("hipped", "gabled", "skillion", "pyramidal")
+SKELETON_SHAPES = ("hipped", "gabled", "half-hipped", "skillion", "pyramidal")
+HALF_HIP = 0.4  # share of the gable's height that a half-hipped roof hips
 
 
 class RoofError(ValueError):
@@ -92,8 +93,8 @@ def skeleton_building(poly, shape, base, eave, rise=None, pitch_deg=None):
         faces[(eid, sum(1 for key in faces if key[0] == eid))] = pts
     gables = {}
     note = None
-    if shape == "gabled":
-        gables = _make_gables(sk, faces, eave)
+    if shape in ("gabled", "half-hipped"):
+        gables = _make_gables(sk, faces, eave, k, HALF_HIP if shape == "half-hipped" else 0.0)
         if not gables:
             raise RoofError("no hip end of this footprint runs into a ridge, so no gable")
     # Wall tops: follow the footprint corners (ring order of the input) at the eave
@@ -103,14 +104,11 @@ def skeleton_building(poly, shape, base, eave, rise=None, pitch_deg=None):
 
     def top_of(i, a, b):
         eid = edge_of.get((_key(a), _key(b)))
-        tops = [(b[0], b[1], eave)]
-        if eid in gables:
-            tops.append(gables[eid])
-        tops.append((a[0], a[1], eave))
+        tops = [(b[0], b[1], eave)] + gables.get(eid, []) + [(a[0], a[1], eave)]
         return tops
 
     walls = _walls(poly, base, top_of)
-    roof = [pts for key, pts in sorted(faces.items()) if key[0] not in gables]
+    roof = [pts for key, pts in faces.items() if key[0] not in gables]
     ridge = max(p[2] for pts in roof for p in pts)
     return Polyhedron(bottom=orient(poly, 1.0), base=base, faces=walls + roof, eave=eave,
                       ridge=ridge, note=note, roof_faces=len(roof), gables=sorted(gables))
@@ -120,8 +118,10 @@ def _key(p, nd=9):
     return (round(p[0], nd), round(p[1], nd))
 
 
-def _make_gables(sk, faces, eave):
-    """Turn triangular hip ends into vertical gables, in place; {eid: apex} of each."""
+def _make_gables(sk, faces, eave, slope, half=0.0):
+    """Turn triangular hip ends into vertical gables, in place; {eid: [wall top points from
+    the edge's end b to its start a]}. With `half` > 0 the top `half` of each gable is hipped
+    (half-hipped roofs, German Krüppelwalm)."""
     tol = 1e-6 * math.sqrt(max(sum(sk.polygon(e).area for e in sk.faces), 1e-12))
     gables = {}
 
@@ -168,10 +168,38 @@ def _make_gables(sk, faces, eave):
             continue  # the ridge runs out past the end wall: keep the hip
         for f in around:
             faces[f] = [g if same(q, n) else q for q in faces[f]]
-        gables[eid] = g
-    for key in [k for k in faces if k[0] in gables]:
+        gables[eid] = (half and _half_hip(faces, around, e, g, m, eave, half, slope, same)) or [g]
+    for key in [key for key in faces if key[0] in gables]:
         del faces[key]
     return gables
+
+
+def _half_hip(faces, around, e, g, m, eave, half, slope, same):
+    """Cut the top `half` of the gable at apex g (ridge towards m) by a hip rising inwards
+    at the roof's slope. Returns the wall's top points [over b, over a], or None where the
+    ridge is too short for it."""
+    cut = eave + (1.0 - half) * (g[2] - eave)
+    t = (cut - eave) / (g[2] - eave)
+    qa, qb = [(c[0] + t * (g[0] - c[0]), c[1] + t * (g[1] - c[1]), cut) for c in (e.a, e.b)]
+    ridge_xy = math.dist((g[0], g[1]), (m[0], m[1]))
+    inward = (e.n[0] * (m[0] - g[0]) + e.n[1] * (m[1] - g[1])) / max(ridge_xy, 1e-12)
+    run = (g[2] - cut) / slope  # inward distance at which the hip reaches the ridge
+    if inward <= 1e-9 or run / inward >= 0.9 * ridge_xy:
+        return None
+    u = run / inward / ridge_xy
+    r = (g[0] + u * (m[0] - g[0]), g[1] + u * (m[1] - g[1]), g[2] + u * (m[2] - g[2]))
+    for f in around:
+        ring = faces[f]
+        i = next(i for i, q in enumerate(ring) if same(q, g))
+        prev = ring[i - 1]
+        at_a = same(prev, e.a) or same(ring[(i + 1) % len(ring)], e.a)
+        q = qa if at_a else qb
+        pair = [q, r] if same(prev, e.a) or same(prev, e.b) else [r, q]
+        faces[f] = ring[:i] + pair + ring[i + 1:]
+    tri = [qa, qb, r]
+    area = (qb[0] - qa[0]) * (r[1] - qa[1]) - (r[0] - qa[0]) * (qb[1] - qa[1])
+    faces[("hip", e.a)] = tri if area > 0 else tri[::-1]
+    return [qb, qa]
 
 
 def skillion_building(poly, base, eave, rise=None, pitch_deg=None, downhill=None):
@@ -234,7 +262,8 @@ def pyramid_building(poly, base, eave, rise=None, pitch_deg=None):
                       ridge=apex[2], roof_faces=n)
 
 
-DEFAULT_PITCH_DEG = {"hipped": 30.0, "gabled": 30.0, "skillion": 15.0, "pyramidal": 35.0}
+DEFAULT_PITCH_DEG = {"hipped": 30.0, "gabled": 30.0, "half-hipped": 35.0, "skillion": 15.0,
+                     "pyramidal": 35.0}
 
 
 def compass_to_vector(direction_deg):
@@ -264,7 +293,7 @@ def general_building(poly, shape, base, top, roof_height=0.0, pitch_deg=None, gi
     if eave < base - 1e-9:
         raise RoofError("the roof is taller than the building")
     eave = max(eave, base)  # all roof (spires, domes on drums): no walls
-    if shape in ("gabled", "pyramidal"):
+    if shape in ("gabled", "half-hipped", "pyramidal"):
         try:
             if shape == "pyramidal":
                 return pyramid_building(poly, base, eave, rise=rise)
@@ -282,7 +311,7 @@ def natural_rise(poly, shape, pitch_deg, downhill=None):
     """Roof height at the pitch: over the skeleton's deepest point, the slope's span, or the
     centroid's distance to the outline."""
     t = math.tan(math.radians(pitch_deg))
-    if shape in ("hipped", "gabled"):
+    if shape in ("hipped", "gabled", "half-hipped"):
         try:
             return t * straight_skeleton(poly).max_height
         except SkeletonError as e:
