@@ -137,14 +137,9 @@ def _general_roofed(p, shape, why=None):
 
 
 def _roof_split(p, natural):
-    """(eave, rise) by the method's rule: a given roof height wins; else the natural rise,
-    under a given top (at most half the wall) or on top of the storeys."""
-    if p["roof_height"] > 0:
-        return p["top"] - p["roof_height"], p["roof_height"]
-    if p["height_given"]:
-        rise = min(natural, 0.5 * (p["top"] - p["base"]))
-        return p["top"] - rise, rise
-    return p["top"], natural
+    from ..core.roofs.polyhedra import roof_split
+
+    return roof_split(p["top"], p["base"], p["roof_height"], natural, p["height_given"])
 
 
 def _drum_roofed(p, shape):

@@ -281,15 +281,8 @@ def general_building(poly, shape, base, top, roof_height=0.0, pitch_deg=None, gi
         raise RoofError(f"no {shape} roof on general footprints")
     pitch = pitch_deg or DEFAULT_PITCH_DEG[shape]
     downhill = compass_to_vector(direction) if direction is not None else None
-    if roof_height and roof_height > 0:
-        eave, rise = top - roof_height, roof_height
-    else:
-        rise = natural_rise(poly, shape, pitch, downhill)
-        if given_height:
-            rise = min(rise, 0.5 * (top - base))
-            eave = top - rise
-        else:
-            eave = top
+    natural = 0.0 if roof_height and roof_height > 0 else natural_rise(poly, shape, pitch, downhill)
+    eave, rise = roof_split(top, base, roof_height, natural, given_height)
     if eave < base - 1e-9:
         raise RoofError("the roof is taller than the building")
     eave = max(eave, base)  # all roof (spires, domes on drums): no walls
@@ -305,6 +298,18 @@ def general_building(poly, shape, base, top, roof_height=0.0, pitch_deg=None, gi
     if shape == "hipped":
         return skeleton_building(poly, shape, base, eave, rise=rise)
     return skillion_building(poly, base, eave, rise=rise, downhill=downhill)
+
+
+def roof_split(top, base, roof_height, natural, given_height):
+    """(eave, rise) by the method's rule: a given roof height wins; else the roof's natural
+    rise at its pitch, under a given top (keeping at least half the wall) or on top of the
+    storeys when the top itself was derived."""
+    if roof_height and roof_height > 0:
+        return top - roof_height, roof_height
+    if given_height:
+        rise = min(natural, 0.5 * (top - base))
+        return top - rise, rise
+    return top, natural
 
 
 def natural_rise(poly, shape, pitch_deg, downhill=None):
