@@ -16,6 +16,7 @@ from .core.plan import PlanError, plan_city
 from .readers import read_features
 from .readers.errors import InputError
 from .core.mapping import MappingError, load_mapping
+from .core.params import load_table
 from .core.values import colour_to_rgb
 
 MM = 1000.0
@@ -80,10 +81,14 @@ def make_building(doc, spec, detail=1):
     obj.HeightGiven = "height" not in spec.defaulted
     obj.Detail = detail
     obj.BuildingType = spec.building_type
-    if spec.building_colour:
-        obj.BuildingColour = colour_to_rgb(spec.building_colour)
-    if spec.roof_colour:
-        obj.RoofColour = colour_to_rgb(spec.roof_colour)
+    obj.ParameterTable = spec.parameter_table
+    obj.ParameterSet = spec.parameter_set
+    pset = load_table(spec.parameter_table).values(spec.parameter_set)
+    # the attributes' colours win; the parameter set fills in the rest
+    obj.BuildingColour = colour_to_rgb(spec.building_colour or pset["wall_colour"])
+    obj.RoofColour = colour_to_rgb(spec.roof_colour or pset["roof_colour"])
+    obj.WindowColour = colour_to_rgb(pset["window_colour"])
+    obj.FrameColour = colour_to_rgb(pset["frame_colour"])
     if spec.parts:
         obj.Parts = [make_building(doc, p, detail) for p in spec.parts]
     _attach_view(obj, "building")
@@ -241,7 +246,8 @@ def _record(report, obj):
             continue
         if o.BuildStatus in ("built", "fallback"):
             e.volume_m3 = round(o.Shape.Volume / MM ** 3, 3)
-            e.height_m = round(o.Height.Value / MM, 3)
+            # the solid's real top: the ridge, a dome's crown or Box3, above ground
+            e.height_m = round(o.Shape.optimalBoundingBox().ZMax / MM, 3)
             if o.BuildStatus == "fallback":
                 e.status, e.reason = "fallback", o.BuildNote
         else:

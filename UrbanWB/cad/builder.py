@@ -36,7 +36,18 @@ def params_from_object(obj):
         "orientation": obj.RoofOrientation or None,
         "direction": obj.RoofDirection.Value if obj.HasRoofDirection else None,
         "height_given": obj.HeightGiven,
+        "pset": parameter_values(obj.ParameterTable, obj.ParameterSet, dict(obj.ParameterOverrides)),
     }
+
+
+def parameter_values(table="default", name="generic", overrides=None):
+    """The parameter set's values; a bad table or set is a build problem, not a crash."""
+    from ..core.params import ParameterError, load_table
+
+    try:
+        return load_table(table or "default").values(name or "generic", overrides)
+    except ParameterError as e:
+        return {"error": str(e)}
 
 
 def params_from_spec(spec, detail=1):
@@ -56,6 +67,7 @@ def params_from_spec(spec, detail=1):
         "detail": detail, "roof_shape": spec.roof_shape, "pitch": None,
         "orientation": spec.roof_orientation, "direction": spec.roof_direction,
         "height_given": "height" not in spec.defaulted,
+        "pset": parameter_values(spec.parameter_table, spec.parameter_set),
     }
 
 
@@ -82,8 +94,10 @@ def _roofed(p):
     from .roofs import fused_building
 
     shape = p["roof_shape"]
+    if "error" in p["pset"]:
+        raise ValueError(p["pset"]["error"])
     if shape == "flat":
-        return None, None
+        return _with_box3(p), None
     if p["ellipse"] and shape in ("dome", "cone", "onion"):
         return _round_roofed(p, shape)
     if shape in ("dome", "cone", "onion"):
@@ -99,8 +113,9 @@ def _roofed(p):
         return _general_roofed(p, shape, "footprint did not divide into pieces")
     heights = Heights(height=p["top"], min_height=p["base"], roof_height=p["roof_height"],
                       storeys=p["storeys"], storey_height=p["storey_height"])
-    plan = plan_roofs(analysis.pieces, heights, shape, analysis.frame_angle_deg, p["pitch"],
-                      p["orientation"], p["direction"], p["height_given"])
+    plan = plan_roofs(analysis.pieces, heights, shape, analysis.frame_angle_deg, _pitch(p, shape),
+                      p["orientation"], p["direction"], p["height_given"],
+                      hip_ratio=p["pset"]["hip_top_ratio"])
     if plan.eave <= p["base"]:
         return _general_roofed(p, shape, "no wall under the roof for the boxes")
     solid = fused_building(plan, analysis.frame_angle_deg)
@@ -109,6 +124,59 @@ def _roofed(p):
         return _general_roofed(p, shape, "fused roof is not one valid solid "
                                f"({'; '.join(problems) or 'several solids'})")
     return solid, None
+
+
+PITCHED_BY_SET = ("gabled", "hipped", "half-hipped")  # the set's gradient is for these
+
+
+def _pitch(p, shape):
+    """The Building's RoofPitch, else the parameter set's gradient for pitched roofs, else
+    None (the shape's own default: lean-to and pyramidal roofs differ)."""
+    if p["pitch"]:
+        return p["pitch"]
+    return p["pset"]["roof_pitch_deg"] if shape in PITCHED_BY_SET else None
+
+
+def _with_box3(p):
+    """Flat roof with the method's Box3 (an upper storey, e.g. a stair house) where the set
+    asks for one and the height was not given (a given height is the measured top)."""
+    ps = p["pset"]
+    if ps["box3_length_ratio"] <= 0 or p["height_given"] or p["ellipse"]:
+        return None
+    geom = shapely.from_wkt(p["footprint"])
+    if geom.geom_type != "Polygon":
+        return None
+    rect = _box3_rect(geom, ps)
+    if rect is None:
+        return None
+    solid = _block(p).fuse(prism(rect, p["top"], p["top"] + p["storey_height"])).removeSplitter()
+    return solid if len(solid.Solids) == 1 and not solid_problems(solid) else None
+
+
+def _box3_rect(poly, ps):
+    """Box3's footprint: a share of the footprint's oriented bounding box, placed along its
+    length; None where it would stand outside the footprint."""
+    import math
+
+    from shapely.geometry import Polygon
+
+    mrr = list(poly.minimum_rotated_rectangle.exterior.coords)[:4]
+    e0 = (mrr[1][0] - mrr[0][0], mrr[1][1] - mrr[0][1])
+    e1 = (mrr[3][0] - mrr[0][0], mrr[3][1] - mrr[0][1])
+    if math.hypot(*e0) < math.hypot(*e1):
+        e0, e1 = e1, e0
+    length, width = math.hypot(*e0), math.hypot(*e1)
+    u = (e0[0] / length, e0[1] / length)
+    v = (e1[0] / width, e1[1] / width)
+    lb, wb = ps["box3_length_ratio"] * length, ps["box3_width_ratio"] * width
+    c = min(max(ps["box3_position"] * length, lb / 2), length - lb / 2)
+    origin = mrr[0]  # both edges start at this corner
+    cx = origin[0] + u[0] * c + v[0] * width / 2
+    cy = origin[1] + u[1] * c + v[1] * width / 2
+    pts = [(cx + su * u[0] * lb / 2 + sv * v[0] * wb / 2, cy + su * u[1] * lb / 2 + sv * v[1] * wb / 2)
+           for su, sv in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+    rect = Polygon(pts)
+    return rect if poly.buffer(1e-6).contains(rect) else None
 
 
 def _general_roofed(p, shape, why=None):
@@ -121,8 +189,8 @@ def _general_roofed(p, shape, why=None):
     solids, notes = [], []
     try:
         for poly in getattr(geom, "geoms", [geom]):
-            ph = general_building(poly, shape, p["base"], p["top"], p["roof_height"], p["pitch"],
-                                  p["height_given"], p["direction"])
+            ph = general_building(poly, shape, p["base"], p["top"], p["roof_height"],
+                                  _pitch(p, shape), p["height_given"], p["direction"])
             solids.append(polyhedron_solid(ph))
             if ph.note:
                 notes.append(ph.note)

@@ -7,13 +7,14 @@ import Part
 from .solids import MM_PER_M
 
 
-def _wedge(shape, length, width, rise, high_side_max=True):
+def _wedge(shape, length, width, rise, high_side_max=True, hip_ratio=0.0):
     """A roof wedge on [0, length] x [0, width] (length along the ridge), rise high, in the
     wedge's own axes: x along the ridge, z across it, y up (as Part.makeWedge has them)."""
     if shape == "gabled":
         args = (0, 0, 0, width / 2, 0, length, rise, width, width / 2, length)
     elif shape == "hipped":
-        hip = min(width / 2, length / 2)
+        # the method's top-edge ratio sets the ridge; else hips at the side slope
+        hip = (1.0 - hip_ratio) * length / 2 if hip_ratio > 0 else min(width / 2, length / 2)
         args = (0, 0, 0, width / 2, hip, length, rise, width, width / 2, length - hip)
     elif shape == "pyramidal":
         args = (0, 0, 0, width / 2, length / 2, length, rise, width, width / 2, length / 2)
@@ -49,7 +50,7 @@ def piece_solids(piece, frame_angle_deg):
     rx0, ry0, rx1, ry1 = piece.roof
     length, width = (rx1 - rx0, ry1 - ry0) if piece.ridge_along_x else (ry1 - ry0, rx1 - rx0)
     high = piece.high_side_max if piece.ridge_along_x else not piece.high_side_max
-    roof = _wedge(piece.shape, length, width, piece.ridge - piece.eave, high)
+    roof = _wedge(piece.shape, length, width, piece.ridge - piece.eave, high, piece.hip_ratio)
     return body, _placed(roof, piece.roof, piece.ridge_along_x, piece.eave, frame_angle_deg)
 
 

@@ -59,7 +59,7 @@ def normalise_roof_shape(raw):
     return None, f"roof shape {text!r} is not known"
 
 
-def resolve(attrs, mapping, storey_height=None):
+def resolve(attrs, mapping, storey_height=None, default_storeys=None):
     """Resolve one feature's attributes through `mapping`; never raises on bad values."""
     warnings, defaulted = [], []
 
@@ -95,7 +95,7 @@ def resolve(attrs, mapping, storey_height=None):
         height = None
     if height is None:
         if levels is None:
-            levels = DEFAULTS["storeys"]
+            levels = default_storeys or DEFAULTS["storeys"]
             defaulted.append("levels")
         height = min_height + levels * sh + (roof_height or 0.0)
         defaulted.append("height")

@@ -28,6 +28,8 @@ class Mapping:
     fields: dict  # parameter -> tuple of source field names, first present wins
     codes: dict = field(default_factory=dict)  # parameter -> {source code: value}
     null_values: dict = field(default_factory=dict)  # parameter -> set of "no data" codes
+    parameter_table: str = "default"  # templates/params/<name>.json or a path
+    set_rules: tuple = ()  # ((conditions, set name), ...) tried before the table's own
 
     def lookup(self, attrs, parameter):
         """(source field, raw value) for the first mapped field present in attrs, else (None, None)."""
@@ -74,12 +76,30 @@ def _validate(data, where):
                 raise MappingError(f"{where}: {section}.{key} must be {kind}")
 
 
+def _parameter_sets(data, where):
+    from .params import ParameterError, parse_rules
+
+    raw = data.get("parameter_sets", {})
+    if not isinstance(raw, dict):
+        raise MappingError(f"{where}: 'parameter_sets' must be an object with 'table' and 'rules'")
+    table = raw.get("table", "default")
+    if not isinstance(table, str):
+        raise MappingError(f"{where}: parameter_sets.table must be a table name or path")
+    try:
+        rules = parse_rules(raw.get("rules", []), f"{where}: parameter_sets.rules")
+    except ParameterError as e:
+        raise MappingError(str(e)) from None
+    return table, rules
+
+
 def mapping_from_dict(data, where="mapping"):
     _validate(data, where)
+    table, rules = _parameter_sets(data, where)
     fields = {k: tuple([v] if isinstance(v, str) else v) for k, v in data["fields"].items()}
     codes = {k: {str(c): v for c, v in t.items()} for k, t in data.get("codes", {}).items()}
     nulls = {k: frozenset(str(v) for v in t) for k, t in data.get("null_values", {}).items()}
-    return Mapping(name=str(data.get("name", where)), fields=fields, codes=codes, null_values=nulls)
+    return Mapping(name=str(data.get("name", where)), fields=fields, codes=codes, null_values=nulls,
+                   parameter_table=table, set_rules=rules)
 
 
 def load_mapping(name_or_path):

@@ -87,3 +87,5 @@ class BuildingSpec:
     warnings: List[str] = field(default_factory=list)
     repairs: List[str] = field(default_factory=list)
     defaulted: List[str] = field(default_factory=list)
+    parameter_set: str = "generic"  # the method's parameter set (core/params.py)
+    parameter_table: str = "default"

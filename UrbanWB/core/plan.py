@@ -13,6 +13,7 @@ from shapely.strtree import STRtree
 from . import attributes
 from .crs import CRSError, Frame, looks_geographic
 from .mapping import load_mapping
+from .params import load_table
 from .model import ROLE_BUILDING, ROLE_PART, BuildingSpec, Georeference
 from .gis.summary import analyse_spec
 from .repair import MIN_AREA_M2, MIN_PART_AREA_M2, repair_footprint
@@ -68,13 +69,15 @@ def _project_polygons(frame, polygons):
 
 
 def plan_city(read_result, source_name="", target_crs=None, mapping=None, storey_height=None,
-              gis_options=None):
+              gis_options=None, params=None):
     """Plan every feature of a ReadResult. Per-feature problems go to the report.
-    `gis_options` (a GisOptions) tunes the GIS module's tolerances."""
+    `gis_options` (a GisOptions) tunes the GIS module's tolerances; `params` names the
+    parameter table (else the mapping's, else templates/params/default.json)."""
     frame = make_frame(read_result, target_crs)
     mp = mapping if mapping is not None else load_mapping(read_result.mapping)
     if isinstance(mp, str):
         mp = load_mapping(mp)
+    table = load_table(params or mp.parameter_table)
     report = Report(source=source_name, format=read_result.format,
                     notes=list(read_result.notes), ignored=dict(read_result.ignored))
     geo = frame.georeference()
@@ -101,6 +104,13 @@ def plan_city(read_result, source_name="", target_crs=None, mapping=None, storey
             entry.status, entry.reason = "failed", f.fail_reason
             continue
         resolved = attributes.resolve(f.attrs, mp, storey_height)
+        set_name = table.select(resolved.building_type, resolved.roof_shape, mp.set_rules)
+        if storey_height is None:  # the set's storey height and box height stand in
+            pset = table.values(set_name)
+            sh = pset["storey_height_m"]
+            resolved = attributes.resolve(f.attrs, mp, sh,
+                                          max(1, round(pset["box_height_m"] / sh)))
+        entry.parameter_set = set_name
         entry.warnings += resolved.warnings
         entry.defaulted = resolved.defaulted
         geom = None
@@ -122,7 +132,8 @@ def plan_city(read_result, source_name="", target_crs=None, mapping=None, storey
             building_colour=resolved.building_colour, roof_colour=resolved.roof_colour,
             attrs={k: str(v) for k, v in f.attrs.items() if not k.startswith("_")},
             parent_id=f.parent_id, ground_z=f.ground_z, warnings=entry.warnings,
-            repairs=entry.repairs, defaulted=entry.defaulted)
+            repairs=entry.repairs, defaulted=entry.defaulted, parameter_set=set_name,
+            parameter_table=params or mp.parameter_table)
         if resolved.name:
             specs[fid].attrs.setdefault("name", resolved.name)
 

@@ -26,6 +26,7 @@ class ReportEntry:
     removed_vertices: Optional[int] = None
     max_snap_m: Optional[float] = None
     storeys: Optional[int] = None
+    parameter_set: Optional[str] = None
     warnings: List[str] = field(default_factory=list)
     repairs: List[str] = field(default_factory=list)
     defaulted: List[str] = field(default_factory=list)

@@ -63,10 +63,25 @@ class Building(Proxy):
                "Height is the given ridge height (else the roof sits on the storeys)", True)
         ensure(obj, "App::PropertyString", "BuildingType", g, "Building type (OSM building=*)", "yes")
         ensure(obj, "App::PropertyInteger", "Detail", g,
-               "Level of detail (1: extruded block, 2: body and roof fused)", 1)
+               "Level of detail (1: extruded block, 2: body and roof fused, 3: walls, glass, "
+               "windows, slabs and roof as named parts)", 1)
+        g = "Parameters"
+        ensure(obj, "App::PropertyString", "ParameterSet", g,
+               "The method's parameter set (windows, gradient, Box3, walls, colours)", "generic")
+        ensure(obj, "App::PropertyString", "ParameterTable", g,
+               "Parameter table: a name in templates/params/ or a JSON file path", "default")
+        ensure(obj, "App::PropertyMap", "ParameterOverrides", g,
+               "Values that override the set for this building, e.g. window_interval_long_m: 4")
         ensure(obj, "App::PropertyColor", "BuildingColour", "Appearance", "Wall colour",
                (0.85, 0.82, 0.76))
         ensure(obj, "App::PropertyColor", "RoofColour", "Appearance", "Roof colour", (0.6, 0.3, 0.25))
+        ensure(obj, "App::PropertyColor", "WindowColour", "Appearance", "Glass colour",
+               (0.56, 0.70, 0.79))
+        ensure(obj, "App::PropertyColor", "FrameColour", "Appearance", "Window frame colour",
+               (0.95, 0.95, 0.95))
+        ensure(obj, "App::PropertyStringList", "PartNames", "Result", "Names of the solids of "
+               "the shape in order (level 3: Walls, Glass, WindowFrames, Roof, Slabs)",
+               mode=READ_ONLY)
         ensure(obj, "App::PropertyLinkList", "Parts", "Structure", "Building parts of this building")
         g = "Result"
         ensure(obj, "App::PropertyString", "BuildStatus", g, "built, fallback or failed", "",

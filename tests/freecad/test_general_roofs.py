@@ -11,7 +11,7 @@ FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
 from shapely.geometry import Polygon  # noqa: E402
 
 from UrbanWB import api  # noqa: E402
-from UrbanWB.cad.builder import build_shape  # noqa: E402
+from UrbanWB.cad.builder import build_shape, parameter_values  # noqa: E402
 from UrbanWB.cad.solids import solid_problems  # noqa: E402
 from UrbanWB.core.roofs.polyhedra import HALF_HIP, general_building  # noqa: E402
 
@@ -20,7 +20,7 @@ def _params(poly, shape, top=6.0, roof_height=3.0, base=0.0, given=True):
     return {"footprint": poly.wkt, "footprint_class": "general", "base": base, "top": top,
             "roof_height": roof_height, "storeys": 1, "storey_height": 3.0, "ellipse": None,
             "arcs": None, "detail": 2, "roof_shape": shape, "pitch": None, "orientation": None,
-            "direction": None, "height_given": given}
+            "direction": None, "height_given": given, "pset": parameter_values()}
 
 
 def _rect(L, W, deg, dx=0.0):

@@ -157,10 +157,21 @@ def test_roof_pitch_without_a_roof_height(tmp_path, doc):
         ("p", _rotated_rect(L, W, 0), {"building": "house", "building:levels": "2",
                                       "roof:shape": "gabled"})]), doc, lod=2)
     (b,) = city.Group
-    # No height given: the roof sits on the storeys' eave at the default 30 degrees.
+    # No height given: the roof sits on the storeys' eave at the house set's gradient, and
+    # the storeys have the house set's height.
+    from UrbanWB.core.params import load_table
+
+    house = load_table().values("house")
+    assert b.ParameterSet == "house"
+    eave = 2 * house["storey_height_m"]
+    rise = W / 2 * math.tan(math.radians(house["roof_pitch_deg"]))
+    assert b.Shape.BoundBox.ZMax / 1000 == pytest.approx(eave + rise)
+    assert b.Shape.Volume / 1e9 == pytest.approx(L * W * (eave + rise / 2), rel=1e-9)
+    # An explicit RoofPitch on the building wins over the set.
+    b.RoofPitch = 30
+    doc.recompute()
     rise = W / 2 * math.tan(math.radians(30))
-    assert b.Shape.BoundBox.ZMax / 1000 == pytest.approx(6 + rise)
-    assert b.Shape.Volume / 1e9 == pytest.approx(L * W * (6 + rise / 2), rel=1e-9)
+    assert b.Shape.Volume / 1e9 == pytest.approx(L * W * (eave + rise / 2), rel=1e-9)
 
 
 def _ellipse_ring(a, b, n=72):
@@ -186,3 +197,32 @@ def test_round_buildings_get_domes_and_cones(tmp_path, doc, a, b):
         # integrates its volume only to about 1 %.
         assert o.Shape.Volume / 1e9 == pytest.approx(expected, rel=1e-6 if a == b else 2e-2), fid
         assert o.Shape.BoundBox.ZMax / 1000 == pytest.approx(12, abs=1e-6)
+
+
+def test_parameter_set_hip_ratio_and_box3(tmp_path, doc):
+    from UrbanWB.core.params import load_table
+
+    city, report = api.import_footprints(_city(tmp_path, [
+        ("hip", _rotated_rect(L, W, 20), {"building": "yes", "height": str(H),
+                                         "roof:height": str(RH), "roof:shape": "hipped"}),
+        ("flats", [(x + 40, y) for x, y in _rotated_rect(L, W, 20)],
+         {"building": "apartments", "building:levels": "4"}),
+    ]), doc, lod=2)
+    by = {o.SourceId: o for o in city.Group}
+    hip = by["hip"]
+    hip.ParameterOverrides = {"hip_top_ratio": "0.5"}  # the method's top-edge ratio
+    doc.recompute()
+    assert hip.BuildStatus == "built"
+    assert hip.Shape.Volume / 1e9 == pytest.approx(L * W * (H - RH) + RH * W * (2 * L + L / 2) / 6,
+                                                   rel=1e-9)
+    flats = by["flats"]
+    ps = load_table().values("apartments")
+    assert flats.ParameterSet == "apartments" and flats.BuildStatus == "built"
+    sh = ps["storey_height_m"]
+    box3 = ps["box3_length_ratio"] * L * ps["box3_width_ratio"] * W * sh
+    assert flats.Shape.Volume / 1e9 == pytest.approx(L * W * 4 * sh + box3, rel=1e-9)
+    assert report.entry("flats").height_m == pytest.approx(5 * sh)
+    # a bad override is a reported build problem, not a crash
+    flats.ParameterOverrides = {"box3_position": "2"}
+    doc.recompute()
+    assert flats.BuildStatus == "failed" and "box3_position" in flats.BuildProblems[0]

@@ -25,6 +25,7 @@ class PieceRoof:
     ridge: float
     shape: str
     high_side_max: bool = True  # skillion: the high edge at the rect's max side
+    hip_ratio: float = 0.0  # hipped: ridge length / piece length (0: hips at the roof pitch)
 
 
 @dataclass(frozen=True)
@@ -48,7 +49,7 @@ def _compass_to_frame(direction_deg, frame_angle_deg):
 
 
 def plan_roofs(pieces, heights, shape, frame_angle_deg=0.0, pitch_deg=None, orientation=None,
-               direction=None, given_height=True):
+               direction=None, given_height=True, hip_ratio=0.0):
     """RoofPlan for pieces with .name, .frame_rect and .roof_frame_rect.
 
     Heights: with a roof height (given or from roof:levels) the eave is height - roof height;
@@ -104,5 +105,5 @@ def plan_roofs(pieces, heights, shape, frame_angle_deg=0.0, pitch_deg=None, orie
         ridge = eave + rise(shape, sp, pitch)
         out.append(PieceRoof(name=p.name, body=tuple(p.frame_rect), roof=tuple(rect),
                              ridge_along_x=ax, base=base, eave=eave, ridge=ridge, shape=shape,
-                             high_side_max=high_max))
+                             high_side_max=high_max, hip_ratio=hip_ratio))
     return RoofPlan(pieces=out, eave=eave, pitch_deg=pitch)
