@@ -11,6 +11,7 @@ import time
 
 import FreeCAD
 
+from .core.detail import part_names
 from .core.model import ROLE_PART
 from .core.plan import PlanError, plan_city
 from .readers import read_features
@@ -162,8 +163,8 @@ def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=
     With jobs > 1 the solids are made in that many worker processes. With pieces=True a
     "Pieces" group shows how each right-angled footprint divides (see make_pieces).
     """
-    if lod not in (1, 2):
-        raise UrbanError(f"level of detail {lod} is not available yet (1 or 2)")
+    if lod not in (1, 2, 3):
+        raise UrbanError(f"level of detail must be 1, 2 or 3, not {lod}")
     t0 = time.perf_counter()
     plan = plan_file(path, crs, target_crs, mapping, layer, storey_height, gis_options)
     t1 = time.perf_counter()
@@ -232,6 +233,7 @@ def _set_shape(obj, brep, problems, note):
         shape = Part.Shape()
         shape.importBrepFromString(brep)
         obj.Shape = shape
+        obj.PartNames = part_names(obj.Detail, shape)
     obj.BuildProblems = problems
     obj.BuildNote = note or ""
     obj.BuildStatus = "failed" if problems or brep is None else ("fallback" if note else "built")
@@ -247,7 +249,9 @@ def _record(report, obj):
         if o.BuildStatus in ("built", "fallback"):
             e.volume_m3 = round(o.Shape.Volume / MM ** 3, 3)
             # the solid's real top: the ridge, a dome's crown or Box3, above ground
-            e.height_m = round(o.Shape.optimalBoundingBox().ZMax / MM, 3)
+            e.height_m = round(o.Shape.optimalBoundingBox(False).ZMax / MM, 3)
+            if o.PartNames:
+                e.windows = len(o.Shape.SubShapes[o.PartNames.index("Glass")].Solids)
             if o.BuildStatus == "fallback":
                 e.status, e.reason = "fallback", o.BuildNote
         else:

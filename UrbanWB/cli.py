@@ -16,8 +16,9 @@ def _parser():
     g.add_argument("--crs", help="CRS of the input, overriding the file's (EPSG:N)")
     g.add_argument("--target-crs", help="metric CRS to build in (default: the file's own if "
                                         "projected, else the UTM zone of the data)")
-    g.add_argument("--lod", type=int, default=1, choices=(1, 2),
-                   help="level of detail: 1 extruded blocks, 2 bodies with roofs")
+    g.add_argument("--lod", type=int, default=1, choices=(1, 2, 3),
+                   help="level of detail: 1 extruded blocks, 2 bodies with roofs, 3 walls, "
+                        "glass, windows, slabs and roof as named parts")
     g.add_argument("--format", default="fcstd,step,png",
                    help="comma list of outputs (fcstd, step, png)")
     g.add_argument("--jobs", type=int, default=1, help="worker processes")

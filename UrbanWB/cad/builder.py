@@ -86,8 +86,11 @@ def _block(p):
     return shape
 
 
-def _roofed(p):
-    """(level-2 solid, None) or (None, reason for a flat roof)."""
+def _roofed(p, info=None):
+    """(level-2 solid, None) or (None, reason for a flat roof). `info`, a dict, receives the
+    wall top ("eave") and the roof slope in degrees ("pitch", None for domes) that were used,
+    which level 3 needs."""
+    info = {} if info is None else info
     from ..core.gis.classify import analyse
     from ..core.model import Heights
     from ..core.roofs.plan import WEDGE_SHAPES, plan_roofs
@@ -96,33 +99,35 @@ def _roofed(p):
     shape = p["roof_shape"]
     if "error" in p["pset"]:
         raise ValueError(p["pset"]["error"])
+    info.update(eave=p["top"], pitch=None)
     if shape == "flat":
         return _with_box3(p), None
     if p["ellipse"] and shape in ("dome", "cone", "onion"):
-        return _round_roofed(p, shape)
+        return _round_roofed(p, shape, info)
     if shape in ("dome", "cone", "onion"):
-        return _drum_roofed(p, shape)
+        return _drum_roofed(p, shape, info)
     if shape == "half-hipped":  # from the skeleton on every footprint, rectangles too
-        return _general_roofed(p, shape)
+        return _general_roofed(p, shape, info)
     if shape not in WEDGE_SHAPES:
         return None, f"{shape} roofs are not built yet; flat roof"
     if p["footprint_class"] not in ("rectangle", "orthogonal"):
-        return _general_roofed(p, shape)
+        return _general_roofed(p, shape, info)
     analysis = analyse(shapely.from_wkt(p["footprint"]))
     if not analysis.pieces:
-        return _general_roofed(p, shape, "footprint did not divide into pieces")
+        return _general_roofed(p, shape, info, "footprint did not divide into pieces")
     heights = Heights(height=p["top"], min_height=p["base"], roof_height=p["roof_height"],
                       storeys=p["storeys"], storey_height=p["storey_height"])
     plan = plan_roofs(analysis.pieces, heights, shape, analysis.frame_angle_deg, _pitch(p, shape),
                       p["orientation"], p["direction"], p["height_given"],
                       hip_ratio=p["pset"]["hip_top_ratio"])
     if plan.eave <= p["base"]:
-        return _general_roofed(p, shape, "no wall under the roof for the boxes")
+        return _general_roofed(p, shape, info, "no wall under the roof for the boxes")
     solid = fused_building(plan, analysis.frame_angle_deg)
     problems = solid_problems(solid)
     if problems or len(solid.Solids) != 1:
-        return _general_roofed(p, shape, "fused roof is not one valid solid "
+        return _general_roofed(p, shape, info, "fused roof is not one valid solid "
                                f"({'; '.join(problems) or 'several solids'})")
+    info.update(eave=plan.eave, pitch=plan.pitch_deg)
     return solid, None
 
 
@@ -179,7 +184,7 @@ def _box3_rect(poly, ps):
     return rect if poly.buffer(1e-6).contains(rect) else None
 
 
-def _general_roofed(p, shape, why=None):
+def _general_roofed(p, shape, info, why=None):
     """The roof from the straight skeleton (or one plane, or an apex): every footprint,
     not only right-angled ones. `why` says why the method's boxes were not used."""
     from ..core.roofs.polyhedra import RoofError, general_building
@@ -194,6 +199,7 @@ def _general_roofed(p, shape, why=None):
             solids.append(polyhedron_solid(ph))
             if ph.note:
                 notes.append(ph.note)
+            info.update(eave=ph.eave, pitch=ph.pitch_deg)
     except (RoofError, ValueError, Part.OCCError) as e:
         reason = f"{why}; " if why else ""
         return None, f"{reason}{shape} roof not built: {e}; flat roof"
@@ -210,7 +216,7 @@ def _roof_split(p, natural):
     return roof_split(p["top"], p["base"], p["roof_height"], natural, p["height_given"])
 
 
-def _drum_roofed(p, shape):
+def _drum_roofed(p, shape, info):
     """A dome, onion or cone on each polygon of a footprint, fused with its drum."""
     from .domes import drum_radius, drum_roof, natural_rise
 
@@ -223,6 +229,7 @@ def _drum_roofed(p, shape):
         if eave < p["base"] - 1e-9 or rise <= 0:
             return None, f"{shape} roof taller than the building; flat roof"
         roof = drum_roof(shape, poly, eave, rise)
+        info["eave"] = eave
         if eave > p["base"] + 1e-6:
             roof = prism(poly, p["base"], eave).fuse(roof).removeSplitter()
         solids.extend(roof.Solids)
@@ -236,7 +243,7 @@ def _drum_roofed(p, shape):
 ROUND_ROOF_RISE = {"dome": 1.0, "cone": 1.0, "onion": 1.5}  # share of the minor semi-axis
 
 
-def _round_roofed(p, shape):
+def _round_roofed(p, shape, info):
     """Elliptic cylinder with a dome, onion or cone on top, fused."""
     from .roofs import round_roof
 
@@ -245,6 +252,7 @@ def _round_roofed(p, shape):
     if eave < p["base"] - 1e-9 or rise <= 0:
         return None, f"{shape} roof taller than the building; flat roof"
     solid = round_roof(shape, cx, cy, a, b, angle, eave, rise)
+    info["eave"] = eave
     if eave > p["base"] + 1e-6:
         body = elliptic_prism(cx, cy, a, b, angle, p["base"], eave)
         solid = body.fuse(solid).removeSplitter()
@@ -258,6 +266,11 @@ def build_shape(p):
     """(shape or None, problems, note). note says why the roof is not the one asked for."""
     try:
         note = None
+        if p["detail"] >= 3:
+            from .detail import level3_shape
+
+            shape, problems, note, _ = level3_shape(p)
+            return shape, problems, note
         if p["detail"] >= 2:
             solid, note = _roofed(p)
             if solid is not None:  # note: a roof built, but not the one asked for
@@ -277,5 +290,7 @@ def build_building_shape(obj):
             return None, ["no part has a solid"], None
         shape = Part.makeCompound(solids)
         notes = sorted({p.BuildNote for p in parts if p.BuildNote})
-        return shape, solid_problems(shape), "; ".join(notes) or None
+        # each part checked its own solids when it was built; a failed part is reported
+        problems = [f"part {p.SourceId} failed" for p in parts if p.BuildStatus == "failed"]
+        return shape, problems, "; ".join(notes) or None
     return build_shape(params_from_object(obj))

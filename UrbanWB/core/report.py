@@ -27,6 +27,7 @@ class ReportEntry:
     max_snap_m: Optional[float] = None
     storeys: Optional[int] = None
     parameter_set: Optional[str] = None
+    windows: Optional[int] = None  # level 3: openings with glass
     warnings: List[str] = field(default_factory=list)
     repairs: List[str] = field(default_factory=list)
     defaulted: List[str] = field(default_factory=list)

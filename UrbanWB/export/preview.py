@@ -8,34 +8,48 @@ import math
 
 import numpy as np
 
+from ..objects.colours import part_colours
+
 LIGHT = np.array([0.4, -0.5, 0.77])
 WALL = (0.85, 0.82, 0.76)
 ROOF = (0.62, 0.32, 0.27)
 
 
+HIDDEN_PARTS = ("Slabs", "WindowFrames")  # inside the walls, or too small to see here
+
+
 def _faces(objects, tolerance_mm):
-    polys, shades = [], []
+    """(triangles (n, 3, 3) in metres, colours (n, 3)) of the objects' visible parts."""
+    tris_all, cols_all = [], []
+    light = LIGHT / np.linalg.norm(LIGHT)
     for obj in objects:
         props = obj.PropertiesList
         wall = np.array(tuple(obj.BuildingColour)[:3] if "BuildingColour" in props else WALL)
         roof = np.array(tuple(obj.RoofColour)[:3] if "RoofColour" in props else ROOF)
-        for face in obj.Shape.Faces:
-            verts, tris = face.tessellate(tolerance_mm)
+        parts = part_colours(obj) if "PartNames" in props else None
+        if parts:  # level 3: each part in its colour
+            pieces = [(sub, np.array(rgb)) for name, rgb, sub in parts if name not in HIDDEN_PARTS]
+        else:
+            pieces = [(obj.Shape, None)]
+        for shape, colour in pieces:  # one tessellation per shape: the loop stays in C++
+            verts, tris = shape.tessellate(tolerance_mm)
             if not tris:
                 continue
-            v = np.array([(p.x, p.y, p.z) for p in verts]) / 1000.0
-            for a, b, c in tris:
-                tri = v[[a, b, c]]
-                n = np.cross(tri[1] - tri[0], tri[2] - tri[0])
-                norm = np.linalg.norm(n)
-                if norm == 0:
-                    continue
-                n /= norm
-                base = roof if n[2] > 0.3 else wall  # upward faces are roof
-                shade = 0.45 + 0.55 * max(0.0, float(np.dot(n, LIGHT / np.linalg.norm(LIGHT))))
-                polys.append(tri)
-                shades.append(np.clip(base * shade, 0, 1))
-    return polys, shades
+            tri = np.array([(p.x, p.y, p.z) for p in verts])[np.array(tris)] / 1000.0
+            n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+            norm = np.linalg.norm(n, axis=1)
+            keep = norm > 0
+            tri, n = tri[keep], n[keep] / norm[keep, None]
+            if colour is None:  # upward faces are roof
+                base = np.where(n[:, 2:3] > 0.3, roof, wall)
+            else:
+                base = np.broadcast_to(colour, n.shape)
+            shade = 0.45 + 0.55 * np.clip(n @ light, 0.0, None)
+            tris_all.append(tri)
+            cols_all.append(np.clip(base * shade[:, None], 0, 1))
+    if not tris_all:
+        return [], []
+    return np.concatenate(tris_all), np.concatenate(cols_all)
 
 
 def render_preview(objects, path, title="", azimuth=-60.0, elevation=35.0, size_px=1600):
@@ -50,7 +64,7 @@ def render_preview(objects, path, title="", azimuth=-60.0, elevation=35.0, size_
     fig = plt.figure(figsize=(size_px / 200, size_px / 200), dpi=200)
     ax = fig.add_axes([0, 0, 1, 0.95])
     ax.set_axis_off()
-    if polys:
+    if len(polys):
         az, el = math.radians(azimuth), math.radians(elevation)
         # View direction and an orthographic projection onto the screen plane.
         right = np.array([math.cos(az), math.sin(az), 0.0])

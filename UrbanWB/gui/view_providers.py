@@ -50,24 +50,17 @@ class ViewProviderCity(_ViewProvider):
 
 
 def apply_colours(obj):
-    """Walls in the building colour, upward faces in the roof colour."""
+    """Colours per face by the rule of objects/colours.py."""
     vobj = getattr(obj, "ViewObject", None)
     if vobj is None or obj.Shape.isNull():
         return
-    wall = tuple(obj.BuildingColour)[:3]
-    roof = tuple(obj.RoofColour)[:3]
-    colours = []
-    for face in obj.Shape.Faces:
-        try:
-            n = face.normalAt(*face.Surface.parameter(face.CenterOfMass))
-            up = n.z > 0.3
-        except Exception:
-            up = False
-        colours.append(roof + (0.0,) if up else wall + (0.0,))
+    from ..objects.colours import face_colours
+
+    colours = [rgb + (0.0,) for rgb in face_colours(obj)]
     try:
         vobj.DiffuseColor = colours
     except Exception:
-        vobj.ShapeColor = wall
+        vobj.ShapeColor = tuple(obj.BuildingColour)[:3]
 
 
 def attach(obj, kind):

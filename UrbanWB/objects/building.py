@@ -7,6 +7,7 @@ stores nothing else. A building with parts is the compound of its parts' solids.
 import FreeCAD
 
 from ..core.attributes import ROOF_SHAPES
+from ..core.detail import part_names
 from .properties import READ_ONLY, Proxy, ensure
 
 SCHEMA_VERSION = 1
@@ -110,5 +111,6 @@ class Building(Proxy):
         obj.BuildStatus = "failed" if problems else ("fallback" if note else "built")
         if shape is not None:
             obj.Shape = shape
+        obj.PartNames = part_names(obj.Detail if not obj.Parts else 0, shape)
         if problems:
             FreeCAD.Console.PrintWarning(f"UrbanWB: {obj.SourceId}: {'; '.join(problems)}\n")

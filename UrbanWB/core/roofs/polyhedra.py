@@ -35,6 +35,7 @@ class Polyhedron:
     note: Optional[str] = None  # e.g. which gables were not defined
     roof_faces: int = 0
     gables: List[int] = field(default_factory=list)
+    pitch_deg: Optional[float] = None  # slope of the roof planes (None: an apex, not one slope)
 
     def volume(self):
         """Divergence theorem over the faces (the bottom contributes z = base x area)."""
@@ -111,7 +112,8 @@ def skeleton_building(poly, shape, base, eave, rise=None, pitch_deg=None):
     roof = [pts for key, pts in faces.items() if key[0] not in gables]
     ridge = max(p[2] for pts in roof for p in pts)
     return Polyhedron(bottom=orient(poly, 1.0), base=base, faces=walls + roof, eave=eave,
-                      ridge=ridge, note=note, roof_faces=len(roof), gables=sorted(gables))
+                      ridge=ridge, note=note, roof_faces=len(roof), gables=sorted(gables),
+                      pitch_deg=math.degrees(math.atan(k)))
 
 
 def _key(p, nd=9):
@@ -229,7 +231,7 @@ def skillion_building(poly, base, eave, rise=None, pitch_deg=None, downhill=None
         raise RoofError("skillion roof over a courtyard is not built yet")
     roof = [[(x, y, z((x, y))) for x, y in rings[0]]]
     return Polyhedron(bottom=orient(poly, 1.0), base=base, faces=walls + roof, eave=eave,
-                      ridge=eave + rise, roof_faces=1)
+                      ridge=eave + rise, roof_faces=1, pitch_deg=math.degrees(math.atan2(rise, span)))
 
 
 def pyramid_building(poly, base, eave, rise=None, pitch_deg=None):

@@ -56,9 +56,42 @@ class SkeletonRoof:
         return Polygon(rings[0]) if len(rings) == 1 else MultiPolygon([Polygon(r) for r in rings])
 
     def face_rings_3d(self, slope=1.0, z0=0.0):
-        """(eid, [(x, y, z), ...]) per face ring, counter-clockwise seen from above."""
-        return [(eid, [(x, y, z0 + slope * max(0.0, self.edges[eid].height((x, y)))) for x, y in ring])
-                for eid, rings in sorted(self.faces.items()) for ring in rings]
+        """(eid, [(x, y, z), ...]) per face ring, counter-clockwise seen from above. Points
+        shared by several faces are first moved (by float noise) onto the exact meeting of
+        their planes, so that every face computes the same height there."""
+        fixed = self._on_planes()
+        out = []
+        for eid, rings in sorted(self.faces.items()):
+            e = self.edges[eid]
+            for ring in rings:
+                pts = [fixed.get(p, p) for p in ring]
+                out.append((eid, [(x, y, z0 + slope * max(0.0, e.height((x, y)))) for x, y in pts]))
+        return out
+
+    def _on_planes(self):
+        """{point: corrected point} for the points shared by two or more faces."""
+        import numpy as np
+
+        owners = {}
+        for eid, rings in self.faces.items():
+            for ring in rings:
+                for p in ring:
+                    owners.setdefault(p, set()).add(eid)
+        corners = {e.a for e in self.edges} | {e.b for e in self.edges}
+        fixed = {}
+        for p, eids in owners.items():
+            if len(eids) < 2 or p in corners:
+                continue
+            es = [self.edges[i] for i in sorted(eids)]
+            # h_first(q) = h_other(q) for every other plane: (n0 - ni).q = c0 - ci
+            a = np.array([[es[0].n[0] - e.n[0], es[0].n[1] - e.n[1]] for e in es[1:]])
+            b = np.array([es[0].c - e.c for e in es[1:]])
+            q0 = np.array(p)
+            # the smallest move from p that satisfies the constraints (least squares)
+            delta, *_ = np.linalg.lstsq(a, b - a @ q0, rcond=None)
+            if float(np.hypot(*delta)) < 1e-4:  # float noise only, never a real move
+                fixed[p] = (float(q0[0] + delta[0]), float(q0[1] + delta[1]))
+        return fixed
 
 
 def _make_edge(a, b):

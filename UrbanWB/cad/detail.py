@@ -1,0 +1,193 @@
+"""Level 3: the level-2 building taken apart into the method's layers, as named solids kept
+side by side in one compound: Walls (outside contour to footprint, with window openings),
+Glass (panes between footprint and inside contour), WindowFrames, Roof (the level-2 roof,
+carried out over the walls and the overhang at the same slope) and Slabs (one per storey).
+The plan is pure geometry (core/detail/facade.py); this module only makes the solids."""
+
+import math
+
+import FreeCAD
+import Part
+import shapely
+
+from ..core.detail import PART_NAMES
+from ..core.detail.facade import plan_facade
+from .solids import MM_PER_M, extrusion_problems, prism, solid_problems
+
+
+def _facade_box(w, s0, s1, z0, z1, out0, out1):
+    """Box over the facade rectangle [s0, s1] x [z0, z1] of window w's edge, from out0 to
+    out1 metres along the outward normal (negative: into the building)."""
+    pts = []
+    for s, o in ((s0, out0), (s1, out0), (s1, out1), (s0, out1)):
+        pts.append(FreeCAD.Vector((w.a[0] + w.d[0] * s + w.n[0] * o) * MM_PER_M,
+                                  (w.a[1] + w.d[1] * s + w.n[1] * o) * MM_PER_M, z0 * MM_PER_M))
+    face = Part.Face(Part.makePolygon(pts + [pts[0]]))
+    solid = face.extrude(FreeCAD.Vector(0, 0, (z1 - z0) * MM_PER_M))
+    if solid.Volume < 0:
+        solid.reverse()
+    return solid
+
+
+def _above(solid, z_m):
+    """The part of `solid` above height z (a half-space as a box around it)."""
+    bb = solid.BoundBox
+    box = Part.makeBox(bb.XLength + 2000, bb.YLength + 2000, max(bb.ZMax - z_m * MM_PER_M, 0) + 1000,
+                       FreeCAD.Vector(bb.XMin - 1000, bb.YMin - 1000, z_m * MM_PER_M))
+    return solid.common(box)
+
+
+def _overhanging_roof(p, info, footprint, reach):
+    """The level-2 roof rebuilt over the footprint grown by `reach` (walls + overhang), its
+    planes carried down at the same slope: the ridge stays, the eave drops."""
+    from .builder import _roofed
+
+    k = math.tan(math.radians(info["pitch"]))
+    eave = info["eave"] - k * reach
+    grown = footprint.buffer(reach, join_style="mitre", mitre_limit=4.0)
+    q = dict(p, footprint=grown.wkt, base=eave - 1.0, top=eave, roof_height=0.0,
+             pitch=info["pitch"], height_given=False, ellipse=None, arcs=None, detail=2)
+    solid, _ = _roofed(q, {})
+    if solid is None or solid_problems(solid):
+        return None, eave
+    return _above(solid, eave), eave
+
+
+def _facade_point(a, d, n, s, z, o=0.0):
+    return FreeCAD.Vector((a[0] + d[0] * s + n[0] * o) * MM_PER_M,
+                          (a[1] + d[1] * s + n[1] * o) * MM_PER_M, z * MM_PER_M)
+
+
+def _rect_wire(a, d, n, s0, s1, z0, z1, o=0.0):
+    pts = [_facade_point(a, d, n, s, z, o) for s, z in ((s0, z0), (s1, z0), (s1, z1), (s0, z1))]
+    return Part.makePolygon(pts + [pts[0]])
+
+
+def _pierced(a, d, n, s0, s1, z0, z1, holes, depth, problems=None):
+    """A facade rectangle with rectangular holes, extruded `depth` metres outwards: a wall
+    slab with its window openings, or a window frame, made without a boolean. Its checks
+    (extrusion_problems) go to `problems` when given."""
+    wires = [_rect_wire(a, d, n, s0, s1, z0, z1)]
+    wires += [_rect_wire(a, d, n, h0, h1, v0, v1) for h0, h1, v0, v1 in holes]
+    face = Part.makeFace(wires, "Part::FaceMakerBullseye")
+    solid = face.extrude(FreeCAD.Vector(n[0] * depth * MM_PER_M, n[1] * depth * MM_PER_M, 0))
+    if solid.Volume < 0:
+        solid.reverse()
+    if problems is not None:
+        problems += extrusion_problems(face, solid)
+    return solid
+
+
+def _walls(plan, base, top):
+    """(solids, problems): the wall slabs (pierced by their windows) and the corner joints
+    between them, each checked as the extrusion of its face."""
+    from shapely.geometry import Polygon
+
+    from .solids import polygon_face
+
+    if not plan.pieces:  # no mitred joints here: the ring, with one multi-tool cut
+        ring = prism(plan.walls, base, top)
+        if plan.windows:
+            t = plan.wall_thickness
+            ring = ring.cut(Part.makeCompound(
+                [_facade_box(w, w.s0, w.s1, w.z0, w.z1, -0.001, t + 0.05) for w in plan.windows]))
+        return ring.Solids, [f"Walls: {m}" for m in solid_problems(ring)]
+    by_edge = {}
+    for w in plan.windows:
+        by_edge.setdefault(w.a, []).append((w.s0, w.s1, w.z0, w.z1))
+    solids, problems = [], []
+    for piece in plan.pieces:
+        solids.append(_pierced(piece.a, piece.d, piece.n, piece.s_lo, piece.s_hi, base, top,
+                               by_edge.get(piece.a, []), plan.wall_thickness, problems))
+        for corner in piece.corners:
+            face = polygon_face(Polygon(corner), base)
+            solid = face.extrude(FreeCAD.Vector(0, 0, (top - base) * MM_PER_M))
+            problems += extrusion_problems(face, solid)
+            solids.append(solid)
+    return solids, sorted(set(f"Walls: {m}" for m in problems))
+
+
+def _window_prototypes(width, height, ps, glass_t, wall_t):
+    """(pane, frame or None) of one window size at the origin: x along the facade, y into
+    the building, z up. Every window of that size is a placed instance of these, so they are
+    made and checked once (the instances share their geometry, as IFC mapped items do)."""
+    mm = MM_PER_M
+    pane = Part.makeBox(width * mm, glass_t * mm, height * mm)
+    fw, depth = ps["frame_width_m"], min(0.1, wall_t)
+    frame = None
+    if fw > 0 and width > 2 * fw and height > 2 * fw:
+        def rect(x0, x1, z0, z1):
+            pts = [FreeCAD.Vector(x * mm, 0, z * mm) for x, z in ((x0, z0), (x1, z0), (x1, z1), (x0, z1))]
+            return Part.makePolygon(pts + [pts[0]])
+        face = Part.makeFace([rect(0, width, 0, height), rect(fw, width - fw, fw, height - fw)],
+                             "Part::FaceMakerBullseye")
+        frame = face.extrude(FreeCAD.Vector(0, -depth * mm, 0))
+    return pane, frame
+
+
+def _windows(plan, ps):
+    """(glass panes, frames, problems): panes fill the glass layer behind each opening,
+    frames line it on the outside; instances of one checked prototype per window size."""
+    glass, frames, problems, protos = [], [], [], {}
+    for w in plan.windows:
+        key = (round(w.s1 - w.s0, 6), round(w.z1 - w.z0, 6))
+        if key not in protos:
+            protos[key] = _window_prototypes(key[0], key[1], ps, plan.glass_thickness,
+                                             plan.wall_thickness)
+            for name, proto in zip(("Glass", "WindowFrames"), protos[key]):
+                if proto is not None:
+                    problems += [f"{name}: {m}" for m in solid_problems(proto)]
+        at = _facade_point(w.a, w.d, w.n, w.s0, w.z0)
+        place = FreeCAD.Placement(at, FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1),
+                                                       math.degrees(math.atan2(w.d[1], w.d[0]))))
+        pane, frame = protos[key]
+        glass.append(pane.transformed(place.toMatrix(), False))
+        if frame is not None:
+            frames.append(frame.transformed(place.toMatrix(), False))
+    return glass, frames, problems
+
+
+def level3_shape(p):
+    """(compound of the five named parts, problems, note, number of windows)."""
+    from .builder import _block, _box3_rect, _roofed
+
+    info = {}
+    level2, note = _roofed(p, info)
+    ps = p["pset"]
+    footprint = shapely.from_wkt(p["footprint"])
+    base, top = p["base"], p["top"]
+    t, slab = ps["wall_thickness_m"], ps["slab_thickness_m"]
+    flat = level2 is None or p["roof_shape"] == "flat"
+    if flat:
+        wall_top = top - slab
+        outline = footprint.buffer(t, join_style="mitre", mitre_limit=4.0)
+        roof = prism(outline, wall_top, top).Solids
+        rect = _box3_rect(footprint, ps) if ps["box3_length_ratio"] > 0 and not p["height_given"] \
+            and footprint.geom_type == "Polygon" else None
+        if rect is not None:  # Box3 stands on the roof slab as a solid of its own
+            roof += prism(rect, top, top + p["storey_height"]).Solids
+    else:
+        wall_top, roof = info["eave"], None
+        if info.get("pitch") and not p["ellipse"] and p["roof_shape"] != "skillion":
+            grown, lowered = _overhanging_roof(p, info, footprint, t + ps["overhang_m"])
+            if grown is not None:
+                roof, wall_top = grown.Solids, lowered
+        if roof is None:
+            roof = _above(level2 if level2 is not None else _block(p), info["eave"]).Solids
+    problems = []
+    if wall_top <= base + 0.1:  # all roof (a spire, a dome on its drum): no walls
+        plan, walls, glass, frames, slabs = None, [], [], [], []
+    else:
+        plan = plan_facade(footprint, base, wall_top, p["storeys"], p["storey_height"], ps)
+        walls, problems = _walls(plan, base, wall_top)
+        glass, frames, more = _windows(plan, ps)
+        problems += more
+        slabs = [s for z in plan.slab_levels for s in prism(plan.slab_region, z, z + slab).Solids]
+    parts = [walls, glass, frames, roof, slabs]
+    if not roof:
+        problems.append("Roof: no solid")
+    for name, solids in zip(PART_NAMES, parts):
+        if solids and name in ("Roof", "Slabs"):  # the others were checked as made
+            problems += [f"{name}: {m}" for m in solid_problems(Part.makeCompound(solids))]
+    shape = Part.makeCompound([Part.makeCompound(s) for s in parts])
+    return shape, sorted(set(problems)), note, len(plan.windows) if plan else 0

@@ -1,0 +1,196 @@
+"""Level-3 facade plan, pure geometry: the method's layers (walls between the outside
+contour and the footprint, glass between the footprint and the inside contour), windows on
+every storey of every straight facade from the parameter set's intervals and ratios, and
+storey slabs inside the glass. Local metres; the CAD side (cad/detail.py) makes the solids.
+"""
+
+import math
+from dataclasses import dataclass, field
+from typing import List, Tuple
+
+from shapely.geometry.polygon import orient
+
+from ..gis.contours import contours
+
+
+@dataclass(frozen=True)
+class Window:
+    """An opening on the facade over footprint edge a -> b: from s0 to s1 metres along it,
+    z0 to z1 high. d is the edge's unit direction, n its outward unit normal."""
+
+    a: Tuple[float, float]
+    d: Tuple[float, float]
+    n: Tuple[float, float]
+    s0: float
+    s1: float
+    z0: float
+    z1: float
+    long_edge: bool
+
+
+@dataclass(frozen=True)
+class WallPiece:
+    """The wall over footprint edge a -> b (outwards along n, thickness t): a straight slab
+    over [s_lo, s_hi] along the edge, which the windows pierce, and the corner pieces (plan
+    polygons) that complete the mitred joints with the neighbouring walls."""
+
+    a: Tuple[float, float]
+    d: Tuple[float, float]
+    n: Tuple[float, float]
+    s_lo: float
+    s_hi: float
+    corners: Tuple[Tuple[Tuple[float, float], ...], ...]
+
+
+def _mitre(c, d_in, d_out, t, limit):
+    """Outside-contour point at corner c between edge directions d_in and d_out, or None
+    where the mitre would reach past `limit` x t (acute corners are bevelled)."""
+    n_in = (d_in[1], -d_in[0])
+    n_out = (d_out[1], -d_out[0])
+    bis = (n_in[0] + n_out[0], n_in[1] + n_out[1])
+    cos_half = math.sqrt(max((1 + n_in[0] * n_out[0] + n_in[1] * n_out[1]) / 2, 0.0))
+    if cos_half < 1.0 / limit:
+        return None
+    norm = math.hypot(*bis)
+    return (c[0] + bis[0] / norm * t / cos_half, c[1] + bis[1] / norm * t / cos_half)
+
+
+def wall_pieces(footprint, t, limit=4.0):
+    """WallPieces of every ring of a (Multi)Polygon footprint: together they fill the outside
+    contour minus the footprint exactly (mitred joints; bevelled where acute)."""
+    pieces = []
+    for poly in getattr(footprint, "geoms", [footprint]):
+        poly = orient(poly, 1.0)
+        for ring in [poly.exterior] + list(poly.interiors):
+            pts = list(ring.coords)[:-1]
+            m = len(pts)
+            dirs = []
+            for i in range(m):
+                a, b = pts[i], pts[(i + 1) % m]
+                length = math.dist(a, b)
+                dirs.append(((b[0] - a[0]) / length, (b[1] - a[1]) / length))
+            mitres = [_mitre(pts[i], dirs[i - 1], dirs[i], t, limit) for i in range(m)]
+            for i in range(m):
+                a, b, d = pts[i], pts[(i + 1) % m], dirs[i]
+                n = (d[1], -d[0])
+                length = math.dist(a, b)
+                lo, hi, corners = 0.0, length, []
+                for end, c, mt, other in ((0, a, mitres[i], dirs[i - 1]),
+                                          (1, b, mitres[(i + 1) % m], dirs[(i + 1) % m])):
+                    out = (c[0] + n[0] * t, c[1] + n[1] * t)
+                    if mt is None:  # bevel: the cut-off corner, owned by the edge it starts
+                        if end == 0:
+                            on = (other[1], -other[0])
+                            corners.append((c, (c[0] + on[0] * t, c[1] + on[1] * t), out))
+                        continue
+                    s_m = (mt[0] - a[0]) * d[0] + (mt[1] - a[1]) * d[1]
+                    if end == 0:
+                        if s_m < -1e-9:  # convex: the joint reaches past the edge's end
+                            corners.append((c, out, mt))
+                        elif s_m > 1e-9:  # reflex: the slab starts where the outer line does
+                            lo = s_m
+                            corners.append((c, (a[0] + d[0] * s_m, a[1] + d[1] * s_m), mt))
+                    else:
+                        if s_m > length + 1e-9:
+                            corners.append((c, mt, out))
+                        elif s_m < length - 1e-9:
+                            hi = s_m
+                            corners.append((c, mt, (a[0] + d[0] * s_m, a[1] + d[1] * s_m)))
+                if hi - lo <= 1e-6:
+                    raise ValueError("an edge is too short for its walls at a reflex corner")
+                pieces.append(WallPiece(a=a, d=d, n=n, s_lo=lo, s_hi=hi, corners=tuple(corners)))
+    return pieces
+
+
+@dataclass
+class FacadePlan:
+    walls: object  # shapely: outside contour minus footprint
+    pieces: List[WallPiece]  # the same region as slabs and joints, or [] where an edge is too
+    # short for mitred joints (the CAD side then cuts the openings from the whole ring)
+    glass: object  # footprint minus inside contour
+    slab_region: object  # inside contour
+    slab_levels: List[float]
+    windows: List[Window]
+    wall_thickness: float
+    glass_thickness: float
+    notes: List[str] = field(default_factory=list)
+
+
+def main_axis(geom):
+    """Unit direction of the longer side of the footprint's oriented bounding box."""
+    pts = list(geom.minimum_rotated_rectangle.exterior.coords)[:3]
+    e0 = (pts[1][0] - pts[0][0], pts[1][1] - pts[0][1])
+    e1 = (pts[2][0] - pts[1][0], pts[2][1] - pts[1][1])
+    e = e0 if math.hypot(*e0) >= math.hypot(*e1) else e1
+    n = math.hypot(*e) or 1.0
+    return (e[0] / n, e[1] / n)
+
+
+def edge_windows(a, b, storey_bottoms, storey_height, wall_top, ps, long_edge, margin):
+    """Windows over one straight edge: n = floor(usable length / interval) per storey, centred
+    in equal bays; none where the edge is shorter than one interval after the corner margins."""
+    length = math.dist(a, b)
+    d = ((b[0] - a[0]) / length, (b[1] - a[1]) / length)
+    n_out = (d[1], -d[0])  # material on the left of a -> b (outer rings run counter-clockwise)
+    interval = ps["window_interval_long_m"] if long_edge else ps["window_interval_short_m"]
+    ratio = ps["window_width_ratio_long"] if long_edge else ps["window_width_ratio_short"]
+    usable = length - 2 * margin
+    count = int(math.floor(usable / interval + 1e-9)) if usable > 0 else 0
+    width = ratio * interval
+    if count == 0 or width <= 0:
+        return []
+    bay = usable / count
+    out = []
+    for z in storey_bottoms:
+        z0 = z + ps["window_sill_ratio"] * storey_height
+        z1 = z0 + ps["window_height_ratio"] * storey_height
+        if z1 > min(z + storey_height, wall_top) - 0.05 or z1 - z0 < 0.2:
+            continue  # the window would not fit in its storey under the roof
+        for k in range(count):
+            c = margin + (k + 0.5) * bay
+            out.append(Window(a=a, d=d, n=n_out, s0=c - width / 2, s1=c + width / 2,
+                              z0=z0, z1=z1, long_edge=long_edge))
+    return out
+
+
+def plan_facade(footprint, base, wall_top, storeys, storey_height, ps):
+    """FacadePlan for a shapely (Multi)Polygon footprint whose walls rise from base to
+    wall_top, with `storeys` storeys of `storey_height` (the top one may be cut by the roof)."""
+    t, g = ps["wall_thickness_m"], ps["glass_thickness_m"]
+    notes = []
+    outer = contours(footprint, t)
+    inner = contours(footprint, g)
+    notes += outer.notes + inner.notes
+    if outer.outside is None or inner.inside is None:
+        raise ValueError("footprint is thinner than its walls and glass")
+    walls = outer.outside.difference(footprint)
+    glass = footprint.difference(inner.inside)
+    slab_t = ps["slab_thickness_m"]
+    storeys = max(1, int(storeys))
+    bottoms = [base + i * storey_height for i in range(storeys)
+               if base + i * storey_height + slab_t < wall_top - 1e-6]
+    axis = main_axis(footprint)
+    windows = []
+    margin = t + ps["frame_width_m"]  # keep openings off the corners' walls
+    for poly in getattr(footprint, "geoms", [footprint]):
+        poly = orient(poly, 1.0)
+        for ring in [poly.exterior] + list(poly.interiors):
+            pts = list(ring.coords)
+            for a, b in zip(pts[:-1], pts[1:]):
+                length = math.dist(a, b)
+                if length <= 0:
+                    continue
+                cos = abs((b[0] - a[0]) * axis[0] + (b[1] - a[1]) * axis[1]) / length
+                windows += edge_windows(a, b, bottoms, storey_height, wall_top, ps,
+                                        cos >= math.sqrt(0.5), margin)
+    try:
+        pieces = wall_pieces(footprint, t)
+    except ValueError as e:
+        pieces = []
+        notes.append(f"{e}: walls cut as one ring")
+    slab_of = {p.a: p for p in pieces}  # openings keep to the straight slab of their wall
+    if pieces:
+        windows = [w for w in windows if slab_of[w.a].s_lo <= w.s0 and w.s1 <= slab_of[w.a].s_hi]
+    return FacadePlan(walls=walls, pieces=pieces, glass=glass, slab_region=inner.inside,
+                      slab_levels=bottoms,
+                      windows=windows, wall_thickness=t, glass_thickness=g, notes=notes)

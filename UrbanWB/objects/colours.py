@@ -1,0 +1,37 @@
+"""One colour rule for a Building's faces, shared by the 3-D view and the exports: at
+level 3 each named part has its colour (walls and slabs the wall colour, glass the window
+colour, frames the frame colour, the roof the roof colour); below it upward faces are roof."""
+
+PART_COLOUR_PROPS = {"Walls": "BuildingColour", "Glass": "WindowColour",
+                     "WindowFrames": "FrameColour", "Roof": "RoofColour", "Slabs": "BuildingColour"}
+
+
+def _rgb(obj, prop, default):
+    return tuple(getattr(obj, prop))[:3] if prop in obj.PropertiesList else default
+
+
+def part_colours(obj):
+    """[(part name, rgb, sub-shape)] of a level-3 building, else None."""
+    names = list(getattr(obj, "PartNames", []) or [])
+    subs = obj.Shape.SubShapes if not obj.Shape.isNull() else []
+    if len(names) < 2 or len(names) != len(subs):
+        return None
+    return [(n, _rgb(obj, PART_COLOUR_PROPS.get(n, "BuildingColour"), (0.8, 0.8, 0.8)), s)
+            for n, s in zip(names, subs)]
+
+
+def face_colours(obj, up_threshold=0.3):
+    """One rgb per face of obj.Shape, in obj.Shape.Faces order."""
+    parts = part_colours(obj)
+    if parts is not None:
+        return [rgb for _, rgb, sub in parts for _ in sub.Faces]
+    wall = _rgb(obj, "BuildingColour", (0.85, 0.82, 0.76))
+    roof = _rgb(obj, "RoofColour", (0.6, 0.3, 0.25))
+    out = []
+    for face in obj.Shape.Faces:
+        try:
+            up = face.normalAt(*face.Surface.parameter(face.CenterOfMass)).z > up_threshold
+        except Exception:  # degenerate or unusual surfaces: call it wall
+            up = False
+        out.append(roof if up else wall)
+    return out

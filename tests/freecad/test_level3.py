@@ -1,0 +1,137 @@
+"""Level 3: walls, glass, window frames, roof and slabs as named solids, windows from the
+parameter set's intervals and ratios, exact volumes on a simple house."""
+
+import json
+
+import pytest
+
+FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
+
+from shapely.geometry import Polygon, box  # noqa: E402
+
+from UrbanWB import api  # noqa: E402
+from UrbanWB.cad.builder import build_shape, parameter_values  # noqa: E402
+from UrbanWB.cad.solids import solid_problems  # noqa: E402
+from UrbanWB.core.detail import PART_NAMES  # noqa: E402
+from UrbanWB.core.gis.contours import contours  # noqa: E402
+
+
+def _params(poly, shape="flat", top=6.25, rh=0.0, storeys=2, cls="rectangle", given=True,
+            pset=None):
+    return {"footprint": poly.wkt, "footprint_class": cls, "base": 0.0, "top": top,
+            "roof_height": rh, "storeys": storeys, "storey_height": 3.0, "ellipse": None,
+            "arcs": None, "detail": 3, "roof_shape": shape, "pitch": None, "orientation": None,
+            "direction": None, "height_given": given, "pset": pset or parameter_values()}
+
+
+def _parts(shape):
+    assert len(shape.SubShapes) == len(PART_NAMES)
+    return dict(zip(PART_NAMES, shape.SubShapes))
+
+
+def test_flat_house_has_the_methods_windows_and_exact_part_volumes():
+    ps = parameter_values()  # generic: t 0.3, frame 0.06, intervals 3.0, ratios 0.4
+    poly = box(0, 0, 14, 8)
+    shape, problems, note = build_shape(_params(poly, pset=ps))
+    assert problems == [] and note is None
+    parts = _parts(shape)
+    for name, sub in parts.items():
+        if sub.Solids:
+            assert solid_problems(sub) == [], name
+    # Windows: usable length = edge - 2 (t + frame) = 13.28 and 7.28 -> 4 and 2 bays of >= 3 m,
+    # on 2 storeys of 4 facades: 2 x (2 x 4 + 2 x 2) = 24.
+    glass = parts["Glass"].Solids
+    assert len(glass) == 24 and len(parts["WindowFrames"].Solids) == 24
+    w, h = 0.4 * 3.0, ps["window_height_ratio"] * 3.0
+    for pane in glass:
+        assert pane.Volume / 1e9 == pytest.approx(w * h * ps["glass_thickness_m"], rel=1e-9)
+    wall_top = 6.25 - ps["slab_thickness_m"]
+    ring = contours(poly, ps["wall_thickness_m"]).outside.area - poly.area
+    openings = 24 * w * h * ps["wall_thickness_m"]
+    assert parts["Walls"].Volume / 1e9 == pytest.approx(ring * wall_top - openings, rel=1e-9)
+    inside = contours(poly, ps["glass_thickness_m"]).inside.area
+    assert len(parts["Slabs"].Solids) == 2
+    assert parts["Slabs"].Volume / 1e9 == pytest.approx(2 * inside * ps["slab_thickness_m"])
+    roof = parts["Roof"]
+    assert roof.BoundBox.ZMin / 1000 == pytest.approx(wall_top)
+    assert roof.BoundBox.ZMax / 1000 == pytest.approx(6.25)
+    # the glass layer lies inside the footprint, the walls outside it
+    assert all(poly.buffer(1e-6).contains(_plan(p)) for p in glass)
+    assert all(not poly.buffer(-1e-3).intersects(_plan(s)) for s in parts["Walls"].Solids)
+
+
+def _plan(solid):
+    bb = solid.BoundBox
+    sec = solid.slice(FreeCAD.Vector(0, 0, 1), (bb.ZMin + bb.ZMax) / 2)
+    pts = [(v.Point.x / 1000, v.Point.y / 1000) for v in sec[0].Vertexes]
+    return Polygon(pts).convex_hull
+
+
+def test_short_facades_get_no_windows_and_all_roof_parts_no_walls():
+    shape, problems, _ = build_shape(_params(box(0, 0, 2.5, 12)))
+    parts = _parts(shape)
+    assert problems == []
+    # 2.5 m ends are shorter than one 3 m interval: windows only on the long sides
+    for pane in parts["Glass"].Solids:
+        n = pane.BoundBox
+        assert n.XMax < 0.1 * 1000 or n.XMin > 2.4 * 1000
+    spire, problems, _ = build_shape(_params(box(0, 0, 4, 4), "pyramidal", top=20, rh=20,
+                                             cls="rectangle"))
+    parts = _parts(spire)
+    assert problems == [] and not parts["Walls"].Solids and parts["Roof"].Solids
+
+
+@pytest.mark.parametrize("shape", ["gabled", "hipped", "half-hipped"])
+def test_pitched_roof_overhangs_the_walls_at_the_same_slope(shape):
+    ps = parameter_values("default", "house")
+    poly = Polygon([(0, 0), (14, 0), (14, 6), (6, 6), (6, 12), (0, 12)])
+    result, problems, note = build_shape(_params(poly, shape, top=9.0, rh=3.0, cls="orthogonal",
+                                                 pset=ps))
+    assert problems == [] and note is None
+    parts = _parts(result)
+    roof = parts["Roof"]
+    reach = ps["wall_thickness_m"] + ps["overhang_m"]
+    assert roof.BoundBox.XMin / 1000 == pytest.approx(-reach, abs=1e-6)
+    assert roof.BoundBox.ZMax / 1000 == pytest.approx(9.0, abs=1e-6)  # the ridge stays
+    walls_top = parts["Walls"].BoundBox.ZMax
+    assert roof.BoundBox.ZMin == pytest.approx(walls_top)  # the roof rests on the walls
+    assert parts["Walls"].common(roof).Volume < 1e-3  # and does not cut into them
+    assert len(parts["Glass"].Solids) > 0
+
+
+def test_detail_three_in_a_document_and_back(tmp_path):
+    doc = FreeCAD.newDocument("L3")
+    try:
+        path = tmp_path / "c.geojson"
+        ring = [[500000 + x, 6240000 + y] for x, y in [(0, 0), (14, 0), (14, 8), (0, 8), (0, 0)]]
+        path.write_text(json.dumps({"type": "FeatureCollection", "crs": {
+            "type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32637"}},
+            "features": [{"type": "Feature", "id": "h", "properties": {
+                "building": "house", "building:levels": "2", "roof:shape": "gabled"},
+                "geometry": {"type": "Polygon", "coordinates": [ring]}}]}))
+        city, report = api.import_footprints(str(path), doc, lod=3)
+        (b,) = city.Group
+        assert b.BuildStatus == "built" and b.PartNames == list(PART_NAMES)
+        assert report.entry("h").windows == len(_parts(b.Shape)["Glass"].Solids) > 0
+        b.Detail = 2
+        doc.recompute()
+        assert b.PartNames == [] and len(b.Shape.Solids) == 1
+        b.Detail = 3
+        b.ParameterOverrides = {"window_interval_long_m": "6"}  # fewer, wider bays
+        doc.recompute()
+        assert 0 < len(_parts(b.Shape)["Glass"].Solids) < report.entry("h").windows
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+
+
+def test_level_three_on_the_nrw_tile(tmp_path):
+    from conftest import shared
+
+    out = tmp_path / "out"
+    api.generate(shared("nrw-lod2/LoD2_32_326_5727_1_NW.gml"), str(out), lod=3,
+                 formats=("fcstd",), jobs=2)
+    data = json.loads((out / "report.json").read_text())
+    built = [e for e in data["buildings"] if e["status"] == "built"]
+    assert len(built) >= 0.9 * len(data["buildings"])
+    assert sum(e["windows"] or 0 for e in built) > 1000
+    assert all(e["reason"] for e in data["buildings"] if e["status"] != "built")
