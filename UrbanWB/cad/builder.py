@@ -93,7 +93,8 @@ def _roofed(p, info=None):
     info = {} if info is None else info
     from ..core.gis.classify import analyse
     from ..core.model import Heights
-    from ..core.roofs.plan import WEDGE_SHAPES, plan_roofs
+    from ..core.roofs.plan import PIECE_SHAPES, plan_roofs
+    from ..core.roofs.polyhedra import SKELETON_SHAPES
     from .roofs import fused_building
 
     shape = p["roof_shape"]
@@ -108,11 +109,15 @@ def _roofed(p, info=None):
         return _drum_roofed(p, shape, info)
     if shape == "half-hipped":  # from the skeleton on every footprint, rectangles too
         return _general_roofed(p, shape, info)
-    if shape not in WEDGE_SHAPES:
+    if shape not in PIECE_SHAPES:
         return None, f"{shape} roofs are not built yet; flat roof"
     if p["footprint_class"] not in ("rectangle", "orthogonal"):
+        if shape not in SKELETON_SHAPES:
+            return None, f"{shape} roof on a {p['footprint_class']} footprint is not built yet; flat roof"
         return _general_roofed(p, shape, info)
     analysis = analyse(shapely.from_wkt(p["footprint"]))
+    if not analysis.pieces and shape not in SKELETON_SHAPES:
+        return None, "footprint did not divide into pieces; flat roof"
     if not analysis.pieces:
         return _general_roofed(p, shape, info, "footprint did not divide into pieces")
     heights = Heights(height=p["top"], min_height=p["base"], roof_height=p["roof_height"],
@@ -120,10 +125,15 @@ def _roofed(p, info=None):
     plan = plan_roofs(analysis.pieces, heights, shape, analysis.frame_angle_deg, _pitch(p, shape),
                       p["orientation"], p["direction"], p["height_given"],
                       hip_ratio=p["pset"]["hip_top_ratio"])
-    if plan.eave <= p["base"]:
+    if plan.eave < p["base"] - 1e-9 and shape not in SKELETON_SHAPES:
+        return None, "the roof is taller than the building; flat roof"
+    if plan.eave < p["base"] - 1e-9:
         return _general_roofed(p, shape, info, "no wall under the roof for the boxes")
     solid = fused_building(plan, analysis.frame_angle_deg)
     problems = solid_problems(solid)
+    if (problems or len(solid.Solids) != 1) and shape not in SKELETON_SHAPES:
+        return None, (f"fused {shape} roof is not one valid solid "
+                      f"({'; '.join(problems) or 'several solids'}); flat roof")
     if problems or len(solid.Solids) != 1:
         return _general_roofed(p, shape, info, "fused roof is not one valid solid "
                                f"({'; '.join(problems) or 'several solids'})")

@@ -26,6 +26,47 @@ def _wedge(shape, length, width, rise, high_side_max=True, hip_ratio=0.0):
     return Part.makeWedge(*[a * MM_PER_M for a in args])
 
 
+def _profile_roof(shape, length, width, rise):
+    """Gambrel, mansard, saltbox or barrel roof over [0, length] x [0, width], in the wedge
+    axes of _wedge (x along the ridge, y up, z across), metres in, mm out."""
+    from ..core.roofs.plan import GAMBREL_BREAK, MANSARD_BREAK, SALTBOX_RIDGE
+
+    mm = MM_PER_M
+    L, W, H = length * mm, width * mm, rise * mm
+
+    def across(points):  # a cross-section in the x = 0 plane, run along the ridge
+        pts = [FreeCAD.Vector(0, y, z) for z, y in points]
+        return Part.Face(Part.makePolygon(pts + [pts[0]])).extrude(FreeCAD.Vector(L, 0, 0))
+
+    if shape == "round":  # a semi-ellipse (semicircle when rise = half span): exact
+        import math
+
+        c = FreeCAD.Vector(0, 0, W / 2)
+        if W / 2 >= H:  # major axis across: u = 0 at z = W, pi at z = 0, through the top
+            ell, u0, u1 = Part.Ellipse(c + FreeCAD.Vector(0, 0, W / 2), c + FreeCAD.Vector(0, H, 0), c), 0.0, math.pi
+        else:  # major axis up
+            ell, u0, u1 = Part.Ellipse(c + FreeCAD.Vector(0, H, 0), c + FreeCAD.Vector(0, 0, W / 2), c), \
+                -math.pi / 2, math.pi / 2
+        arc = Part.ArcOfEllipse(ell, u0, u1).toShape()
+        ends = [arc.Vertexes[0].Point, arc.Vertexes[-1].Point]
+        face = Part.Face(Part.Wire([arc, Part.makeLine(ends[1], ends[0])]))
+        return face.extrude(FreeCAD.Vector(L, 0, 0))
+    if shape == "saltbox":
+        return across([(0, 0), (SALTBOX_RIDGE * W, H), (W, 0)])
+    run, up = GAMBREL_BREAK if shape == "gambrel" else MANSARD_BREAK
+    r1, h1 = run * W / 2, up * H
+    side = across([(0, 0), (r1, h1), (W / 2, H), (W - r1, h1), (W, 0)])
+    if shape == "gambrel":
+        return side
+    # mansard: the same two slopes on the ends, as a hipped roof has its gable's slope
+    ends = [(0, 0), (r1, h1), (W / 2, H), (L - W / 2, H), (L - r1, h1), (L, 0)]
+    if L - W / 2 <= W / 2 + 1e-6:
+        ends = [(0, 0), (r1, h1), (L / 2, H), (L - r1, h1), (L, 0)]
+    pts = [FreeCAD.Vector(x, y, 0) for x, y in ends]
+    end = Part.Face(Part.makePolygon(pts + [pts[0]])).extrude(FreeCAD.Vector(0, 0, W))
+    return side.common(end)
+
+
 def _placed(solid, rect, along_x, z_m, frame_angle_deg):
     """Move a wedge-axes solid onto `rect` of the frame at height z, then into local axes."""
     x0, y0, x1, y1 = rect
@@ -43,21 +84,33 @@ def _placed(solid, rect, along_x, z_m, frame_angle_deg):
 def piece_solids(piece, frame_angle_deg):
     """(body box, roof wedge) of one PieceRoof, in local millimetres."""
     x0, y0, x1, y1 = piece.body
-    body = Part.makeBox((x1 - x0) * MM_PER_M, (y1 - y0) * MM_PER_M,
-                        (piece.eave - piece.base) * MM_PER_M,
-                        FreeCAD.Vector(x0 * MM_PER_M, y0 * MM_PER_M, piece.base * MM_PER_M))
-    body.rotate(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1), frame_angle_deg)
+    body = None  # all roof: no box
+    if piece.eave - piece.base >= 1e-6:
+        body = Part.makeBox((x1 - x0) * MM_PER_M, (y1 - y0) * MM_PER_M,
+                            (piece.eave - piece.base) * MM_PER_M,
+                            FreeCAD.Vector(x0 * MM_PER_M, y0 * MM_PER_M, piece.base * MM_PER_M))
+    if body is not None:
+        body.rotate(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1), frame_angle_deg)
     rx0, ry0, rx1, ry1 = piece.roof
     length, width = (rx1 - rx0, ry1 - ry0) if piece.ridge_along_x else (ry1 - ry0, rx1 - rx0)
     high = piece.high_side_max if piece.ridge_along_x else not piece.high_side_max
-    roof = _wedge(piece.shape, length, width, piece.ridge - piece.eave, high, piece.hip_ratio)
+    if piece.shape in ("gambrel", "mansard", "saltbox", "round"):
+        roof = _profile_roof(piece.shape, length, width, piece.ridge - piece.eave)
+    else:
+        roof = _wedge(piece.shape, length, width, piece.ridge - piece.eave, high, piece.hip_ratio)
     return body, _placed(roof, piece.roof, piece.ridge_along_x, piece.eave, frame_angle_deg)
 
 
 def fused_building(plan, frame_angle_deg):
-    """One solid: every piece's box and roof fused, coplanar faces merged."""
-    solids = [s for p in plan.pieces for s in piece_solids(p, frame_angle_deg)]
+    """One solid: every piece's box and roof fused, coplanar faces merged. Parts that are
+    all roof (a vault on its walls' part) have no box."""
+    solids = [s for p in plan.pieces for s in piece_solids(p, frame_angle_deg)
+              if s is not None]
     shape = solids[0].fuse(solids[1:]) if len(solids) > 1 else solids[0]
+    if not shape.Solids:  # the one-call fuse gives up on some crossing barrels: one by one
+        shape = solids[0]
+        for s in solids[1:]:
+            shape = shape.fuse(s)
     shape = shape.removeSplitter()
     if len(shape.Solids) == 1:
         return shape.Solids[0]

@@ -226,3 +226,36 @@ def test_parameter_set_hip_ratio_and_box3(tmp_path, doc):
     flats.ParameterOverrides = {"box3_position": "2"}
     doc.recompute()
     assert flats.BuildStatus == "failed" and "box3_position" in flats.BuildProblems[0]
+
+
+@pytest.mark.parametrize("deg", [0.0, 25.0])
+def test_gambrel_saltbox_barrel_and_mansard_roofs(tmp_path, doc, deg):
+    from UrbanWB.core.roofs.plan import GAMBREL_BREAK, MANSARD_BREAK, SALTBOX_RIDGE
+
+    shapes = ("gambrel", "saltbox", "round", "mansard", "hipped")
+    city, report = api.import_footprints(_city(tmp_path, [
+        (s, [(x + 40 * i, y) for x, y in _rotated_rect(L, W, deg)],
+         {"building": "yes", "height": str(H), "roof:height": str(RH), "roof:shape": s})
+        for i, s in enumerate(shapes)]), doc, lod=2)
+    by = {o.SourceId: o for o in city.Group}
+    eave = H - RH
+    run, up = GAMBREL_BREAK
+    r1, h1 = run * W / 2, up * RH
+    # the gambrel's cross-section: two steep triangles, the middle rectangle, two shallow ones
+    gambrel_section = r1 * h1 + (W - 2 * r1) * h1 + (W / 2 - r1) * (RH - h1)
+    expected = {"gambrel": L * W * eave + L * gambrel_section,
+                "saltbox": L * W * (eave + RH / 2),
+                "round": L * W * eave + L * math.pi * (W / 2) * RH / 2}
+    assert SALTBOX_RIDGE != 0.5  # asymmetric, yet the same volume as a gable
+    for s in shapes:
+        o = by[s]
+        assert o.BuildStatus == "built" and solid_problems(o.Shape) == [] and len(o.Shape.Solids) == 1
+        assert o.Shape.optimalBoundingBox(False).ZMax / 1000 == pytest.approx(H, abs=1e-6)
+        if s in expected:
+            assert o.Shape.Volume / 1e9 == pytest.approx(expected[s], rel=1e-7), s
+    # a mansard holds more than the hipped roof of its height, and less than its own
+    # cross-section run the whole length (its ends slope too)
+    mr, mu = MANSARD_BREAK
+    m1, mh = mr * W / 2, mu * RH
+    mansard_prism = L * W * eave + L * (m1 * mh + (W - 2 * m1) * mh + (W / 2 - m1) * (RH - mh))
+    assert by["hipped"].Shape.Volume < by["mansard"].Shape.Volume < mansard_prism * 1e9

@@ -11,7 +11,18 @@ from typing import List, Optional, Tuple
 
 # Roof shapes the wedge builder makes; others fall back to flat at level 2 (reported).
 WEDGE_SHAPES = ("gabled", "hipped", "skillion", "pyramidal")
-DEFAULT_PITCH_DEG = {"gabled": 30.0, "hipped": 30.0, "skillion": 15.0, "pyramidal": 35.0}
+# Roofs made from a cross-section run along the ridge (mansard: also across, as hipped is).
+PROFILE_SHAPES = ("gambrel", "mansard", "saltbox", "round")
+PIECE_SHAPES = WEDGE_SHAPES + PROFILE_SHAPES
+DEFAULT_PITCH_DEG = {"gabled": 30.0, "hipped": 30.0, "skillion": 15.0, "pyramidal": 35.0,
+                     "gambrel": 45.0, "mansard": 50.0, "saltbox": 35.0, "round": 45.0}
+
+# Cross-sections as (run share of the half span, rise share) break points from the eave:
+# a gambrel's steep lower slope, a mansard's steeper one, the ridge of an asymmetric saltbox
+# (share of the whole span) and the barrel's semi-ellipse.
+GAMBREL_BREAK = (0.3, 0.6)
+MANSARD_BREAK = (0.2, 0.75)
+SALTBOX_RIDGE = 0.4
 
 
 @dataclass(frozen=True)
@@ -56,8 +67,8 @@ def plan_roofs(pieces, heights, shape, frame_angle_deg=0.0, pitch_deg=None, orie
     without one the roof height follows from the pitch: under a given height (ridge), or on
     top of the storeys' eave when the height itself was derived.
     """
-    if shape not in WEDGE_SHAPES:
-        raise ValueError(f"no wedge roof for {shape!r}")
+    if shape not in PIECE_SHAPES:
+        raise ValueError(f"no piece roof for {shape!r}")
     main = max(pieces, key=lambda p: (p.frame_rect[2] - p.frame_rect[0]) * (p.frame_rect[3] - p.frame_rect[1]))
 
     def along_x(rect):
