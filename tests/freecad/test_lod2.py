@@ -122,15 +122,15 @@ def test_unbuildable_roofs_fall_back_with_a_reason(tmp_path, doc):
     tri = [(0, 0), (20, 0), (5, 12)]
     city, report = api.import_footprints(_city(tmp_path, [
         ("tri", tri, {"building": "yes", "height": "8", "roof:shape": "gabled"}),
-        ("mansard", [(x, y + 40) for x, y in _rotated_rect(10, 10, 0)],
-         {"building": "yes", "height": "8", "roof:shape": "mansard"}),
+        ("sawtooth", [(x, y + 40) for x, y in _rotated_rect(10, 10, 0)],
+         {"building": "yes", "height": "8", "roof:shape": "sawtooth"}),
         ("flat", [(x + 40, y) for x, y in _rotated_rect(10, 10, 0)], {"building": "yes"}),
         ("star", [(x + 80, y) for x, y in [(0, 0), (10, 0), (10, 10), (5, 1), (0, 10)]],
          {"building": "yes", "height": "8", "roof:shape": "pyramidal"}),
     ]), doc, lod=2)
     # a triangle has no gable end: hipped (a pyramid) is nearer the truth than flat
     assert report.entry("tri").status == "fallback" and "hipped" in report.entry("tri").reason
-    assert report.entry("mansard").status == "fallback" and "mansard" in report.entry("mansard").reason
+    assert report.entry("sawtooth").status == "fallback" and "sawtooth" in report.entry("sawtooth").reason
     assert report.entry("star").status == "fallback" and "hipped" in report.entry("star").reason
     assert report.entry("flat").status == "built"
     assert all(solid_problems(o.Shape) == [] for o in city.Group)
