@@ -12,6 +12,7 @@ OUT := out
 
 demo: venv mod
 	$(PY) -m UrbanWB generate $(SAMPLE) -o $(OUT) --lod 2
+	$(PY) -m UrbanWB variants $(SAMPLE) --id way/118694706 -n 6 -o $(OUT)/variants > /dev/null
 
 test: venv mod
 	$(PY) -m pytest -q tests

@@ -38,6 +38,15 @@ def _parser():
     pl.add_argument("--target-crs", help="metric CRS to work in")
     pl.add_argument("--wall", type=float, default=0.3, help="wall thickness for the contours, m")
     pl.add_argument("--gis", action="append", metavar="NAME=VALUE", help="a GIS module tolerance")
+    va = sub.add_parser("variants", help="build several variants of one footprint side by side")
+    va.add_argument("input")
+    va.add_argument("--id", required=True, help="source id of the footprint (e.g. way/123)")
+    va.add_argument("-n", type=int, default=6, help="number of variants")
+    va.add_argument("-o", "--output", required=True, help="output folder")
+    va.add_argument("--lod", type=int, default=3, choices=(2, 3), help="level of detail")
+    va.add_argument("--crs", help="CRS of the input, overriding the file's")
+    va.add_argument("--target-crs", help="metric CRS to work in")
+    va.add_argument("--mapping", help="attribute mapping: a name in templates/mapping or a file")
     return p
 
 
@@ -102,6 +111,18 @@ def main(argv=None):
               "/usr/lib/freecad-python3/lib to PYTHONPATH", file=sys.stderr)
         return 2
     from .api import UrbanError, generate
+
+    if args.command == "variants":
+        from .variants import make_variants
+
+        try:
+            rows = make_variants(args.input, args.id, args.n, args.output, crs=args.crs,
+                                 target_crs=args.target_crs, lod=args.lod, mapping=args.mapping)
+        except UrbanError as e:
+            print(f"error: {e}", file=sys.stderr)
+            return 1
+        print(json.dumps(rows, indent=1))
+        return 0
 
     bar, progress = _progress_bar(args.quiet)
     try:

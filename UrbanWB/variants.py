@@ -1,0 +1,109 @@
+"""Variants of one footprint, as the method offers a surveyor: the same footprint built with
+different parameter sets (and roof shapes), laid side by side to pick from; the pick is then
+applied to the building. Used by `python -m UrbanWB variants` and the GUI command."""
+
+import copy
+import json
+import os
+from dataclasses import dataclass
+
+import FreeCAD
+
+from .api import UrbanError, _doc_name, make_building, make_city, plan_file
+from .core.params import load_table
+
+# Roof shapes tried after the footprint's own, in this order.
+ALTERNATIVE_ROOFS = ("gabled", "hipped", "half-hipped", "flat", "mansard", "gambrel")
+GAP_M = 6.0
+
+
+@dataclass(frozen=True)
+class Variant:
+    index: int
+    parameter_set: str
+    roof_shape: str
+
+
+def candidates(spec, n, table):
+    """n (set, roof) pairs: first every parameter set with the footprint's own roof, then
+    the other roof shapes, each with the footprint's own set."""
+    sets = [spec.parameter_set] + sorted(s for s in table.sets if s != spec.parameter_set)
+    roofs = [spec.roof_shape] + [r for r in ALTERNATIVE_ROOFS if r != spec.roof_shape]
+    pairs = [(s, roofs[0]) for s in sets] + [(sets[0], r) for r in roofs[1:]]
+    return [Variant(i, s, r) for i, (s, r) in enumerate(pairs[:n])]
+
+
+def _shifted(spec, dx, variant):
+    """A copy of spec moved dx metres east, with the variant's set and roof."""
+    from shapely import affinity, wkt
+
+    s = copy.deepcopy(spec)
+    s.id = f"{spec.id} [{variant.index + 1}: {variant.parameter_set}, {variant.roof_shape}]"
+    s.parameter_set, s.roof_shape = variant.parameter_set, variant.roof_shape
+    s.footprint_wkt = affinity.translate(wkt.loads(spec.footprint_wkt), dx).wkt
+    if spec.clean_wkt:
+        s.clean_wkt = affinity.translate(wkt.loads(spec.clean_wkt), dx).wkt
+    e = (s.gis or {}).get("ellipse")
+    if e:
+        e["cx"] += dx
+    for a in (s.gis or {}).get("arcs", []):
+        a["cx"] += dx
+    s.parts = []
+    return s
+
+
+def make_variants(path, fid, n, outdir, crs=None, target_crs=None, lod=3, mapping=None):
+    """Build n variants of feature `fid` of a file side by side: writes OUTDIR/<id>-variants
+    .FCStd, .png and .json. Returns the list of dicts written to the JSON."""
+    plan = plan_file(path, crs, target_crs, mapping)
+    spec = plan.specs_by_id.get(fid)
+    if spec is None:
+        raise UrbanError(f"no footprint with id {fid!r} in {path}")
+    if spec.parts:
+        raise UrbanError(f"{fid} is made of building parts; ask for the variants of one part")
+    if n < 1:
+        raise UrbanError("-n must be at least 1")
+    from shapely import wkt
+
+    width = wkt.loads(spec.clean_wkt or spec.footprint_wkt).bounds
+    step = (width[2] - width[0]) + GAP_M
+    table = load_table(spec.parameter_table)
+    os.makedirs(outdir, exist_ok=True)
+    stem = "".join(c if c.isalnum() else "_" for c in fid) + "-variants"
+    doc = FreeCAD.newDocument(_doc_name(stem))
+    try:
+        city = make_city(doc, plan.georeference, path, plan.report.format, name="Variants")
+        rows, objs = [], []
+        for v in candidates(spec, n, table):
+            obj = make_building(doc, _shifted(spec, v.index * step, v), lod)
+            obj.recompute()
+            objs.append(obj)
+            rows.append({"variant": v.index + 1, "parameter_set": v.parameter_set,
+                         "roof_shape": v.roof_shape, "status": obj.BuildStatus,
+                         "note": obj.BuildNote or None,
+                         "volume_m3": round(obj.Shape.Volume / 1e9, 3) if not obj.Shape.isNull() else None,
+                         "windows": (len(obj.Shape.SubShapes[obj.PartNames.index("Glass")].Solids)
+                                     if obj.PartNames else None)})
+        city.Group = objs
+        doc.recompute()
+        from .export.preview import render_preview
+
+        base = os.path.join(outdir, stem)
+        doc.saveAs(base + ".FCStd")
+        render_preview(objs, base + ".png", title=f"{fid}: {len(objs)} variants",
+                       labels=[(o, str(r["variant"])) for o, r in zip(objs, rows)])
+        with open(base + ".json", "w", encoding="utf-8") as f:
+            json.dump({"source": path, "id": fid, "variants": rows}, f, indent=1)
+        return rows
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+
+
+def apply_variant(building, parameter_set, roof_shape=None):
+    """The surveyor's pick: give the building that variant's set (and roof) and rebuild."""
+    load_table(building.ParameterTable).values(parameter_set)  # fails clearly if unknown
+    building.ParameterSet = parameter_set
+    if roof_shape:
+        building.RoofShape = roof_shape
+    building.recompute()
+    return building

@@ -1,0 +1,69 @@
+"""Variants of one footprint side by side (the method's Figure 13), and applying the pick."""
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
+
+from conftest import REPO  # noqa: E402
+
+SAMPLE = os.path.join(REPO, "samples", "lavra-sp.osm")
+
+
+def test_variants_command_writes_candidates_picture_and_document(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "UrbanWB", "variants", SAMPLE, "--id",
+                        "way/118694706", "-n", "4", "-o", str(tmp_path)], cwd=REPO,
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    rows = json.loads(r.stdout)
+    assert [row["variant"] for row in rows] == [1, 2, 3, 4]
+    assert len({row["parameter_set"] for row in rows}) == 4  # four different sets
+    assert all(row["status"] == "built" and row["windows"] > 0 for row in rows)
+    assert len({row["windows"] for row in rows}) > 1  # the sets' windows differ
+    stem = tmp_path / "way_118694706-variants"
+    assert json.loads(stem.with_suffix(".json").read_text())["variants"] == rows
+    import matplotlib.image as mpimg
+
+    img = mpimg.imread(str(stem.with_suffix(".png")))
+    assert (img[..., :3].sum(axis=2) < 2.7).mean() > 0.02  # buildings drawn, not a blank
+    doc = FreeCAD.openDocument(str(stem.with_suffix(".FCStd")))
+    try:
+        blds = [o for o in doc.Objects if hasattr(o, "BuildStatus")]
+        assert len(blds) == 4
+        xs = sorted(o.Shape.BoundBox.XMin for o in blds)
+        widths = [o.Shape.BoundBox.XLength for o in blds]
+        assert all(b - a >= max(widths) * 0.9 for a, b in zip(xs, xs[1:]))  # side by side
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+    bad = subprocess.run([sys.executable, "-m", "UrbanWB", "variants", SAMPLE, "--id", "way/0",
+                          "-o", str(tmp_path)], cwd=REPO, capture_output=True, text=True)
+    assert bad.returncode == 1 and "no footprint with id" in bad.stderr
+
+
+def test_applying_a_variant_rebuilds_the_building(tmp_path):
+    from UrbanWB import api
+    from UrbanWB.variants import apply_variant
+
+    ring = [[500000 + x, 6240000 + y] for x, y in [(0, 0), (30, 0), (30, 12), (0, 12), (0, 0)]]
+    path = tmp_path / "one.geojson"
+    path.write_text(json.dumps({"type": "FeatureCollection", "crs": {
+        "type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32637"}},
+        "features": [{"type": "Feature", "id": "b", "properties": {
+            "building": "yes", "building:levels": "3", "roof:shape": "gabled"},
+            "geometry": {"type": "Polygon", "coordinates": [ring]}}]}))
+    doc = FreeCAD.newDocument("Var")
+    try:
+        city, _ = api.import_footprints(str(path), doc, lod=3)
+        (b,) = city.Group
+        before = len(b.Shape.SubShapes[1].Solids)
+        apply_variant(b, "office", "hipped")
+        assert b.ParameterSet == "office" and b.RoofShape == "hipped"
+        assert b.BuildStatus == "built" and len(b.Shape.SubShapes[1].Solids) != before
+        with pytest.raises(ValueError, match="no parameter set 'nope'"):
+            apply_variant(b, "nope")
+    finally:
+        FreeCAD.closeDocument(doc.Name)
