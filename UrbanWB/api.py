@@ -113,6 +113,43 @@ def _set_gis(obj, spec):
     obj.MaxSnap = g["max_snap_m"] * MM
 
 
+def make_roads(doc, road_specs):
+    """A "Roads" group of Road slabs, one per RoadSpec; None when there are none."""
+    from .objects.road import Road
+
+    if not road_specs:
+        return None
+    group = doc.addObject("App::DocumentObjectGroup", "Roads")
+    objs = []
+    for spec in road_specs:
+        obj = doc.addObject("Part::FeaturePython", "Road")
+        Road(obj)
+        obj.Label = f"{spec.highway} {spec.id}"
+        obj.SourceId = spec.id
+        obj.Highway = spec.highway
+        obj.Centreline = spec.centreline_wkt
+        obj.Width = spec.width_m * MM
+        obj.WidthFrom = spec.width_from
+        obj.SourceAttributes = {str(k): str(v) for k, v in spec.attrs.items()}
+        _attach_view(obj, "road")
+        obj.recompute()
+        objs.append(obj)
+    group.Group = objs
+    return group
+
+
+def city_buildings(city):
+    """The Building objects of a City (its Group also holds the Roads group)."""
+    return [o for o in city.Group if "BuildStatus" in o.PropertiesList]
+
+
+def city_roads(city):
+    from .objects.road import is_road
+
+    return [r for g in city.Group if g.TypeId == "App::DocumentObjectGroup"
+            for r in g.Group if is_road(r)]
+
+
 def make_pieces(doc, building):
     """An optional child object showing the pieces the footprint divides into (debug view):
     one face per piece at the building's base, labelled '<id> pieces'."""
@@ -196,7 +233,8 @@ def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=
             _remove(doc, obj)
         if progress is not None and progress(i + 1, total) is False:
             cancelled = True
-    city.Group = built
+    roads = make_roads(doc, plan.roads)
+    city.Group = built + ([roads] if roads is not None else [])
     if pieces:
         group = doc.addObject("App::DocumentObjectGroup", "Pieces")
         group.Group = [p for b in built for o in (list(b.Parts) or [b])

@@ -38,6 +38,7 @@ class ReadResult:
     mapping: str  # name of the attribute mapping in templates/mapping/
     notes: List[str] = field(default_factory=list)
     ignored: dict = field(default_factory=dict)  # counts of non-building objects, by kind
+    roads: list = field(default_factory=list)  # core.roads.RoadSource centre lines
 
 
 @dataclass(frozen=True)

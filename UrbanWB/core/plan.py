@@ -18,6 +18,7 @@ from .model import ROLE_BUILDING, ROLE_PART, BuildingSpec, Georeference
 from .gis.summary import analyse_spec
 from .repair import MIN_AREA_M2, MIN_PART_AREA_M2, repair_footprint
 from .report import Report, ReportEntry
+from .roads import RoadSpec, plan_road
 
 
 class PlanError(ValueError):
@@ -30,6 +31,7 @@ class CityPlan:
     buildings: List[BuildingSpec]  # top level; parts hang below their building
     report: Report
     specs_by_id: Dict[str, BuildingSpec] = field(default_factory=dict)
+    roads: List[RoadSpec] = field(default_factory=list)
 
 
 def _all_xy(features):
@@ -154,7 +156,26 @@ def plan_city(read_result, source_name="", target_crs=None, mapping=None, storey
         _fill_entry(entries[spec.id], spec, gis_options)
         for part in spec.parts:
             _fill_entry(entries[part.id], part, gis_options)
-    return CityPlan(georeference=geo, buildings=top, report=report, specs_by_id=specs)
+    roads = _plan_roads(frame, read_result.roads, report)
+    return CityPlan(georeference=geo, buildings=top, report=report, specs_by_id=specs,
+                    roads=roads)
+
+
+def _plan_roads(frame, sources, report):
+    """RoadSpecs, with one report line per road centre line."""
+    out = []
+    for src in sources:
+        line = {"id": src.id, "highway": src.attrs.get("highway"), "status": "built"}
+        try:
+            spec = plan_road(src, lambda xy: frame.to_local(frame.project(xy)))
+        except ValueError as e:
+            line.update(status="failed", reason=str(e))
+        else:
+            out.append(spec)
+            line.update(width_m=round(spec.width_m, 2), width_from=spec.width_from,
+                        length_m=round(spec.length_m, 2))
+        report.roads.append(line)
+    return out
 
 
 def _fill_entry(entry, spec, gis_options=None):

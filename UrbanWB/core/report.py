@@ -40,6 +40,7 @@ class Report:
     entries: List[ReportEntry] = field(default_factory=list)
     georeference: dict = field(default_factory=dict)
     notes: List[str] = field(default_factory=list)
+    roads: List[dict] = field(default_factory=list)  # one line per road centre line
     ignored: dict = field(default_factory=dict)
     timings_s: dict = field(default_factory=dict)
     outputs: dict = field(default_factory=dict)
@@ -64,6 +65,8 @@ class Report:
             "repaired": sum(1 for e in self.entries if e.repairs),
             "with_warnings": sum(1 for e in self.entries if e.warnings),
             "volume_m3": round(sum(e.volume_m3 or 0.0 for e in built), 3),
+            "roads": sum(1 for r in self.roads if r["status"] == "built"),
+            "roads_failed": sum(1 for r in self.roads if r["status"] != "built"),
             "footprint_classes": dict(Counter(e.footprint_class for e in self.entries
                                               if e.footprint_class)),
         }
@@ -79,6 +82,7 @@ class Report:
             "timings_s": self.timings_s,
             "outputs": self.outputs,
             "buildings": [asdict(e) for e in self.entries],
+            "roads": self.roads,
         }
 
     def write(self, path):

@@ -6,6 +6,9 @@ import time
 
 def write_outputs(doc, city, outdir, stem, formats, report):
     """Write each requested format; returns {format: path}. Times go to report.timings_s."""
+    from ..api import city_buildings, city_roads
+
+    buildings, roads = city_buildings(city), city_roads(city)
     written = {}
     for fmt in formats:
         t0 = time.perf_counter()
@@ -15,12 +18,13 @@ def write_outputs(doc, city, outdir, stem, formats, report):
         elif fmt == "step":
             from .step import export_step
 
-            path = export_step(city.Group, os.path.join(outdir, stem + ".step"))
+            path = export_step(buildings, os.path.join(outdir, stem + ".step"))
         elif fmt == "png":
             from .preview import render_preview
 
-            path = render_preview(city.Group, os.path.join(outdir, stem + ".png"),
-                                  title=f"{stem}: {len(city.Group)} buildings")
+            title = f"{stem}: {len(buildings)} buildings" + (f", {len(roads)} roads" if roads else "")
+            path = render_preview(roads + buildings, os.path.join(outdir, stem + ".png"),
+                                  title=title)
         else:
             raise ValueError(f"unknown format {fmt}")
         written[fmt] = path

@@ -26,6 +26,8 @@ def _faces(objects, tolerance_mm):
         props = obj.PropertiesList
         wall = np.array(tuple(obj.BuildingColour)[:3] if "BuildingColour" in props else WALL)
         roof = np.array(tuple(obj.RoofColour)[:3] if "RoofColour" in props else ROOF)
+        if "Colour" in props:  # one-colour objects (roads)
+            wall = roof = np.array(tuple(obj.Colour)[:3])
         parts = part_colours(obj) if "PartNames" in props else None
         if parts:  # level 3: each part in its colour
             pieces = [(sub, np.array(rgb)) for name, rgb, sub in parts if name not in HIDDEN_PARTS]

@@ -49,6 +49,15 @@ class ViewProviderCity(_ViewProvider):
         return icon("UrbanWB_City")
 
 
+class ViewProviderRoad(_ViewProvider):
+    def getIcon(self):
+        return icon("UrbanWB_Road")
+
+    def updateData(self, obj, prop):
+        if prop in ("Shape", "Colour") and obj.ViewObject is not None:
+            obj.ViewObject.ShapeColor = tuple(obj.Colour)[:3]
+
+
 def apply_colours(obj):
     """Colours per face by the rule of objects/colours.py."""
     vobj = getattr(obj, "ViewObject", None)
@@ -69,6 +78,10 @@ def attach(obj, kind):
         return
     if kind == "city":
         ViewProviderCity(vobj)
+    elif kind == "road":
+        ViewProviderRoad(vobj)
+        vobj.ShapeColor = tuple(obj.Colour)[:3]
+        vobj.DisplayMode = "Shaded"  # a city's kilometres of kerb lines would drown the view
     else:
         ViewProviderBuilding(vobj)
         apply_colours(obj)
@@ -111,8 +124,9 @@ def show_document(name):
             continue
         # Saved headless, the view proxy reads back as None or a placeholder int, not ours.
         if not isinstance(getattr(obj.ViewObject, "Proxy", None),
-                          (ViewProviderBuilding, ViewProviderCity)):
-            attach(obj, "city" if type(obj.Proxy).__name__ == "City" else "building")
+                          (ViewProviderBuilding, ViewProviderCity, ViewProviderRoad)):
+            kind = {"City": "city", "Road": "road"}.get(type(obj.Proxy).__name__, "building")
+            attach(obj, kind)
         else:
             obj.ViewObject.Visibility = True
             if type(obj.Proxy).__name__ == "Building":

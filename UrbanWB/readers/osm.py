@@ -6,6 +6,7 @@ multipolygon with missing members, is `failed` with a reason while the rest of t
 """
 
 from ..core.model import ROLE_BUILDING, ROLE_OTHER, ROLE_PART, ReadResult, SourceFeature
+from ..core.roads import RoadSource, is_road
 from .errors import InputError
 
 
@@ -114,9 +115,18 @@ def read_osm(path):
     for f in features:
         if f.id in parent_of:
             f.parent_id = parent_of[f.id]
-    n_ways_other = sum(1 for r, t in ways.values() if not (t and _is_candidate(t)))
+    roads = []
+    for wid, (refs, tags) in ways.items():
+        if tags and is_road(tags) and not _is_candidate(tags):
+            coords, missing = _coords(refs, nodes)
+            roads.append(RoadSource(id=f"way/{wid}", coords=coords, attrs=tags, fail_reason=(
+                f"{len(missing)} of its {len(refs)} nodes are not in the extract" if missing
+                else None)))
+    n_ways_other = sum(1 for r, t in ways.values()
+                       if not (t and (_is_candidate(t) or is_road(t))))
     return ReadResult(features=features, crs="EPSG:4326", format="osm", mapping="osm",
-                      ignored={"osm_nodes": len(nodes), "osm_ways_not_buildings": n_ways_other})
+                      ignored={"osm_nodes": len(nodes), "osm_ways_other": n_ways_other},
+                      roads=roads)
 
 
 def _coords(refs, nodes):

@@ -23,8 +23,11 @@ try:
     from UrbanWB.gui.commands import ImportFootprints
     ImportFootprints().Activated(sample)
     FreeCADGui.updateGui()
-    objs = [o for o in doc.Objects if getattr(o, "SourceId", "")]
+    objs = [o for o in doc.Objects if "BuildStatus" in o.PropertiesList]
+    roads = [o for o in doc.Objects if "Highway" in o.PropertiesList]
     result["buildings"] = len(objs)
+    result["roads"] = len(roads)
+    result["roads_visible"] = all(o.ViewObject.Visibility and o.Shape.isValid() for o in roads)
     result["valid"] = all(o.Shape.isValid() and o.Shape.Volume > 0 for o in objs)
     result["visible"] = all(o.ViewObject.Visibility for o in objs)
     result["view_proxies"] = all(o.ViewObject.Proxy is not None for o in objs)
@@ -36,7 +39,7 @@ try:
     # A city saved by the batch (headless) opens with its buildings shown and coloured.
     batch_doc = FreeCAD.openDocument(os.environ["URBANWB_GUI_BATCH_FCSTD"])
     FreeCADGui.updateGui()
-    bs = [o for o in batch_doc.Objects if getattr(o, "SourceId", "")]
+    bs = [o for o in batch_doc.Objects if "BuildStatus" in o.PropertiesList]
     result["batch_buildings"] = len(bs)
     result["batch_visible"] = all(o.ViewObject.Visibility for o in bs)
     result["batch_view_proxies"] = all(o.ViewObject.Proxy is not None for o in bs)

@@ -37,6 +37,7 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
     assert "UrbanWB_Import" in result["commands"]
     assert result["deps"] and result["valid"] and result["visible"] and result["view_proxies"]
     assert result["buildings"] > 500
+    assert result["roads"] > 100 and result["roads_visible"]
     assert result["batch_buildings"] == result["buildings"]
     assert result["batch_visible"] and result["batch_view_proxies"] and result["batch_coloured"]
     # The screenshot shows a city: plenty of non-white pixels in the middle of the view.
