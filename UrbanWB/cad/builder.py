@@ -102,7 +102,7 @@ def _roofed(p, info=None):
         raise ValueError(p["pset"]["error"])
     info.update(eave=p["top"], pitch=None)
     if shape == "flat":
-        return _with_box3(p), None
+        return _flat_roofed(p), None
     if p["ellipse"] and shape in ("dome", "cone", "onion"):
         return _round_roofed(p, shape, info)
     if shape in ("dome", "cone", "onion"):
@@ -152,20 +152,36 @@ def _pitch(p, shape):
     return p["pset"]["roof_pitch_deg"] if shape in PITCHED_BY_SET else None
 
 
-def _with_box3(p):
-    """Flat roof with the method's Box3 (an upper storey, e.g. a stair house) where the set
-    asks for one and the height was not given (a given height is the measured top)."""
+def parapet_ring(footprint, thickness):
+    """Plan of a parapet: the band of the footprint within `thickness` of its outline."""
+    inner = footprint.buffer(-thickness, join_style="mitre", mitre_limit=4.0)
+    return footprint.difference(inner) if not inner.is_empty else footprint
+
+
+def _flat_roofed(p):
+    """Flat roof with a parapet and the method's Box3 (an upper storey, e.g. a stair house)
+    where the set asks for them; None where the plain level-1 block is all there is. The
+    parapet stands within the building's height; Box3 only on a derived height (a given
+    height is the measured top)."""
     ps = p["pset"]
-    if ps["box3_length_ratio"] <= 0 or p["height_given"] or p["ellipse"]:
-        return None
+    ph = ps["parapet_height_m"]
     geom = shapely.from_wkt(p["footprint"])
-    if geom.geom_type != "Polygon":
+    box3 = ps["box3_length_ratio"] > 0 and not p["height_given"] and geom.geom_type == "Polygon"
+    rect = _box3_rect(geom, ps) if box3 else None
+    if (ph <= 0 and rect is None) or p["ellipse"]:
         return None
-    rect = _box3_rect(geom, ps)
-    if rect is None:
+    if ph > 0 and p["top"] - ph <= p["base"] + 0.5:
+        ph = 0.0  # too low a building for a parapet
+    tools = []
+    body = _block(dict(p, top=p["top"] - ph)) if ph > 0 else _block(p)
+    if ph > 0:
+        tools.append(prism(parapet_ring(geom, ps["wall_thickness_m"]), p["top"] - ph, p["top"]))
+    if rect is not None:
+        tools.append(prism(rect, p["top"] - ph, p["top"] - ph + p["storey_height"]))
+    if not tools:
         return None
-    solid = _block(p).fuse(prism(rect, p["top"], p["top"] + p["storey_height"])).removeSplitter()
-    return solid if len(solid.Solids) == 1 and not solid_problems(solid) else None
+    solid = body.fuse(tools).removeSplitter()
+    return solid if len(solid.Solids) == len(body.Solids) and not solid_problems(solid) else None
 
 
 def _box3_rect(poly, ps):

@@ -149,7 +149,7 @@ def _windows(plan, ps):
 
 def level3_shape(p):
     """(compound of the five named parts, problems, note, number of windows)."""
-    from .builder import _block, _box3_rect, _roofed
+    from .builder import _block, _box3_rect, _roofed, parapet_ring
 
     info = {}
     level2, note = _roofed(p, info)
@@ -159,13 +159,16 @@ def level3_shape(p):
     t, slab = ps["wall_thickness_m"], ps["slab_thickness_m"]
     flat = level2 is None or p["roof_shape"] == "flat"
     if flat:
-        wall_top = top - slab
+        ph = ps["parapet_height_m"] if top - ps["parapet_height_m"] - slab > base + 0.5 else 0.0
+        wall_top = top - ph - slab
         outline = footprint.buffer(t, join_style="mitre", mitre_limit=4.0)
-        roof = prism(outline, wall_top, top).Solids
+        roof = prism(outline, wall_top, top - ph).Solids
+        if ph > 0:  # the parapet: the outer walls carried on above the roof slab
+            roof += prism(parapet_ring(outline, t), top - ph, top).Solids
         rect = _box3_rect(footprint, ps) if ps["box3_length_ratio"] > 0 and not p["height_given"] \
             and footprint.geom_type == "Polygon" else None
         if rect is not None:  # Box3 stands on the roof slab as a solid of its own
-            roof += prism(rect, top, top + p["storey_height"]).Solids
+            roof += prism(rect, top - ph, top - ph + p["storey_height"]).Solids
     else:
         wall_top, roof = info["eave"], None
         if info.get("pitch") and not p["ellipse"] and p["roof_shape"] != "skillion":

@@ -40,6 +40,7 @@ NUMBERS = {
     "slab_thickness_m": (0.05, 2.0, "storey slab thickness"),
     "storey_height_m": (1.5, 20.0, "storey height where the input gives none"),
     "overhang_m": (0.0, 3.0, "roof overhang beyond the walls"),
+    "parapet_height_m": (0.0, 3.0, "flat roofs: parapet wall above the roof (0: none)"),
 }
 COLOURS = ("wall_colour", "roof_colour", "window_colour", "frame_colour")
 KEYS = tuple(NUMBERS) + COLOURS

@@ -135,3 +135,20 @@ def test_level_three_on_the_nrw_tile(tmp_path):
     assert len(built) >= 0.9 * len(data["buildings"])
     assert sum(e["windows"] or 0 for e in built) > 1000
     assert all(e["reason"] for e in data["buildings"] if e["status"] != "built")
+
+
+def test_flat_roof_parapet_at_level_three():
+    ps = parameter_values("default", "office")
+    assert ps["parapet_height_m"] > 0
+    poly = box(0, 0, 20, 12)
+    shape, problems, _ = build_shape(_params(poly, top=10.5, storeys=3, pset=ps))
+    assert problems == []
+    roof = _parts(shape)["Roof"]
+    slab, parapet = sorted(roof.Solids, key=lambda s: s.BoundBox.ZMax)
+    ph, t = ps["parapet_height_m"], ps["wall_thickness_m"]
+    assert parapet.BoundBox.ZMax / 1000 == pytest.approx(10.5)
+    assert slab.BoundBox.ZMax / 1000 == pytest.approx(10.5 - ph)
+    outline = poly.buffer(t, join_style="mitre")
+    ring = outline.area - outline.buffer(-t, join_style="mitre").area
+    assert parapet.Volume / 1e9 == pytest.approx(ring * ph, rel=1e-9)
+    assert _parts(shape)["Walls"].BoundBox.ZMax / 1000 == pytest.approx(10.5 - ph - ps["slab_thickness_m"])
