@@ -113,6 +113,41 @@ def _set_gis(obj, spec):
     obj.MaxSnap = g["max_snap_m"] * MM
 
 
+def make_piece_boxes(building):
+    """Editable Box1, Box2, ... for a right-angled building (Part::Box-like: Length, Width,
+    Placement); from then on its footprint is their union. Returns the boxes."""
+    import math
+
+    from .core.gis.classify import analyse
+    from .objects.piece import Piece
+    from shapely import wkt
+
+    analysis = analyse(wkt.loads(building.CleanFootprint or building.Footprint))
+    if analysis.footprint_class not in ("rectangle", "orthogonal") or not analysis.pieces:
+        raise UrbanError(f"{building.SourceId}: only right-angled footprints divide into boxes")
+    angle = analysis.frame_angle_deg
+    c, s = math.cos(math.radians(angle)), math.sin(math.radians(angle))
+    doc = building.Document
+    boxes = []
+    for p in analysis.pieces:
+        x0, y0, x1, y1 = p.frame_rect
+        obj = doc.addObject("Part::FeaturePython", p.name)
+        Piece(obj)
+        obj.Label = f"{building.SourceId} {p.name}"
+        obj.PieceName = p.name
+        obj.Length, obj.Width = (x1 - x0) * MM, (y1 - y0) * MM
+        obj.Height = building.Height.Value - building.MinHeight.Value - building.RoofHeight.Value
+        corner = FreeCAD.Vector((x0 * c - y0 * s) * MM, (x0 * s + y0 * c) * MM, building.MinHeight.Value)
+        obj.Placement = FreeCAD.Placement(corner, FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1), angle))
+        obj.recompute()
+        if obj.ViewObject is not None:
+            obj.ViewObject.Visibility = False
+        boxes.append(obj)
+    building.PieceBoxes = boxes
+    building.recompute()
+    return boxes
+
+
 def make_roads(doc, road_specs):
     """A "Roads" group of Road slabs, one per RoadSpec; None when there are none."""
     from .objects.road import Road

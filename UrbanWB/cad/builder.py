@@ -20,16 +20,22 @@ def _arcs(footprint_class, flat):
 
 
 def params_from_object(obj):
+    footprint, footprint_class = obj.CleanFootprint or obj.Footprint, obj.FootprintClass
+    boxes = [b for b in getattr(obj, "PieceBoxes", []) if b is not None]
+    if boxes:  # the user's boxes are the footprint now
+        from ..objects.piece import footprint_from_pieces
+
+        footprint, footprint_class = footprint_from_pieces(boxes)
     return {
-        "footprint": obj.CleanFootprint or obj.Footprint,
-        "footprint_class": obj.FootprintClass,
+        "footprint": footprint,
+        "footprint_class": footprint_class,
         "base": obj.MinHeight.Value / MM_PER_M,
         "top": obj.Height.Value / MM_PER_M,
         "roof_height": obj.RoofHeight.Value / MM_PER_M,
         "storeys": obj.Storeys,
         "storey_height": obj.StoreyHeight.Value / MM_PER_M,
-        "ellipse": _ellipse(obj.FootprintClass, obj.Ellipse),
-        "arcs": _arcs(obj.FootprintClass, obj.Arcs),
+        "ellipse": None if boxes else _ellipse(obj.FootprintClass, obj.Ellipse),
+        "arcs": None if boxes else _arcs(obj.FootprintClass, obj.Arcs),
         "detail": obj.Detail,
         "roof_shape": obj.RoofShape,
         "pitch": obj.RoofPitch.Value or None,

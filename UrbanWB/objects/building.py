@@ -84,6 +84,8 @@ class Building(Proxy):
                "the shape in order (level 3: Walls, Glass, WindowFrames, Roof, Slabs)",
                mode=READ_ONLY)
         ensure(obj, "App::PropertyLinkList", "Parts", "Structure", "Building parts of this building")
+        ensure(obj, "App::PropertyLinkList", "PieceBoxes", "Structure", "Editable Box1, Box2, ... "
+               "(api.make_piece_boxes); when set, the footprint is the union of their plans")
         g = "Result"
         ensure(obj, "App::PropertyString", "BuildStatus", g, "built, fallback or failed", "",
                mode=READ_ONLY)

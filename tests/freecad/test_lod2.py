@@ -264,3 +264,33 @@ def test_gambrel_saltbox_barrel_and_mansard_roofs(tmp_path, doc, deg):
     m1, mh = mr * W / 2, mu * RH
     mansard_prism = L * W * eave + L * (m1 * mh + (W - 2 * m1) * mh + (W / 2 - m1) * (RH - mh))
     assert by["hipped"].Shape.Volume < by["mansard"].Shape.Volume < mansard_prism * 1e9
+
+
+def test_editing_one_piece_box_rebuilds_the_building(tmp_path, doc):
+    ring = [(0, 0), (20, 0), (20, 8), (8, 8), (8, 18), (0, 18)]
+    city, _ = api.import_footprints(_city(tmp_path, [
+        ("flat", ring, {"building": "yes", "height": "9"}),
+        ("gable", [(x + 40, y) for x, y in ring], {"building": "yes", "height": "9",
+                                                  "roof:height": "3", "roof:shape": "gabled"}),
+    ]), doc, lod=2)
+    by = {o.SourceId: o for o in city.Group}
+    flat = by["flat"]
+    volume = flat.Shape.Volume
+    boxes = api.make_piece_boxes(flat)
+    assert [b.PieceName for b in boxes] == ["Box1", "Box2"]
+    doc.recompute()
+    assert flat.Shape.Volume == pytest.approx(volume, rel=1e-9)  # same footprint, same solid
+    # the footprint divides into a 20 x 8 box and a branch; lengthen one box by 3 m
+    branch = min(boxes, key=lambda b: b.Length.Value * b.Width.Value)
+    grow_along = "Length" if branch.Length.Value >= branch.Width.Value else "Width"
+    other = branch.Width.Value if grow_along == "Length" else branch.Length.Value
+    setattr(branch, grow_along, getattr(branch, grow_along).Value + 3000)
+    doc.recompute()
+    area = (20 * 8 + 8 * 10) + 3 * other / 1000
+    assert flat.Shape.Volume / 1e9 == pytest.approx(area * 9, rel=1e-6)
+    gable = by["gable"]
+    main = max(api.make_piece_boxes(gable), key=lambda b: b.Length.Value * b.Width.Value)
+    main.Length = main.Length.Value + 2000  # the main body 2 m longer: still under its ridge
+    doc.recompute()
+    assert gable.BuildStatus == "built" and solid_problems(gable.Shape) == []
+    assert len(gable.Shape.Solids) == 1 and gable.Shape.BoundBox.ZMax / 1000 == pytest.approx(9)
