@@ -99,6 +99,57 @@ def make_variants(path, fid, n, outdir, crs=None, target_crs=None, lod=3, mappin
         FreeCAD.closeDocument(doc.Name)
 
 
+def propose(building, n=6):
+    """Variants of a Building in its own document, side by side east of it, in a group
+    "Variants of <id>": [(Variant, object)]. `choose` applies one and removes them all."""
+    doc = building.Document
+    table = load_table(building.ParameterTable)
+    spec = _spec_of(building)
+    bb = building.Shape.BoundBox
+    step = bb.XLength / 1000.0 + GAP_M
+    group = doc.addObject("App::DocumentObjectGroup", "Variants")
+    group.Label = f"Variants of {building.SourceId}"
+    out = []
+    for v in candidates(spec, n, table):
+        obj = make_building(doc, _shifted(spec, (v.index + 1) * step, v), building.Detail)
+        obj.recompute()
+        out.append((v, obj))
+    group.Group = [o for _, o in out]
+    return group, out
+
+
+def _spec_of(building):
+    """A BuildingSpec from a Building object (its current properties)."""
+    from .core.model import BuildingSpec, Heights
+
+    mm = 1000.0
+    h = Heights(height=building.Height.Value / mm, min_height=building.MinHeight.Value / mm,
+                roof_height=building.RoofHeight.Value / mm, storeys=building.Storeys,
+                storey_height=building.StoreyHeight.Value / mm)
+    return BuildingSpec(
+        id=building.SourceId, role=building.Role, footprint_wkt=building.Footprint,
+        area_m2=building.FootprintArea.Value / mm / mm, heights=h,
+        roof_shape=building.RoofShape, building_type=building.BuildingType,
+        roof_direction=building.RoofDirection.Value if building.HasRoofDirection else None,
+        roof_orientation=building.RoofOrientation or None,
+        footprint_class=building.FootprintClass, clean_wkt=building.CleanFootprint,
+        defaulted=[] if building.HeightGiven else ["height"],
+        parameter_set=building.ParameterSet, parameter_table=building.ParameterTable,
+        attrs=dict(building.SourceAttributes))
+
+
+def choose(building, group, index):
+    """Apply proposal `index` (0-based) of `group` to the building and remove the proposals."""
+    objs = list(group.Group)
+    pick = objs[index]
+    apply_variant(building, pick.ParameterSet, pick.RoofShape)
+    doc = building.Document
+    for o in objs:
+        doc.removeObject(o.Name)
+    doc.removeObject(group.Name)
+    return building
+
+
 def apply_variant(building, parameter_set, roof_shape=None):
     """The surveyor's pick: give the building that variant's set (and roof) and rebuild."""
     load_table(building.ParameterTable).values(parameter_set)  # fails clearly if unknown

@@ -67,3 +67,32 @@ def test_applying_a_variant_rebuilds_the_building(tmp_path):
             apply_variant(b, "nope")
     finally:
         FreeCAD.closeDocument(doc.Name)
+
+
+def test_propose_and_choose_in_a_document(tmp_path):
+    from UrbanWB import api
+    from UrbanWB.variants import choose, propose
+
+    ring = [[500000 + x, 6240000 + y] for x, y in [(0, 0), (30, 0), (30, 12), (0, 12), (0, 0)]]
+    path = tmp_path / "one.geojson"
+    path.write_text(json.dumps({"type": "FeatureCollection", "crs": {
+        "type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32637"}},
+        "features": [{"type": "Feature", "id": "b", "properties": {
+            "building": "house", "building:levels": "2", "roof:shape": "gabled"},
+            "geometry": {"type": "Polygon", "coordinates": [ring]}}]}))
+    doc = FreeCAD.newDocument("Prop")
+    try:
+        city, _ = api.import_footprints(str(path), doc, lod=3)
+        (b,) = city.Group
+        group, proposals = propose(b, 4)
+        assert len(proposals) == 4 and len(group.Group) == 4
+        assert proposals[0][0].parameter_set == "house"  # the building's own set first
+        xmax = b.Shape.BoundBox.XMax
+        assert all(o.Shape.BoundBox.XMin > xmax for _, o in proposals)  # beside it, east
+        v, _ = proposals[2]
+        choose(b, group, 2)
+        assert b.ParameterSet == v.parameter_set and b.RoofShape == v.roof_shape
+        assert "Variants" not in [o.Name for o in doc.Objects]
+        assert len([o for o in doc.Objects if "BuildStatus" in o.PropertiesList]) == 1
+    finally:
+        FreeCAD.closeDocument(doc.Name)

@@ -31,6 +31,21 @@ try:
     result["valid"] = all(o.Shape.isValid() and o.Shape.Volume > 0 for o in objs)
     result["visible"] = all(o.ViewObject.Visibility for o in objs)
     result["view_proxies"] = all(o.ViewObject.Proxy is not None for o in objs)
+    # Variants on the selected building, picking the second proposal (no dialog).
+    from UrbanWB.gui.commands import Variants
+    target = next(o for o in objs if o.SourceId == "way/118694706")
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(target)
+    result["variants_active"] = Variants().IsActive()
+    before = target.ParameterSet
+    Variants().Activated(pick=1)
+    FreeCADGui.updateGui()
+    result["variant_applied"] = target.ParameterSet != before and target.BuildStatus == "built"
+    result["variants_removed"] = not [o for o in doc.Objects if o.Name.startswith("Variants")]
+    result["icons"] = all(os.path.exists(FreeCADGui.Command.get(c).getInfo()["pixmap"])
+                          for c in result["commands"])
+    FreeCADGui.Selection.clearSelection()
+    result["variants_inactive_without_selection"] = not Variants().IsActive()
     view = FreeCADGui.ActiveDocument.ActiveView
     view.viewIsometric()
     view.fitAll()

@@ -34,7 +34,9 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
     result = json.loads(result_file.read_text())
     assert result["ok"], result.get("error")
     assert result["workbench"] == "Urban"
-    assert "UrbanWB_Import" in result["commands"]
+    assert {"UrbanWB_Import", "UrbanWB_Variants"} <= set(result["commands"]) and result["icons"]
+    assert result["variants_active"] and result["variant_applied"] and result["variants_removed"]
+    assert result["variants_inactive_without_selection"]
     assert result["deps"] and result["valid"] and result["visible"] and result["view_proxies"]
     assert result["buildings"] > 500
     assert result["roads"] > 100 and result["roads_visible"]
