@@ -19,6 +19,7 @@ from .gis.summary import analyse_spec
 from .repair import MIN_AREA_M2, MIN_PART_AREA_M2, repair_footprint
 from .report import Report, ReportEntry
 from .roads import RoadSpec, plan_road
+from .roofs.lean_to import lean_to_bearings
 
 
 class PlanError(ValueError):
@@ -152,6 +153,11 @@ def plan_city(read_result, source_name="", target_crs=None, mapping=None, storey
             union = shapely.union_all([shapely.from_wkt(p.footprint_wkt) for p in spec.parts])
             spec.footprint_wkt, spec.area_m2 = union.wkt, union.area
         top.append(spec)
+    # lean-to roofs without a direction fall away from the wall they share
+    for fid, bearing in lean_to_bearings(list(specs.values())).items():
+        specs[fid].roof_direction = bearing
+        specs[fid].defaulted.append("roof_direction")
+        entries[fid].warnings.append(f"lean-to falls away from its neighbour (bearing {bearing:.0f} deg)")
     for spec in top:
         _fill_entry(entries[spec.id], spec, gis_options)
         for part in spec.parts:

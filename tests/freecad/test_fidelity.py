@@ -13,13 +13,13 @@ from conftest import REPO, shared  # noqa: E402
 sys.path.insert(0, os.path.join(REPO, "tools"))
 
 
-def test_gabled_and_hipped_units_match_the_official_solids():
+def test_pitched_units_match_the_official_solids():
     import fidelity
 
     rows, skipped = fidelity.measure(shared("nrw-lod2/LoD2_32_326_5727_1_NW.gml"))
     compared = sum(len(r["ours"]) for r in rows.values())
     assert compared >= 200  # of 238 units; the rest do not sew into a closed solid
-    for kind in ("gabled", "hipped"):
+    for kind in ("gabled", "hipped", "skillion", "half-hipped"):
         ours, mid = np.median(rows[kind]["ours"]), np.median(rows[kind]["lod1_mid"])
         assert ours > 0.95 and ours > mid, kind
     assert np.median(rows["flat"]["ours"]) > 0.97

@@ -138,8 +138,7 @@ def test_level_three_on_the_nrw_tile(tmp_path):
 
 
 def test_flat_roof_parapet_at_level_three():
-    ps = parameter_values("default", "office")
-    assert ps["parapet_height_m"] > 0
+    ps = parameter_values("default", "office", {"parapet_height_m": "0.9"})
     poly = box(0, 0, 20, 12)
     shape, problems, _ = build_shape(_params(poly, top=10.5, storeys=3, pset=ps))
     assert problems == []

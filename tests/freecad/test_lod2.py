@@ -216,17 +216,20 @@ def test_parameter_set_hip_ratio_and_box3(tmp_path, doc):
     assert hip.Shape.Volume / 1e9 == pytest.approx(L * W * (H - RH) + RH * W * (2 * L + L / 2) / 6,
                                                    rel=1e-9)
     flats = by["flats"]
-    ps = load_table().values("apartments")
+    flats.ParameterOverrides = {"parapet_height_m": "0.6"}  # the bundled sets invent none
+    doc.recompute()
+    ps = load_table().values("apartments", flats.ParameterOverrides)
     assert flats.ParameterSet == "apartments" and flats.BuildStatus == "built"
     sh = ps["storey_height_m"]
     box3 = ps["box3_length_ratio"] * L * ps["box3_width_ratio"] * W * sh
     ph, t = ps["parapet_height_m"], ps["wall_thickness_m"]
-    assert ph > 0  # flats have a parapet, within their height; Box3 stands on the roof
+    assert ph > 0  # the parapet stands within the height; Box3 on the roof
     parapet = (L * W - (L - 2 * t) * (W - 2 * t)) * ph
     top = 4 * sh
     assert flats.Shape.Volume / 1e9 == pytest.approx(L * W * (top - ph) + parapet + box3,
                                                      rel=1e-9)
-    assert report.entry("flats").height_m == pytest.approx(top - ph + sh)
+    assert report.entry("flats").height_m == pytest.approx(top + sh)  # as imported: no parapet
+    assert flats.Shape.BoundBox.ZMax / 1000 == pytest.approx(top - ph + sh)
     # a bad override is a reported build problem, not a crash
     flats.ParameterOverrides = {"box3_position": "2"}
     doc.recompute()
