@@ -44,20 +44,26 @@ def test_variants_command_writes_candidates_picture_and_document(tmp_path):
     assert bad.returncode == 1 and "no footprint with id" in bad.stderr
 
 
-def test_applying_a_variant_rebuilds_the_building(tmp_path):
-    from UrbanWB import api
-    from UrbanWB.variants import apply_variant
-
+def _one_building(tmp_path, props):
+    """A GeoJSON file with one 30 x 12 m building with these tags."""
     ring = [[500000 + x, 6240000 + y] for x, y in [(0, 0), (30, 0), (30, 12), (0, 12), (0, 0)]]
     path = tmp_path / "one.geojson"
     path.write_text(json.dumps({"type": "FeatureCollection", "crs": {
         "type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32637"}},
-        "features": [{"type": "Feature", "id": "b", "properties": {
-            "building": "yes", "building:levels": "3", "roof:shape": "gabled"},
-            "geometry": {"type": "Polygon", "coordinates": [ring]}}]}))
+        "features": [{"type": "Feature", "id": "b", "properties": props,
+                      "geometry": {"type": "Polygon", "coordinates": [ring]}}]}))
+    return str(path)
+
+
+def test_applying_a_variant_rebuilds_the_building(tmp_path):
+    from UrbanWB import api
+    from UrbanWB.variants import apply_variant
+
+    path = _one_building(tmp_path, {"building": "yes", "building:levels": "3",
+                                    "roof:shape": "gabled"})
     doc = FreeCAD.newDocument("Var")
     try:
-        city, _ = api.import_footprints(str(path), doc, lod=3)
+        city, _ = api.import_footprints(path, doc, lod=3)
         (b,) = city.Group
         before = len(b.Shape.SubShapes[1].Solids)
         apply_variant(b, "office", "hipped")
@@ -73,16 +79,11 @@ def test_propose_and_choose_in_a_document(tmp_path):
     from UrbanWB import api
     from UrbanWB.variants import choose, propose
 
-    ring = [[500000 + x, 6240000 + y] for x, y in [(0, 0), (30, 0), (30, 12), (0, 12), (0, 0)]]
-    path = tmp_path / "one.geojson"
-    path.write_text(json.dumps({"type": "FeatureCollection", "crs": {
-        "type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32637"}},
-        "features": [{"type": "Feature", "id": "b", "properties": {
-            "building": "house", "building:levels": "2", "roof:shape": "gabled"},
-            "geometry": {"type": "Polygon", "coordinates": [ring]}}]}))
+    path = _one_building(tmp_path, {"building": "house", "building:levels": "2",
+                                    "roof:shape": "gabled"})
     doc = FreeCAD.newDocument("Prop")
     try:
-        city, _ = api.import_footprints(str(path), doc, lod=3)
+        city, _ = api.import_footprints(path, doc, lod=3)
         (b,) = city.Group
         group, proposals = propose(b, 4)
         assert len(proposals) == 4 and len(group.Group) == 4
