@@ -117,32 +117,30 @@ def _roofed(p, info=None):
         return _general_roofed(p, shape, info)
     if shape not in PIECE_SHAPES:
         return None, f"{shape} roofs are not built yet; flat roof"
+
+    def without_boxes(why=None):
+        """The skeleton's roof where it has one for this shape, else flat with the reason."""
+        if shape in SKELETON_SHAPES:
+            return _general_roofed(p, shape, info, why)
+        return None, f"{why or shape + ' roof on a ' + p['footprint_class'] + ' footprint is not built yet'}; flat roof"
+
     if p["footprint_class"] not in ("rectangle", "orthogonal"):
-        if shape not in SKELETON_SHAPES:
-            return None, f"{shape} roof on a {p['footprint_class']} footprint is not built yet; flat roof"
-        return _general_roofed(p, shape, info)
+        return without_boxes()
     analysis = analyse(shapely.from_wkt(p["footprint"]))
-    if not analysis.pieces and shape not in SKELETON_SHAPES:
-        return None, "footprint did not divide into pieces; flat roof"
     if not analysis.pieces:
-        return _general_roofed(p, shape, info, "footprint did not divide into pieces")
+        return without_boxes("footprint did not divide into pieces")
     heights = Heights(height=p["top"], min_height=p["base"], roof_height=p["roof_height"],
                       storeys=p["storeys"], storey_height=p["storey_height"])
     plan = plan_roofs(analysis.pieces, heights, shape, analysis.frame_angle_deg, _pitch(p, shape),
                       p["orientation"], p["direction"], p["height_given"],
                       hip_ratio=p["pset"]["hip_top_ratio"])
-    if plan.eave < p["base"] - 1e-9 and shape not in SKELETON_SHAPES:
-        return None, "the roof is taller than the building; flat roof"
     if plan.eave < p["base"] - 1e-9:
-        return _general_roofed(p, shape, info, "no wall under the roof for the boxes")
+        return without_boxes("the roof is taller than the building's boxes")
     solid = fused_building(plan, analysis.frame_angle_deg)
     problems = solid_problems(solid)
-    if (problems or len(solid.Solids) != 1) and shape not in SKELETON_SHAPES:
-        return None, (f"fused {shape} roof is not one valid solid "
-                      f"({'; '.join(problems) or 'several solids'}); flat roof")
     if problems or len(solid.Solids) != 1:
-        return _general_roofed(p, shape, info, "fused roof is not one valid solid "
-                               f"({'; '.join(problems) or 'several solids'})")
+        return without_boxes(f"fused {shape} roof is not one valid solid "
+                             f"({'; '.join(problems) or 'several solids'})")
     info.update(eave=plan.eave, pitch=plan.pitch_deg)
     return solid, None
 

@@ -9,14 +9,19 @@ from shapely.geometry.polygon import orient
 
 
 @st.composite
-def orthogonal_footprints(draw):
-    n = draw(st.integers(1, 9))
+def rect_unions(draw, max_rects=9, max_xy=30, max_size=15):
+    """The union of 1..max_rects integer rectangles (may be a MultiPolygon)."""
     rects = []
-    for _ in range(n):
-        x, y = draw(st.integers(0, 30)), draw(st.integers(0, 30))
-        w, h = draw(st.integers(2, 15)), draw(st.integers(2, 15))
+    for _ in range(draw(st.integers(1, max_rects))):
+        x, y = draw(st.integers(0, max_xy)), draw(st.integers(0, max_xy))
+        w, h = draw(st.integers(2, max_size)), draw(st.integers(2, max_size))
         rects.append(box(x, y, x + w, y + h))
-    geom = shapely.union_all(rects)
+    return shapely.union_all(rects)
+
+
+@st.composite
+def orthogonal_footprints(draw):
+    geom = draw(rect_unions())
     poly = max(getattr(geom, "geoms", [geom]), key=lambda g: g.area)
     poly = orient(shapely.simplify(poly, 0), 1.0)
     nverts = len(poly.exterior.coords) - 1 + sum(len(r.coords) - 1 for r in poly.interiors)

@@ -1,9 +1,9 @@
 import numpy as np
-import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from shapely.geometry import Polygon, box
 
+
+from strategies import rect_unions
 from UrbanWB.core.repair import repair_footprint
 
 SQUARE = [(0, 0), (10, 0), (10, 10), (0, 10), (0, 0)]
@@ -53,19 +53,10 @@ def test_ten_thousand_vertices():
     assert r.geometry is not None and len(r.geometry.exterior.coords) == 10_001
 
 
-@st.composite
-def rect_unions(draw):
-    n = draw(st.integers(1, 6))
-    rects = []
-    for _ in range(n):
-        x, y = draw(st.integers(0, 40)), draw(st.integers(0, 40))
-        w, h = draw(st.integers(2, 20)), draw(st.integers(2, 20))
-        rects.append(box(x, y, x + w, y + h))
-    return shapely.union_all(rects)
 
 
 @settings(max_examples=80, deadline=None)
-@given(rect_unions(), st.booleans())
+@given(rect_unions(6, 40, 20), st.booleans())
 def test_valid_inputs_keep_their_area(geom, reverse):
     polys = []
     for p in getattr(geom, "geoms", [geom]):

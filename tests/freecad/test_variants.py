@@ -55,45 +55,49 @@ def _one_building(tmp_path, props):
     return str(path)
 
 
-def test_applying_a_variant_rebuilds_the_building(tmp_path):
+@pytest.fixture
+def one_building(tmp_path):
+    """make(props) -> the level-3 Building of a one-building city in a new document."""
     from UrbanWB import api
+
+    docs = []
+
+    def make(props):
+        doc = FreeCAD.newDocument("One")
+        docs.append(doc)
+        city, _ = api.import_footprints(_one_building(tmp_path, props), doc, lod=3)
+        (b,) = city.Group
+        return b
+
+    yield make
+    for doc in docs:
+        FreeCAD.closeDocument(doc.Name)
+
+
+def test_applying_a_variant_rebuilds_the_building(one_building):
     from UrbanWB.variants import apply_variant
 
-    path = _one_building(tmp_path, {"building": "yes", "building:levels": "3",
-                                    "roof:shape": "gabled"})
-    doc = FreeCAD.newDocument("Var")
-    try:
-        city, _ = api.import_footprints(path, doc, lod=3)
-        (b,) = city.Group
-        before = len(b.Shape.SubShapes[1].Solids)
-        apply_variant(b, "office", "hipped")
-        assert b.ParameterSet == "office" and b.RoofShape == "hipped"
-        assert b.BuildStatus == "built" and len(b.Shape.SubShapes[1].Solids) != before
-        with pytest.raises(ValueError, match="no parameter set 'nope'"):
-            apply_variant(b, "nope")
-    finally:
-        FreeCAD.closeDocument(doc.Name)
+    b = one_building({"building": "yes", "building:levels": "3", "roof:shape": "gabled"})
+    before = len(b.Shape.SubShapes[1].Solids)
+    apply_variant(b, "office", "hipped")
+    assert b.ParameterSet == "office" and b.RoofShape == "hipped"
+    assert b.BuildStatus == "built" and len(b.Shape.SubShapes[1].Solids) != before
+    with pytest.raises(ValueError, match="no parameter set 'nope'"):
+        apply_variant(b, "nope")
 
 
-def test_propose_and_choose_in_a_document(tmp_path):
-    from UrbanWB import api
+def test_propose_and_choose_in_a_document(one_building):
     from UrbanWB.variants import choose, propose
 
-    path = _one_building(tmp_path, {"building": "house", "building:levels": "2",
-                                    "roof:shape": "gabled"})
-    doc = FreeCAD.newDocument("Prop")
-    try:
-        city, _ = api.import_footprints(path, doc, lod=3)
-        (b,) = city.Group
-        group, proposals = propose(b, 4)
-        assert len(proposals) == 4 and len(group.Group) == 4
-        assert proposals[0][0].parameter_set == "house"  # the building's own set first
-        xmax = b.Shape.BoundBox.XMax
-        assert all(o.Shape.BoundBox.XMin > xmax for _, o in proposals)  # beside it, east
-        v, _ = proposals[2]
-        choose(b, group, 2)
-        assert b.ParameterSet == v.parameter_set and b.RoofShape == v.roof_shape
-        assert "Variants" not in [o.Name for o in doc.Objects]
-        assert len([o for o in doc.Objects if "BuildStatus" in o.PropertiesList]) == 1
-    finally:
-        FreeCAD.closeDocument(doc.Name)
+    b = one_building({"building": "house", "building:levels": "2", "roof:shape": "gabled"})
+    doc = b.Document
+    group, proposals = propose(b, 4)
+    assert len(proposals) == 4 and len(group.Group) == 4
+    assert proposals[0][0].parameter_set == "house"  # the building's own set first
+    xmax = b.Shape.BoundBox.XMax
+    assert all(o.Shape.BoundBox.XMin > xmax for _, o in proposals)  # beside it, east
+    v, _ = proposals[2]
+    choose(b, group, 2)
+    assert b.ParameterSet == v.parameter_set and b.RoofShape == v.roof_shape
+    assert "Variants" not in [o.Name for o in doc.Objects]
+    assert len([o for o in doc.Objects if "BuildStatus" in o.PropertiesList]) == 1

@@ -32,7 +32,7 @@ class Polyhedron:
     faces: List[List[P3]]
     eave: float
     ridge: float
-    note: Optional[str] = None  # e.g. which gables were not defined
+    note: Optional[str] = None  # why the roof is not the one asked for (hipped instead)
     roof_faces: int = 0
     gables: List[int] = field(default_factory=list)
     pitch_deg: Optional[float] = None  # slope of the roof planes (None: an apex, not one slope)
@@ -93,7 +93,6 @@ def skeleton_building(poly, shape, base, eave, rise=None, pitch_deg=None):
     for eid, pts in sk.face_rings_3d(k, eave):
         faces[(eid, sum(1 for key in faces if key[0] == eid))] = pts
     gables = {}
-    note = None
     if shape in ("gabled", "half-hipped"):
         gables = _make_gables(sk, faces, eave, k, HALF_HIP if shape == "half-hipped" else 0.0)
         if not gables:
@@ -112,7 +111,7 @@ def skeleton_building(poly, shape, base, eave, rise=None, pitch_deg=None):
     roof = [pts for key, pts in faces.items() if key[0] not in gables]
     ridge = max(p[2] for pts in roof for p in pts)
     return Polyhedron(bottom=orient(poly, 1.0), base=base, faces=walls + roof, eave=eave,
-                      ridge=ridge, note=note, roof_faces=len(roof), gables=sorted(gables),
+                      ridge=ridge, roof_faces=len(roof), gables=sorted(gables),
                       pitch_deg=math.degrees(math.atan(k)))
 
 
