@@ -1,0 +1,90 @@
+"""Buildings as the exporters see them: one record per Building object with its semantic
+parts (Body and Roof, or the level-3 Walls, Glass, WindowFrames, Roof and Slabs), colours,
+storeys and attributes. One generator serves IFC, CityJSON and glTF, so the files agree,
+and it yields one building at a time so that writers can stream."""
+
+from dataclasses import dataclass, field
+from typing import List, Optional, Tuple
+
+from ..objects.colours import PART_COLOUR_PROPS, _rgb
+
+MM = 1000.0
+
+
+@dataclass
+class PartRecord:
+    name: str  # "Building" (levels 1-2: one solid) or one of core.detail.PART_NAMES
+    colour: Tuple[float, float, float]
+    solids: list  # Part.Solid, millimetres, local frame
+
+
+@dataclass
+class BuildingRecord:
+    id: str
+    role: str
+    status: str
+    reason: str
+    attrs: dict
+    building_type: str
+    roof_shape: str
+    storeys: int
+    storey_height: float  # metres
+    base: float
+    top: float  # the solid's real top (ridge, crown), metres above the local origin
+    eave: Optional[float]
+    footprint_area: float  # m2
+    volume: float  # m3, of the FreeCAD solid
+    detail: int
+    parameter_set: str
+    parts: List[PartRecord] = field(default_factory=list)
+    children: List["BuildingRecord"] = field(default_factory=list)
+    windows: int = 0
+    wall_colour: Tuple[float, float, float] = (0.85, 0.82, 0.76)
+    roof_colour: Tuple[float, float, float] = (0.6, 0.3, 0.25)
+    slab_thickness: float = 0.3
+
+
+def slab_thickness(obj):
+    from ..cad.builder import parameter_values
+
+    v = parameter_values(obj.ParameterTable, obj.ParameterSet, dict(obj.ParameterOverrides))
+    return v.get("slab_thickness_m", 0.3)
+
+
+def building_record(obj, entry=None):
+    """The BuildingRecord of a Building object (its parts become children)."""
+    ok = obj.BuildStatus in ("built", "fallback") and not obj.Shape.isNull()
+    bb = obj.Shape.BoundBox if ok else None
+    rec = BuildingRecord(
+        id=obj.SourceId, role=obj.Role, status=obj.BuildStatus or "failed",
+        reason=obj.BuildNote or "; ".join(obj.BuildProblems),
+        attrs=dict(obj.SourceAttributes), building_type=obj.BuildingType,
+        roof_shape=obj.RoofShape, storeys=obj.Storeys, storey_height=obj.StoreyHeight.Value / MM,
+        base=obj.MinHeight.Value / MM, top=(bb.ZMax / MM if ok else obj.Height.Value / MM),
+        eave=None, footprint_area=obj.FootprintArea.Value / MM ** 2,
+        volume=(obj.Shape.Volume / MM ** 3 if ok else 0.0), detail=obj.Detail,
+        parameter_set=obj.ParameterSet, wall_colour=_rgb(obj, "BuildingColour", (0.85, 0.82, 0.76)),
+        roof_colour=_rgb(obj, "RoofColour", (0.6, 0.3, 0.25)))
+    if obj.Parts:
+        rec.children = [building_record(p) for p in obj.Parts]
+        return rec
+    if not ok:
+        return rec
+    names = list(obj.PartNames or [])
+    if names:
+        for name, sub in zip(names, obj.Shape.SubShapes):
+            colour = _rgb(obj, PART_COLOUR_PROPS.get(name, "BuildingColour"), (0.8, 0.8, 0.8))
+            rec.parts.append(PartRecord(name, colour, list(sub.Solids)))
+        rec.windows = len(rec.parts[names.index("Glass")].solids)
+        walls = rec.parts[names.index("Walls")].solids
+        rec.eave = max(s.BoundBox.ZMax for s in walls) / MM if walls else None
+    else:
+        rec.parts.append(PartRecord("Building", rec.wall_colour, list(obj.Shape.Solids)))
+        rec.slab_thickness = slab_thickness(obj)
+    return rec
+
+
+def records(buildings):
+    """BuildingRecords of top-level Building objects, one at a time."""
+    for obj in buildings:
+        yield building_record(obj)

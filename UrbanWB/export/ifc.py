@@ -1,0 +1,386 @@
+"""IFC4 export with ifcopenshell: IfcProject > IfcSite > IfcBuilding per footprint (parts
+as PARTIAL buildings within it) > IfcBuildingStorey per storey, georeferenced with
+IfcProjectedCRS + IfcMapConversion (FreeCAD's own exporter writes only a latitude and
+longitude). Level 3 writes IfcWall with IfcOpeningElement filled by IfcWindow, IfcSlab per
+storey and IfcRoof of roof slabs; levels 1-2 an IfcBuildingElementProxy body and an IfcRoof.
+Property sets, quantities and surface styles go with every element."""
+
+import math
+import time
+
+import ifcopenshell
+import ifcopenshell.guid
+
+from .. import __version__
+from .ifc_geometry import GeometryWriter
+
+GLASS_TRANSPARENCY = 0.6
+
+
+def _guid():
+    return ifcopenshell.guid.new()
+
+
+class IfcWriter:
+    def __init__(self, georeference, project_name="UrbanWB city"):
+        f = self.f = ifcopenshell.file(schema="IFC4")
+        self.g = GeometryWriter(f)
+        person = f.createIfcPerson(None, None, "UrbanWB")
+        org = f.createIfcOrganization(None, "UrbanWB")
+        app = f.createIfcApplication(org, __version__, "UrbanWB", "UrbanWB")
+        self.history = f.createIfcOwnerHistory(f.createIfcPersonAndOrganization(person, org),
+                                               app, None, "ADDED", None, None, None,
+                                               int(time.time()))
+        units = [f.createIfcSIUnit(None, "LENGTHUNIT", None, "METRE"),
+                 f.createIfcSIUnit(None, "AREAUNIT", None, "SQUARE_METRE"),
+                 f.createIfcSIUnit(None, "VOLUMEUNIT", None, "CUBIC_METRE"),
+                 f.createIfcSIUnit(None, "PLANEANGLEUNIT", None, "RADIAN")]
+        self.metre = units[0]
+        wcs = f.createIfcAxis2Placement3D(self.g.point((0.0, 0.0, 0.0)), None, None)
+        self.context = f.createIfcGeometricRepresentationContext(
+            None, "Model", 3, 1.0e-5, wcs, f.createIfcDirection((0.0, 1.0)))
+        self.body = f.createIfcGeometricRepresentationSubContext(
+            "Body", "Model", None, None, None, None, self.context, None, "MODEL_VIEW", None)
+        self.project = f.createIfcProject(_guid(), self.history, project_name, None, None, None,
+                                          None, [self.context], f.createIfcUnitAssignment(units))
+        self._georeference(georeference)
+        self.site_placement = f.createIfcLocalPlacement(None, wcs)
+        self.site = f.createIfcSite(_guid(), self.history, "Site", None, None,
+                                    self.site_placement, None, None, "ELEMENT", None, None,
+                                    None, None, None)
+        self._aggregate(self.project, [self.site])
+        self.buildings = []
+        self._styles = {}
+        self.counts = {"IfcBuilding": 0, "IfcWall": 0, "IfcWindow": 0, "IfcOpeningElement": 0,
+                       "IfcSlab": 0, "IfcRoof": 0, "IfcBuildingElementProxy": 0}
+
+    # ---- project-level -----------------------------------------------------------
+    def _georeference(self, geo):
+        from pyproj import CRS
+
+        f = self.f
+        crs = CRS.from_user_input(geo.crs)
+        auth = crs.to_authority()
+        name = f"{auth[0]}:{auth[1]}" if auth else crs.name
+        datum = crs.datum.name if crs.datum else None
+        projection = crs.coordinate_operation.name if crs.coordinate_operation else None
+        target = f.createIfcProjectedCRS(name, crs.name, datum, None, projection, None, self.metre)
+        self.map_conversion = f.createIfcMapConversion(
+            self.context, target, float(geo.origin_e), float(geo.origin_n), 0.0, 1.0, 0.0, 1.0)
+
+    def _aggregate(self, whole, parts):
+        if parts:
+            self.f.createIfcRelAggregates(_guid(), self.history, None, None, whole, parts)
+
+    def _contain(self, structure, elements):
+        if elements:
+            self.f.createIfcRelContainedInSpatialStructure(_guid(), self.history, None, None,
+                                                           elements, structure)
+
+    def _pset(self, target, name, values, quantities=False):
+        f = self.f
+        props = []
+        for key, value in values.items():
+            if value is None:
+                continue
+            if quantities:
+                kind, v = value
+                if kind == "length":
+                    props.append(f.createIfcQuantityLength(key, None, None, float(v), None))
+                elif kind == "area":
+                    props.append(f.createIfcQuantityArea(key, None, None, float(v), None))
+                else:
+                    props.append(f.createIfcQuantityVolume(key, None, None, float(v), None))
+                continue
+            if isinstance(value, bool):
+                nv = f.create_entity("IfcBoolean", value)
+            elif isinstance(value, int):
+                nv = f.create_entity("IfcInteger", value)
+            elif isinstance(value, float):
+                nv = f.create_entity("IfcReal", value)
+            else:
+                nv = f.create_entity("IfcLabel" if len(str(value)) < 255 else "IfcText", str(value))
+            props.append(f.createIfcPropertySingleValue(str(key), None, nv, None))
+        if not props:
+            return
+        if quantities:
+            pset = f.createIfcElementQuantity(_guid(), self.history, name, None, None, props)
+        else:
+            pset = f.createIfcPropertySet(_guid(), self.history, name, None, props)
+        f.createIfcRelDefinesByProperties(_guid(), self.history, None, None, [target], pset)
+
+    def _style(self, rgb, transparency=0.0):
+        key = (tuple(round(c, 4) for c in rgb), transparency)
+        if key not in self._styles:
+            f = self.f
+            colour = f.createIfcColourRgb(None, *map(float, key[0]))
+            shading = f.createIfcSurfaceStyleShading(colour, float(transparency))
+            self._styles[key] = f.createIfcSurfaceStyle(
+                "rgb(%d,%d,%d)" % tuple(round(c * 255) for c in key[0]), "BOTH", [shading])
+        return self._styles[key]
+
+    def _shape(self, items, rgb, transparency=0.0):
+        f = self.f
+        style = self._style(rgb, transparency)
+        for item in items:
+            f.createIfcStyledItem(item, [style], None)
+        kinds = {i.is_a() for i in items}
+        rtype = "SweptSolid" if kinds == {"IfcExtrudedAreaSolid"} else \
+            "Brep" if kinds == {"IfcFacetedBrep"} else \
+            "Tessellation" if kinds == {"IfcTriangulatedFaceSet"} else "SolidModel"
+        rep = f.createIfcShapeRepresentation(self.body, "Body", rtype, items)
+        return f.createIfcProductDefinitionShape(None, None, [rep])
+
+    def _placement(self, rel):
+        return self.f.createIfcLocalPlacement(rel, self.f.createIfcAxis2Placement3D(
+            self.g.point((0.0, 0.0, 0.0)), None, None))
+
+    # ---- buildings ---------------------------------------------------------------
+    def add_building(self, rec):
+        """Write one BuildingRecord; returns its IfcBuilding."""
+        b = self._building(rec, self.site_placement, "ELEMENT")
+        self.buildings.append(b)
+        return b
+
+    def _building(self, rec, rel, composition):
+        f = self.f
+        place = self._placement(rel)
+        b = f.createIfcBuilding(_guid(), self.history, rec.id, rec.building_type, rec.role,
+                                place, None, rec.id, composition, None, None, None)
+        self.counts["IfcBuilding"] += 1
+        if composition == "ELEMENT":
+            self.f.createIfcRelAggregates(_guid(), self.history, None, None, self.site, [b])
+        self._pset(b, "Pset_BuildingCommon", {
+            "Reference": rec.id, "BuildingID": rec.id, "IsPermanentID": False,
+            "NumberOfStoreys": int(rec.storeys) if not rec.children else None,
+            "YearOfConstruction": rec.attrs.get("start_date") or rec.attrs.get("construction_year")})
+        self._pset(b, "UrbanWB_SourceAttributes", dict(sorted(rec.attrs.items())))
+        self._pset(b, "UrbanWB_Build", {
+            "Status": rec.status, "Reason": rec.reason or None, "RoofShape": rec.roof_shape,
+            "ParameterSet": rec.parameter_set, "LevelOfDetail": int(rec.detail),
+            "Role": rec.role})
+        if rec.children:
+            parts = [self._building(c, place, "PARTIAL") for c in rec.children]
+            self._aggregate(b, parts)
+            return b
+        self._pset(b, "Qto_BuildingBaseQuantities", {
+            "Height": ("length", rec.top - rec.base),
+            "EavesHeight": ("length", rec.eave - rec.base) if rec.eave is not None else None,
+            "FootPrintArea": ("area", rec.footprint_area),
+            "GrossVolume": ("volume", rec.volume)}, quantities=True)
+        if rec.parts:
+            self._storeys_and_elements(rec, b, place)
+        return b
+
+    def _storeys_and_elements(self, rec, b, place):
+        f = self.f
+        n = max(1, int(rec.storeys))
+        h = rec.storey_height or 3.0
+        storeys = []
+        for i in range(n):
+            s = f.createIfcBuildingStorey(_guid(), self.history, f"{rec.id} storey {i}", None,
+                                          None, self._placement(place), None, str(i), "ELEMENT",
+                                          rec.base + i * h)
+            self._pset(s, "Pset_BuildingStoreyCommon", {"EntranceLevel": i == 0,
+                                                        "AboveGround": True})
+            storeys.append(s)
+        self._aggregate(b, storeys)
+
+        def storey_of(zmin):
+            return min(max(int(math.floor((zmin - rec.base) / h + 1e-6)), 0), n - 1)
+
+        contained = {i: [] for i in range(n)}
+        parts = {p.name: p for p in rec.parts}
+        if "Walls" in parts:
+            self._level3(rec, parts, storeys, storey_of, contained)
+        else:
+            self._level2(rec, rec.parts[0].solids, storeys, storey_of, contained)
+        for i, els in contained.items():
+            self._contain(storeys[i], els)
+
+    def _element(self, ifc_class, name, solids, rgb, storey, predefined=None, transparency=0.0,
+                 tag=None, items=None):
+        items = items if items is not None else [self.g.solid(s)[0] for s in solids]
+        shape = self._shape(items, rgb, transparency)
+        el = self.f.create_entity(ifc_class, GlobalId=_guid(), OwnerHistory=self.history,
+                                  Name=name, ObjectPlacement=self._placement(storey.ObjectPlacement),
+                                  Representation=shape, Tag=tag)
+        if predefined and hasattr(el, "PredefinedType"):
+            el.PredefinedType = predefined
+        self.counts[ifc_class] = self.counts.get(ifc_class, 0) + 1
+        return el
+
+    def _quantities(self, el, name, solids=(), extra=None, volume=None):
+        vol = volume if volume is not None else sum(s.Volume for s in solids) / 1e9
+        q = {"NetVolume": ("volume", vol)}
+        q.update(extra or {})
+        self._pset(el, name, q, quantities=True)
+
+    def _level2(self, rec, solids, storeys, storey_of, contained):
+        """Levels 1-2: an IfcBuildingElementProxy body and (level 2) an IfcRoof per solid."""
+        from .faces import prism_of
+        from .ifc_split import split_solid
+
+        for solid in solids:
+            if rec.detail < 2:
+                prism = prism_of(solid)
+                items = [self.g.extrusion(prism) if prism is not None else None]
+                items = [i if i is not None else self.g.brep(solid) for i in items]
+                body = self._element("IfcBuildingElementProxy", f"{rec.id} body", [], rec.wall_colour,
+                                     storeys[0], predefined="ELEMENT", items=items)
+                self._quantities(body, "Qto_BuildingElementProxyQuantities", [solid])
+                contained[0].append(body)
+                continue
+            sp = split_solid(solid, rec.roof_shape == "flat", rec.slab_thickness)
+            items = [self.g.extrusion(p) for p in sp.body_prisms]
+            items += [self.g.solid(s)[0] for s in sp.body_solids]
+            if items:
+                vol = sum(p.area * p.depth for p in sp.body_prisms) + \
+                    sum(s.Volume for s in sp.body_solids) / 1e9
+                body = self._element("IfcBuildingElementProxy", f"{rec.id} body", [],
+                                     rec.wall_colour, storeys[0], predefined="ELEMENT", items=items)
+                self._quantities(body, "Qto_BuildingElementProxyQuantities", volume=vol)
+                contained[0].append(body)
+            z = sp.eave if sp.eave is not None else solid.BoundBox.ZMin / 1000
+            storey = storeys[storey_of(z)]
+            if sp.roof_slabs:
+                roof = self._roof_of_slabs(rec, sp.roof_slabs, rec.roof_colour, storey)
+            elif sp.roof_solids:
+                roof = self._element("IfcRoof", f"{rec.id} roof", sp.roof_solids, rec.roof_colour,
+                                     storey, predefined=_roof_type(rec.roof_shape))
+                self._quantities(roof, "Qto_RoofBaseQuantities", sp.roof_solids)
+            else:
+                continue
+            contained[storey_of(z)].append(roof)
+
+    def _roof_of_slabs(self, rec, slabs, rgb, storey):
+        """IfcRoof aggregating one IfcSlab ROOF per roof plane (the roof itself when one)."""
+        if len(slabs) == 1:
+            roof = self._element("IfcRoof", f"{rec.id} roof", [], rgb, storey,
+                                 predefined=_roof_type(rec.roof_shape),
+                                 items=[self.g.faceted(slabs[0][0])])
+            self._quantities(roof, "Qto_RoofBaseQuantities", volume=slabs[0][1])
+            return roof
+        roof = self.f.create_entity("IfcRoof", GlobalId=_guid(), OwnerHistory=self.history,
+                                    Name=f"{rec.id} roof",
+                                    ObjectPlacement=self._placement(storey.ObjectPlacement),
+                                    PredefinedType=_roof_type(rec.roof_shape))
+        self.counts["IfcRoof"] += 1
+        parts = []
+        for k, (faces, vol) in enumerate(slabs):
+            s = self._element("IfcSlab", f"{rec.id} roof slab {k + 1}", [], rgb, storey,
+                              predefined="ROOF", items=[self.g.faceted(faces)])
+            self._quantities(s, "Qto_SlabBaseQuantities", volume=vol)
+            parts.append(s)
+        self._aggregate(roof, parts)
+        return roof
+
+    def _roof(self, rec, part, storey):
+        """The IfcRoof of a level-3 roof part: roof slabs where its solids allow."""
+        from .ifc_split import solid_roof_slabs
+
+        slabs = []
+        for solid in part.solids:
+            s = solid_roof_slabs(solid)
+            if s is None:
+                slabs = None
+                break
+            slabs += s
+        if slabs:
+            return self._roof_of_slabs(rec, slabs, part.colour, storey)
+        roof = self._element("IfcRoof", f"{rec.id} roof", part.solids, part.colour, storey,
+                             predefined=_roof_type(rec.roof_shape))
+        self._quantities(roof, "Qto_RoofBaseQuantities", part.solids)
+        return roof
+
+    def _level3(self, rec, parts, storeys, storey_of, contained):
+        from .windows import pair_windows
+
+        walls = parts["Walls"]
+        openings = []  # (wall element, prism, hole profile)
+        for k, solid in enumerate(walls.solids):
+            item, prism = self.g.solid(solid)
+            holes = prism.holes if prism is not None else []
+            if holes and all(h.kind == "segments" for h in holes):
+                item = self.g.extrusion(prism, holes=[])  # the openings make the holes
+            wall = self.f.createIfcWall(_guid(), self.history, f"{rec.id} wall {k + 1}", None,
+                                        None, self._placement(storeys[0].ObjectPlacement),
+                                        self._shape([item], walls.colour), None, None)
+            self.counts["IfcWall"] += 1
+            self._quantities(wall, "Qto_WallBaseQuantities", [solid])
+            contained[storey_of(solid.BoundBox.ZMin / 1000)].append(wall)
+            if item.is_a("IfcExtrudedAreaSolid") and holes and item.SweptArea.is_a() != \
+                    "IfcArbitraryProfileDefWithVoids":
+                openings += [(wall, prism, h) for h in holes]
+        glass, frames = parts["Glass"], parts.get("WindowFrames")
+        windows = pair_windows(glass.solids, frames.solids if frames else [],
+                               [(p, h) for _, p, h in openings])
+        for k, (pane, frame, hole_index) in enumerate(windows):
+            z = pane.BoundBox.ZMin / 1000
+            storey = storeys[storey_of(z)]
+            items = [self.g.solid(pane)[0]]
+            style = self._style(glass.colour, GLASS_TRANSPARENCY)
+            self.f.createIfcStyledItem(items[0], [style], None)
+            if frame is not None:
+                fi = self.g.solid(frame)[0]
+                self.f.createIfcStyledItem(fi, [self._style(frames.colour)], None)
+                items.append(fi)
+            rep = self.f.createIfcShapeRepresentation(self.body, "Body", "SweptSolid", items)
+            bb = pane.BoundBox
+            win = self.f.createIfcWindow(
+                _guid(), self.history, f"{rec.id} window {k + 1}", None, None,
+                self._placement(storey.ObjectPlacement),
+                self.f.createIfcProductDefinitionShape(None, None, [rep]), None,
+                bb.ZLength / 1000, max(bb.XLength, bb.YLength) / 1000, "WINDOW", None, None)
+            self.counts["IfcWindow"] += 1
+            contained[storey_of(z)].append(win)
+            if hole_index is not None:
+                wall, prism, hole = openings[hole_index]
+                body = self.g.extrusion(prism, outer=hole, holes=[], extra=0.02, shift=0.01)
+                orep = self.f.createIfcShapeRepresentation(self.body, "Body", "SweptSolid", [body])
+                op = self.f.createIfcOpeningElement(
+                    _guid(), self.history, f"{rec.id} opening {k + 1}", None, None,
+                    self._placement(wall.ObjectPlacement),
+                    self.f.createIfcProductDefinitionShape(None, None, [orep]), None, "OPENING")
+                self.counts["IfcOpeningElement"] += 1
+                self.f.createIfcRelVoidsElement(_guid(), self.history, None, None, wall, op)
+                self.f.createIfcRelFillsElement(_guid(), self.history, None, None, op, win)
+        for solid in parts["Slabs"].solids:
+            z = solid.BoundBox.ZMin / 1000
+            s = self._element("IfcSlab", f"{rec.id} slab {storey_of(z)}", [solid],
+                              parts["Slabs"].colour, storeys[storey_of(z)], predefined="FLOOR")
+            self._quantities(s, "Qto_SlabBaseQuantities", [solid])
+            contained[storey_of(z)].append(s)
+        roof = parts["Roof"]
+        if roof.solids:
+            i = storey_of(_zmin(roof.solids))
+            contained[i].append(self._roof(rec, roof, storeys[i]))
+
+    def write(self, path):
+        self.f.write(path)
+        return path
+
+
+def _zmin(solids):
+    return min(s.BoundBox.ZMin for s in solids) / 1000
+
+
+def _roof_type(shape):
+    return {"flat": "FLAT_ROOF", "skillion": "SHED_ROOF", "gabled": "GABLE_ROOF",
+            "hipped": "HIP_ROOF", "half-hipped": "HIPPED_GABLE_ROOF", "gambrel": "GAMBREL_ROOF",
+            "mansard": "MANSARD_ROOF", "round": "BARREL_ROOF", "pyramidal": "HIP_ROOF",
+            "dome": "DOME_ROOF", "onion": "FREEFORM", "saltbox": "GABLE_ROOF",
+            "cone": "FREEFORM"}.get(shape, "NOTDEFINED")
+
+
+def export_ifc(buildings, georeference, path, progress=None):
+    """Write the IFC4 file of Building objects; returns (path, counts)."""
+    from .collect import records
+
+    w = IfcWriter(georeference)
+    for rec in records(buildings):
+        w.add_building(rec)
+        if progress:
+            progress(1)
+    w.write(path)
+    return path, w.counts

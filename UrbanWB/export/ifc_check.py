@@ -1,0 +1,83 @@
+"""Independent checks of an IFC file, with ifcopenshell only (not our writer): schema
+validation, every product's geometry reopened by ifcopenshell.geom (openings subtracted),
+and each IfcBuilding's volume from that geometry, read back as an OCC B-rep."""
+
+import logging
+import multiprocessing
+from collections import Counter, defaultdict
+
+import ifcopenshell
+import ifcopenshell.geom
+import ifcopenshell.util.element
+import ifcopenshell.validate
+
+
+def validation_errors(path_or_file):
+    logger = ifcopenshell.validate.json_logger()
+    ifcopenshell.validate.validate(path_or_file, logger)
+    return [s for s in logger.statements if s.get("level", "ERROR").upper() == "ERROR"]
+
+
+def building_of(product):
+    """The top-level (not PARTIAL) IfcBuilding that a product belongs to."""
+    obj = product
+    while obj is not None:
+        if obj.is_a("IfcBuilding") and obj.CompositionType != "PARTIAL":
+            return obj
+        parent = ifcopenshell.util.element.get_container(obj) or \
+            ifcopenshell.util.element.get_aggregate(obj)
+        if parent is None and obj.is_a("IfcElement") and getattr(obj, "FillsVoids", None):
+            parent = obj.FillsVoids[0].RelatingOpeningElement
+        if parent is None and obj.is_a("IfcOpeningElement") and obj.VoidsElements:
+            parent = obj.VoidsElements[0].RelatingBuildingElement
+        obj = parent
+    return None
+
+
+def geometry_volumes(f):
+    """({building Name: volume m3}, [(product, error)]): every product with a body, its
+    shape made by ifcopenshell.geom as a B-rep (openings cut) and measured by OCC."""
+    import FreeCAD  # noqa: F401
+    import Part
+
+    settings = ifcopenshell.geom.settings()
+    settings.set("iterator-output", ifcopenshell.ifcopenshell_wrapper.SERIALIZED)
+    settings.set("use-world-coords", True)
+    volumes = defaultdict(float)
+    products = [p for p in f.by_type("IfcProduct") if p.Representation is not None
+                and not p.is_a("IfcOpeningElement")]
+    wanted = {p.id() for p in products}
+    seen, failed = set(), []
+    it = ifcopenshell.geom.iterator(settings, f, max(1, multiprocessing.cpu_count()),
+                                    include=products)
+    if it.initialize():
+        while True:
+            shape = it.get()
+            product = f.by_id(shape.id)
+            seen.add(shape.id)
+            solid = Part.Shape()
+            solid.importBrepFromString(shape.geometry.brep_data)
+            b = building_of(product)
+            volumes[b.Name if b else "?"] += abs(solid.Volume)  # metres: the file's unit
+            if not it.next():
+                break
+    for p in products:
+        if p.id() not in seen:
+            failed.append((p, "ifcopenshell.geom made no shape"))
+    return dict(volumes), failed
+
+
+def element_counts(f):
+    return Counter(p.is_a() for p in f.by_type("IfcProduct"))
+
+
+def check_ifc(path):
+    """Everything the tests and `--check` look at, as plain values."""
+    f = ifcopenshell.open(path)
+    volumes, failed = geometry_volumes(f)
+    return {"errors": validation_errors(f), "volumes": volumes,
+            "failed": [(p.GlobalId, p.is_a(), why) for p, why in failed],
+            "counts": dict(element_counts(f))}
+
+
+logging.getLogger("ifcopenshell").setLevel(logging.ERROR)

@@ -1,0 +1,140 @@
+"""IFC4 geometry for one solid: IfcExtrudedAreaSolid where the solid is a prism (circle and
+ellipse profiles for round buildings, arcs kept as IfcArcIndex), IfcFacetedBrep otherwise
+(exact polygons for planar faces, fine triangles for curved ones). Metres, local frame."""
+
+from .faces import Prism, prism_of, solid_faces
+
+IFC_DEFLECTION_MM = 1.0  # curved faces: fine enough for the 0.1 % volume check
+
+
+class GeometryWriter:
+    def __init__(self, f):
+        self.f = f
+        self._dirs = {}
+        self.z = self.direction((0.0, 0.0, 1.0))
+        self.x = self.direction((1.0, 0.0, 0.0))
+        self.origin2 = f.createIfcAxis2Placement2D(f.createIfcCartesianPoint((0.0, 0.0)))
+
+    def direction(self, d):
+        key = tuple(round(c, 12) for c in d)
+        if key not in self._dirs:
+            self._dirs[key] = self.f.createIfcDirection(key)
+        return self._dirs[key]
+
+    def point(self, p):
+        return self.f.createIfcCartesianPoint(tuple(float(c) for c in p))
+
+    # ---- profiles -----------------------------------------------------------------
+    def profile(self, outer, holes):
+        f = self.f
+        if not holes and outer.kind == "circle":
+            pos = f.createIfcAxis2Placement2D(f.createIfcCartesianPoint(outer.centre))
+            return f.createIfcCircleProfileDef("AREA", None, pos, outer.radius)
+        if not holes and outer.kind == "ellipse":
+            import math
+
+            pos = f.createIfcAxis2Placement2D(
+                f.createIfcCartesianPoint(outer.centre),
+                f.createIfcDirection((math.cos(outer.angle), math.sin(outer.angle))))
+            return f.createIfcEllipseProfileDef("AREA", None, pos, *outer.semi_axes)
+        curves = [self.curve(p) for p in [outer] + holes]
+        if None in curves:
+            return None
+        if holes:
+            return f.createIfcArbitraryProfileDefWithVoids("AREA", None, curves[0], curves[1:])
+        return f.createIfcArbitraryClosedProfileDef("AREA", None, curves[0])
+
+    def curve(self, prof):
+        f = self.f
+        if prof.kind == "circle":
+            pos = f.createIfcAxis2Placement2D(f.createIfcCartesianPoint(prof.centre))
+            return f.createIfcCircle(pos, prof.radius)
+        if prof.kind == "ellipse":
+            return None  # an elliptic hole: not met in footprints; caller falls back to a B-rep
+        pts, segs = [], []
+        for s in prof.segments:
+            ids = []
+            for q in s.points[:-1]:
+                pts.append(q)
+                ids.append(len(pts))
+            ids.append(len(pts) + 1)
+            segs.append(ids)
+        segs[-1][-1] = 1  # close the loop on its first point
+        plist = f.createIfcCartesianPointList2D([tuple(map(float, q)) for q in pts])
+        items = [f.create_entity("IfcArcIndex" if len(i) == 3 else "IfcLineIndex", i)
+                 for i in segs]
+        if all(len(i) == 2 for i in segs):
+            return f.createIfcIndexedPolyCurve(plist, None, False)
+        return f.createIfcIndexedPolyCurve(plist, items, False)
+
+    # ---- solids -------------------------------------------------------------------
+    def extrusion(self, prism: Prism, outer=None, holes=None, extra=0.0, shift=0.0):
+        """IfcExtrudedAreaSolid of a prism (optionally another profile in its frame, moved
+        `shift` metres back along the axis and made `extra` longer, as openings need)."""
+        prof = self.profile(outer or prism.outer, prism.holes if holes is None else holes)
+        if prof is None:
+            return None
+        o = tuple(prism.origin[i] - prism.z_axis[i] * shift for i in range(3))
+        pos = self.f.createIfcAxis2Placement3D(self.point(o), self.direction(prism.z_axis),
+                                               self.direction(prism.x_axis))
+        return self.f.createIfcExtrudedAreaSolid(prof, pos, self.z, prism.depth + extra)
+
+    def faceted(self, faces):
+        """IfcFacetedBrep of closed face loops [[outer, holes...], ...] (points in metres)."""
+        f = self.f
+        cache = {}
+
+        def pt(q):
+            k = (round(q[0], 9), round(q[1], 9), round(q[2], 9))
+            if k not in cache:
+                cache[k] = f.createIfcCartesianPoint(k)
+            return cache[k]
+
+        ifc_faces = []
+        for poly in faces:
+            bounds = [f.createIfcFaceOuterBound(f.createIfcPolyLoop([pt(q) for q in poly[0]]), True)]
+            bounds += [f.createIfcFaceBound(f.createIfcPolyLoop([pt(q) for q in h]), True)
+                       for h in poly[1:]]
+            ifc_faces.append(f.createIfcFace(bounds))
+        return f.createIfcFacetedBrep(f.createIfcClosedShell(ifc_faces))
+
+    def triangulated(self, fps):
+        """Closed IfcTriangulatedFaceSet of FacePolys: compact where curved faces are meshed
+        (planar faces are triangulated on their own vertices)."""
+        from .faces import triangulate
+
+        index, pts, tris = {}, [], []
+        for fp in fps:
+            for poly in fp.polygons:
+                for tri in triangulate(poly, fp.normal):
+                    t = []
+                    for q in tri:
+                        k = (round(q[0], 9), round(q[1], 9), round(q[2], 9))
+                        if k not in index:
+                            index[k] = len(pts) + 1
+                            pts.append(k)
+                        t.append(index[k])
+                    if len(set(t)) == 3:
+                        tris.append(t)
+        f = self.f
+        return f.createIfcTriangulatedFaceSet(f.createIfcCartesianPointList3D(pts), None, True,
+                                              tris, None)
+
+    def brep(self, solid):
+        """Exact IfcFacetedBrep of a planar solid; a closed IfcPolygonalFaceSet with its
+        curved faces meshed at a deflection relative to its size."""
+        bb = solid.BoundBox
+        deflection = min(max(1e-3 * min(bb.XLength, bb.YLength, bb.ZLength), 0.2), 20.0)
+        fps = solid_faces(solid, deflection)
+        if all(fp.exact for fp in fps):
+            return self.faceted([poly for fp in fps for poly in fp.polygons])
+        return self.triangulated(fps)
+
+    def solid(self, solid):
+        """(item, prism or None) for a Part solid."""
+        prism = prism_of(solid)
+        if prism is not None:
+            item = self.extrusion(prism)
+            if item is not None:
+                return item, prism
+        return self.brep(solid), None

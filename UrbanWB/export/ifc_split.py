@@ -1,0 +1,96 @@
+"""A level-1/2 building solid split for IFC into its body (extrusions of its ground faces up
+to the eaves: IfcBuildingElementProxy) and its roof (IfcRoof: one slab per roof plane,
+made without booleans, see roof_slabs.py). Curved roofs are cut off the body by two
+booleans and written whole."""
+
+from dataclasses import dataclass, field
+from typing import List
+
+import Part
+
+from .faces import MM, outward_normal, planar_loops, prism_from_face, straight
+from .roof_slabs import roof_slabs
+
+
+@dataclass
+class Split:
+    body_prisms: list = field(default_factory=list)  # faces.Prism
+    body_solids: list = field(default_factory=list)  # Part solids (curved-roof fallback)
+    roof_slabs: list = field(default_factory=list)  # [(face loops, volume m3)]
+    roof_solids: List = field(default_factory=list)
+    eave: float = None  # metres
+
+
+def split_height(solid):
+    """Height (mm) where the roof starts: the lowest face that is neither vertical nor on
+    the ground, or None for a solid that is all walls."""
+    zmin = solid.BoundBox.ZMin
+    lows = []
+    for f in solid.Faces:
+        s = f.Surface
+        if isinstance(s, Part.Plane):
+            nz = outward_normal(f)[2]
+            if abs(nz) < 1e-9 or (nz < 0 and f.BoundBox.ZMax - zmin < 1e-6):
+                continue
+        elif isinstance(s, Part.Cylinder) and abs(abs(s.Axis.z) - 1) < 1e-9:
+            continue
+        elif s.__class__.__name__ == "SurfaceOfExtrusion" and abs(abs(s.Direction.z) - 1) < 1e-9:
+            continue
+        lows.append(f.BoundBox.ZMin)
+    return min(lows) if lows else None
+
+
+def split_solid(solid, flat, slab_thickness_m):
+    """Split of one building solid; the parts' volumes add up to the solid's."""
+    bb = solid.BoundBox
+    z = split_height(solid)
+    if z is None or bb.ZMax - z < 1e-6 or flat:
+        z = min(z if z is not None else bb.ZMax, bb.ZMax) - slab_thickness_m * MM
+    z = max(z, bb.ZMin)
+    volume = solid.Volume / MM ** 3
+    out = Split(eave=z / MM)
+    depth = (z - bb.ZMin) / MM
+    ground = [f for f in solid.Faces if isinstance(f.Surface, Part.Plane)
+              and f.BoundBox.ZMax - bb.ZMin < 1e-6 and outward_normal(f)[2] < -1 + 1e-9]
+    ups, curved = [], False
+    for f in solid.Faces:
+        n = outward_normal(f)
+        if n[2] > 1e-9:
+            if not isinstance(f.Surface, Part.Plane) or not straight(f):
+                curved = True
+                break
+            ups.append((planar_loops(f, n), n))
+    if not curved:
+        prisms = [prism_from_face(f, (0.0, 0.0, 1.0), depth) for f in ground] if depth > 0 else []
+        if None not in prisms:
+            body = sum(p.area * p.depth for p in prisms)
+            slabs = roof_slabs(ups, z / MM, volume - body)
+            if slabs is not None:
+                out.body_prisms, out.roof_slabs = prisms, slabs
+                return out
+    if depth <= 1e-6:
+        out.roof_solids = [solid]
+        return out
+    pad = 1000.0
+    below = Part.makeBox(bb.XLength + 2 * pad, bb.YLength + 2 * pad, z - bb.ZMin + pad,
+                         Part.Vertex(bb.XMin - pad, bb.YMin - pad, bb.ZMin - pad).Point)
+    lo = solid.common(below).Solids
+    hi = solid.cut(below).Solids
+    if abs(sum(s.Volume for s in lo + hi) - solid.Volume) > 1e-6 * solid.Volume:
+        out.body_solids, out.eave = [solid], None  # the cut went wrong: keep it whole
+        return out
+    out.body_solids, out.roof_solids = lo, hi
+    return out
+
+
+def solid_roof_slabs(solid):
+    """Roof slabs of a roof solid standing on its lowest plane, or None (curved, or not a
+    height field over that plane)."""
+    ups = []
+    for f in solid.Faces:
+        n = outward_normal(f)
+        if n[2] > 1e-9:
+            if not isinstance(f.Surface, Part.Plane) or not straight(f):
+                return None
+            ups.append((planar_loops(f, n), n))
+    return roof_slabs(ups, solid.BoundBox.ZMin / MM, solid.Volume / MM ** 3)
