@@ -296,22 +296,40 @@ class IfcWriter:
     def _level3(self, rec, parts, storeys, storey_of, contained):
         from .windows import pair_windows
 
+        from shapely.geometry import Point
+
+        from .faces import prism_of
+        from .ifc_split import polygon_prism, wall_rings
+        from .windows import hole_centre
+
         walls = parts["Walls"]
+        prisms = [prism_of(s) for s in walls.solids]
+        holes = [(p, h) for p in prisms if p is not None for h in p.holes]
+        rings = wall_rings(walls.solids) if None not in prisms else None
+        if rings is not None:  # check: the rings less the openings are the walls exactly
+            full = sum(g.area * (z1 - z0) for g, z0, z1 in rings)
+            cut = sum(p.depth * _profile_area(h) for p, h in holes)
+            if abs(full - cut - sum(s.Volume for s in walls.solids) / 1e9) > 1e-6 * full:
+                rings = None
         openings = []  # (wall element, prism, hole profile)
-        for k, solid in enumerate(walls.solids):
-            item, prism = self.g.solid(solid)
-            holes = prism.holes if prism is not None else []
-            if holes and all(h.kind == "segments" for h in holes):
-                item = self.g.extrusion(prism, holes=[])  # the openings make the holes
-            wall = self.f.createIfcWall(_guid(), self.history, f"{rec.id} wall {k + 1}", None,
-                                        None, self._placement(storeys[0].ObjectPlacement),
-                                        self._shape([item], walls.colour), None, None)
-            self.counts["IfcWall"] += 1
-            self._quantities(wall, "Qto_WallBaseQuantities", [solid])
-            contained[storey_of(solid.BoundBox.ZMin / 1000)].append(wall)
-            if item.is_a("IfcExtrudedAreaSolid") and holes and item.SweptArea.is_a() != \
-                    "IfcArbitraryProfileDefWithVoids":
-                openings += [(wall, prism, h) for h in holes]
+        if rings is not None:
+            for k, (g, z0, z1) in enumerate(rings):
+                wall = self._element("IfcWall", f"{rec.id} wall {k + 1}", [], walls.colour,
+                                     storeys[0], predefined="SOLIDWALL",
+                                     items=[self.g.extrusion(polygon_prism(g, z0, z1))])
+                self._quantities(wall, "Qto_WallBaseQuantities", volume=g.area * (z1 - z0) - sum(
+                    p.depth * _profile_area(h) for p, h in holes
+                    if g.buffer(1e-3).contains(Point(hole_centre(p, h)[:2]))),
+                    extra={"Height": ("length", z1 - z0)})
+                contained[0].append(wall)
+                openings += [(wall, p, h) for p, h in holes
+                             if g.buffer(1e-3).contains(Point(hole_centre(p, h)[:2]))]
+        else:  # walls as they are, their openings already in them
+            for k, solid in enumerate(walls.solids):
+                wall = self._element("IfcWall", f"{rec.id} wall {k + 1}", [solid], walls.colour,
+                                     storeys[0], predefined="SOLIDWALL")
+                self._quantities(wall, "Qto_WallBaseQuantities", [solid])
+                contained[storey_of(solid.BoundBox.ZMin / 1000)].append(wall)
         glass, frames = parts["Glass"], parts.get("WindowFrames")
         windows = pair_windows(glass.solids, frames.solids if frames else [],
                                [(p, h) for _, p, h in openings])
@@ -359,6 +377,11 @@ class IfcWriter:
     def write(self, path):
         self.f.write(path)
         return path
+
+
+def _profile_area(prof):
+    pts = [q for s in prof.segments for q in s.points[:-1]]
+    return abs(sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, pts[1:] + pts[:1]))) / 2
 
 
 def _zmin(solids):

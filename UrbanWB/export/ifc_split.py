@@ -94,3 +94,43 @@ def solid_roof_slabs(solid):
                 return None
             ups.append((planar_loops(f, n), n))
     return roof_slabs(ups, solid.BoundBox.ZMin / MM, solid.Volume / MM ** 3)
+
+
+def wall_rings(solids, rel_tol=1e-6):
+    """[(plan polygon, z0, z1)] of level-3 walls that all stand from z0 to z1: the union of
+    their ground faces (slabs and mitred corner pieces merge into one ring, so no sliver
+    corner survives into the IFC). None where the solids do not rise straight up."""
+    from shapely.geometry import Polygon
+    from shapely.ops import unary_union
+
+    if not solids:
+        return None
+    z0 = min(s.BoundBox.ZMin for s in solids)
+    z1 = max(s.BoundBox.ZMax for s in solids)
+    polys = []
+    for s in solids:
+        for f in s.Faces:
+            if isinstance(f.Surface, Part.Plane) and f.BoundBox.ZMax - z0 < 1e-6:
+                n = outward_normal(f)
+                if n[2] < -1 + 1e-9 and straight(f):
+                    loops = planar_loops(f, n)
+                    polys.append(Polygon([q[:2] for q in loops[0]], [[q[:2] for q in h] for h in loops[1:]]))
+    ring = unary_union(polys).buffer(0)
+    geoms = [g for g in getattr(ring, "geoms", [ring]) if g.area > 1e-9]
+    return [(g, z0 / MM, z1 / MM) for g in geoms]
+
+
+def polygon_prism(poly, z0, z1):
+    """The Prism of a shapely polygon standing from z0 to z1 (metres)."""
+    from shapely.geometry.polygon import orient
+
+    from .faces import Prism, Profile, Segment
+
+    poly = orient(poly.simplify(1e-7), 1.0)
+
+    def prof(ring):
+        c = list(ring.coords)
+        return Profile("segments", segments=[Segment([a, b]) for a, b in zip(c[:-1], c[1:])])
+
+    return Prism((0.0, 0.0, z0), (1.0, 0.0, 0.0), (0.0, 0.0, 1.0), z1 - z0, prof(poly.exterior),
+                 [prof(h) for h in poly.interiors], poly.area)
