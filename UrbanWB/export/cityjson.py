@@ -1,0 +1,141 @@
+"""CityJSON 2.0 export: one Building per footprint (parts as BuildingPart children), LoD 2.2
+solids (1.2 at level 1, 3.2 composite solids at level 3) with semantic surfaces, attributes and
+the reference system; vertices deduplicated as integer millimetres (transform scale 0.001,
+translate = the local origin), surfaces oriented outward. Written as a stream: the city
+objects go out one by one, the shared vertex list at the end."""
+
+import json
+
+from .collect import records
+from .faces import solid_faces
+from .semantics import surface_type
+
+SCALE = 0.001
+
+
+class CityJSONWriter:
+    def __init__(self, fh, georeference, title="UrbanWB city"):
+        self.fh = fh
+        self.geo = georeference
+        self.index = {}
+        self.vertices = []
+        self.first = True
+        self.count = 0
+        fh.write('{"type":"CityJSON","version":"2.0","transform":')
+        json.dump({"scale": [SCALE] * 3, "translate": [georeference.origin_e,
+                                                        georeference.origin_n, 0.0]}, fh)
+        fh.write(',"CityObjects":{')
+        self.title = title
+
+    def _v(self, q):
+        k = (round(q[0] / SCALE), round(q[1] / SCALE), round(q[2] / SCALE))
+        i = self.index.get(k)
+        if i is None:
+            i = self.index[k] = len(self.vertices)
+            self.vertices.append(k)
+        return i
+
+    def _ring(self, loop):
+        ids = []
+        for q in loop:
+            i = self._v(q)
+            if not ids or ids[-1] != i:
+                ids.append(i)
+        if len(ids) > 1 and ids[0] == ids[-1]:
+            ids.pop()
+        return ids if len(set(ids)) >= 3 else None
+
+    def _shell(self, solid, part, ground_z, surfaces, values):
+        shell = []
+        for fp in solid_faces(solid):
+            kind = surface_type(part, fp.normal, fp.zmin, ground_z)
+            if kind not in surfaces:
+                surfaces[kind] = len(surfaces)
+            for poly in fp.polygons:
+                rings = [self._ring(loop) for loop in poly]
+                if rings[0] is None:
+                    continue
+                shell.append([rings[0]] + [r for r in rings[1:] if r is not None])
+                values.append(surfaces[kind])
+        return shell
+
+    def _geometry(self, rec):
+        ground = rec.base
+        surfaces, boundaries, values = {}, [], []
+        for part in rec.parts:
+            for solid in part.solids:
+                vals = []
+                shell = self._shell(solid, part.name, ground, surfaces, vals)
+                if shell:
+                    boundaries.append([shell])
+                    values.append([vals])
+        if not boundaries:
+            return []
+        sem = {"surfaces": [{"type": t} for t in sorted(surfaces, key=surfaces.get)]}
+        if rec.detail >= 3 or len(boundaries) > 1:
+            return [{"type": "CompositeSolid", "lod": "3.2" if rec.detail >= 3 else "2.2",
+                     "boundaries": boundaries, "semantics": dict(sem, values=values)}]
+        return [{"type": "Solid", "lod": "2.2" if rec.detail >= 2 else "1.2",
+                 "boundaries": boundaries[0], "semantics": dict(sem, values=values[0])}]
+
+    def _attributes(self, rec):
+        a = {k: v for k, v in sorted(rec.attrs.items())}
+        a.update({"measuredHeight": round(rec.top - rec.base, 3), "roofType": rec.roof_shape,
+                  "urbanwb_status": rec.status})
+        if rec.storeys:
+            a["storeysAboveGround"] = int(rec.storeys)
+        if rec.reason:
+            a["urbanwb_reason"] = rec.reason
+        return a
+
+    def _emit(self, oid, obj):
+        if not self.first:
+            self.fh.write(",")
+        self.first = False
+        json.dump(oid, self.fh)
+        self.fh.write(":")
+        json.dump(obj, self.fh, separators=(",", ":"))
+        self.count += 1
+
+    def add(self, rec, parent=None):
+        obj = {"type": "BuildingPart" if parent else "Building",
+               "attributes": self._attributes(rec), "geometry": self._geometry(rec)}
+        if parent:
+            obj["parents"] = [parent]
+        if rec.children:
+            obj["children"] = [c.id for c in rec.children]
+        self._emit(rec.id, obj)
+        for c in rec.children:
+            self.add(c, rec.id)
+
+    def close(self):
+        from pyproj import CRS
+
+        fh = self.fh
+        fh.write('},"vertices":')
+        json.dump(self.vertices, fh, separators=(",", ":"))
+        auth = CRS.from_user_input(self.geo.crs).to_authority()
+        meta = {"title": self.title}
+        if auth and auth[0] == "EPSG":
+            meta["referenceSystem"] = f"https://www.opengis.net/def/crs/EPSG/0/{auth[1]}"
+        if self.vertices:
+            lo = [min(v[i] for v in self.vertices) for i in range(3)]
+            hi = [max(v[i] for v in self.vertices) for i in range(3)]
+            t = (self.geo.origin_e, self.geo.origin_n, 0.0)
+            meta["geographicalExtent"] = [round(lo[i] * SCALE + t[i], 3) for i in range(3)] + \
+                [round(hi[i] * SCALE + t[i], 3) for i in range(3)]
+        fh.write(',"metadata":')
+        json.dump(meta, fh)
+        fh.write("}")
+
+
+def export_cityjson(buildings, georeference, path, progress=None):
+    """Write the CityJSON 2.0 file of Building objects; returns (path, city object count)."""
+    with open(path, "w", encoding="utf-8") as fh:
+        w = CityJSONWriter(fh, georeference)
+        for rec in records(buildings):
+            w.add(rec)
+            if progress:
+                progress(1)
+        w.close()
+    return path, w.count
