@@ -1,12 +1,177 @@
-"""STEP AP214 export: one named product per building (its source id)."""
+"""STEP AP214 with names and colours, through OCC's XCAF writer (the OCP wheel): one named
+product per building (its source id), an assembly of named parts at level 3 and for
+buildings with parts, colours on solids and faces. FreeCAD 0.20's headless Import.export
+writes no colours (fixed upstream only in FreeCAD PR #10895), hence OCP. Millimetres.
 
-import FreeCAD  # noqa: F401  (before Import)
-import Import
+IGES and BREP come from FreeCAD's Part; `nurbs=True` converts every shape with toNurbs()
+first, for tools that want B-spline surfaces only."""
+
+import FreeCAD  # noqa: F401  (before Part)
+import Part
+
+from ..objects.colours import face_colours, part_colours
 
 
-def export_step(objects, path):
+def _nurbs(shape, nurbs):
+    return shape.toNurbs() if nurbs else shape
+
+
+def _occ(shape):
+    """The FreeCAD shape as an OCP TopoDS_Shape (through a BREP string: two OCC builds)."""
+    import io
+
+    from OCP.BRep import BRep_Builder
+    from OCP.BRepTools import BRepTools
+    from OCP.TopoDS import TopoDS_Shape
+
+    out = TopoDS_Shape()
+    BRepTools.Read_s(out, io.BytesIO(shape.exportBrepToString().encode()), BRep_Builder())
+    loc = out.Location()
+    if loc.IsIdentity():
+        return out
+    # XCAF turns a located shape into an instance, and its colour into a per-context style
+    # that readers drop: bake the location into the geometry
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_Transform
+    from OCP.TopLoc import TopLoc_Location
+
+    return BRepBuilderAPI_Transform(out.Located(TopLoc_Location()), loc.Transformation(),
+                                    True).Shape()
+
+
+def _faces(occ_shape):
+    """Faces in FreeCAD's order (TopExp::MapShapes, as TopoShape.Faces: explorer order,
+    each face once)."""
+    from OCP.TopAbs import TopAbs_FACE
+    from OCP.TopExp import TopExp_Explorer
+
+    out, seen = [], {}
+    exp = TopExp_Explorer(occ_shape, TopAbs_FACE)
+    while exp.More():
+        f = exp.Current()
+        same = seen.setdefault(hash(f), [])
+        if not any(f.IsSame(g) for g in same):
+            same.append(f)
+            out.append(f)
+        exp.Next()
+    return out
+
+
+class StepWriter:
+    def __init__(self, name="City"):
+        from OCP.TCollection import TCollection_ExtendedString
+        from OCP.TDocStd import TDocStd_Document
+        from OCP.XCAFDoc import XCAFDoc_DocumentTool
+
+        from OCP.XCAFApp import XCAFApp_Application
+
+        self.doc = TDocStd_Document(TCollection_ExtendedString("MDTV-XCAF"))
+        XCAFApp_Application.GetApplication_s().InitDocument(self.doc)
+        self.shapes = XCAFDoc_DocumentTool.ShapeTool_s(self.doc.Main())
+        self.colours = XCAFDoc_DocumentTool.ColorTool_s(self.doc.Main())
+
+    def _name(self, label, text):
+        from OCP.TCollection import TCollection_ExtendedString
+        from OCP.TDataStd import TDataStd_Name
+
+        TDataStd_Name.Set_s(label, TCollection_ExtendedString(text))
+
+    def _colour(self, label, rgb, surface=True):
+        from OCP.Quantity import Quantity_Color, Quantity_TypeOfColor
+        from OCP.XCAFDoc import XCAFDoc_ColorType
+
+        c = Quantity_Color(float(rgb[0]), float(rgb[1]), float(rgb[2]),
+                           Quantity_TypeOfColor.Quantity_TOC_sRGB)  # the file keeps our numbers
+        self.colours.SetColor(label, c, XCAFDoc_ColorType.XCAFDoc_ColorSurf if surface
+                              else XCAFDoc_ColorType.XCAFDoc_ColorGen)
+
+    def _simple(self, shape, name, rgbs):
+        """A simple shape label, coloured face by face (one colour: the whole shape)."""
+        occ = _occ(shape)
+        label = self.shapes.AddShape(occ, False)
+        self._name(label, name)
+        if len(set(rgbs)) <= 1:
+            if rgbs:
+                self._colour(label, rgbs[0])
+            return label
+        main = max(set(rgbs), key=rgbs.count)
+        self._colour(label, main)
+        for face, rgb in zip(_faces(occ), rgbs):
+            if rgb != main:
+                sub = self.shapes.AddSubShape(label, face)
+                if not sub.IsNull():
+                    self._colour(sub, rgb)
+        return label
+
+    def _assembly(self, name, children):
+        from OCP.TopLoc import TopLoc_Location
+
+        label = self.shapes.NewShape()
+        self._name(label, name)
+        for child in children:
+            self.shapes.AddComponent(label, child, TopLoc_Location())
+        return label
+
+    def add(self, obj, nurbs=False):
+        """A Building object (and its parts) as one top-level product."""
+        if obj.Parts:
+            kids = [self.add(p, nurbs) for p in obj.Parts if not p.Shape.isNull()]
+            return self._assembly(obj.SourceId, kids)
+        parts = part_colours(obj)
+        if parts:
+            kids = [self._simple(_nurbs(sub, nurbs), f"{obj.SourceId} {name}", [rgb])
+                    for name, rgb, sub in parts if sub.Solids]
+            return self._assembly(obj.SourceId, kids)
+        rgbs = [tuple(round(c, 4) for c in rgb) for rgb in face_colours(obj)]
+        shape = _nurbs(obj.Shape, nurbs)
+        if nurbs and len(shape.Faces) != len(rgbs):
+            rgbs = rgbs[:1]
+        return self._simple(shape, obj.SourceId, rgbs)
+
+    def write(self, path):
+        from OCP.IFSelect import IFSelect_ReturnStatus
+        from OCP.Interface import Interface_Static
+        from OCP.STEPCAFControl import STEPCAFControl_Writer
+        from OCP.STEPControl import STEPControl_StepModelType
+
+        self.shapes.UpdateAssemblies()
+        Interface_Static.SetCVal_s("write.step.schema", "AP214IS")
+        Interface_Static.SetCVal_s("write.step.unit", "MM")
+        w = STEPCAFControl_Writer()
+        w.SetColorMode(True)
+        w.SetNameMode(True)
+        if not w.Transfer(self.doc, STEPControl_StepModelType.STEPControl_AsIs):
+            raise RuntimeError("STEP transfer failed")
+        if w.Write(path) != IFSelect_ReturnStatus.IFSelect_RetDone:
+            raise RuntimeError(f"could not write {path}")
+        return path
+
+
+def _built(objects):
     objs = [o for o in objects if not o.Shape.isNull()]
     if not objs:
         raise ValueError("nothing to export: no built buildings")
-    Import.export(objs, path)
+    return objs
+
+
+def export_step(objects, path, nurbs=False, progress=None):
+    """STEP AP214 of Building objects, one named, coloured product per building."""
+    w = StepWriter()
+    for obj in _built(objects):
+        w.add(obj, nurbs)
+        if progress:
+            progress(1)
+    return w.write(path)
+
+
+def export_iges(objects, path, nurbs=False):
+    """IGES of the buildings' solids (one compound; IGES keeps no product names)."""
+    shape = Part.makeCompound([_nurbs(o.Shape, nurbs) for o in _built(objects)])
+    shape.exportIges(path)
+    return path
+
+
+def export_brep(objects, path, nurbs=False):
+    """OCC BREP of the buildings' solids (one compound, in the objects' order)."""
+    shape = Part.makeCompound([_nurbs(o.Shape, nurbs) for o in _built(objects)])
+    shape.exportBrep(path)
     return path
