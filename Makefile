@@ -8,13 +8,13 @@ APT_PKGS := freecad-python3 freecad xvfb xauth python3-venv python3-pip python3-
 SAMPLE := samples/lavra-sp.osm
 OUT := out
 
-.PHONY: demo test test-core fidelity system venv mod clean
+.PHONY: demo test test-core fidelity system venv mod clean cjval
 
 demo: venv mod
 	$(PY) -m UrbanWB generate $(SAMPLE) -o $(OUT) --lod 2
 	$(PY) -m UrbanWB variants $(SAMPLE) --id way/118694706 -n 6 -o $(OUT)/variants > /dev/null
 
-test: venv mod
+test: venv mod cjval
 	$(PY) -m pytest -q tests
 
 # Level 2 against the official NRW LoD2 tile (volume IoU per roof type).
@@ -46,6 +46,14 @@ $(VENV)/.stamp: requirements.txt requirements-dev.txt Makefile
 	echo "$(FREECAD_LIB)" > "$$(cat $(VENV)/.purelib)/freecad.pth"
 	$(PY) -c 'import FreeCAD, Part, shapely, pyproj, pyogrio, osmium, ifcopenshell'
 	touch $@
+
+# The official CityJSON validator, built from crates.io into .tools/ (the tests use it).
+CJVAL := .tools/bin/cjval
+cjval: $(CJVAL)
+$(CJVAL):
+	@command -v cargo >/dev/null || [ -x "$$HOME/.cargo/bin/cargo" ] || { \
+	  SUDO=""; [ "$$(id -u)" = 0 ] || SUDO=sudo; $$SUDO apt-get install -y -q cargo; }
+	PATH="$$HOME/.cargo/bin:$$PATH" cargo install -q cjval@0.10.0 --features build-binary --locked --root .tools
 
 # Link the repository into FreeCAD's user Mod folder so `freecad` shows the Urban workbench.
 mod: system

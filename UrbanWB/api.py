@@ -22,7 +22,7 @@ from .core.values import colour_to_rgb
 
 MM = 1000.0
 DEFAULT_FORMATS = ("fcstd", "step", "png")
-KNOWN_FORMATS = ("fcstd", "step", "png")
+KNOWN_FORMATS = ("fcstd", "step", "iges", "brep", "ifc", "cityjson", "glb", "png")
 
 
 class UrbanError(Exception):
@@ -345,9 +345,9 @@ def _remove(doc, obj):
 
 def generate(input_path, outdir, crs=None, target_crs=None, lod=1, formats=DEFAULT_FORMATS,
              jobs=1, mapping=None, layer=None, storey_height=None, progress=None, pieces=False,
-             gis_options=None):
-    """The batch job: build a file's city and write OUTDIR/<stem>.FCStd, .step, .png and
-    report.json. Returns the Report."""
+             gis_options=None, nurbs=False):
+    """The batch job: build a file's city and write OUTDIR/<stem>.FCStd, .step, .png (and
+    any of .iges, .brep, .ifc, .city.json, .glb) and report.json. Returns the Report."""
     formats = [f.strip().lower() for f in formats if f.strip()]
     unknown = [f for f in formats if f not in KNOWN_FORMATS]
     if unknown:
@@ -365,7 +365,7 @@ def generate(input_path, outdir, crs=None, target_crs=None, lod=1, formats=DEFAU
 
         report_path = os.path.join(outdir, "report.json")
         city.ReportFile = os.path.abspath(report_path)
-        report.outputs = write_outputs(doc, city, outdir, stem, formats, report)
+        report.outputs = write_outputs(doc, city, outdir, stem, formats, report, nurbs)
         report.write(report_path)
         report.outputs["report"] = report_path
         return report

@@ -20,7 +20,9 @@ def _parser():
                    help="level of detail: 1 extruded blocks, 2 bodies with roofs, 3 walls, "
                         "glass, windows, slabs and roof as named parts")
     g.add_argument("--format", default="fcstd,step,png",
-                   help="comma list of outputs (fcstd, step, png)")
+                   help="comma list of outputs: fcstd, step, iges, brep, ifc, cityjson, glb, png")
+    g.add_argument("--nurbs", action="store_true",
+                   help="convert the shapes to B-spline surfaces (toNurbs) for STEP, IGES, BREP")
     g.add_argument("--jobs", type=int, default=1, help="worker processes")
     g.add_argument("--mapping", help="attribute mapping: a name in templates/mapping or a JSON file")
     g.add_argument("--layer", help="layer of a multi-layer file (GeoPackage)")
@@ -130,7 +132,7 @@ def main(argv=None):
                           lod=args.lod, formats=args.format.split(","), jobs=args.jobs,
                           mapping=args.mapping, layer=args.layer,
                           storey_height=args.storey_height, progress=progress,
-                          pieces=args.pieces, gis_options=args.gis)
+                          pieces=args.pieces, gis_options=args.gis, nurbs=args.nurbs)
     except UrbanError as e:
         if bar:
             bar.close()

@@ -1,0 +1,51 @@
+"""FreeCAD's exporter protocol (File > Export, FreeCAD.export): `export(objects, filename)`.
+Registered in Init.py. The selected City objects or Buildings go to the format given by the
+file name, through the same functions as the batch."""
+
+import os
+
+SUFFIXES = {".ifc": "ifc", ".json": "cityjson", ".glb": "glb", ".step": "step", ".stp": "step",
+            ".iges": "iges", ".igs": "iges", ".brep": "brep"}
+
+
+def format_of(filename):
+    name = filename.lower()
+    if name.endswith(".city.json"):
+        return "cityjson"
+    fmt = SUFFIXES.get(os.path.splitext(name)[1])
+    if fmt is None:
+        raise ValueError(f"UrbanWB cannot export {filename}: use one of {', '.join(SUFFIXES)}")
+    return fmt
+
+
+def buildings_and_city(objects):
+    """(top-level Building objects, their City) of a selection of Cities and Buildings."""
+    from .api import city_buildings
+
+    buildings, city = [], None
+    for obj in objects:
+        proxy = getattr(obj, "Proxy", None)
+        kind = type(proxy).__name__
+        if kind == "City":
+            city = city or obj
+            buildings += [b for b in city_buildings(obj) if b not in buildings]
+        elif kind == "Building" and obj.Role != "building:part" and obj not in buildings:
+            buildings.append(obj)
+            if city is None:
+                city = next((p for p in obj.InList if type(getattr(p, "Proxy", None)).__name__
+                             == "City"), None)
+    if city is None:
+        raise ValueError("select a City or its Buildings to export (the City holds the CRS)")
+    return buildings, city
+
+
+def export(objects, filename, nurbs=False):
+    """Write the buildings among `objects` to `filename`; returns the exporter's result."""
+    import FreeCAD
+
+    from .export import export_file
+
+    buildings, city = buildings_and_city(objects)
+    result = export_file(format_of(filename), buildings, city, filename, nurbs=nurbs)
+    FreeCAD.Console.PrintMessage(f"UrbanWB: wrote {filename} ({len(buildings)} buildings)\n")
+    return result
