@@ -13,7 +13,9 @@ def solid_meshes(path):
     parts = defaultdict(list)
     for node in scene.graph.nodes_geometry:
         transform, gname = scene.graph[node]
-        owner = parents.get(node, node)  # trimesh gives each primitive a child node
+        # trimesh hangs a mesh of several primitives on child nodes "<node>_1", "<node>_2"
+        parent = parents.get(node)
+        owner = parent if parent is not None and node.startswith(f"{parent}_") else node
         mesh = scene.geometry[gname].copy()
         mesh.apply_transform(transform)
         parts[owner].append(mesh)

@@ -36,15 +36,16 @@ def step_products(path):
     def collect(label, out):
         """Colours on the label's shape, on its faces, and down its components."""
         from OCP.TDF import TDF_Label
-        from OCP.TopAbs import TopAbs_FACE
+        from OCP.TopAbs import TopAbs_FACE, TopAbs_SOLID
         from OCP.TopExp import TopExp_Explorer
 
         shape = shapes.GetShape_s(label)
         targets = [shape]
-        exp = TopExp_Explorer(shape, TopAbs_FACE)
-        while exp.More():
-            targets.append(exp.Current())
-            exp.Next()
+        for kind in (TopAbs_SOLID, TopAbs_FACE):  # readers hang colours on either
+            exp = TopExp_Explorer(shape, kind)
+            while exp.More():
+                targets.append(exp.Current())
+                exp.Next()
         c = Quantity_Color()
         for t in targets:
             for kind in (XCAFDoc_ColorType.XCAFDoc_ColorSurf, XCAFDoc_ColorType.XCAFDoc_ColorGen):
