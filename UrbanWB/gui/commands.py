@@ -89,7 +89,60 @@ class Variants:
             doc.commitTransaction()
 
 
-COMMANDS = {"UrbanWB_Import": ImportFootprints, "UrbanWB_Variants": Variants}
+EXPORT_FILTER = ";;".join([
+    "IFC4, georeferenced (*.ifc)", "STEP AP214 with colours (*.step *.stp)",
+    "CityJSON 2.0 (*.city.json *.json)", "binary glTF (*.glb)", "IGES (*.iges *.igs)",
+    "OCC BREP (*.brep)"])
+
+
+def _export_selection(doc):
+    """The selected Cities and Buildings, else every City of the document."""
+    from UrbanWB.exporter import buildings_and_city
+
+    sel = [o for o in FreeCADGui.Selection.getSelection()
+           if type(getattr(o, "Proxy", None)).__name__ in ("City", "Building")]
+    if not sel and doc is not None:
+        sel = [o for o in doc.Objects if type(getattr(o, "Proxy", None)).__name__ == "City"][:1]
+    if not sel:
+        return []
+    try:
+        buildings_and_city(sel)
+    except ValueError:
+        return []
+    return sel
+
+
+class Export:
+    """Export the selected buildings (or the city) to IFC, STEP, CityJSON, glTF, IGES, BREP:
+    the same function as the batch's --format and File > Export."""
+
+    def GetResources(self):
+        return {"Pixmap": icon("UrbanWB_Export"), "MenuText": "Export city",
+                "ToolTip": "Export the selected buildings, or the whole city, as IFC4 "
+                           "(georeferenced), STEP with colours, CityJSON, glTF, IGES or BREP"}
+
+    def IsActive(self):
+        return bool(_export_selection(FreeCAD.ActiveDocument))
+
+    def Activated(self, path=None, nurbs=False):
+        sel = _export_selection(FreeCAD.ActiveDocument)
+        if not sel:
+            return
+        if path is None:
+            from PySide import QtGui
+
+            path, _ = QtGui.QFileDialog.getSaveFileName(
+                FreeCADGui.getMainWindow(), "Export city", "", EXPORT_FILTER)
+            if not path:
+                return
+        doc = sel[0].Document
+        objs = ", ".join(f"App.getDocument({doc.Name!r}).getObject({o.Name!r})" for o in sel)
+        FreeCADGui.doCommand("import UrbanWB.exporter")
+        FreeCADGui.doCommand(f"UrbanWB.exporter.export([{objs}], {path!r}, nurbs={nurbs!r})")
+
+
+COMMANDS = {"UrbanWB_Import": ImportFootprints, "UrbanWB_Variants": Variants,
+            "UrbanWB_Export": Export}
 
 
 def register():

@@ -26,6 +26,9 @@ try:
     objs = [o for o in doc.Objects if "BuildStatus" in o.PropertiesList]
     roads = [o for o in doc.Objects if "Highway" in o.PropertiesList]
     result["buildings"] = len(objs)
+    import UrbanWB.api
+    result["top_buildings"] = sum(len(UrbanWB.api.city_buildings(c)) for c in doc.Objects
+                                  if type(getattr(c, "Proxy", None)).__name__ == "City")
     result["roads"] = len(roads)
     result["roads_visible"] = all(o.ViewObject.Visibility and o.Shape.isValid() for o in roads)
     result["valid"] = all(o.Shape.isValid() and o.Shape.Volume > 0 for o in objs)
@@ -46,6 +49,22 @@ try:
                           for c in result["commands"])
     FreeCADGui.Selection.clearSelection()
     result["variants_inactive_without_selection"] = not Variants().IsActive()
+    # Export from the toolbar command: the whole city, as IFC and glb
+    from UrbanWB.gui.commands import Export
+    result["export_active"] = Export().IsActive()
+    exports = {}
+    for suffix in (".ifc", ".glb", ".step"):
+        path = os.path.join(os.path.dirname(out), "gui_export" + suffix)
+        Export().Activated(path)
+        exports[suffix] = os.path.exists(path) and os.path.getsize(path) > 0
+    import ifcopenshell
+    f = ifcopenshell.open(os.path.join(os.path.dirname(out), "gui_export.ifc"))
+    exports["ifc_buildings"] = len([b for b in f.by_type("IfcBuilding")
+                                    if b.CompositionType == "ELEMENT"])
+    result["exports"] = exports
+    # File > Export knows our formats
+    result["export_types"] = sorted(k for k, v in FreeCAD.getExportType().items()
+                                    if "UrbanWB.exporter" in (v if isinstance(v, list) else [v]))
     view = FreeCADGui.ActiveDocument.ActiveView
     view.viewIsometric()
     view.fitAll()

@@ -34,7 +34,13 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
     result = json.loads(result_file.read_text())
     assert result["ok"], result.get("error")
     assert result["workbench"] == "Urban"
-    assert {"UrbanWB_Import", "UrbanWB_Variants"} <= set(result["commands"]) and result["icons"]
+    assert {"UrbanWB_Import", "UrbanWB_Variants", "UrbanWB_Export"} <= set(result["commands"])
+    assert result["icons"]
+    # the toolbar's Export wrote the whole city; File > Export lists our four formats
+    ex = result["exports"]
+    assert result["export_active"] and ex[".ifc"] and ex[".glb"] and ex[".step"]
+    assert ex["ifc_buildings"] == result["top_buildings"] > 500
+    assert result["export_types"] == ["glb", "ifc", "json", "step", "stp"]
     assert result["variants_active"] and result["variant_applied"] and result["variants_removed"]
     assert result["variants_inactive_without_selection"]
     assert result["deps"] and result["valid"] and result["visible"] and result["view_proxies"]
