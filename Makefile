@@ -11,7 +11,7 @@ OUT := out
 .PHONY: demo test test-core fidelity system venv mod clean cjval
 
 demo: venv mod
-	$(PY) -m UrbanWB generate $(SAMPLE) -o $(OUT) --lod 2
+	$(PY) -m UrbanWB generate $(SAMPLE) -o $(OUT) --lod 2 --format fcstd,step,ifc,cityjson,glb,png
 	$(PY) -m UrbanWB variants $(SAMPLE) --id way/118694706 -n 6 -o $(OUT)/variants > /dev/null
 
 test: venv mod cjval
@@ -44,7 +44,7 @@ $(VENV)/.stamp: requirements.txt requirements-dev.txt Makefile
 	    -r requirements.txt -r requirements-dev.txt
 	$(PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])' > $(VENV)/.purelib
 	echo "$(FREECAD_LIB)" > "$$(cat $(VENV)/.purelib)/freecad.pth"
-	$(PY) -c 'import FreeCAD, Part, shapely, pyproj, pyogrio, osmium, ifcopenshell'
+	$(PY) -c 'import FreeCAD, Part, shapely, pyproj, pyogrio, osmium, ifcopenshell, OCP, trimesh'
 	touch $@
 
 # The official CityJSON validator, built from crates.io into .tools/ (the tests use it).

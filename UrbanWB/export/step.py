@@ -12,8 +12,19 @@ import Part
 from ..objects.colours import face_colours, part_colours
 
 
+def _revolved(shape):
+    return any(f.Surface.__class__.__name__ == "SurfaceOfRevolution" for f in shape.Faces)
+
+
 def _nurbs(shape, nurbs):
     return shape.toNurbs() if nurbs else shape
+
+
+def _for_step(shape, nurbs):
+    """The shape as STEP gets it. Revolved faces trimmed by a drum's walls (domes, onions)
+    come back from STEP as unorientable shells (OCC 7.6 and 7.8 alike), so solids with them
+    go as exact rational B-splines instead."""
+    return shape.toNurbs() if nurbs or _revolved(shape) else shape
 
 
 def _occ(shape):
@@ -118,12 +129,12 @@ class StepWriter:
             return self._assembly(obj.SourceId, kids)
         parts = part_colours(obj)
         if parts:
-            kids = [self._simple(_nurbs(sub, nurbs), f"{obj.SourceId} {name}", [rgb])
+            kids = [self._simple(_for_step(sub, nurbs), f"{obj.SourceId} {name}", [rgb])
                     for name, rgb, sub in parts if sub.Solids]
             return self._assembly(obj.SourceId, kids)
         rgbs = [tuple(round(c, 4) for c in rgb) for rgb in face_colours(obj)]
-        shape = _nurbs(obj.Shape, nurbs)
-        if nurbs and len(shape.Faces) != len(rgbs):
+        shape = _for_step(obj.Shape, nurbs)
+        if len(shape.Faces) != len(rgbs):
             rgbs = rgbs[:1]
         return self._simple(shape, obj.SourceId, rgbs)
 
