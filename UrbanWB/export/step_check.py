@@ -79,3 +79,16 @@ def step_products(path):
                 continue
         out.append((name(lab), collect(lab, set())))
     return out
+
+
+def exact_volume(shape, eps=1e-7):
+    """Volume (mm3) of a FreeCAD shape by OCC's adaptive integration: FreeCAD's Volume
+    integrates B-spline faces only to a few tenths of a percent."""
+    from OCP.BRepGProp import BRepGProp
+    from OCP.GProp import GProp_GProps
+
+    from .step import _occ
+
+    props = GProp_GProps()
+    BRepGProp.VolumeProperties_s(_occ(shape), props, eps)
+    return props.Mass()

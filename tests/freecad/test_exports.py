@@ -341,3 +341,28 @@ def test_file_export_entry_takes_a_city_selection(city, tmp_path):
                 if b.CompositionType == "ELEMENT"]) == len(city["buildings"])
     with pytest.raises(ValueError):
         exporter.format_of("x.dwg")
+
+
+def test_step_round_trips_the_lavra_domes_and_onions_on_drums(tmp_path):
+    """Revolved dome faces trimmed by drum walls: written as exact B-splines, they come back
+    valid, with their volumes (by OCC's adaptive integration: FreeCAD's Volume is coarse on
+    B-splines)."""
+    from conftest import REPO as repo
+    from UrbanWB.export.step import _revolved, export_step
+    from UrbanWB.export.step_check import exact_volume
+
+    doc = FreeCAD.newDocument("LavraDomes")
+    try:
+        city, _ = api.import_footprints(os.path.join(repo, "samples", "lavra-sp.osm"), doc, lod=2)
+        domed = [b for b in api.city_buildings(city) if not b.Shape.isNull() and _revolved(b.Shape)]
+        assert len(domed) >= 10
+        path = str(tmp_path / "domes.step")
+        export_step(domed, path)
+        back = Part.read(path)
+        ours = [s for b in domed for s in b.Shape.Solids]
+        assert len(back.Solids) == len(ours)
+        assert all(s.isValid() for s in back.Solids)
+        for a, b in zip(sorted(s.Volume for s in ours), sorted(exact_volume(s) for s in back.Solids)):
+            assert b == pytest.approx(a, rel=1e-3)
+    finally:
+        FreeCAD.closeDocument(doc.Name)
