@@ -366,3 +366,52 @@ def test_step_round_trips_the_lavra_domes_and_onions_on_drums(tmp_path):
             assert b == pytest.approx(a, rel=1e-3)
     finally:
         FreeCAD.closeDocument(doc.Name)
+
+
+def _small_city(tmp_path):
+    src = tmp_path / "small.geojson"
+    src.write_text(json.dumps({"type": "FeatureCollection", "features": CITY[:3]}))
+    return str(src)
+
+
+def test_batch_writes_every_format_and_times_them(tmp_path):
+    import sys
+
+    out = tmp_path / "o"
+    r = subprocess.run([sys.executable, "-m", "UrbanWB", "generate", _small_city(tmp_path),
+                        "-o", str(out), "--crs", "EPSG:25832", "--lod", "2", "--quiet",
+                        "--format", "fcstd,step,iges,brep,ifc,cityjson,glb"],
+                       capture_output=True, text=True, timeout=600, cwd=REPO)
+    assert r.returncode == 0, r.stderr[-3000:]
+    report = json.loads((out / "report.json").read_text())
+    for fmt, suffix in (("step", ".step"), ("iges", ".iges"), ("brep", ".brep"), ("ifc", ".ifc"),
+                        ("cityjson", ".city.json"), ("glb", ".glb")):
+        assert (out / ("small" + suffix)).stat().st_size > 0
+        assert report["outputs"][fmt].endswith(suffix)
+        assert report["timings_s"][f"write_{fmt}"] >= 0
+    assert any(n.startswith("IFC elements: IfcBuilding 3") for n in report["notes"])
+
+
+def test_freecadcmd_script_exports_a_saved_city(tmp_path):
+    """FreeCADCmd: open a document the batch saved and export it through File > Export's
+    module, as a user's script would."""
+    api.generate(_small_city(tmp_path), str(tmp_path / "o"), crs="EPSG:25832", lod=2,
+                 formats=["fcstd"])
+    fcstd = tmp_path / "o" / "small.FCStd"
+    target = tmp_path / "from_cmd.city.json"
+    script = tmp_path / "export.py"
+    script.write_text(f"""
+import sys
+sys.path.insert(0, {REPO!r})
+import FreeCAD
+import UrbanWB.exporter
+doc = FreeCAD.openDocument({str(fcstd)!r})
+doc.recompute()
+city = [o for o in doc.Objects if type(getattr(o, "Proxy", None)).__name__ == "City"][0]
+n = UrbanWB.exporter.export([city], {str(target)!r})[1]
+open({str(tmp_path / 'done.txt')!r}, 'w').write(str(n))
+""")
+    r = subprocess.run(["freecadcmd", str(script)], capture_output=True, text=True, timeout=300)
+    assert (tmp_path / "done.txt").read_text() == "3", r.stdout + r.stderr
+    cj = json.loads(target.read_text())
+    assert set(cj["CityObjects"]) == {"house", "ell", "tower"}
