@@ -164,14 +164,55 @@ def _built(objects):
     return objs
 
 
-def export_step(objects, path, nurbs=False, progress=None):
-    """STEP AP214 of Building objects, one named, coloured product per building."""
-    w = StepWriter()
-    for obj in _built(objects):
-        w.add(obj, nurbs)
-        if progress:
-            progress(1)
-    return w.write(path)
+CHUNK = 200  # buildings per STEP model: OCC holds a whole model in memory, so go in parts
+
+
+def _renumber(text, offset):
+    """STEP entity references #n -> #(n + offset), outside quoted strings."""
+    import re
+
+    parts = text.split("'")
+    for i in range(0, len(parts), 2):  # even parts are outside strings ('' escapes split evenly)
+        parts[i] = re.sub(r"#(\d+)", lambda m: f"#{int(m.group(1)) + offset}", parts[i])
+    return "'".join(parts)
+
+
+def _data(text):
+    """(header, data section body) of a STEP file written by OCC."""
+    head, rest = text.split("\nDATA;\n", 1)
+    body = rest.rsplit("\nENDSEC;", 1)[0]
+    return head, body
+
+
+def export_step(objects, path, nurbs=False, progress=None, chunk=CHUNK):
+    """STEP AP214 of Building objects, one named, coloured product per building. Written in
+    chunks of `chunk` buildings, each through its own XCAF document and STEP model, and
+    joined into one file (entity numbers shifted), so memory stays bounded."""
+    import os
+    import tempfile
+
+    objs = _built(objects)
+    offset, first = 0, True
+    with open(path, "w", encoding="utf-8") as out, tempfile.TemporaryDirectory() as tmp:
+        for start in range(0, len(objs), chunk):
+            w = StepWriter()
+            for obj in objs[start:start + chunk]:
+                w.add(obj, nurbs)
+                if progress:
+                    progress(1)
+            part = w.write(os.path.join(tmp, "part.step"))
+            del w
+            with open(part, encoding="utf-8", errors="replace") as fh:
+                head, body = _data(fh.read())
+            if first:
+                out.write(head + "\nDATA;\n")
+                first = False
+            body = _renumber(body, offset) if offset else body
+            out.write(body.rstrip("\n") + "\n")
+            ids = [int(x) for x in __import__("re").findall(r"^#(\d+)\s*=", body, flags=8)]
+            offset = max(ids) if ids else offset
+        out.write("ENDSEC;\nEND-ISO-10303-21;\n")
+    return path
 
 
 def export_iges(objects, path, nurbs=False):

@@ -211,9 +211,13 @@ def test_cad_files_round_trip_solids_validity_and_volumes(city, fmt):
         assert len(back.Faces) == sum(len(s.Faces) for s in ours)
         assert back.Area == pytest.approx(sum(s.Area for s in ours), rel=1e-3)
         return
+    from UrbanWB.export.step_check import exact_volume
+
     assert len(back.Solids) == len(ours)
     assert all(s.isValid() for s in back.Solids)
-    for a, b in zip(sorted(s.Volume for s in ours), sorted(s.Volume for s in back.Solids)):
+    # domes go to STEP as B-splines, whose volume FreeCAD integrates coarsely: use OCC's
+    # adaptive integration on what came back
+    for a, b in zip(sorted(s.Volume for s in ours), sorted(exact_volume(s) for s in back.Solids)):
         assert b == pytest.approx(a, rel=1e-3)
 
 
@@ -415,3 +419,20 @@ open({str(tmp_path / 'done.txt')!r}, 'w').write(str(n))
     assert (tmp_path / "done.txt").read_text() == "3", r.stdout + r.stderr
     cj = json.loads(target.read_text())
     assert set(cj["CityObjects"]) == {"house", "ell", "tower"}
+
+
+def test_step_written_in_chunks_is_one_file_with_every_product(city, tmp_path):
+    from UrbanWB.export.step import export_step
+    from UrbanWB.export.step_check import step_products
+
+    path = str(tmp_path / "chunked.step")
+    export_step(city["buildings"], path, chunk=2)  # 6 buildings: three models joined
+    back = Part.read(path)
+    ours = _solids(city["buildings"])
+    assert len(back.Solids) == len(ours) and all(s.isValid() for s in back.Solids)
+    from UrbanWB.export.step_check import exact_volume
+
+    assert exact_volume(back) == pytest.approx(sum(s.Volume for s in ours), rel=1e-3)
+    products = dict(step_products(path))
+    assert set(products) == {b.SourceId for b in city["buildings"]}
+    assert all(products.values())  # every product kept its colours
