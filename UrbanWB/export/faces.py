@@ -107,28 +107,26 @@ def solid_faces(solid, deflection_mm=DEFLECTION_MM):
     return out
 
 
-def solid_mesh(solid, deflection_mm=DEFLECTION_MM):
-    """(points, triangles) of a solid with outward triangles, exact planar faces fanned
-    without new nodes; points in metres, shared along edges."""
-    pts, tris = [], []
-    index = {}
-
-    def key(q):
-        return (round(q[0], 6), round(q[1], 6), round(q[2], 6))
-
-    for fp in solid_faces(solid, deflection_mm):
+def weld(fps, digits=6):
+    """(points, [(FacePolys, [triangle as 0-based point ids])]) of faces, triangulated on
+    their own vertices and welded where points agree to `digits` decimals (metres), so that
+    a closed solid gives a closed mesh."""
+    index, pts, out = {}, [], []
+    for fp in fps:
+        tris = []
         for poly in fp.polygons:
             for tri in triangulate(poly, fp.normal):
                 ids = []
                 for q in tri:
-                    k = key(q)
+                    k = (round(q[0], digits), round(q[1], digits), round(q[2], digits))
                     if k not in index:
                         index[k] = len(pts)
-                        pts.append(q)
+                        pts.append(k)
                     ids.append(index[k])
                 if len(set(ids)) == 3:
                     tris.append(ids)
-    return pts, tris
+        out.append((fp, tris))
+    return pts, out
 
 
 def triangulate(poly, normal):

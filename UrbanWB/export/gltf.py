@@ -10,7 +10,7 @@ import struct
 import numpy as np
 
 from .collect import records
-from .faces import DEFLECTION_MM, solid_faces, triangulate
+from .faces import DEFLECTION_MM, solid_faces, weld
 from .semantics import surface_type
 
 GLASS_ALPHA = 0.45
@@ -18,20 +18,10 @@ GLASS_ALPHA = 0.45
 
 def _mesh_by_colour(solid, colour_of, deflection):
     """(points, {colour: [triangle]}) of one solid, vertices shared between its faces."""
-    index, pts, groups = {}, [], {}
-    for fp in solid_faces(solid, deflection):
-        tris = groups.setdefault(colour_of(fp), [])
-        for poly in fp.polygons:
-            for tri in triangulate(poly, fp.normal):
-                ids = []
-                for q in tri:
-                    k = (round(q[0], 6), round(q[1], 6), round(q[2], 6))
-                    if k not in index:
-                        index[k] = len(pts)
-                        pts.append(k)
-                    ids.append(index[k])
-                if len(set(ids)) == 3:
-                    tris.append(ids)
+    pts, faces = weld(solid_faces(solid, deflection))
+    groups = {}
+    for fp, tris in faces:
+        groups.setdefault(colour_of(fp), []).extend(tris)
     return pts, groups
 
 

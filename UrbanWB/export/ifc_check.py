@@ -46,7 +46,6 @@ def geometry_volumes(f):
     volumes = defaultdict(float)
     products = [p for p in f.by_type("IfcProduct") if p.Representation is not None
                 and not p.is_a("IfcOpeningElement")]
-    wanted = {p.id() for p in products}
     seen, failed = set(), []
     it = ifcopenshell.geom.iterator(settings, f, max(1, multiprocessing.cpu_count()),
                                     include=products)

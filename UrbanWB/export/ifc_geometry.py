@@ -101,21 +101,10 @@ class GeometryWriter:
     def triangulated(self, fps):
         """Closed IfcTriangulatedFaceSet of FacePolys: compact where curved faces are meshed
         (planar faces are triangulated on their own vertices)."""
-        from .faces import triangulate
+        from .faces import weld
 
-        index, pts, tris = {}, [], []
-        for fp in fps:
-            for poly in fp.polygons:
-                for tri in triangulate(poly, fp.normal):
-                    t = []
-                    for q in tri:
-                        k = (round(q[0], 9), round(q[1], 9), round(q[2], 9))
-                        if k not in index:
-                            index[k] = len(pts) + 1
-                            pts.append(k)
-                        t.append(index[k])
-                    if len(set(t)) == 3:
-                        tris.append(t)
+        pts, faces = weld(fps, 9)
+        tris = [[i + 1 for i in t] for _, ts in faces for t in ts]  # IFC counts from 1
         f = self.f
         return f.createIfcTriangulatedFaceSet(f.createIfcCartesianPointList3D(pts), None, True,
                                               tris, None)

@@ -299,8 +299,7 @@ def test_cityjson_surfaces_face_outward(city):
             continue
         vol = 0.0
         for surf in o["geometry"][0]["boundaries"][0]:
-            import shapely  # noqa: F401  (triangulate through our own fan would prove nothing)
-            from UrbanWB.export.faces import triangulate, _newell
+            from UrbanWB.export.faces import _newell, triangulate  # planar rings only
 
             rings = [[tuple(v[i]) for i in r] for r in surf]
             n = _newell(rings[0])
