@@ -164,7 +164,7 @@ def _built(objects):
     return objs
 
 
-CHUNK = 200  # buildings per STEP model: OCC holds a whole model in memory, so go in parts
+CHUNK = 20  # buildings per STEP model: OCC holds a whole model in memory, so go in parts
 
 
 def _renumber(text, offset):
