@@ -40,14 +40,18 @@ def main(argv=None):
     ap.add_argument("--crs")
     ap.add_argument("--out")
     ap.add_argument("--formats", default=",".join(FORMATS))
-    ap.add_argument("--table", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--jobs", type=int, default=1, help="worker processes for the solids")
+    ap.add_argument("--one-process", action="store_true",
+                    help="all formats in one process (faster for big cities; later writers may "
+                         "reuse memory freed by earlier ones, so their peaks read lower)")
     args = ap.parse_args(argv)
     formats = args.formats.split(",")
-    if len(formats) > 1:  # one process per format, so that no writer inherits another's heap
+    if len(formats) > 1 and not args.one_process:  # one process per format, so that no writer inherits another's heap
         import subprocess
 
         for i, fmt in enumerate(formats):
-            cmd = [sys.executable, __file__, args.input, "--lod", str(args.lod), "--formats", fmt]
+            cmd = [sys.executable, __file__, args.input, "--lod", str(args.lod), "--formats", fmt,
+                   "--jobs", str(args.jobs)]
             cmd += (["--crs", args.crs] if args.crs else []) + (["--out", args.out] if args.out else [])
             lines = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout.splitlines()
             print("\n".join(lines if i == 0 else lines[-1:]), flush=True)
@@ -62,7 +66,8 @@ def main(argv=None):
     base = _status("VmRSS")
     t0 = time.perf_counter()
     doc = FreeCAD.newDocument("Bench")
-    city, report = urban.import_footprints(args.input, doc, crs=args.crs, lod=args.lod)
+    city, report = urban.import_footprints(args.input, doc, crs=args.crs, lod=args.lod,
+                                           jobs=args.jobs)
     build = time.perf_counter() - t0
     buildings = urban.city_buildings(city)
     city_mb = _status("VmRSS") - base
