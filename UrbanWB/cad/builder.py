@@ -111,9 +111,10 @@ def _roofed(p, info=None):
         return _flat_roofed(p), None
     if p["ellipse"] and shape in ("dome", "cone", "onion"):
         return _round_roofed(p, shape, info)
-    if p["ellipse"] and shape in ("hipped", "pyramidal", "half-hipped"):
-        # every eave point sloping up to the centre: a cone. (The skeleton of the fitted
-        # polygon meets in dozens of near-coincident events, and sewing them can hang OCC.)
+    if p["ellipse"]:
+        # a pitched roof on a round footprint: every eave point sloping up to the centre, a
+        # cone. (The skeleton of the fitted polygon meets in dozens of near-coincident
+        # events, and sewing them hung OCC, for hipped and for gabled roofs alike.)
         solid, why = _round_roofed(p, "cone", info)
         return solid, why or f"{shape} roof on a round footprint built as a cone"
     if shape in ("dome", "cone", "onion"):

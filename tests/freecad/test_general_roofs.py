@@ -128,18 +128,20 @@ def test_level_two_on_shared_data_every_building_valid_or_explained(rel, tmp_pat
         FreeCAD.closeDocument(doc.Name)
 
 
-def test_a_hipped_roof_on_a_round_footprint_is_a_cone(tmp_path):
-    """A 48-gon (fitted as a circle) with roof:shape=hipped: its skeleton meets in dozens of
-    near-coincident events whose faces hung OCC's sewing; it is built as a cone, with a note."""
+@pytest.mark.parametrize("roof", ["hipped", "gabled", "skillion"])
+def test_a_pitched_roof_on_a_round_footprint_is_a_cone(tmp_path, roof):
+    """A 48-gon (fitted as a circle) with a hipped or gabled roof: its skeleton meets in dozens
+    of near-coincident events whose faces hung OCC's sewing; it is built as a cone, with a
+    note."""
     ring = [[363837.566 + 7.566 * math.cos(2 * math.pi * k / 48),
              5621427.566 + 7.566 * math.sin(2 * math.pi * k / 48)] for k in range(48)]
     feature = {"type": "Feature", "id": "round", "geometry": {"type": "Polygon",
                                                                 "coordinates": [ring + ring[:1]]},
                "properties": {"building": "apartments", "building:levels": 6,
-                              "roof:shape": "hipped"}}
+                              "roof:shape": roof}}
     path = tmp_path / "round.geojson"
     path.write_text(json.dumps({"type": "FeatureCollection", "features": [feature]}))
-    doc = FreeCAD.newDocument("RoundHipped")
+    doc = FreeCAD.newDocument("RoundPitched")
     try:
         city, report = api.import_footprints(str(path), doc, crs="EPSG:25832", lod=2)
         b = api.city_buildings(city)[0]
