@@ -65,8 +65,7 @@ def straight(face):
 
 
 def wire_points(wire):
-    pts = [_m(v.Point) for v in wire.OrderedVertexes]
-    return pts
+    return [_m(v.Point) for v in wire.OrderedVertexes]
 
 
 def planar_loops(face, normal):

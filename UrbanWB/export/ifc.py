@@ -199,12 +199,12 @@ class IfcWriter:
             self._contain(storeys[i], els)
 
     def _element(self, ifc_class, name, solids, rgb, storey, predefined=None, transparency=0.0,
-                 tag=None, items=None):
+                 items=None):
         items = items if items is not None else [self.g.solid(s)[0] for s in solids]
         shape = self._shape(items, rgb, transparency)
         el = self.f.create_entity(ifc_class, GlobalId=_guid(), OwnerHistory=self.history,
                                   Name=name, ObjectPlacement=self._placement(storey.ObjectPlacement),
-                                  Representation=shape, Tag=tag)
+                                  Representation=shape)
         if predefined and hasattr(el, "PredefinedType"):
             el.PredefinedType = predefined
         self.counts[ifc_class] = self.counts.get(ifc_class, 0) + 1
@@ -317,13 +317,13 @@ class IfcWriter:
                 wall = self._element("IfcWall", f"{rec.id} wall {k + 1}", [], walls.colour,
                                      storeys[0], predefined="SOLIDWALL",
                                      items=[self.g.extrusion(polygon_prism(g, z0, z1))])
+                around = g.buffer(1e-3)
+                mine = [(p, h) for p, h in holes if around.contains(Point(hole_centre(p, h)[:2]))]
                 self._quantities(wall, "Qto_WallBaseQuantities", volume=g.area * (z1 - z0) - sum(
-                    p.depth * _profile_area(h) for p, h in holes
-                    if g.buffer(1e-3).contains(Point(hole_centre(p, h)[:2]))),
+                    p.depth * _profile_area(h) for p, h in mine),
                     extra={"Height": ("length", z1 - z0)})
                 contained[0].append(wall)
-                openings += [(wall, p, h) for p, h in holes
-                             if g.buffer(1e-3).contains(Point(hole_centre(p, h)[:2]))]
+                openings += [(wall, p, h) for p, h in mine]
         else:  # walls as they are, their openings already in them
             for k, solid in enumerate(walls.solids):
                 wall = self._element("IfcWall", f"{rec.id} wall {k + 1}", [solid], walls.colour,

@@ -6,6 +6,7 @@ booleans and written whole."""
 from dataclasses import dataclass, field
 from typing import List
 
+import FreeCAD
 import Part
 
 from .faces import MM, outward_normal, planar_loops, prism_from_face, straight
@@ -73,7 +74,7 @@ def split_solid(solid, flat, slab_thickness_m):
         return out
     pad = 1000.0
     below = Part.makeBox(bb.XLength + 2 * pad, bb.YLength + 2 * pad, z - bb.ZMin + pad,
-                         Part.Vertex(bb.XMin - pad, bb.YMin - pad, bb.ZMin - pad).Point)
+                         FreeCAD.Vector(bb.XMin - pad, bb.YMin - pad, bb.ZMin - pad))
     lo = solid.common(below).Solids
     hi = solid.cut(below).Solids
     if abs(sum(s.Volume for s in lo + hi) - solid.Volume) > 1e-6 * solid.Volume:
