@@ -8,7 +8,7 @@ APT_PKGS := freecad-python3 freecad xvfb xauth python3-venv python3-pip python3-
 SAMPLE := samples/lavra-sp.osm
 OUT := out
 
-.PHONY: demo test test-core fidelity system venv mod clean cjval
+.PHONY: demo test test-core fidelity bench system venv mod clean cjval
 
 demo: venv mod
 	$(PY) -m UrbanWB generate $(SAMPLE) -o $(OUT) --lod 2 --format fcstd,step,ifc,cityjson,glb,png
@@ -20,6 +20,11 @@ test: venv mod cjval
 # Level 2 against the official NRW LoD2 tile (volume IoU per roof type).
 fidelity: venv
 	$(PY) tools/fidelity.py
+
+# Speed and memory at levels 1-3, beside the FreeCAD BIM/Arch baseline: bench/results.md + .png.
+# BENCH_ARGS=--with-100k adds 100,000 buildings (tiled).
+bench: venv mod
+	$(PY) bench/run.py $(BENCH_ARGS)
 
 test-core: venv
 	$(PY) -m pytest -q tests/core

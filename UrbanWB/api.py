@@ -209,65 +209,72 @@ def make_pieces(doc, building):
 
 
 def plan_file(path, crs=None, target_crs=None, mapping=None, layer=None, storey_height=None,
-              gis_options=None):
+              gis_options=None, analyse=True):
     """Read and plan a file (pure core). Raises UrbanError for whole-file problems.
-    `gis_options`: a GisOptions, or 'name=value' strings."""
-    from .core.gis.classify import GisOptions, parse_gis_options
-
+    `gis_options`: a GisOptions, or 'name=value' strings. analyse=False leaves the GIS
+    module to the builders (the workers, for a big city)."""
     try:
-        if gis_options is not None and not isinstance(gis_options, GisOptions):
-            gis_options = parse_gis_options(gis_options)
+        gis_options = gis_options_of(gis_options)
         read = read_features(path, crs=crs, layer=layer)
         mp = load_mapping(mapping) if mapping else None
         return plan_city(read, source_name=path, target_crs=target_crs, mapping=mp,
-                         storey_height=storey_height, gis_options=gis_options)
+                         storey_height=storey_height, gis_options=gis_options, analyse=analyse)
     except (InputError, PlanError, MappingError, ValueError) as e:
         raise UrbanError(str(e)) from None
 
 
+def gis_options_of(gis_options):
+    from .core.gis.classify import GisOptions, parse_gis_options
+
+    if gis_options is not None and not isinstance(gis_options, GisOptions):
+        return parse_gis_options(gis_options)
+    return gis_options
+
+
+def default_jobs():
+    """Worker processes by default: every CPU this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:
+        return max(1, os.cpu_count() or 1)
+
+
+DEFAULT_TIMEOUT_S = 120.0  # one building in the geometry kernel, in worker processes
+
+
 def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=None,
                       layer=None, storey_height=None, progress=None, jobs=1, pieces=False,
-                      gis_options=None):
+                      gis_options=None, timeout=DEFAULT_TIMEOUT_S):
     """Read a GIS file and build its buildings in `doc` (the active or a new document).
 
     Returns (city object, Report). `progress(done, total)` is called while building; it may
     return False to stop, keeping the buildings made so far (the rest are reported failed).
-    With jobs > 1 the solids are made in that many worker processes. With pieces=True a
-    "Pieces" group shows how each right-angled footprint divides (see make_pieces).
+    With jobs > 1 the GIS module and the solids run in that many worker processes, where a
+    building that takes longer than `timeout` seconds, or crashes its worker, is reported
+    failed and the rest still build. With pieces=True a "Pieces" group shows how each
+    right-angled footprint divides (see make_pieces).
     """
     if lod not in (1, 2, 3):
         raise UrbanError(f"level of detail must be 1, 2 or 3, not {lod}")
     t0 = time.perf_counter()
-    plan = plan_file(path, crs, target_crs, mapping, layer, storey_height, gis_options)
+    gis_options = gis_options_of(gis_options)
+    pooled = jobs > 1 and _can_spawn()
+    plan = plan_file(path, crs, target_crs, mapping, layer, storey_height, gis_options,
+                     analyse=not pooled)
     t1 = time.perf_counter()
     if doc is None:
         doc = FreeCAD.ActiveDocument or FreeCAD.newDocument("City")
     city = make_city(doc, plan.georeference, os.path.abspath(path), plan.report.format,
                      plan.report.georeference.get("mapping", ""))
     report = plan.report
-    shapes = _shapes_in_workers(plan.buildings, jobs, report, lod)
-    built = []
-    total = len(plan.buildings)
-    cancelled = False
-    for i, spec in enumerate(plan.buildings):
-        if cancelled:
-            for s in [spec] + spec.parts:
-                e = report.entry(s.id)
-                e.status, e.reason = "failed", "run cancelled before this building"
-            continue
-        obj = make_building(doc, spec, lod)
-        for o in list(obj.Parts) + [obj]:
-            if o.SourceId in shapes:
-                _set_shape(o, *shapes[o.SourceId])
-            else:
-                o.recompute()
-        _record(report, obj)
-        if obj.BuildStatus in ("built", "fallback"):
-            built.append(obj)
-        else:
-            _remove(doc, obj)
-        if progress is not None and progress(i + 1, total) is False:
-            cancelled = True
+    if jobs > 1 and not pooled:
+        report.notes.append(f"--jobs {jobs} needs a Python executable; built in one process")
+    results, failed, cancelled = {}, {}, False
+    if pooled:
+        results, failed, cancelled = _build_in_workers(plan.buildings, lod, jobs, gis_options,
+                                                       timeout, progress)
+    built = build_into(doc, plan.buildings, report, lod, results, failed,
+                       None if pooled else progress, gis_options, cancelled=cancelled)
     roads = make_roads(doc, plan.roads)
     city.Group = built + ([roads] if roads is not None else [])
     if pieces:
@@ -280,22 +287,84 @@ def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=
     return city, report
 
 
-def _shapes_in_workers(specs, jobs, report, lod=1):
-    """{id: (brep, problems)} for every footprint solid, made by `jobs` workers; {} for 1."""
+CANCELLED = "run cancelled before this building"
+
+
+def build_into(doc, specs, report, lod, results=None, failed=None, progress=None,
+               gis_options=None, emit=None, cancelled=False):
+    """Make a Building object per top-level spec in `doc`; returns those that built.
+
+    `results`: {id: worker result (see scale/work.build_chunk)} whose GIS fields and solids are
+    used as they are; other buildings are analysed and built here. `failed`: {id: reason}
+    for buildings that must not be tried again (a worker timed out or crashed on them).
+    `emit("start", id)` announces each building (the tile worker's clock). Every spec ends
+    in the report: built, fallback, or failed with a reason."""
+    from .core.plan import analyse_building, fill_entries, set_gis_results
+
+    results, failed = results or {}, failed or {}
+    built = []
+    total = len(specs)
+    for i, spec in enumerate(specs):
+        item = results.get(spec.id)
+        reason = failed.get(spec.id) or (CANCELLED if cancelled and item is None else None)
+        if reason:
+            fill_entries(report, spec)
+            for s in [spec] + spec.parts:
+                e = report.entry(s.id)
+                if e is not None:
+                    e.status, e.reason = "failed", reason
+            continue
+        if emit is not None:
+            emit("start", spec.id)
+        if item is not None:
+            set_gis_results(spec, item["gis"])
+        else:
+            analyse_building(spec, gis_options)
+        fill_entries(report, spec)
+        obj = make_building(doc, spec, lod)
+        for o in list(obj.Parts) + [obj]:
+            if item is not None and o.SourceId in item["shapes"]:
+                _set_shape(o, *item["shapes"][o.SourceId])
+            else:
+                o.recompute()
+                o.purgeTouched()  # recompute() leaves it touched: doc.recompute() would build it again
+        _record(report, obj)
+        if obj.BuildStatus in ("built", "fallback"):
+            built.append(obj)
+        else:
+            _remove(doc, obj)
+        if progress is not None and progress(i + 1, total) is False:
+            cancelled = True
+    return built
+
+
+def _can_spawn():
     import sys
 
-    if jobs <= 1:
-        return {}
-    if not os.path.basename(sys.executable).startswith("python"):
-        report.notes.append(f"--jobs {jobs} needs a Python executable; built in one process")
-        return {}
-    from .cad.parallel import build_footprint_shapes
+    return os.path.basename(sys.executable).startswith("python")
 
-    leaves = [s for spec in specs for s in (spec.parts or [spec])]
-    from .cad.builder import params_from_spec
 
-    items = [(s.id, params_from_spec(s, lod)) for s in leaves]
-    return build_footprint_shapes(items, jobs)
+def _build_in_workers(specs, lod, jobs, gis_options, timeout, progress, chunk=32):
+    """The GIS module and the solids of every building in `jobs` isolated workers.
+    Returns ({id: result}, {id: failure reason}, cancelled)."""
+    from .scale.pool import run_jobs
+
+    jobs_list = [(i, {"specs": specs[i:i + chunk], "lod": lod, "gis_options": gis_options})
+                 for i in range(0, len(specs), chunk)]
+    total = len(specs)
+
+    def tick(out):
+        if progress is None:
+            return True
+        return progress(len(out.items) + len(out.failed), total)
+
+    out = run_jobs("UrbanWB.scale.work:build_chunk", jobs_list, jobs, timeout, tick)
+    failed = dict(out.failed)
+    for key, reason in out.job_errors.items():  # a chunk lost as a whole: its unbuilt buildings
+        for spec in dict(jobs_list)[key]["specs"]:
+            if spec.id not in out.items:
+                failed.setdefault(spec.id, f"worker failed: {reason}")
+    return out.items, failed, out.cancelled
 
 
 def _set_shape(obj, brep, problems, note):
@@ -344,23 +413,46 @@ def _remove(doc, obj):
 
 
 def generate(input_path, outdir, crs=None, target_crs=None, lod=1, formats=DEFAULT_FORMATS,
-             jobs=1, mapping=None, layer=None, storey_height=None, progress=None, pieces=False,
-             gis_options=None, nurbs=False):
+             jobs=None, mapping=None, layer=None, storey_height=None, progress=None, pieces=False,
+             gis_options=None, nurbs=False, timeout=DEFAULT_TIMEOUT_S, tile_size=None,
+             resume=False, dask_client=None):
     """The batch job: build a file's city and write OUTDIR/<stem>.FCStd, .step, .png (and
-    any of .iges, .brep, .ifc, .city.json, .glb) and report.json. Returns the Report."""
+    any of .iges, .brep, .ifc, .city.json, .glb) and report.json. Returns the Report.
+
+    `jobs`: worker processes (default: every CPU). `timeout`: seconds one building may
+    spend in the geometry kernel before it is reported failed. `tile_size` (metres): build
+    and write the city tile by tile (OUTDIR/tiles/, OUTDIR/index.json; see scale/tiled.py),
+    in bounded memory; `resume` keeps the tiles a killed run finished; `dask_client` runs
+    the tiles on a Dask cluster."""
     formats = [f.strip().lower() for f in formats if f.strip()]
     unknown = [f for f in formats if f not in KNOWN_FORMATS]
     if unknown:
         raise UrbanError(f"unknown output format(s): {', '.join(unknown)} "
                          f"(known: {', '.join(KNOWN_FORMATS)})")
+    jobs = default_jobs() if jobs is None else jobs
     if jobs < 1:
         raise UrbanError("--jobs must be at least 1")
+    if timeout is not None and timeout <= 0:
+        raise UrbanError("--timeout must be a positive number of seconds")
+    if (resume or dask_client is not None) and not tile_size:
+        raise UrbanError("--resume and Dask runs work tile by tile: give --tile-size METRES")
+    if tile_size:
+        if tile_size <= 0:
+            raise UrbanError("--tile-size must be a positive number of metres")
+        if pieces:
+            raise UrbanError("--pieces is not available in a tiled run")
+        from .scale.tiled import generate_tiled
+
+        return generate_tiled(input_path, outdir, tile_size, crs, target_crs, lod, formats,
+                              jobs, mapping, layer, storey_height, progress, gis_options,
+                              nurbs, resume, timeout, dask_client)
     os.makedirs(outdir, exist_ok=True)
     stem = os.path.basename(input_path).split(".")[0] or "city"
-    doc = FreeCAD.newDocument(_doc_name(stem))
+    doc = FreeCAD.newDocument(doc_name(stem))
     try:
         city, report = import_footprints(input_path, doc, crs, target_crs, lod, mapping, layer,
-                                         storey_height, progress, jobs, pieces, gis_options)
+                                         storey_height, progress, jobs, pieces, gis_options,
+                                         timeout)
         from .export import write_outputs
 
         report_path = os.path.join(outdir, "report.json")
@@ -373,6 +465,6 @@ def generate(input_path, outdir, crs=None, target_crs=None, lod=1, formats=DEFAU
         FreeCAD.closeDocument(doc.Name)
 
 
-def _doc_name(stem):
+def doc_name(stem):
     name = "".join(c if c.isalnum() else "_" for c in stem)
     return name if name and not name[0].isdigit() else "City_" + name

@@ -23,7 +23,19 @@ def _parser():
                    help="comma list of outputs: fcstd, step, iges, brep, ifc, cityjson, glb, png")
     g.add_argument("--nurbs", action="store_true",
                    help="convert the shapes to B-spline surfaces (toNurbs) for STEP, IGES, BREP")
-    g.add_argument("--jobs", type=int, default=1, help="worker processes")
+    g.add_argument("--jobs", type=int, default=None,
+                   help="worker processes (default: every CPU; 1 builds in this process)")
+    g.add_argument("--timeout", type=float, default=120.0,
+                   help="seconds one building may take in a worker before it is reported "
+                        "failed and its worker restarted (default 120)")
+    g.add_argument("--tile-size", type=float, metavar="METRES",
+                   help="build and write the city in square tiles of this size: "
+                        "OUTDIR/tiles/COL_ROW/ and OUTDIR/index.json, in bounded memory")
+    g.add_argument("--resume", action="store_true",
+                   help="with --tile-size: keep the tiles an earlier (killed) run finished")
+    g.add_argument("--dask", metavar="ADDRESS",
+                   help="with --tile-size: run the tiles on a Dask scheduler (tcp://host:8786), "
+                        "or 'local:N' for a local cluster of N workers")
     g.add_argument("--mapping", help="attribute mapping: a name in templates/mapping or a JSON file")
     g.add_argument("--layer", help="layer of a multi-layer file (GeoPackage)")
     g.add_argument("--storey-height", type=float, help="default storey height in metres")
@@ -99,6 +111,18 @@ def _progress_bar(quiet):
     return bar, progress
 
 
+def _dask_client(address):
+    if not address:
+        return None
+    import dask
+    from dask.distributed import Client, LocalCluster
+
+    dask.config.set({"distributed.worker.daemon": False})  # our tile task spawns its worker
+    if address.startswith("local:"):
+        return Client(LocalCluster(n_workers=int(address[6:]), threads_per_worker=1))
+    return Client(address)
+
+
 def main(argv=None):
     args = _parser().parse_args(argv)
     if args.command == "plan":
@@ -132,7 +156,9 @@ def main(argv=None):
                           lod=args.lod, formats=args.format.split(","), jobs=args.jobs,
                           mapping=args.mapping, layer=args.layer,
                           storey_height=args.storey_height, progress=progress,
-                          pieces=args.pieces, gis_options=args.gis, nurbs=args.nurbs)
+                          pieces=args.pieces, gis_options=args.gis, nurbs=args.nurbs,
+                          timeout=args.timeout, tile_size=args.tile_size, resume=args.resume,
+                          dask_client=_dask_client(args.dask))
     except UrbanError as e:
         if bar:
             bar.close()

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import FreeCAD
 
-from .api import UrbanError, _doc_name, make_building, make_city, plan_file
+from .api import UrbanError, doc_name, make_building, make_city, plan_file
 from .core.params import load_table
 
 # Roof shapes tried after the footprint's own, in this order.
@@ -70,7 +70,7 @@ def make_variants(path, fid, n, outdir, crs=None, target_crs=None, lod=3, mappin
     table = load_table(spec.parameter_table)
     os.makedirs(outdir, exist_ok=True)
     stem = "".join(c if c.isalnum() else "_" for c in fid) + "-variants"
-    doc = FreeCAD.newDocument(_doc_name(stem))
+    doc = FreeCAD.newDocument(doc_name(stem))
     try:
         city = make_city(doc, plan.georeference, path, plan.report.format, name="Variants")
         rows, objs = [], []

@@ -1,5 +1,6 @@
 """A synthetic city for benchmarks: N footprints on a street grid with a seeded, realistic mix
-of shapes (rectangles, L, T, U, courtyards, round and general polygons), storeys and roof
+of shapes (rectangles, L, T, U, H, stepped right-angled shapes, courtyards, round and general
+polygons), storeys and roof
 shapes, written as GeoJSON in EPSG:25832 (pass --crs EPSG:25832 when reading it).
 
     .venv/bin/python bench/synthetic_city.py 10000 -o /tmp/city10k.geojson [--seed 1]
@@ -35,6 +36,14 @@ def _shape(rng, kind, w, d):
                  (0, d)]]
     if kind == "U":
         return [[(0, 0), (w, 0), (w, d), (w - a, d), (w - a, a), (a, a), (a, d), (0, d)]]
+    if kind == "H":
+        c = a * 0.8
+        return [[(0, 0), (a, 0), (a, (d - c) / 2), (w - a, (d - c) / 2), (w - a, 0), (w, 0),
+                 (w, d), (w - a, d), (w - a, (d + c) / 2), (a, (d + c) / 2), (a, d), (0, d)]]
+    if kind == "stepped":  # a larger right-angled shape: a staircase of three steps
+        sx, sy = w / 3, d / 3
+        return [[(0, 0), (w, 0), (w, sy), (2 * sx, sy), (2 * sx, 2 * sy), (sx, 2 * sy),
+                 (sx, d), (0, d)]]
     if kind == "court":
         return [[(0, 0), (w, 0), (w, d), (0, d)],
                 [(b, b), (b, d - b), (w - b, d - b), (w - b, b)]]
@@ -54,13 +63,13 @@ def city(n, seed=1):
     rng = random.Random(seed)
     side = math.ceil(math.sqrt(n))
     feats = []
-    kinds = [("rect", 45), ("L", 15), ("T", 8), ("U", 7), ("court", 5), ("round", 5),
-             ("general", 15)]
+    kinds = [("rect", 40), ("L", 14), ("T", 7), ("U", 6), ("H", 4), ("stepped", 4),
+             ("court", 5), ("round", 5), ("general", 15)]
     for i in range(n):
         gx, gy = i % side, i // side
         kind = _pick(rng, kinds)
         w, d = rng.uniform(8, 24), rng.uniform(7, 20)
-        if kind in ("court",):
+        if kind in ("court", "H", "stepped"):
             w, d = max(w, 18), max(d, 18)
         rings = _shape(rng, kind, w, d)
         ox, oy = E0 + gx * PLOT, N0 + gy * PLOT

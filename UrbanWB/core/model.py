@@ -84,6 +84,7 @@ class BuildingSpec:
     footprint_class: str = "polygon"
     clean_wkt: str = ""  # the footprint after the GIS module (filtered, snapped), local metres
     gis: dict = field(default_factory=dict)  # the GIS module's results (see core/gis/summary.py)
+    gis_failure: str = ""  # why the GIS module could not analyse the footprint
     ground_z: Optional[float] = None
     warnings: List[str] = field(default_factory=list)
     repairs: List[str] = field(default_factory=list)

@@ -72,10 +72,12 @@ def _project_polygons(frame, polygons):
 
 
 def plan_city(read_result, source_name="", target_crs=None, mapping=None, storey_height=None,
-              gis_options=None, params=None):
+              gis_options=None, params=None, analyse=True):
     """Plan every feature of a ReadResult. Per-feature problems go to the report.
     `gis_options` (a GisOptions) tunes the GIS module's tolerances; `params` names the
-    parameter table (else the mapping's, else templates/params/default.json)."""
+    parameter table (else the mapping's, else templates/params/default.json).
+    analyse=False leaves the GIS module (most of the planning time) to the caller, which
+    runs `analyse_building` on each top-level spec, in worker processes for a big city."""
     frame = make_frame(read_result, target_crs)
     mp = mapping if mapping is not None else load_mapping(read_result.mapping)
     if isinstance(mp, str):
@@ -159,9 +161,9 @@ def plan_city(read_result, source_name="", target_crs=None, mapping=None, storey
         specs[fid].defaulted.append("roof_direction")
         entries[fid].warnings.append(f"lean-to falls away from its neighbour (bearing {bearing:.0f} deg)")
     for spec in top:
-        _fill_entry(entries[spec.id], spec, gis_options)
-        for part in spec.parts:
-            _fill_entry(entries[part.id], part, gis_options)
+        if analyse:
+            analyse_building(spec, gis_options)
+        fill_entries(report, spec)
     roads = _plan_roads(frame, read_result.roads, report)
     return CityPlan(georeference=geo, buildings=top, report=report, specs_by_id=specs,
                     roads=roads)
@@ -184,14 +186,42 @@ def _plan_roads(frame, sources, report):
     return out
 
 
-def _fill_entry(entry, spec, gis_options=None):
-    if spec.footprint_wkt and not spec.gis:
-        try:
-            analyse_spec(spec, gis_options)
-        except Exception as e:  # the GIS module must never lose a building: keep the polygon
-            spec.footprint_class = "general"
-            entry.warnings.append(f"GIS analysis failed ({type(e).__name__}: {e}); "
-                                  "footprint used as it is")
+def analyse_building(spec, gis_options=None):
+    """Run the GIS module on a top-level spec and its parts (in place)."""
+    for s in [spec] + spec.parts:
+        if s.footprint_wkt and not s.gis and not s.gis_failure:
+            try:
+                analyse_spec(s, gis_options)
+            except Exception as e:  # the GIS module must never lose a building: keep the polygon
+                s.footprint_class = "general"
+                s.gis_failure = f"GIS analysis failed ({type(e).__name__}: {e}); footprint used as it is"
+
+
+GIS_FIELDS = ("gis", "footprint_class", "clean_wkt", "gis_failure")
+
+
+def gis_results(spec):
+    """{id: the GIS fields} of a spec and its parts, to carry across processes."""
+    return {s.id: {k: getattr(s, k) for k in GIS_FIELDS} for s in [spec] + spec.parts}
+
+
+def set_gis_results(spec, results):
+    for s in [spec] + spec.parts:
+        for k, v in results.get(s.id, {}).items():
+            setattr(s, k, v)
+
+
+def fill_entries(report, spec):
+    """Copy a top-level spec's (and its parts') planned values into their report entries."""
+    for s in [spec] + spec.parts:
+        entry = report.entry(s.id)
+        if entry is not None:
+            _fill_entry(entry, s)
+
+
+def _fill_entry(entry, spec):
+    if spec.gis_failure and spec.gis_failure not in entry.warnings:
+        entry.warnings.append(spec.gis_failure)
     g = spec.gis
     if g:
         entry.turn_string = g["turn_string"]
@@ -199,7 +229,7 @@ def _fill_entry(entry, spec, gis_options=None):
         entry.ellipse = g["ellipse"]
         entry.removed_vertices = g["removed_vertices"]
         entry.max_snap_m = round(g["max_snap_m"], 4)
-        entry.warnings += g["notes"] + g["contours"]["notes"]
+        entry.warnings += [w for w in g["notes"] + g["contours"]["notes"] if w not in entry.warnings]
     entry.height_m = round(spec.heights.height, 3)
     entry.area_m2 = round(spec.area_m2, 3)
     entry.roof_shape = spec.roof_shape

@@ -1,0 +1,178 @@
+"""A process pool that survives the geometry kernel: a footprint that hangs or crashes OCC
+costs its own building, not the run.
+
+Each worker is a spawned Python with headless FreeCAD. It runs one job at a time (a chunk of
+buildings or a tile) and announces every building it starts. The parent keeps the clock: a
+building that runs past `timeout` gets its worker killed; a worker that dies takes only the
+building it was on. Either way that building is recorded as failed with the reason, a fresh
+worker is started, and the job is handed out again telling it which buildings to leave out
+and which it already delivered.
+
+A job function has the signature `func(payload, failed, done, emit)`:
+- `failed`: {building id: reason} to leave out (and report as failed);
+- `done`: ids whose results the parent already has (from `emit("item", id, result)`);
+- `emit("start", id)` before each building (`None`: a phase without a per-building clock,
+  such as writing a tile's files), `emit("item", id, result)` to deliver a result early.
+It returns the job's result. It must be importable by dotted path ("package.module:name").
+"""
+
+import importlib
+import multiprocessing
+import time
+from multiprocessing.connection import wait
+
+CRASH_RETRIES = 2  # a job that dies outside any building is retried this often, then failed
+
+
+def _load(path):
+    module, name = path.split(":")
+    return getattr(importlib.import_module(module), name)
+
+
+def _serve(conn, func_path):
+    """Worker main loop: run the jobs the parent sends until it sends None."""
+    func = _load(func_path)
+
+    def emit(kind, item_id=None, result=None):
+        conn.send((kind, item_id, result))
+
+    while True:
+        msg = conn.recv()
+        if msg is None:
+            return
+        key, payload, failed, done = msg
+        try:
+            result = func(payload, failed, done, emit)
+        except Exception as e:  # a Python error fails the job, not the worker
+            conn.send(("error", None, f"{type(e).__name__}: {e}"))
+        else:
+            conn.send(("done", None, result))
+
+
+class _Worker:
+    def __init__(self, ctx, func_path):
+        self.conn, child = ctx.Pipe()
+        self.proc = ctx.Process(target=_serve, args=(child, func_path), daemon=True)
+        self.proc.start()
+        child.close()
+        self.job = None  # (key, payload)
+        self.current = None  # building id being built, or None
+        self.started = 0.0
+
+    def give(self, job, failed, done):
+        self.job, self.current, self.started = job, None, time.monotonic()
+        self.conn.send((job[0], job[1], dict(failed), set(done)))
+
+    def kill(self):
+        if self.proc.is_alive():
+            self.proc.kill()
+        self.proc.join(5)
+        self.conn.close()
+
+    def stop(self):
+        try:
+            self.conn.send(None)
+        except OSError:
+            pass
+        self.proc.join(10)
+        if self.proc.is_alive():
+            self.proc.kill()
+            self.proc.join(5)
+
+
+class PoolResult:
+    """What a run of the pool produced."""
+
+    def __init__(self):
+        self.results = {}  # job key -> the job function's return value
+        self.items = {}  # building id -> result emitted with "item"
+        self.failed = {}  # building id -> reason (timeouts and crashes)
+        self.job_errors = {}  # job key -> reason, for jobs that failed as a whole
+        self.restarts = 0
+        self.cancelled = False
+
+
+def run_jobs(func_path, jobs, workers, timeout=None, progress=None):
+    """Run [(key, payload)] on `workers` isolated processes. `timeout`: seconds one building
+    may take (None: no limit). `progress(result)` is called after every event; returning
+    False cancels the run (workers are killed; what finished is kept). Returns a PoolResult."""
+    ctx = multiprocessing.get_context("spawn")  # a fresh FreeCAD per worker, no forked state
+    out = PoolResult()
+    queue = list(jobs)
+    queue.reverse()  # pop() from the end keeps the given order
+    failed_by_job = {}  # key -> {id: reason}
+    done_by_job = {}  # key -> set of ids delivered
+    crashes = {}
+    pool = [_Worker(ctx, func_path) for _ in range(max(1, min(workers, len(jobs))))]
+    idle = list(pool)
+
+    def hand_out():
+        while idle and queue:
+            job = queue.pop()
+            w = idle.pop()
+            w.give(job, failed_by_job.get(job[0], {}), done_by_job.get(job[0], set()))
+
+    def replace(w, reason_for_current):
+        """Kill `w`, fail what it was on, start a fresh worker and requeue its job."""
+        key = w.job[0]
+        w.kill()
+        out.restarts += 1
+        if w.current is not None:
+            failed_by_job.setdefault(key, {})[w.current] = reason_for_current
+            out.failed[w.current] = reason_for_current
+            queue.append(w.job)
+        else:
+            crashes[key] = crashes.get(key, 0) + 1
+            if crashes[key] > CRASH_RETRIES:
+                out.job_errors[key] = reason_for_current
+            else:
+                queue.append(w.job)
+        fresh = _Worker(ctx, func_path)
+        pool[pool.index(w)] = fresh
+        idle.append(fresh)
+
+    try:
+        hand_out()
+        while any(w.job is not None for w in pool):
+            busy = {w.conn: w for w in pool if w.job is not None}
+            for conn in wait(list(busy), timeout=0.5):
+                w = busy[conn]
+                try:
+                    kind, item_id, data = conn.recv()
+                except (EOFError, OSError):
+                    code = w.proc.exitcode
+                    w.proc.join(1)
+                    code = w.proc.exitcode if code is None else code
+                    replace(w, f"the geometry kernel crashed on this footprint "
+                               f"(worker exit code {code})")
+                    continue
+                key = w.job[0]
+                if kind == "start":
+                    w.current, w.started = item_id, time.monotonic()
+                elif kind == "item":
+                    out.items[item_id] = data
+                    done_by_job.setdefault(key, set()).add(item_id)
+                    w.current = None
+                else:  # "done" or "error": the worker is free again
+                    if kind == "done":
+                        out.results[key] = data
+                    else:
+                        out.job_errors[key] = data
+                    w.job, w.current = None, None
+                    idle.append(w)
+            if timeout is not None:
+                now = time.monotonic()
+                for w in list(pool):
+                    if w.job is not None and w.current is not None and now - w.started > timeout:
+                        replace(w, f"timed out after {timeout:g} s in the geometry kernel")
+            hand_out()
+            if progress is not None and progress(out) is False:
+                out.cancelled = True
+                for w in pool:
+                    w.kill()
+                return out
+    finally:
+        if not out.cancelled:
+            for w in pool:
+                w.stop()
+    return out

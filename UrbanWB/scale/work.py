@@ -1,0 +1,86 @@
+"""The job functions the isolated pool runs in its workers (see pool.py for the protocol).
+
+- `build_chunk`: the GIS module and the solids of a chunk of buildings, sent back as BREP
+  text; the parent puts them into its one document.
+- `run_tile`: a whole tile, planned specs in, files out (FCStd, STEP, IFC, ...), so that
+  memory stays bounded by the tile and the parent only merges reports.
+"""
+
+import os
+
+
+def build_chunk(payload, failed, done, emit):
+    """payload: {"specs": [top-level BuildingSpec], "lod": 1..3, "gis_options": GisOptions|None}.
+    Emits per building {"gis": {id: fields}, "shapes": {leaf id: (brep, problems, note)}}."""
+    from ..cad.builder import build_shape, params_from_spec
+    from ..core.plan import analyse_building, gis_results
+
+    for spec in payload["specs"]:
+        if spec.id in failed or spec.id in done:
+            continue
+        emit("start", spec.id)
+        analyse_building(spec, payload.get("gis_options"))
+        shapes = {}
+        for leaf in spec.parts or [spec]:
+            shape, problems, note = build_shape(params_from_spec(leaf, payload["lod"]))
+            shapes[leaf.id] = (shape.exportBrepToString() if shape is not None else None,
+                               problems, note)
+        emit("item", spec.id, {"gis": gis_results(spec), "shapes": shapes})
+    return None
+
+
+def tile_dir(outdir, key):
+    return os.path.join(outdir, "tiles", key)
+
+
+def run_tile(payload, failed, done, emit):
+    """Build one tile into its own document and write its files into OUTDIR/tiles/KEY/.
+
+    payload: a dict made by tiled.tile_jobs (specs, report entries, georeference, options).
+    Writes tile.json last (atomically), which is what --resume looks for. Returns its dict."""
+    import json
+    import time
+
+    import FreeCAD
+
+    from .. import api
+    from ..core.report import Report
+    from ..export import write_outputs
+
+    t0 = time.perf_counter()
+    key = payload["key"]
+    out = tile_dir(payload["outdir"], key)
+    os.makedirs(out, exist_ok=True)
+    report = Report(source=payload["source"], format=payload["format"],
+                    entries=payload["entries"], georeference=dict(payload["report_georeference"]))
+    doc = FreeCAD.newDocument(api.doc_name(f"tile_{key}"))
+    try:
+        city = api.make_city(doc, payload["georeference"], payload["source"], payload["format"],
+                             payload["report_georeference"].get("mapping", ""),
+                             name="City")
+        city.Label = f"City tile {key}"
+        built = api.build_into(doc, payload["specs"], report, payload["lod"], failed=failed,
+                               gis_options=payload.get("gis_options"), emit=emit)
+        roads = api.make_roads(doc, payload.get("roads", []))
+        city.Group = built + ([roads] if roads is not None else [])
+        doc.recompute()
+        t1 = time.perf_counter()
+        emit("start", None)  # writing files: no per-building clock
+        report.timings_s["solids"] = round(t1 - t0, 3)
+        outputs = write_outputs(doc, city, out, payload["stem"], payload["formats"], report,
+                                payload.get("nurbs", False))
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+    report_path = os.path.join(out, "report.json")
+    report.outputs = outputs
+    report.write(report_path)
+    result = {"key": key, "bbox": payload["bbox"], "inputs": payload["inputs"],
+              "buildings": len(payload["specs"]), "summary": report.summary(),
+              "outputs": {k: os.path.relpath(v, payload["outdir"]) for k, v in outputs.items()},
+              "report": os.path.relpath(report_path, payload["outdir"]),
+              "timings_s": report.timings_s}
+    tmp = os.path.join(out, "tile.json.part")
+    with open(tmp, "w", encoding="utf-8") as f:
+        json.dump(result, f, indent=1)
+    os.replace(tmp, os.path.join(out, "tile.json"))
+    return result

@@ -1,0 +1,33 @@
+"""Job functions for the isolated pool that fail the way the geometry kernel does: they run
+the real job, but hang (a busy loop that never returns to Python's signal handlers matters
+less than never returning at all) or kill their own process with SIGSEGV when they reach a
+building named in payload["faults"] = {id: "hang" | "crash"}."""
+
+import os
+import signal
+import time
+
+from UrbanWB.scale import work
+
+
+def _faulty(emit, faults):
+    def wrapped(kind, item_id=None, result=None):
+        emit(kind, item_id, result)
+        if kind == "start" and item_id in faults:
+            if faults[item_id] == "crash":
+                os.kill(os.getpid(), signal.SIGSEGV)
+            while True:  # hang
+                time.sleep(60)
+    return wrapped
+
+
+def build_chunk(payload, failed, done, emit):
+    return work.build_chunk(payload, failed, done, _faulty(emit, payload["faults"]))
+
+
+def run_tile(payload, failed, done, emit):
+    return work.run_tile(payload, failed, done, _faulty(emit, payload["faults"]))
+
+
+def python_error(payload, failed, done, emit):
+    raise RuntimeError("not a kernel problem")

@@ -1,0 +1,183 @@
+"""Whole-city runs: isolated workers survive hangs and crashes, tiles match the one-document
+run, --resume continues a killed run, and the tiles run the same on a Dask cluster."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
+
+from bench.synthetic_city import city as synthetic_city  # noqa: E402
+from conftest import REPO  # noqa: E402
+from UrbanWB import api  # noqa: E402
+from UrbanWB.core.report import Report  # noqa: E402
+from UrbanWB.scale.pool import run_jobs  # noqa: E402
+from UrbanWB.scale.tiled import generate_tiled, tile_jobs  # noqa: E402
+
+CRS = "EPSG:25832"
+
+
+@pytest.fixture(scope="module")
+def city_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("city") / "synth.geojson"
+    path.write_text(json.dumps(synthetic_city(90, seed=7)))
+    return str(path)
+
+
+@pytest.fixture(scope="module")
+def one_document(city_file, tmp_path_factory):
+    """The reference: the same city in one document, built in this process."""
+    out = tmp_path_factory.mktemp("one")
+    report = api.generate(city_file, str(out), crs=CRS, lod=2, formats=["fcstd"], jobs=1)
+    return {e.id: e for e in report.entries}
+
+
+def _by_id(report):
+    return {e.id: e for e in report.entries}
+
+
+def _same_buildings(got, want, except_ids=()):
+    assert set(got) == set(want)
+    for fid, e in want.items():
+        if fid in except_ids:
+            continue
+        assert got[fid].status == e.status, fid
+        if e.volume_m3 is not None:
+            assert got[fid].volume_m3 == pytest.approx(e.volume_m3, rel=1e-9), fid
+
+
+def test_a_hang_and_a_crash_cost_only_their_buildings(city_file, one_document):
+    plan = api.plan_file(city_file, crs=CRS, analyse=False)
+    specs = plan.buildings
+    faults = {specs[3].id: "hang", specs[40].id: "crash"}
+    jobs = [(i, {"specs": specs[i:i + 30], "lod": 2, "gis_options": None, "faults": faults})
+            for i in range(0, len(specs), 30)]
+    out = run_jobs("faulty_jobs:build_chunk", jobs, 2, timeout=5)
+    assert "timed out after 5 s" in out.failed[specs[3].id]
+    assert "crashed" in out.failed[specs[40].id]  # FreeCAD turns SIGSEGV into exit code 1
+    assert out.restarts == 2 and not out.job_errors
+    assert set(out.items) == {s.id for s in specs} - set(faults)
+    # the parent's document takes the workers' solids; the two are reported failed
+    doc = FreeCAD.newDocument("faults")
+    try:
+        report = plan.report
+        built = api.build_into(doc, specs, report, 2, out.items, out.failed)
+        assert len(built) == len(specs) - 2
+        got = _by_id(report)
+        for fid, reason in out.failed.items():
+            assert got[fid].status == "failed" and got[fid].reason == reason
+        _same_buildings(got, one_document, except_ids=faults)
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+
+
+def test_a_python_error_fails_its_job_and_the_worker_carries_on():
+    out = run_jobs("faulty_jobs:python_error", [(1, {}), (2, {})], 1)
+    assert out.job_errors == {1: "RuntimeError: not a kernel problem",
+                              2: "RuntimeError: not a kernel problem"}
+    assert out.restarts == 0
+
+
+def test_a_hanging_building_in_a_tile_is_failed_and_the_tile_still_writes(city_file, tmp_path):
+    plan = api.plan_file(city_file, crs=CRS, analyse=False)
+    jobs = tile_jobs(plan, str(tmp_path), "synth", 2, ["fcstd"], 150)
+    key, payload = jobs[0]
+    victim = payload["specs"][1].id
+    payload["faults"] = {victim: "hang"}
+    out = run_jobs("faulty_jobs:run_tile", [(key, payload)], 1, timeout=5)
+    tile = out.results[key]
+    assert tile["summary"]["failed"] == 1
+    assert tile["summary"]["built"] + tile["summary"]["fallback"] == len(payload["entries"]) - 1
+    rows = json.load(open(tmp_path / tile["report"]))["buildings"]
+    assert [r["reason"] for r in rows if r["id"] == victim] == [out.failed[victim]]
+    doc = FreeCAD.openDocument(str(tmp_path / tile["outputs"]["fcstd"]))
+    try:
+        ids = {o.SourceId for o in doc.Objects if getattr(o, "SourceId", "")}
+        assert victim not in ids and len(ids) == len(payload["specs"]) - 1
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+
+
+def test_pooled_run_matches_the_one_process_run(city_file, one_document, tmp_path):
+    report = api.generate(city_file, str(tmp_path), crs=CRS, lod=2, formats=["fcstd"], jobs=2)
+    _same_buildings(_by_id(report), one_document)
+
+
+def _check_tiled(report, outdir, one_document, tile_size):
+    _same_buildings(_by_id(report), one_document)
+    index = json.load(open(os.path.join(outdir, "index.json")))
+    geo = report.georeference
+    assert index["tile_size_m"] == tile_size and index["crs"] == geo["crs"]
+    assert sum(t["buildings"] for t in index["tiles"]) == len(one_document)
+    for t in index["tiles"]:
+        x0, y0, x1, y1 = t["bbox"]
+        assert t["bbox_projected"] == [x0 + geo["origin_e"], y0 + geo["origin_n"],
+                                       x1 + geo["origin_e"], y1 + geo["origin_n"]]
+        for path in t["outputs"].values():
+            assert os.path.getsize(os.path.join(outdir, path)) > 0
+    # the merged report is the tiles' reports together
+    rows = [r for t in index["tiles"]
+            for r in json.load(open(os.path.join(outdir, t["report"])))["buildings"]]
+    assert sorted(r["id"] for r in rows) == sorted(one_document)
+    return index
+
+
+def test_tiled_run_matches_the_one_document_run(city_file, one_document, tmp_path):
+    report = api.generate(city_file, str(tmp_path), crs=CRS, lod=2, formats=["fcstd", "step"],
+                          jobs=2, tile_size=150)
+    index = _check_tiled(report, str(tmp_path), one_document, 150)
+    assert len(index["tiles"]) >= 4
+    saved = json.load(open(tmp_path / "report.json"))
+    assert saved["summary"] == report.summary()
+
+
+def test_resume_continues_a_killed_run(city_file, one_document, tmp_path):
+    cmd = [sys.executable, "-m", "UrbanWB", "generate", city_file, "-o", str(tmp_path),
+           "--crs", CRS, "--lod", "2", "--format", "fcstd,step", "--tile-size", "100",
+           "--jobs", "1", "--quiet"]
+    proc = subprocess.Popen(cmd, cwd=REPO, start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    tiles = tmp_path / "tiles"
+    deadline = time.monotonic() + 300
+    while not (tiles.exists() and len(list(tiles.glob("*/tile.json"))) >= 2):
+        assert proc.poll() is None and time.monotonic() < deadline, "no tile finished"
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGKILL)  # the run and its workers, mid-way
+    proc.wait()
+    finished = {p.parent.name: p.stat().st_mtime_ns for p in tiles.glob("*/tile.json")}
+    assert not (tmp_path / "report.json").exists()
+    r = subprocess.run(cmd + ["--resume"], cwd=REPO, capture_output=True, text=True,
+                       timeout=600)
+    assert r.returncode == 0, r.stderr
+    data = json.load(open(tmp_path / "report.json"))
+    index = json.load(open(tmp_path / "index.json"))
+    kept = [t["key"] for t in index["tiles"] if t["status"] == "resumed"]
+    assert set(kept) == set(finished) and len(kept) < len(index["tiles"])
+    for key, mtime in finished.items():  # kept, not rebuilt
+        assert (tiles / key / "tile.json").stat().st_mtime_ns == mtime
+    report = Report(source="", format="")
+    from UrbanWB.core.report import ReportEntry
+
+    report.entries = [ReportEntry(**row) for row in data["buildings"]]
+    _same_buildings(_by_id(report), one_document)
+    assert f"{len(kept)} of {len(index['tiles'])} tiles were finished" in " ".join(data["notes"])
+
+
+def test_tiles_on_a_local_dask_cluster_match_the_single_machine_run(city_file, one_document,
+                                                                     tmp_path):
+    dask = pytest.importorskip("dask")
+    from dask.distributed import Client, LocalCluster
+
+    with dask.config.set({"distributed.worker.daemon": False}):
+        with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                          dashboard_address=None) as cluster, Client(cluster) as client:
+            report = generate_tiled(city_file, str(tmp_path), 150, crs=CRS, lod=2,
+                                    formats=["fcstd"], dask_client=client)
+            workers = {w["id"] for w in client.scheduler_info()["workers"].values()}
+    assert len(workers) == 2
+    _check_tiled(report, str(tmp_path), one_document, 150)
