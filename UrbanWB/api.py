@@ -88,6 +88,8 @@ def make_building(doc, spec, detail=1):
     # the attributes' colours win; the parameter set fills in the rest
     obj.BuildingColour = colour_to_rgb(spec.building_colour or pset["wall_colour"])
     obj.RoofColour = colour_to_rgb(spec.roof_colour or pset["roof_colour"])
+    if spec.overrides:
+        obj.ParameterOverrides = {k: str(v) for k, v in spec.overrides.items()}
     obj.WindowColour = colour_to_rgb(pset["window_colour"])
     obj.FrameColour = colour_to_rgb(pset["frame_colour"])
     if spec.parts:
@@ -209,17 +211,32 @@ def make_pieces(doc, building):
 
 
 def plan_file(path, crs=None, target_crs=None, mapping=None, layer=None, storey_height=None,
-              gis_options=None, analyse=True):
+              gis_options=None, analyse=True, params=None, ids=None, bbox=None):
     """Read and plan a file (pure core). Raises UrbanError for whole-file problems.
     `gis_options`: a GisOptions, or 'name=value' strings. analyse=False leaves the GIS
-    module to the builders (the workers, for a big city)."""
+    module to the builders (the workers, for a big city). `params`: the parameter-set
+    table (a name in templates/params or a file). `ids`, `bbox`: keep only those features
+    (see core.plan.FeatureFilter); the rest are reported skipped."""
+    from .core.plan import FeatureFilter
+
     try:
         gis_options = gis_options_of(gis_options)
         read = read_features(path, crs=crs, layer=layer)
         mp = load_mapping(mapping) if mapping else None
+        select = FeatureFilter(tuple(ids or ()), tuple(bbox or ())) if ids or bbox else None
         return plan_city(read, source_name=path, target_crs=target_crs, mapping=mp,
-                         storey_height=storey_height, gis_options=gis_options, analyse=analyse)
+                         storey_height=storey_height, gis_options=gis_options, analyse=analyse,
+                         params=params, select=select)
     except (InputError, PlanError, MappingError, ValueError) as e:
+        raise UrbanError(str(e)) from None
+
+
+def _check_overrides(overrides):
+    from .core.params import ParameterError
+
+    try:
+        load_table("default").values("generic", overrides)
+    except ParameterError as e:
         raise UrbanError(str(e)) from None
 
 
@@ -244,7 +261,8 @@ DEFAULT_TIMEOUT_S = 120.0  # one building in the geometry kernel, in worker proc
 
 def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=None,
                       layer=None, storey_height=None, progress=None, jobs=1, pieces=False,
-                      gis_options=None, timeout=DEFAULT_TIMEOUT_S):
+                      gis_options=None, timeout=DEFAULT_TIMEOUT_S, params=None, ids=None,
+                      bbox=None, overrides=None):
     """Read a GIS file and build its buildings in `doc` (the active or a new document).
 
     Returns (city object, Report). `progress(done, total)` is called while building; it may
@@ -260,7 +278,12 @@ def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=
     gis_options = gis_options_of(gis_options)
     pooled = jobs > 1 and _can_spawn()
     plan = plan_file(path, crs, target_crs, mapping, layer, storey_height, gis_options,
-                     analyse=not pooled)
+                     analyse=not pooled, params=params, ids=ids, bbox=bbox)
+    if overrides:
+        _check_overrides(overrides)
+        for spec in plan.buildings:
+            for s in [spec] + spec.parts:
+                s.overrides = dict(overrides)
     t1 = time.perf_counter()
     if doc is None:
         doc = FreeCAD.ActiveDocument or FreeCAD.newDocument("City")
@@ -284,7 +307,21 @@ def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=
     doc.recompute()
     t2 = time.perf_counter()
     report.timings_s.update({"read_and_plan": round(t1 - t0, 3), "solids": round(t2 - t1, 3)})
+    store_report(city, report)
     return city, report
+
+
+def store_report(city, report):
+    """Keep the run's report on the City (the Report command reads it back): the summary and
+    every feature that did not simply build, or built with warnings."""
+    import json
+    from dataclasses import asdict
+
+    rows = [{k: v for k, v in asdict(e).items() if k in ("id", "status", "reason", "role",
+                                                         "parent", "warnings")}
+            for e in report.entries if e.status != "built" or e.warnings]
+    city.RunReport = json.dumps({"source": report.source, "summary": report.summary(),
+                                 "timings_s": report.timings_s, "entries": rows})
 
 
 CANCELLED = "run cancelled before this building"

@@ -142,6 +142,8 @@ def main(argv=None):
     ap.add_argument("--work", default="/tmp/urbanwb-bench")
     ap.add_argument("--out", default=os.path.join(HERE, "results.md"))
     args = ap.parse_args(argv)
+    args.commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO,
+                                 capture_output=True, text=True).stdout.strip()
     os.makedirs(args.work, exist_ok=True)
     levels = [int(v) for v in args.levels.split(",")]
     rows, peers = [], []
@@ -182,8 +184,7 @@ def main(argv=None):
 
 
 def report(rows, peers, args):
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO,
-                            capture_output=True, text=True).stdout.strip()
+    commit = args.commit
     cpu = platform.processor() or platform.machine()
     lines = [
         "# UrbanWB benchmark", "",

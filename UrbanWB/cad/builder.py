@@ -73,7 +73,7 @@ def params_from_spec(spec, detail=1):
         "detail": detail, "roof_shape": spec.roof_shape, "pitch": None,
         "orientation": spec.roof_orientation, "direction": spec.roof_direction,
         "height_given": "height" not in spec.defaulted,
-        "pset": parameter_values(spec.parameter_table, spec.parameter_set),
+        "pset": parameter_values(spec.parameter_table, spec.parameter_set, spec.overrides),
     }
 
 

@@ -91,3 +91,4 @@ class BuildingSpec:
     defaulted: List[str] = field(default_factory=list)
     parameter_set: str = "generic"  # the method's parameter set (core/params.py)
     parameter_table: str = "default"
+    overrides: dict = field(default_factory=dict)  # parameter-set values over the set's own

@@ -71,13 +71,37 @@ def _project_polygons(frame, polygons):
     return out
 
 
+@dataclass
+class FeatureFilter:
+    """Which features an import keeps: by id (a part also when its parent is named) and/or by
+    a box (xmin, ymin, xmax, ymax) in the file's own coordinates that holds the centre of the
+    feature's outline. The others are reported `skipped`, never dropped silently."""
+
+    ids: tuple = ()
+    bbox: tuple = ()
+
+    def reason(self, f):
+        """None when `f` is kept, else why not."""
+        if self.ids and f.id not in self.ids and (f.parent_id or "") not in self.ids:
+            return "not among the ids the import asked for"
+        if self.bbox:
+            xy = _all_xy([f])
+            if len(xy):
+                x0, y0, x1, y1 = self.bbox
+                cx, cy = (xy.min(axis=0) + xy.max(axis=0)) / 2
+                if not (x0 <= cx <= x1 and y0 <= cy <= y1):
+                    return "outside the import's bounding box"
+        return None
+
+
 def plan_city(read_result, source_name="", target_crs=None, mapping=None, storey_height=None,
-              gis_options=None, params=None, analyse=True):
+              gis_options=None, params=None, analyse=True, select=None):
     """Plan every feature of a ReadResult. Per-feature problems go to the report.
     `gis_options` (a GisOptions) tunes the GIS module's tolerances; `params` names the
     parameter table (else the mapping's, else templates/params/default.json).
     analyse=False leaves the GIS module (most of the planning time) to the caller, which
-    runs `analyse_building` on each top-level spec, in worker processes for a big city."""
+    runs `analyse_building` on each top-level spec, in worker processes for a big city.
+    `select`: a FeatureFilter; features it leaves out are reported skipped."""
     frame = make_frame(read_result, target_crs)
     mp = mapping if mapping is not None else load_mapping(read_result.mapping)
     if isinstance(mp, str):
@@ -104,6 +128,10 @@ def plan_city(read_result, source_name="", target_crs=None, mapping=None, storey
         report.entries.append(entry)
         if f.skip_reason:
             entry.status, entry.reason = "skipped", f.skip_reason
+            continue
+        why = select.reason(f) if select is not None else None
+        if why:
+            entry.status, entry.reason = "skipped", why
             continue
         if f.fail_reason:
             entry.status, entry.reason = "failed", f.fail_reason

@@ -20,6 +20,8 @@ class City(Proxy):
         ensure(obj, "App::PropertyString", "SourceFormat", g, "Input format")
         ensure(obj, "App::PropertyString", "Mapping", g, "Attribute mapping used")
         ensure(obj, "App::PropertyString", "ReportFile", g, "report.json of the run", mode=READ_ONLY)
+        ensure(obj, "App::PropertyString", "RunReport", g, "The last run's report (JSON: summary "
+               "and every building that is not simply built)", mode=READ_ONLY)
 
     def execute(self, obj):
         pass

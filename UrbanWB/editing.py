@@ -1,0 +1,106 @@
+"""Working on a built city (headless-safe; the GUI's Generate, Edit and Report commands call
+these): rebuild at another level, edit one building, find a building by its source id,
+read back the last run's report."""
+
+import json
+
+import FreeCAD
+
+MM = 1000.0
+# Building properties the Edit panel changes; lengths in mm as FreeCAD stores them.
+EDITABLE = ("Storeys", "StoreyHeight", "Height", "MinHeight", "RoofShape", "RoofHeight",
+            "RoofPitch", "ParameterSet", "BuildingColour", "RoofColour")
+
+
+def is_building(obj):
+    return obj is not None and "BuildStatus" in getattr(obj, "PropertiesList", ())
+
+
+def buildings_of(doc):
+    return [o for o in doc.Objects if is_building(o) and o.Role == "building"]
+
+
+def regenerate(buildings, lod=None, progress=None):
+    """Rebuild `buildings` (their parts too), at level `lod` when given. `progress(done,
+    total)` may return False to stop; the buildings rebuilt so far keep their new solids.
+    Returns {"rebuilt": n, "failed": [source ids], "cancelled": bool}."""
+    out = {"rebuilt": 0, "failed": [], "cancelled": False}
+    total = len(buildings)
+    for i, b in enumerate(buildings):
+        for o in list(b.Parts) + [b]:
+            if lod is not None and o.Detail != lod:
+                o.Detail = lod
+            o.touch()
+            o.recompute()
+            o.purgeTouched()
+        out["rebuilt"] += 1
+        if b.BuildStatus == "failed":
+            out["failed"].append(b.SourceId)
+        if progress is not None and progress(i + 1, total) is False:
+            out["cancelled"] = True
+            break
+    return out
+
+
+def edit_building(obj, **values):
+    """Set Edit-panel properties (EDITABLE names; lengths in mm, colours as (r, g, b)) and
+    rebuild. Storeys move the top with them unless Height is given too."""
+    unknown = set(values) - set(EDITABLE)
+    if unknown:
+        raise ValueError(f"not editable here: {', '.join(sorted(unknown))}")
+    order = [k for k in EDITABLE if k in values and k != "Height"]
+    for k in order:
+        setattr(obj, k, values[k])
+    if "Height" in values:  # after Storeys, which moves it
+        obj.Height = values["Height"]
+    obj.recompute()
+    obj.purgeTouched()
+    return obj.BuildStatus
+
+
+def building_values(obj):
+    """The EDITABLE properties' current values (to restore, or to fill the panel)."""
+    out = {}
+    for k in EDITABLE:
+        v = getattr(obj, k)
+        out[k] = v.Value if hasattr(v, "Value") else (tuple(v)[:3] if k.endswith("Colour") else v)
+    return out
+
+
+def find_building(doc, source_id):
+    """The Building (or part) with this source id, else None."""
+    for o in doc.Objects:
+        if is_building(o) and o.SourceId == source_id:
+            return o
+    return None
+
+
+def last_report(city):
+    """The City's last run report: {"summary", "entries": [{id, status, reason, ...}]}, from
+    its RunReport, else from its ReportFile (a batch run), else None."""
+    text = getattr(city, "RunReport", "") or ""
+    if text:
+        return json.loads(text)
+    path = getattr(city, "ReportFile", "")
+    if path:
+        try:
+            with open(path, encoding="utf-8") as f:
+                data = json.load(f)
+        except (OSError, ValueError):
+            return None
+        return {"source": data.get("source", ""), "summary": data["summary"],
+                "timings_s": data.get("timings_s", {}),
+                "entries": [e for e in data["buildings"] if e["status"] != "built" or e["warnings"]]}
+    return None
+
+
+def parameter_sets(table="default"):
+    from .core.params import load_table
+
+    return sorted(load_table(table or "default").sets)
+
+
+def roof_shapes():
+    from .core.attributes import ROOF_SHAPES
+
+    return list(ROOF_SHAPES)
