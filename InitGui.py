@@ -18,6 +18,9 @@ class UrbanWorkbench(Workbench):  # noqa: F821 (FreeCAD injects Workbench)
         names = commands.register()
         self.appendToolbar("Urban", names)
         self.appendMenu("Urban", names)
+        from UrbanWB.gui.preferences_page import PreferencesPage
+
+        Gui.addPreferencePage(PreferencesPage, "Urban")  # noqa: F821
 
     def Activated(self):
         pass

@@ -13,32 +13,129 @@ FILE_FILTER = ("GIS footprints (*.geojson *.json *.gpkg *.shp *.osm *.pbf *.gml 
 class ImportFootprints:
     def GetResources(self):
         return {"Pixmap": icon("UrbanWB_Import"), "MenuText": "Import footprints",
-                "ToolTip": "Read a GIS file of building footprints and build its city"}
+                "ToolTip": "Read a GIS file of building footprints and build its city "
+                           "(CRS, level, parameter sets, mapping and filter in a task panel)"}
 
     def IsActive(self):
-        return True
+        return not FreeCADGui.Control.activeDialog()
 
-    def Activated(self, path=None):
+    def Activated(self, path=None, panel=True):
+        """`path` skips the file dialog; panel=False imports with the preferences at once."""
         if path is None:
             from PySide import QtGui
 
             path, _ = QtGui.QFileDialog.getOpenFileName(
                 FreeCADGui.getMainWindow(), "Import footprints", "", FILE_FILTER)
             if not path:
-                return
-        if FreeCAD.ActiveDocument is None:
-            FreeCAD.newDocument("City")
+                return None
+        from .import_panel import ImportPanel, run_import
+
+        if not panel:
+            from .. import preferences
+
+            opts = {k: v for k, v in preferences.import_options().items() if v is not None}
+            run_import(path, opts)
+            return None
+        p = ImportPanel(path)
+        FreeCADGui.Control.showDialog(p)
+        return p
+
+
+def _selected_buildings():
+    from ..editing import is_building
+
+    return [o for o in FreeCADGui.Selection.getSelection() if is_building(o) and o.Role == "building"]
+
+
+class Generate:
+    """Build or rebuild the selected buildings, or all of them, at a chosen level."""
+
+    def GetResources(self):
+        return {"Pixmap": icon("UrbanWB_Generate"), "MenuText": "Generate / Regenerate",
+                "ToolTip": "Rebuild the selected buildings, or every building of the document, "
+                           "at a chosen level of detail"}
+
+    def IsActive(self):
+        from ..editing import buildings_of
+
         doc = FreeCAD.ActiveDocument
-        doc.openTransaction("Import footprints")
+        return doc is not None and bool(buildings_of(doc))
+
+    def Activated(self, lod=None):
+        doc = FreeCAD.ActiveDocument
+        sel = _selected_buildings()
+        if lod is None:
+            from PySide import QtGui
+
+            items = ["1: blocks", "2: bodies with roofs", "3: walls, glass, windows, slabs"]
+            text, ok = QtGui.QInputDialog.getItem(
+                FreeCADGui.getMainWindow(), "Generate",
+                f"Level of detail for {len(sel) or 'all'} buildings:", items, 1, False)
+            if not ok:
+                return
+            lod = items.index(text) + 1
+        which = ("[" + ", ".join(f"_d.getObject({o.Name!r})" for o in sel) + "]" if sel
+                 else "UrbanWB.editing.buildings_of(_d)")
+        doc.openTransaction("Generate")
         try:
-            FreeCADGui.doCommand("import UrbanWB.api")
-            FreeCADGui.doCommand(
-                f"city, report = UrbanWB.api.import_footprints({path!r}, App.ActiveDocument)")
-            FreeCADGui.doCommand(
-                "App.Console.PrintMessage('UrbanWB: %s\\n' % report.summary())")
+            FreeCADGui.doCommand("import UrbanWB.editing, UrbanWB.gui.progress")
+            FreeCADGui.doCommand(f"_d = App.getDocument({doc.Name!r})")
+            FreeCADGui.doCommand(f"_r = UrbanWB.editing.regenerate({which}, lod={lod}, "
+                                 "progress=UrbanWB.gui.progress.bar('Generating'))")
+            FreeCADGui.doCommand("App.Console.PrintMessage('UrbanWB: %s\\n' % _r)")
         finally:
             doc.commitTransaction()
-        FreeCADGui.SendMsgToActiveView("ViewFit")
+
+
+class EditBuilding:
+    def GetResources(self):
+        return {"Pixmap": icon("UrbanWB_Edit"), "MenuText": "Edit building",
+                "ToolTip": "Storeys, heights, roof, parameter set and colours of the selected "
+                           "building, previewed live"}
+
+    def IsActive(self):
+        return len(_selected_buildings()) == 1 and not FreeCADGui.Control.activeDialog()
+
+    def Activated(self):
+        sel = _selected_buildings()
+        if len(sel) != 1:
+            return None
+        from .edit_panel import EditBuildingPanel
+
+        p = EditBuildingPanel(sel[0])
+        FreeCADGui.Control.showDialog(p)
+        return p
+
+
+def _cities(doc):
+    return [o for o in doc.Objects if type(getattr(o, "Proxy", None)).__name__ == "City"]
+
+
+class Report:
+    def GetResources(self):
+        return {"Pixmap": icon("UrbanWB_Report"), "MenuText": "Report",
+                "ToolTip": "The last run's report: counts, failures and fallbacks; click a row "
+                           "to select the building"}
+
+    def IsActive(self):
+        from ..editing import last_report
+
+        doc = FreeCAD.ActiveDocument
+        return (doc is not None and not FreeCADGui.Control.activeDialog()
+                and any(last_report(c) for c in _cities(doc)))
+
+    def Activated(self):
+        from ..editing import last_report
+        from .report_panel import ReportPanel
+
+        doc = FreeCAD.ActiveDocument
+        sel = [o for o in FreeCADGui.Selection.getSelection() if o in _cities(doc)]
+        city = next((c for c in sel + _cities(doc)[::-1] if last_report(c)), None)
+        if city is None:
+            return None
+        p = ReportPanel(city)
+        FreeCADGui.Control.showDialog(p)
+        return p
 
 
 def _selected_building():
@@ -141,8 +238,9 @@ class Export:
         FreeCADGui.doCommand(f"UrbanWB.exporter.export([{objs}], {path!r}, nurbs={nurbs!r})")
 
 
-COMMANDS = {"UrbanWB_Import": ImportFootprints, "UrbanWB_Variants": Variants,
-            "UrbanWB_Export": Export}
+COMMANDS = {"UrbanWB_Import": ImportFootprints, "UrbanWB_Generate": Generate,
+            "UrbanWB_EditBuilding": EditBuilding, "UrbanWB_Variants": Variants,
+            "UrbanWB_Export": Export, "UrbanWB_Report": Report}
 
 
 def register():

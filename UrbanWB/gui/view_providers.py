@@ -85,6 +85,10 @@ def attach(obj, kind):
     else:
         ViewProviderBuilding(vobj)
         apply_colours(obj)
+        # FreeCAD's black edges and vertex dots drown a city's colours when zoomed out
+        vobj.LineColor = (0.45, 0.45, 0.45)
+        vobj.PointSize = 1
+        vobj.PointColor = (0.45, 0.45, 0.45)
     vobj.Visibility = True
 
 

@@ -11,6 +11,72 @@ out = os.environ["URBANWB_GUI_RESULT"]
 sample = os.environ["URBANWB_GUI_SAMPLE"]
 shot = os.environ["URBANWB_GUI_SHOT"]
 result = {"ok": False}
+
+
+def gui_editing(doc, objs):
+    """Edit (Cancel, then OK and undo), Generate and undo, Report clicks, preferences."""
+    from UrbanWB import editing, preferences
+    from UrbanWB.gui.commands import EditBuilding, Generate, Report
+    from UrbanWB.gui.preferences_page import PreferencesPage
+    r = {}
+    b = next(o for o in objs if o.Role == "building" and not o.Parts and o.BuildStatus == "built"
+             and o.RoofShape == "flat")
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(b)
+    r["edit_active"] = EditBuilding().IsActive()
+    v0, s0 = b.Shape.Volume, b.Storeys
+    p = EditBuilding().Activated()
+    p.storeys.setValue(s0 + 2)  # live preview
+    FreeCADGui.updateGui()
+    r["edit_preview_grew"] = b.Shape.Volume > v0 * 1.2
+    p.reject()
+    r["edit_cancel_restored"] = b.Storeys == s0 and abs(b.Shape.Volume - v0) < 1e-6 * v0
+    p = EditBuilding().Activated()
+    p.storeys.setValue(s0 + 2)
+    p.roof.setCurrentText("hipped")
+    p.pick(p.roof_colour, (0.2, 0.3, 0.6))
+    p.accept()
+    r["edit_state"] = [b.Storeys, s0, b.RoofShape, list(b.RoofColour), b.BuildStatus]
+    r["edit_applied"] = (b.Storeys == s0 + 2 and b.RoofShape == "hipped" and b.Shape.isValid()
+                         and all(abs(x - y) < 1e-3 for x, y in zip(b.RoofColour, (0.2, 0.3, 0.6))))
+    doc.undo()
+    b.recompute()
+    r["edit_undone"] = b.Storeys == s0 and b.RoofShape == "flat" and abs(b.Shape.Volume - v0) < 1e-6 * v0
+    # Generate the selection at level 3, then undo
+    picked = [o for o in objs if o.Role == "building" and not o.Parts][:3]
+    FreeCADGui.Selection.clearSelection()
+    for o in picked:
+        FreeCADGui.Selection.addSelection(o)
+    Generate().Activated(lod=3)
+    r["generated_l3"] = all(o.Detail == 3 and "Glass" in o.PartNames for o in picked)
+    doc.undo()
+    for o in picked:
+        o.recompute()
+    r["generate_undone"] = all(o.Detail == 2 for o in picked)
+    FreeCADGui.Selection.clearSelection()
+    # Report: a click on a fallback row selects that building
+    r["report_active"] = Report().IsActive()
+    p = Report().Activated()
+    rows = [i for i, e in enumerate(p.rows) if e["status"] == "fallback"]
+    r["report_rows"] = p.table.rowCount()
+    p.table.cellClicked.emit(rows[0], 0)
+    sel = FreeCADGui.Selection.getSelection()
+    r["report_click_selects"] = len(sel) == 1 and sel[0].SourceId == p.rows[rows[0]]["id"]
+    p.accept()
+    # Preferences page round trip
+    before = preferences.get()
+    page = PreferencesPage()
+    page.loadSettings()
+    page.level.setValue(3)
+    page.wall.setValue(0.42)
+    page.saveSettings()
+    after = preferences.get()
+    r["prefs_saved"] = after["Level"] == 3 and abs(after["WallThickness"] - 0.42) < 1e-9
+    r["prefs_feed_import"] = preferences.import_options()["overrides"] == {"wall_thickness_m": 0.42}
+    preferences.set(**before)
+    return r
+
+
 try:
     FreeCADGui.showMainWindow() if not FreeCADGui.getMainWindow() else None
     FreeCADGui.activateWorkbench("UrbanWorkbench")
@@ -21,8 +87,16 @@ try:
     doc = FreeCAD.newDocument("GuiSmoke")
     FreeCADGui.Command.get("UrbanWB_Import")  # registered
     from UrbanWB.gui.commands import ImportFootprints
-    ImportFootprints().Activated(sample)
+    # Import through its task panel, driven as a user would: level 2, preview checked
+    panel = ImportFootprints().Activated(sample)
+    result["import_panel"] = {
+        "crs": panel.crs.text(), "rows": panel.table.rowCount(), "feeds": panel.feeds.text(),
+        "mapping": panel.mapping.currentText(), "dialog": bool(FreeCADGui.Control.activeDialog())}
+    panel.lod.setCurrentIndex(1)
+    result["import_options"] = {k: repr(v) for k, v in panel.options().items()}
+    panel.accept()
     FreeCADGui.updateGui()
+    result["import_undoable"] = "Import footprints" in doc.UndoNames
     objs = [o for o in doc.Objects if "BuildStatus" in o.PropertiesList]
     roads = [o for o in doc.Objects if "Highway" in o.PropertiesList]
     result["buildings"] = len(objs)
@@ -65,11 +139,23 @@ try:
     # File > Export knows our formats
     result["export_types"] = sorted(k for k, v in FreeCAD.getExportType().items()
                                     if "UrbanWB.exporter" in (v if isinstance(v, list) else [v]))
+    result.update(gui_editing(doc, objs))
     view = FreeCADGui.ActiveDocument.ActiveView
     view.viewIsometric()
-    view.fitAll()
+    # the centre of the city, close enough to see the roofs' and walls' colours
+    import statistics
+    cx = statistics.median(o.Shape.BoundBox.Center.x for o in objs)
+    cy = statistics.median(o.Shape.BoundBox.Center.y for o in objs)
+    FreeCADGui.Selection.clearSelection()
+    for o in objs:
+        c = o.Shape.BoundBox.Center
+        if (c.x - cx) ** 2 + (c.y - cy) ** 2 < 220_000 ** 2:
+            FreeCADGui.Selection.addSelection(o)
+    FreeCADGui.SendMsgToActiveView("ViewSelection")
+    FreeCADGui.Selection.clearSelection()
     FreeCADGui.updateGui()
     view.saveImage(shot, 800, 600, "White")
+    FreeCADGui.getMainWindow().grab().save(shot.replace(".png", "_window.png"))
     # A city saved by the batch (headless) opens with its buildings shown and coloured.
     batch_doc = FreeCAD.openDocument(os.environ["URBANWB_GUI_BATCH_FCSTD"])
     FreeCADGui.updateGui()

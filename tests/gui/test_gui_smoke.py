@@ -34,7 +34,19 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
     result = json.loads(result_file.read_text())
     assert result["ok"], result.get("error")
     assert result["workbench"] == "Urban"
-    assert {"UrbanWB_Import", "UrbanWB_Variants", "UrbanWB_Export"} <= set(result["commands"])
+    assert {"UrbanWB_Import", "UrbanWB_Generate", "UrbanWB_EditBuilding", "UrbanWB_Variants",
+            "UrbanWB_Export", "UrbanWB_Report"} <= set(result["commands"])
+    # the Import task panel: detected CRS, a preview of the first features and the fields used
+    ip = result["import_panel"]
+    assert ip["dialog"] and ip["crs"] == "EPSG:4326" and ip["rows"] == 5 and ip["mapping"] == "osm"
+    assert "roof_shape ← roof:shape" in ip["feeds"] and "height ← height" in ip["feeds"]
+    assert result["import_options"]["lod"] == "2" and result["import_undoable"]
+    # Edit building: live preview, Cancel restores, OK applies, undo restores
+    for key in ("edit_active", "edit_preview_grew", "edit_cancel_restored", "edit_applied",
+                "edit_undone", "generated_l3", "generate_undone", "report_active",
+                "report_click_selects", "prefs_saved", "prefs_feed_import"):
+        assert result[key], (key, result.get("edit_state"))
+    assert result["report_rows"] > 0
     assert result["icons"]
     # the toolbar's Export wrote the whole city; File > Export lists our four formats
     ex = result["exports"]

@@ -1,0 +1,49 @@
+"""Edit > Preferences > Urban: defaults of the Import panel (UrbanWB/preferences.py)."""
+
+from PySide import QtGui
+
+from .. import preferences
+from .import_panel import PARAMS_DIR, _names
+
+
+class PreferencesPage:
+    def __init__(self, parent=None):
+        self.form = w = QtGui.QWidget(parent)
+        w.setWindowTitle("Urban")
+        lay = QtGui.QFormLayout(w)
+        self.storey = QtGui.QDoubleSpinBox()
+        self.storey.setRange(0.0, 10.0)
+        self.storey.setDecimals(2)
+        self.storey.setSpecialValueText("the parameter set's")
+        lay.addRow("Default storey height (m)", self.storey)
+        self.template = QtGui.QComboBox()
+        self.template.addItems(_names(PARAMS_DIR))
+        lay.addRow("Parameter-set template", self.template)
+        self.level = QtGui.QSpinBox()
+        self.level.setRange(1, 3)
+        lay.addRow("Level of detail", self.level)
+        self.crs = QtGui.QLineEdit()
+        self.crs.setPlaceholderText("the file's own")
+        lay.addRow("CRS of input files", self.crs)
+        self.target = QtGui.QLineEdit()
+        self.target.setPlaceholderText("automatic")
+        lay.addRow("Build in CRS", self.target)
+        self.wall = QtGui.QDoubleSpinBox()
+        self.wall.setRange(0.0, 2.0)
+        self.wall.setDecimals(3)
+        self.wall.setSpecialValueText("the parameter set's")
+        lay.addRow("Wall thickness (m)", self.wall)
+
+    def loadSettings(self):
+        p = preferences.get()
+        self.storey.setValue(p["StoreyHeight"])
+        self.template.setCurrentText(p["Template"])
+        self.level.setValue(p["Level"])
+        self.crs.setText(p["CRS"])
+        self.target.setText(p["TargetCRS"])
+        self.wall.setValue(p["WallThickness"])
+
+    def saveSettings(self):
+        preferences.set(StoreyHeight=self.storey.value(), Template=self.template.currentText(),
+                        Level=self.level.value(), CRS=self.crs.text().strip(),
+                        TargetCRS=self.target.text().strip(), WallThickness=self.wall.value())

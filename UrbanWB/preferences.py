@@ -1,0 +1,54 @@
+"""The workbench's preferences, in User parameter:BaseApp/Preferences/Mod/UrbanWB.
+
+Headless-safe (FreeCAD.ParamGet works in FreeCADCmd). The GUI's Import panel starts from
+these; the batch does not read them, so a script's result does not depend on who runs it."""
+
+import FreeCAD
+
+PARAM_PATH = "User parameter:BaseApp/Preferences/Mod/UrbanWB"
+# name: (type, default)
+DEFAULTS = {
+    "StoreyHeight": ("float", 3.0),  # metres; 0: the parameter set's own
+    "Template": ("string", "default"),  # parameter-set table in templates/params
+    "Level": ("int", 2),
+    "CRS": ("string", ""),  # "": the file's own
+    "TargetCRS": ("string", ""),  # "": the file's own if projected, else its UTM zone
+    "WallThickness": ("float", 0.0),  # metres; 0: the parameter set's own
+}
+
+
+def _group():
+    return FreeCAD.ParamGet(PARAM_PATH)
+
+
+def get():
+    g = _group()
+    out = {}
+    for name, (kind, default) in DEFAULTS.items():
+        if kind == "float":
+            out[name] = g.GetFloat(name, default)
+        elif kind == "int":
+            out[name] = g.GetInt(name, default)
+        else:
+            out[name] = g.GetString(name, default)
+    return out
+
+
+def set(**values):  # noqa: A001 (the module's verb)
+    g = _group()
+    for name, value in values.items():
+        kind = DEFAULTS[name][0]
+        if kind == "float":
+            g.SetFloat(name, float(value))
+        elif kind == "int":
+            g.SetInt(name, int(value))
+        else:
+            g.SetString(name, str(value))
+
+
+def import_options(prefs=None):
+    """Keyword arguments for api.import_footprints from the preferences."""
+    p = get() if prefs is None else prefs
+    return {"lod": p["Level"], "crs": p["CRS"] or None, "target_crs": p["TargetCRS"] or None,
+            "storey_height": p["StoreyHeight"] or None, "params": p["Template"] or None,
+            "overrides": {"wall_thickness_m": p["WallThickness"]} if p["WallThickness"] else None}
