@@ -155,7 +155,12 @@ try:
     FreeCADGui.Selection.clearSelection()
     FreeCADGui.updateGui()
     view.saveImage(shot, 800, 600, "White")
-    FreeCADGui.getMainWindow().grab().save(shot.replace(".png", "_window.png"))
+    # the whole workbench as the X server shows it (a widget grab would miss the GL view)
+    from PySide import QtGui
+    mw = FreeCADGui.getMainWindow()
+    mw.showMaximized()
+    FreeCADGui.updateGui()
+    QtGui.QApplication.primaryScreen().grabWindow(0).save(shot.replace(".png", "_window.png"))
     # A city saved by the batch (headless) opens with its buildings shown and coloured.
     batch_doc = FreeCAD.openDocument(os.environ["URBANWB_GUI_BATCH_FCSTD"])
     FreeCADGui.updateGui()

@@ -68,3 +68,13 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
     centre = img[h // 4: 3 * h // 4, w // 4: 3 * w // 4]
     drawn = (centre.sum(axis=2) < 2.8).mean()
     assert drawn > 0.05, f"only {drawn:.1%} of the view's centre is drawn"
+    # The whole window as the X server shows it: the 3-D view (right of the tree) holds the
+    # city, i.e. many pixels away from each row's background colour (a vertical gradient).
+    import numpy as np
+
+    win = mpimg.imread(shot.replace(".png", "_window.png"))[..., :3]
+    h, w = win.shape[:2]
+    view = win[h // 6: 5 * h // 6, int(w * 0.3): int(w * 0.95)]
+    background = np.median(view, axis=1, keepdims=True)
+    differs = (np.abs(view - background).sum(axis=2) > 0.15).mean()
+    assert differs > 0.05, f"only {differs:.1%} of the window's 3-D view shows the city"
