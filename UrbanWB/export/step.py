@@ -27,8 +27,10 @@ def _for_step(shape, nurbs):
     return shape.toNurbs() if nurbs or _revolved(shape) else shape
 
 
-def _occ(shape):
-    """The FreeCAD shape as an OCP TopoDS_Shape (through a BREP string: two OCC builds)."""
+def _occ(shape, instances=False):
+    """The FreeCAD shape as an OCP TopoDS_Shape (through a BREP string: two OCC builds).
+    instances=True: a compound keeps its children's shared geometry (the location goes
+    down onto each child instead of into a copy)."""
     import io
 
     from OCP.BRep import BRep_Builder
@@ -40,6 +42,17 @@ def _occ(shape):
     loc = out.Location()
     if loc.IsIdentity():
         return out
+    if instances:
+        from OCP.TopLoc import TopLoc_Location
+        from OCP.TopoDS import TopoDS_Compound, TopoDS_Iterator
+
+        comp, builder = TopoDS_Compound(), BRep_Builder()
+        builder.MakeCompound(comp)
+        it = TopoDS_Iterator(out.Located(TopLoc_Location()))
+        while it.More():
+            builder.Add(comp, it.Value().Moved(loc))
+            it.Next()
+        return comp
     # XCAF turns a located shape into an instance, and its colour into a per-context style
     # that readers drop: bake the location into the geometry
     from OCP.BRepBuilderAPI import BRepBuilderAPI_Transform
@@ -65,6 +78,9 @@ def _faces(occ_shape):
             out.append(f)
         exp.Next()
     return out
+
+
+INSTANCED = ("Glass", "WindowFrames")  # level-3 parts made of placed copies of prototypes
 
 
 class StepWriter:
@@ -113,6 +129,26 @@ class StepWriter:
                     self._colour(sub, rgb)
         return label
 
+    def _instanced(self, shape, name, rgb):
+        """A compound of placed copies of a few solids (a building's window panes or frames:
+        one prototype per window size) as an assembly of instances, so that STEP holds each
+        prototype's B-rep once and a placement per window. Colour goes on the prototypes."""
+        from OCP.TDF import TDF_Label
+        from OCP.OCP.collections import Sequence_TDF_Label
+
+        label = self.shapes.AddShape(_occ(shape, instances=True), True)
+        self._name(label, name)
+        comps = Sequence_TDF_Label()
+        self.shapes.GetComponents_s(label, comps)
+        done = set()
+        for i in range(1, comps.Length() + 1):
+            proto = TDF_Label()
+            if self.shapes.GetReferredShape_s(comps.Value(i), proto) and proto.Tag() not in done:
+                done.add(proto.Tag())
+                self._name(proto, name)
+                self._colour(proto, rgb)
+        return label
+
     def _assembly(self, name, children):
         from OCP.TopLoc import TopLoc_Location
 
@@ -129,7 +165,9 @@ class StepWriter:
             return self._assembly(obj.SourceId, kids)
         parts = part_colours(obj)
         if parts:
-            kids = [self._simple(_for_step(sub, nurbs), f"{obj.SourceId} {name}", [rgb])
+            kids = [self._instanced(sub, f"{obj.SourceId} {name}", rgb)
+                    if name in INSTANCED and not nurbs and len(sub.Solids) > 1
+                    else self._simple(_for_step(sub, nurbs), f"{obj.SourceId} {name}", [rgb])
                     for name, rgb, sub in parts if sub.Solids]
             return self._assembly(obj.SourceId, kids)
         rgbs = [tuple(round(c, 4) for c in rgb) for rgb in face_colours(obj)]

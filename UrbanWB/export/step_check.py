@@ -33,12 +33,39 @@ def step_products(path):
         f = Quantity_Color.Convert_LinearRGB_To_sRGB_s  # OCC keeps linear RGB in memory
         return (round(f(c.Red()), 2), round(f(c.Green()), 2), round(f(c.Blue()), 2))
 
+    seen = {}
+
     def collect(label, out):
-        """Colours on the label's shape, on its faces, and down its components."""
+        """Colours on the label's shape, on its faces, and down its components (a prototype
+        that many instances refer to is looked at once)."""
+        from OCP.TCollection import TCollection_AsciiString
+        from OCP.TDF import TDF_Tool
+
+        entry = TCollection_AsciiString()
+        TDF_Tool.Entry_s(label, entry)
+        key = entry.ToCString()
+        if key not in seen:
+            seen[key] = _collect(label, set())
+        out |= seen[key]
+        return out
+
+    def _collect(label, out):
         from OCP.TDF import TDF_Label
         from OCP.TopAbs import TopAbs_FACE, TopAbs_SOLID
         from OCP.TopExp import TopExp_Explorer
 
+        c = Quantity_Color()
+        if shapes.IsAssembly_s(label):  # its colours are on what its components refer to
+            for kind in (XCAFDoc_ColorType.XCAFDoc_ColorSurf, XCAFDoc_ColorType.XCAFDoc_ColorGen):
+                if colours.GetColor_s(label, kind, c):
+                    out.add(rgb(c))
+            kids = TDF_LabelSequence()
+            shapes.GetComponents_s(label, kids)
+            for i in range(1, kids.Length() + 1):
+                target = TDF_Label()
+                if shapes.GetReferredShape_s(kids.Value(i), target):
+                    collect(target, out)
+            return out
         shape = shapes.GetShape_s(label)
         targets = [shape]
         for kind in (TopAbs_SOLID, TopAbs_FACE):  # readers hang colours on either
@@ -46,18 +73,10 @@ def step_products(path):
             while exp.More():
                 targets.append(exp.Current())
                 exp.Next()
-        c = Quantity_Color()
         for t in targets:
             for kind in (XCAFDoc_ColorType.XCAFDoc_ColorSurf, XCAFDoc_ColorType.XCAFDoc_ColorGen):
                 if colours.GetColor(t, kind, c):
                     out.add(rgb(c))
-        if shapes.IsAssembly_s(label):
-            kids = TDF_LabelSequence()
-            shapes.GetComponents_s(label, kids)
-            for i in range(1, kids.Length() + 1):
-                target = TDF_Label()
-                if shapes.GetReferredShape_s(kids.Value(i), target):
-                    collect(target, out)
         return out
 
     free = TDF_LabelSequence()

@@ -234,6 +234,37 @@ def test_step_has_one_named_coloured_product_per_building(city):
         assert tuple(round(c, 2) for c in house.WindowColour[:3]) in products["house"]
 
 
+def test_level3_step_writes_each_window_prototype_once_and_places_every_window(city):
+    if city["lod"] != 3:
+        pytest.skip("windows are level 3")
+    import re
+
+    import numpy as np
+
+    text = open(city["files"]["step"]).read()
+    breps = len(re.findall(r"= MANIFOLD_SOLID_BREP\(", text))
+    ours = _solids(city["buildings"])
+    windows = sum(len(b.Shape.SubShapes[b.PartNames.index(n)].Solids) for b in city["buildings"]
+                  if b.PartNames for n in ("Glass", "WindowFrames") if n in b.PartNames)
+    assert windows > 50
+    assert breps < len(ours) - windows // 2  # the panes and frames are instances
+    back = Part.read(city["files"]["step"]).Solids
+
+    def key(s):
+        c = s.CenterOfMass
+        return [c.x, c.y, c.z, s.Volume / 1e6]
+
+    def planar(solids):  # domes come back as B-splines, integrated coarsely by FreeCAD
+        return [s for s in solids if all(isinstance(f.Surface, Part.Plane) for f in s.Faces)]
+
+    assert len(back) == len(ours)
+    a, b = np.array([key(s) for s in planar(back)]), np.array([key(s) for s in planar(ours)])
+    assert len(a) == len(b) > windows
+    # every solid that came back sits where one of ours is (an instance placed right)
+    gap = np.abs(a[:, None, :] - b[None, :, :]).max(axis=2).min(axis=1)
+    assert gap.max() < 1e-3
+
+
 def test_nurbs_option_writes_bspline_surfaces_only(city, tmp_path):
     flat = [b for b in city["buildings"] if b.SourceId in ("house", "court", "shed")]
     path = str(tmp_path / "nurbs.step")
