@@ -8,8 +8,9 @@ the last line printed is a one-line summary. Every figure is measured here, in t
                                   [--real | --no-real] [--jobs N] [--work /tmp/urbanwb-bench]
 
 Each UrbanWB run is `python -m UrbanWB generate ... --format fcstd,step,ifc` in a fresh
-process (one document and one set of files; at 10,000 buildings and more also tiled,
-500 m tiles, files per tile). Peak RSS is the sum over the run's process tree, sampled
+process: one document and one set of files, and from 10,000 buildings on also tiled (500 m
+tiles, files per tile; level 1 and 100,000 tiled only). Level 3 runs on the workloads of at
+most --level3-max buildings. Peak RSS is the sum over the run's process tree, sampled
 every 0.2 s. The BIM baseline builds at most --peer-sample footprints of each workload
 (the first ones), and the ratios compare time per building on exactly those footprints'
 workload.
@@ -133,12 +134,14 @@ def main(argv=None):
     ap.add_argument("--sizes", default="1000,10000")
     ap.add_argument("--with-100k", action="store_true", help="add 100,000 (levels 1 and 2, tiled)")
     ap.add_argument("--levels", default="1,2,3")
-    ap.add_argument("--level3-max", type=int, default=2000,
-                    help="skip level 3 for workloads larger than this (it writes ~3 MB/bldg)")
+    ap.add_argument("--level3-max", type=int, default=600,
+                    help="skip level 3 for workloads larger than this (STEP holds ~1.5 MB "
+                         "per level-3 building)")
     ap.add_argument("--real", dest="real", action="store_true", default=True)
     ap.add_argument("--no-real", dest="real", action="store_false")
     ap.add_argument("--jobs", type=int, default=len(os.sched_getaffinity(0)))
-    ap.add_argument("--peer-sample", type=int, default=1000)
+    ap.add_argument("--peer-sample", type=int, default=500,
+                    help="footprints the BIM baseline builds per workload (it is slow)")
     ap.add_argument("--work", default="/tmp/urbanwb-bench")
     ap.add_argument("--out", default=os.path.join(HERE, "results.md"))
     args = ap.parse_args(argv)
@@ -153,7 +156,8 @@ def main(argv=None):
                 continue
             if n is not None and n >= 100000 and lod > 2:
                 continue
-            modes = [("one document", None)] if (n or 0) < 100000 else []
+            # one document (one set of files) up to 10,000 at level 2; tiles from 10,000 on
+            modes = [("one document", None)] if (n or 0) < 10000 or (n < 100000 and lod == 2) else []
             if (n or 0) >= 10000:
                 modes.append(("tiles 500 m", 500))
             for mode, tile in modes:
@@ -166,8 +170,7 @@ def main(argv=None):
                       file=sys.stderr)
         if 2 in levels:
             peer = run_peer(path, crs, args.peer_sample, args.work)
-            ours = next(r for r in rows if r["workload"] == name and r["lod"] == 2
-                        and r["mode"] == "one document")
+            ours = next(r for r in rows if r["workload"] == name and r["lod"] == 2)
             ours_per = (ours["timings"]["read_and_plan"] + ours["timings"]["solids"]) / ours["buildings"]
             peers.append({"workload": name, "sample": peer["footprints"],
                           "bim_per": peer["bim"]["seconds"] / peer["footprints"],
