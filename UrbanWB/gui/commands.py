@@ -232,6 +232,14 @@ class Export:
                 FreeCADGui.getMainWindow(), "Export city", "", EXPORT_FILTER)
             if not path:
                 return
+            if path.lower().endswith((".step", ".stp", ".iges", ".igs", ".brep")):
+                items = ["exact B-rep (planes, cylinders, cones, revolved domes)",
+                         "NURBS: every face as a B-spline surface (toNurbs)"]
+                text, ok = QtGui.QInputDialog.getItem(FreeCADGui.getMainWindow(), "Export city",
+                                                      "Surfaces:", items, 0, False)
+                if not ok:
+                    return
+                nurbs = items.index(text) == 1
         doc = sel[0].Document
         objs = ", ".join(f"App.getDocument({doc.Name!r}).getObject({o.Name!r})" for o in sel)
         FreeCADGui.doCommand("import UrbanWB.exporter")

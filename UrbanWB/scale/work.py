@@ -67,6 +67,7 @@ def run_tile(payload, failed, done, emit):
         t1 = time.perf_counter()
         emit("start", None)  # writing files: no per-building clock
         report.timings_s["solids"] = round(t1 - t0, 3)
+        api.store_report(city, report)  # the Report command reads it from the tile's FCStd
         outputs = write_outputs(doc, city, out, payload["stem"], payload["formats"], report,
                                 payload.get("nurbs", False))
     finally:
