@@ -466,7 +466,8 @@ def generate(input_path, outdir, crs=None, target_crs=None, lod=1, formats=DEFAU
     if unknown:
         raise UrbanError(f"unknown output format(s): {', '.join(unknown)} "
                          f"(known: {', '.join(KNOWN_FORMATS)})")
-    jobs = default_jobs() if jobs is None else jobs
+    if jobs is None:  # FreeCADCmd cannot start Python workers: build in its own process
+        jobs = default_jobs() if _can_spawn() else 1
     if jobs < 1:
         raise UrbanError("--jobs must be at least 1")
     if timeout is not None and timeout <= 0:
@@ -478,6 +479,9 @@ def generate(input_path, outdir, crs=None, target_crs=None, lod=1, formats=DEFAU
             raise UrbanError("--tile-size must be a positive number of metres")
         if pieces:
             raise UrbanError("--pieces is not available in a tiled run")
+        if not _can_spawn():
+            raise UrbanError("a tiled run starts Python workers: run it with "
+                             "`python -m UrbanWB`, not from FreeCADCmd")
         from .scale.tiled import generate_tiled
 
         return generate_tiled(input_path, outdir, tile_size, crs, target_crs, lod, formats,

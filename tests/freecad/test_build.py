@@ -188,10 +188,19 @@ import sys
 sys.path.insert(0, {REPO!r})
 import UrbanWB.api as urban
 report = urban.generate({path!r}, {str(tmp_path / 'o')!r})
-open({str(tmp_path / 'done.txt')!r}, 'w').write(str(report.summary()['built']))
+try:
+    urban.generate({path!r}, {str(tmp_path / 't')!r}, tile_size=100)
+    tiled = "no error"
+except urban.UrbanError as e:
+    tiled = str(e)
+open({str(tmp_path / 'done.txt')!r}, 'w').write(
+    str(report.summary()['built']) + "|" + ";".join(report.notes) + "|" + tiled)
 """)
     r = subprocess.run(["freecadcmd", str(script)], capture_output=True, text=True, timeout=300)
-    assert (tmp_path / "done.txt").read_text() == "1", r.stdout + r.stderr
+    built, notes, tiled = (tmp_path / "done.txt").read_text().split("|")
+    assert built == "1", r.stdout + r.stderr
+    assert "Python executable" not in notes  # the default jobs fit FreeCADCmd: no note
+    assert "python -m UrbanWB" in tiled
 
 
 def test_worker_processes_build_the_same_city(tmp_path):
