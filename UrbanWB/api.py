@@ -276,11 +276,12 @@ def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=
         raise UrbanError(f"level of detail must be 1, 2 or 3, not {lod}")
     t0 = time.perf_counter()
     gis_options = gis_options_of(gis_options)
+    if overrides:  # before reading: a bad key should not cost a whole plan
+        _check_overrides(overrides)
     pooled = jobs > 1 and _can_spawn()
     plan = plan_file(path, crs, target_crs, mapping, layer, storey_height, gis_options,
                      analyse=not pooled, params=params, ids=ids, bbox=bbox)
     if overrides:
-        _check_overrides(overrides)
         for spec in plan.buildings:
             for s in [spec] + spec.parts:
                 s.overrides = dict(overrides)

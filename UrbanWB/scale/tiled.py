@@ -105,6 +105,7 @@ def generate_tiled(input_path, outdir, tile_size, crs=None, target_crs=None, lod
         results, errors = run_local(todo, jobs, timeout, progress)
     t2 = time.perf_counter()
     tiles = []
+    index = {e.id: i for i, e in enumerate(report.entries)}  # one index for every tile's merge
     for key, payload in all_jobs:
         data = done.get(key) or results.get(key)
         if data is None:
@@ -115,7 +116,7 @@ def generate_tiled(input_path, outdir, tile_size, crs=None, target_crs=None, lod
             tiles.append({"key": key, "status": "failed", "reason": reason,
                           "bbox": payload["bbox"], "buildings": len(payload["specs"])})
             continue
-        _merge_tile_report(report, outdir, data)
+        _merge_tile_report(report, index, outdir, data)
         tiles.append({**data, "status": "resumed" if key in done else "built"})
     report.timings_s.update({"read_and_plan": round(t1 - t0, 3),
                              "tiles": round(t2 - t1, 3)})
@@ -131,13 +132,13 @@ def generate_tiled(input_path, outdir, tile_size, crs=None, target_crs=None, lod
     return report
 
 
-def _merge_tile_report(report, outdir, tile):
-    """Replace the planned entries of a tile's buildings by the tile's built ones."""
+def _merge_tile_report(report, index, outdir, tile):
+    """Replace the planned entries of a tile's buildings by the tile's built ones.
+    `index`: {feature id: position in report.entries}."""
     from ..core.report import ReportEntry
 
     with open(os.path.join(outdir, tile["report"]), encoding="utf-8") as f:
         data = json.load(f)
-    index = {e.id: i for i, e in enumerate(report.entries)}
     for row in data["buildings"]:
         if row["id"] in index:
             report.entries[index[row["id"]]] = ReportEntry(**row)
