@@ -120,9 +120,10 @@ def fused_building(plan, frame_angle_deg):
 def round_roof(shape, cx, cy, a, b, angle_deg, eave_m, rise_m):
     """A dome (half spheroid) or cone over an ellipse (a circle when a == b), local mm.
 
-    Over circles both are exact analytic solids (a revolved quarter ellipse, a cone). Over
-    ellipses they are the exact rational B-spline images of the unit shapes under the axis
-    scaling; OCC integrates B-spline volumes only to about 1 %, though the surface is exact.
+    Over circles both are exact analytic solids (a hemisphere, a revolved quarter ellipse, a
+    cone). Over ellipses they are the exact rational B-spline images of the unit shapes under
+    the axis scaling; OCC integrates B-spline volumes only to about 1 %, though the surface
+    is exact.
     """
     import math
 
@@ -141,6 +142,8 @@ def round_roof(shape, cx, cy, a, b, angle_deg, eave_m, rise_m):
     elif circle:
         if shape == "cone":
             solid = Part.makeCone(ra, 0.0, h)
+        elif abs(h - ra) <= 1e-6 * ra:  # a hemisphere: a spherical face, which STEP keeps
+            solid = Part.makeSphere(ra, o, z, 0, 90, 360)
         else:
             quarter = Part.ArcOfEllipse(Part.Ellipse(FreeCAD.Vector(ra, 0, 0) if ra >= h else
                                                      FreeCAD.Vector(0, 0, h),

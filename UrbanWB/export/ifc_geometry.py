@@ -1,6 +1,9 @@
 """IFC4 geometry for one solid: IfcExtrudedAreaSolid where the solid is a prism (circle and
-ellipse profiles for round buildings, arcs kept as IfcArcIndex), IfcFacetedBrep otherwise
-(exact polygons for planar faces, fine triangles for curved ones). Metres, local frame."""
+ellipse profiles for round buildings, arcs kept as IfcArcIndex), IfcRevolvedAreaSolid where
+it is a solid of revolution (domes and cones over circles), IfcFacetedBrep otherwise (exact
+polygons for planar faces, fine triangles for curved ones). Metres, local frame."""
+
+import math
 
 from .faces import Prism, prism_of, solid_faces
 
@@ -119,11 +122,32 @@ class GeometryWriter:
             return self.faceted([poly for fp in fps for poly in fp.polygons])
         return self.triangulated(fps)
 
+    def revolved(self, rev):
+        """IfcRevolvedAreaSolid of a Revolution: its section in the position's XY plane
+        (x horizontal, y up), turned a full circle about the position's y axis."""
+        f = self.f
+        prof = self.profile(rev.profile, [])
+        if prof is None:
+            return None
+        x = rev.x_axis  # horizontal; local z = x cross up, so that local y is up
+        pos = f.createIfcAxis2Placement3D(self.point(rev.origin), self.direction((x[1], -x[0], 0.0)),
+                                          self.direction(x))
+        axis = f.createIfcAxis1Placement(self.point((0.0, 0.0, 0.0)),
+                                         self.direction((0.0, 1.0, 0.0)))
+        return f.createIfcRevolvedAreaSolid(prof, pos, axis, 2 * math.pi)
+
     def solid(self, solid):
         """(item, prism or None) for a Part solid."""
+        from .revolved import revolution_of
+
         prism = prism_of(solid)
         if prism is not None:
             item = self.extrusion(prism)
             if item is not None:
                 return item, prism
+        rev = revolution_of(solid)
+        if rev is not None:
+            item = self.revolved(rev)
+            if item is not None:
+                return item, None
         return self.brep(solid), None

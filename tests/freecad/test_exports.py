@@ -149,6 +149,13 @@ def test_ifc_round_building_is_a_true_cylinder(city):
     if city["lod"] == 2:
         assert any(p.is_a("IfcCircleProfileDef") and p.Radius == pytest.approx(6.0, rel=1e-3)
                    for p in profiles)
+        # and its dome a true hemisphere: a quarter disc (two lines and an arc) revolved
+        roof = next(r for r in f.by_type("IfcRoof") if r.Name == "tower roof")
+        dome = roof.Representation.Representations[0].Items[0]
+        assert dome.is_a("IfcRevolvedAreaSolid")
+        assert dome.Angle == pytest.approx(2 * math.pi)
+        assert sorted(s.is_a() for s in dome.SweptArea.OuterCurve.Segments) == [
+            "IfcArcIndex", "IfcLineIndex", "IfcLineIndex"]
     else:  # level 3: its walls are a ring of arcs
         assert f.by_type("IfcArcIndex") or profiles or f.by_type("IfcIndexedPolyCurve")
 
@@ -378,18 +385,24 @@ def test_file_export_entry_takes_a_city_selection(city, tmp_path):
 
 
 def test_step_round_trips_the_lavra_domes_and_onions_on_drums(tmp_path):
-    """Revolved dome faces trimmed by drum walls: written as exact B-splines, they come back
-    valid, with their volumes (by OCC's adaptive integration: FreeCAD's Volume is coarse on
-    B-splines)."""
+    """Domes on drums: hemispheres go as spherical faces, other revolved faces trimmed by
+    drum walls as exact B-splines. Both come back valid, with their volumes (by OCC's
+    adaptive integration: FreeCAD's Volume is coarse on B-splines)."""
     from conftest import REPO as repo
     from UrbanWB.export.step import _revolved, export_step
     from UrbanWB.export.step_check import exact_volume
 
+    def spherical(shape):
+        return any(isinstance(f.Surface, Part.Sphere) for f in shape.Faces)
+
     doc = FreeCAD.newDocument("LavraDomes")
     try:
         city, _ = api.import_footprints(os.path.join(repo, "samples", "lavra-sp.osm"), doc, lod=2)
-        domed = [b for b in api.city_buildings(city) if not b.Shape.isNull() and _revolved(b.Shape)]
-        assert len(domed) >= 10
+        built = [b for b in api.city_buildings(city) if not b.Shape.isNull()]
+        revolved = [b for b in built if _revolved(b.Shape)]
+        hemispheres = [b for b in built if spherical(b.Shape)]
+        assert len(revolved) >= 5 and len(hemispheres) >= 3
+        domed = revolved + hemispheres
         path = str(tmp_path / "domes.step")
         export_step(domed, path)
         back = Part.read(path)
