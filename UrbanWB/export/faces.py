@@ -51,9 +51,15 @@ def _dot(a, b):
 
 def outward_normal(face):
     """Outward unit normal of a face at a point inside it (respects the face orientation)."""
+    s = face.Surface
+    if isinstance(s, Part.Plane):  # one normal everywhere: no centre of mass to project
+        n = s.Axis
+        if face.Orientation == "Reversed":
+            n = -n
+        return (n.x, n.y, n.z)
     u0, u1, v0, v1 = face.ParameterRange
     try:
-        u, v = face.Surface.parameter(face.CenterOfMass)
+        u, v = s.parameter(face.CenterOfMass)
     except Exception:  # noqa: BLE001 - a surface without a projection: take the middle
         u, v = (u0 + u1) / 2, (v0 + v1) / 2
     n = face.normalAt(u, v)

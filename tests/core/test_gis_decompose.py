@@ -10,7 +10,7 @@ from shapely.geometry import Polygon, box
 from shapely.geometry.polygon import orient
 
 from UrbanWB.core.gis.classify import analyse
-from strategies import orthogonal_footprints
+from strategies import orthogonal_footprints, rect_unions
 from UrbanWB.core.gis.decompose import decompose
 
 
@@ -113,3 +113,26 @@ def test_t_shape_branch_has_full_width_rectangle():
     pieces = decompose(shapely.union_all([box(0, 0, 12, 4), box(4, 4, 8, 10)]))
     stem = next(p for p in pieces if p.rect == (4, 4, 8, 10))
     assert stem.full_rect == (4, 0, 8, 10) and stem.neighbours == ["Box1"]
+
+
+
+@settings(max_examples=40, deadline=None)
+@given(rect_unions())
+def test_remembered_division_equals_a_fresh_one_and_is_a_copy(geom):
+    """decompose() remembers recent polygons: a repeat must give what a fresh division
+    gives, and renaming the pieces of one answer must not reach the next."""
+    from UrbanWB.core.gis import decompose as dec
+
+    frame = orient(shapely.simplify(max(getattr(geom, "geoms", [geom]), key=lambda g: g.area), 0))
+
+    def key(pieces):
+        return [(p.name, p.rect, p.neighbours, p.full_rect, p.roof_rect) for p in pieces]
+
+    dec._MEMO.clear()
+    fresh = decompose(frame)
+    fresh[0].name, fresh[0].neighbours[:] = "renamed", ["x"]
+    again = decompose(shapely.from_wkb(shapely.to_wkb(frame)))  # an equal polygon, not the same
+    assert len(dec._MEMO) == 1
+    dec._MEMO.clear()
+    assert key(again) == key(decompose(frame))
+    assert again[0].name == "Box1"

@@ -9,6 +9,8 @@ edge Lmax, Box2 from its longer neighbour, shortened by Box1's width). Courtyard
 opened with a dividing line through a hole's corner.
 """
 
+from collections import OrderedDict
+import copy
 from dataclasses import dataclass, field
 from typing import List, Optional, Tuple
 
@@ -231,9 +233,30 @@ def _roof_rect(piece, other):
     return rect, ((px0 + px1) / 2, mid)
 
 
+_MEMO = OrderedDict()  # exact frame polygon (WKB) -> pieces
+_MEMO_SIZE = 256
+
+
 def decompose(frame_poly):
     """Rectangles covering an axis-aligned right-angled polygon exactly, without overlap,
-    named Box1, Box2, ... by decreasing area, with neighbours and full-width rectangles."""
+    named Box1, Box2, ... by decreasing area, with neighbours and full-width rectangles.
+
+    A pure function of the polygon's exact coordinates, so it is remembered for the last
+    few polygons: the GIS step and the builder's rebuild divide the same frame polygon, and
+    both greedy orders are costly. Callers get their own copies (they rename pieces)."""
+    key = shapely.to_wkb(frame_poly)
+    pieces = _MEMO.get(key)
+    if pieces is None:
+        pieces = _decompose(frame_poly)
+        _MEMO[key] = pieces
+        if len(_MEMO) > _MEMO_SIZE:
+            _MEMO.popitem(last=False)
+    else:
+        _MEMO.move_to_end(key)
+    return copy.deepcopy(pieces)
+
+
+def _decompose(frame_poly):
     # Both greedy orders; keep the one with fewer pieces (branches peeled smallest first on ties).
     rects = min((_rects(frame_poly, False), _rects(frame_poly, True)), key=len)
     rects.sort(key=lambda r: -r[0].area)
