@@ -14,14 +14,29 @@ A job function has the signature `func(payload, failed, done, emit)`:
 - `emit("start", id)` before each building (`None`: a phase without a per-building clock,
   such as writing a tile's files), `emit("item", id, result)` to deliver a result early.
 It returns the job's result. It must be importable by dotted path ("package.module:name").
+
+A worker whose resident memory has grown past `recycle_mib` after a job is replaced by a
+fresh one before its next job: OCC and FreeCAD do not hand all of a closed document's memory
+back, so a long run of tiles would otherwise creep up by megabytes per tile.
 """
 
 import importlib
 import multiprocessing
+import os
 import time
 from multiprocessing.connection import wait
 
 CRASH_RETRIES = 2  # a job that dies outside any building is retried this often, then failed
+RECYCLE_MIB = 1024  # default memory past which an idle worker is replaced
+
+
+def rss_mib(pid):
+    """Resident memory of a process in MiB (Linux /proc), 0.0 where it cannot be read."""
+    try:
+        with open(f"/proc/{pid}/statm") as f:
+            return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2 ** 20
+    except (OSError, ValueError, IndexError):
+        return 0.0
 
 
 def _load(path):
@@ -89,13 +104,15 @@ class PoolResult:
         self.failed = {}  # building id -> reason (timeouts and crashes)
         self.job_errors = {}  # job key -> reason, for jobs that failed as a whole
         self.restarts = 0
+        self.recycled = 0  # workers replaced between jobs for their memory
         self.cancelled = False
 
 
-def run_jobs(func_path, jobs, workers, timeout=None, progress=None):
+def run_jobs(func_path, jobs, workers, timeout=None, progress=None, recycle_mib=RECYCLE_MIB):
     """Run [(key, payload)] on `workers` isolated processes. `timeout`: seconds one building
     may take (None: no limit). `progress(result)` is called after every event; returning
-    False cancels the run (workers are killed; what finished is kept). Returns a PoolResult."""
+    False cancels the run (workers are killed; what finished is kept). `recycle_mib`: replace
+    a worker that has grown past this between jobs (None: never). Returns a PoolResult."""
     ctx = multiprocessing.get_context("spawn")  # a fresh FreeCAD per worker, no forked state
     out = PoolResult()
     queue = list(jobs)
@@ -159,6 +176,11 @@ def run_jobs(func_path, jobs, workers, timeout=None, progress=None):
                     else:
                         out.job_errors[key] = data
                     w.job, w.current = None, None
+                    if recycle_mib is not None and queue and rss_mib(w.proc.pid) > recycle_mib:
+                        w.stop()
+                        out.recycled += 1
+                        w = _Worker(ctx, func_path)
+                        pool[pool.index(busy[conn])] = w
                     idle.append(w)
             if timeout is not None:
                 now = time.monotonic()

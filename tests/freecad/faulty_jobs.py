@@ -31,3 +31,13 @@ def run_tile(payload, failed, done, emit):
 
 def python_error(payload, failed, done, emit):
     raise RuntimeError("not a kernel problem")
+
+
+_KEPT = []  # what hog() holds on to, as a leak would
+
+
+def hog(payload, failed, done, emit):
+    """Keep payload["mib"] MiB alive in this worker (touched, so it is resident) and say
+    which process ran the job."""
+    _KEPT.append(bytearray(b"x" * (payload["mib"] * 2 ** 20)))
+    return os.getpid()

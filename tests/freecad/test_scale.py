@@ -83,6 +83,18 @@ def test_a_python_error_fails_its_job_and_the_worker_carries_on():
     assert out.restarts == 0
 
 
+def test_a_worker_that_grew_past_its_memory_is_replaced_between_jobs():
+    """A worker holding 200 MiB after each job is replaced before its next one when the
+    limit is 150 MiB; without a limit one worker runs them all. Every job completes."""
+    jobs = [(k, {"mib": 200}) for k in range(4)]
+    kept = run_jobs("faulty_jobs:hog", jobs, 1, recycle_mib=None)
+    assert len(set(kept.results.values())) == 1 and kept.recycled == 0
+    out = run_jobs("faulty_jobs:hog", jobs, 1, recycle_mib=150)
+    assert sorted(out.results) == [0, 1, 2, 3]
+    assert len(set(out.results.values())) == 4 and out.recycled == 3
+    assert not out.failed and not out.job_errors
+
+
 def test_a_hanging_building_in_a_tile_is_failed_and_the_tile_still_writes(city_file, tmp_path):
     plan = api.plan_file(city_file, crs=CRS, analyse=False)
     jobs = tile_jobs(plan, str(tmp_path), "synth", 2, ["fcstd"], 150)
