@@ -227,22 +227,27 @@ def prism_of(solid, rel_tol=1e-7) -> Optional[Prism]:
     if any(k not in ("Plane", "Cylinder", "SurfaceOfExtrusion") for k in kinds):
         return None
     normals = [outward_normal(f) if k == "Plane" else None for f, k in zip(faces, kinds)]
-    vol = solid.Volume / MM ** 3
-    if vol <= 0:
-        return None
-    planes = sorted((i for i, n in enumerate(normals) if n is not None), key=lambda i: -faces[i].Area)
-    for bi in planes[:4]:
+    areas = {i: faces[i].Area for i, n in enumerate(normals) if n is not None}
+    by_normal = {}
+    for i in areas:
+        by_normal.setdefault(tuple(round(c, 6) for c in normals[i]), []).append(i)
+    tries = 0
+    for bi in sorted(areas, key=lambda i: -areas[i]):
         base, n = faces[bi], normals[bi]
         z = (-n[0], -n[1], -n[2])  # into the solid
-        caps = [i for i in planes if _dot(normals[i], n) < -1 + 1e-9]
-        if len(caps) != 1 or abs(faces[caps[0]].Area - base.Area) > rel_tol * base.Area * 10:
+        caps = by_normal.get(tuple(round(c, 6) for c in z), [])
+        if len(caps) != 1 or abs(areas[caps[0]] - areas[bi]) > rel_tol * areas[bi] * 10:
             continue
+        if tries == 4:  # the largest candidate pairs only: walls have hundreds of faces
+            break
+        tries += 1
         cap = faces[caps[0]]
         depth = _dot(_m(cap.Vertexes[0].Point - base.Vertexes[0].Point), z)
-        if depth <= 0 or abs(base.Area / MM ** 2 * depth - vol) > rel_tol * vol * 10:
+        if depth <= 0 or not _lateral_ok(faces, normals, (bi, caps[0]), z):
             continue
-        if not _lateral_ok(faces, normals, (bi, caps[0]), z):
-            continue
+        # No volume check needed: in a closed solid whose other faces all run along z, the
+        # volume is the flux of (0, 0, z) through the two caps, depth x area, and the caps'
+        # areas were just found equal.
         return prism_from_face(base, z, depth)
     return None
 

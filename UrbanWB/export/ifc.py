@@ -298,12 +298,11 @@ class IfcWriter:
 
         from shapely.geometry import Point
 
-        from .faces import prism_of
         from .ifc_split import polygon_prism, wall_rings
         from .windows import hole_centre
 
         walls = parts["Walls"]
-        prisms = [prism_of(s) for s in walls.solids]
+        prisms = [self.g.prism(s) for s in walls.solids]
         holes = [(p, h) for p in prisms if p is not None for h in p.holes]
         rings = wall_rings(walls.solids) if None not in prisms else None
         if rings is not None:  # check: the rings less the openings are the walls exactly
@@ -325,9 +324,11 @@ class IfcWriter:
                 contained[0].append(wall)
                 openings += [(wall, p, h) for p, h in mine]
         else:  # walls as they are, their openings already in them
-            for k, solid in enumerate(walls.solids):
+            for k, (solid, prism) in enumerate(zip(walls.solids, prisms)):
+                item = self.g.extrusion(prism) if prism is not None else None
                 wall = self._element("IfcWall", f"{rec.id} wall {k + 1}", [solid], walls.colour,
-                                     storeys[0], predefined="SOLIDWALL")
+                                     storeys[0], predefined="SOLIDWALL",
+                                     items=[item] if item is not None else None)
                 self._quantities(wall, "Qto_WallBaseQuantities", [solid])
                 contained[storey_of(solid.BoundBox.ZMin / 1000)].append(wall)
         glass, frames = parts["Glass"], parts.get("WindowFrames")

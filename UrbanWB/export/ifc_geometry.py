@@ -7,6 +7,22 @@ import math
 
 from .faces import Prism, prism_of, solid_faces
 
+PROTOTYPES = 32  # shared solids whose prisms GeometryWriter remembers
+
+
+def _moved(prism, place):
+    """The prism under a placement (mm): origin and axes move, the profile stays."""
+    import dataclasses
+
+    import FreeCAD
+
+    o = place.multVec(FreeCAD.Vector(*prism.origin) * 1000.0) / 1000.0
+    x = place.Rotation.multVec(FreeCAD.Vector(*prism.x_axis))
+    z = place.Rotation.multVec(FreeCAD.Vector(*prism.z_axis))
+    return dataclasses.replace(prism, origin=(o.x, o.y, o.z), x_axis=(x.x, x.y, x.z),
+                               z_axis=(z.x, z.y, z.z))
+
+
 IFC_DEFLECTION_MM = 1.0  # curved faces: fine enough for the 0.1 % volume check
 
 
@@ -17,6 +33,7 @@ class GeometryWriter:
         self.z = self.direction((0.0, 0.0, 1.0))
         self.x = self.direction((1.0, 0.0, 0.0))
         self.origin2 = f.createIfcAxis2Placement2D(f.createIfcCartesianPoint((0.0, 0.0)))
+        self._protos = []  # [(solid, its placement, its prism)], most recent first
 
     def direction(self, d):
         key = tuple(round(c, 12) for c in d)
@@ -136,11 +153,25 @@ class GeometryWriter:
                                          self.direction((0.0, 1.0, 0.0)))
         return f.createIfcRevolvedAreaSolid(prof, pos, axis, 2 * math.pi)
 
+    def prism(self, solid):
+        """prism_of(solid), worked out once per shared geometry: level-3 window panes and
+        frames are placed copies of one prototype per size (the same TShape), so a copy's
+        prism is the prototype's moved by the copy's placement."""
+        for proto, place, prism in self._protos:
+            if solid.isPartner(proto):
+                if prism is None:
+                    return None
+                return _moved(prism, solid.Placement.multiply(place.inverse()))
+        prism = prism_of(solid)
+        self._protos.insert(0, (solid, solid.Placement, prism))
+        del self._protos[PROTOTYPES:]
+        return prism
+
     def solid(self, solid):
         """(item, prism or None) for a Part solid."""
         from .revolved import revolution_of
 
-        prism = prism_of(solid)
+        prism = self.prism(solid)
         if prism is not None:
             item = self.extrusion(prism)
             if item is not None:
