@@ -405,15 +405,23 @@ def _build_in_workers(specs, lod, jobs, gis_options, timeout, progress, chunk=32
     return out.items, failed, out.cancelled
 
 
-def _set_shape(obj, brep, problems, note):
-    """Put a worker's solid on its object, as its own execute() would have."""
+def _set_shape(obj, brep, problems, note, volumes=()):
+    """Put a worker's solid on its object, as its own execute() would have. `volumes`: of
+    its solids in order, as the worker measured them (mm3)."""
     import Part
+
+    from .cad.solids import remember_volume, shape_volume
 
     if brep is not None:
         shape = Part.Shape()
         shape.importBrepFromString(brep)
         obj.Shape = shape
         obj.PartNames = part_names(obj.Detail, shape)
+        solids = shape.Solids
+        if len(solids) == len(volumes):
+            for solid, volume in zip(solids, volumes):
+                remember_volume(solid, volume)
+        obj.SolidVolume = shape_volume(shape)
     obj.BuildProblems = problems
     obj.BuildNote = note or ""
     obj.BuildStatus = "failed" if problems or brep is None else ("fallback" if note else "built")
@@ -422,16 +430,24 @@ def _set_shape(obj, brep, problems, note):
 
 def _record(report, obj):
     """Copy a built object's result into its report entry (and its parts')."""
+    from .cad.solids import shape_volume
+
     for o in list(obj.Parts) + [obj]:
         e = report.entry(o.SourceId)
         if e is None:
             continue
         if o.BuildStatus in ("built", "fallback"):
-            e.volume_m3 = round(o.Shape.Volume / MM ** 3, 3)
-            # the solid's real top: the ridge, a dome's crown or Box3, above ground
-            e.height_m = round(o.Shape.optimalBoundingBox(False).ZMax / MM, 3)
+            volume = o.SolidVolume.Value or shape_volume(o.Shape)
+            e.volume_m3 = round(volume / MM ** 3, 3)
+            # the solid's real top: the ridge, a dome's crown or Box3, above ground (at
+            # level 3 the roof part's, which carries those: walls and windows stay below)
+            top = o.Shape
             if o.PartNames:
-                e.windows = len(o.Shape.SubShapes[o.PartNames.index("Glass")].Solids)
+                subs = top.SubShapes
+                e.windows = len(subs[o.PartNames.index("Glass")].Solids)
+                roof = subs[o.PartNames.index("Roof")]
+                top = roof if roof.Solids else top
+            e.height_m = round(top.optimalBoundingBox(False).ZMax / MM, 3)
             if o.BuildStatus == "fallback":
                 e.status, e.reason = "fallback", o.BuildNote
         else:

@@ -12,7 +12,7 @@ import shapely
 
 from ..core.detail import PART_NAMES
 from ..core.detail.facade import plan_facade
-from .solids import MM_PER_M, extrusion_problems, prism, solid_problems
+from .solids import MM_PER_M, extrusion_problems, prism, remember_volume, solid_problems, solid_volume
 
 
 def _facade_box(w, s0, s1, z0, z1, out0, out1):
@@ -58,23 +58,31 @@ def _facade_point(a, d, n, s, z, o=0.0):
                           (a[1] + d[1] * s + n[1] * o) * MM_PER_M, z * MM_PER_M)
 
 
-def _rect_wire(a, d, n, s0, s1, z0, z1, o=0.0):
-    pts = [_facade_point(a, d, n, s, z, o) for s, z in ((s0, z0), (s1, z0), (s1, z1), (s0, z1))]
+def _rect_wire(a, d, n, s0, s1, z0, z1, o=0.0, clockwise=False):
+    corners = ((s0, z0), (s1, z0), (s1, z1), (s0, z1))
+    pts = [_facade_point(a, d, n, s, z, o) for s, z in (corners[::-1] if clockwise else corners)]
     return Part.makePolygon(pts + [pts[0]])
 
 
 def _pierced(a, d, n, s0, s1, z0, z1, holes, depth, problems=None):
     """A facade rectangle with rectangular holes, extruded `depth` metres outwards: a wall
     slab with its window openings, or a window frame, made without a boolean. Its checks
-    (extrusion_problems) go to `problems` when given."""
-    wires = [_rect_wire(a, d, n, s0, s1, z0, z1)]
-    wires += [_rect_wire(a, d, n, h0, h1, v0, v1) for h0, h1, v0, v1 in holes]
-    face = Part.makeFace(wires, "Part::FaceMakerBullseye")
+    (extrusion_problems) go to `problems` when given.
+
+    The face is its outer rectangle with the holes, wound the other way, cut into it: the
+    plan already says which wire is outer (a face maker that sorts wires by containment
+    took 25 ms on a facade of 40 windows; this takes 0.3)."""
+    face = Part.Face(_rect_wire(a, d, n, s0, s1, z0, z1))
+    if holes:
+        face.cutHoles([_rect_wire(a, d, n, h0, h1, v0, v1, clockwise=True)
+                       for h0, h1, v0, v1 in holes])
     solid = face.extrude(FreeCAD.Vector(n[0] * depth * MM_PER_M, n[1] * depth * MM_PER_M, 0))
-    if solid.Volume < 0:
+    volume = solid.Volume
+    if volume < 0:
         solid.reverse()
+    remember_volume(solid, abs(volume))
     if problems is not None:
-        problems += extrusion_problems(face, solid)
+        problems += extrusion_problems(face, solid, abs(volume))
     return solid
 
 
@@ -141,9 +149,10 @@ def _windows(plan, ps):
         place = FreeCAD.Placement(at, FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1),
                                                        math.degrees(math.atan2(w.d[1], w.d[0]))))
         pane, frame = protos[key]
-        glass.append(pane.transformed(place.toMatrix(), False))
-        if frame is not None:
-            frames.append(frame.transformed(place.toMatrix(), False))
+        for proto, out in ((pane, glass), (frame, frames)):
+            if proto is not None:  # a placed copy: its prototype's volume
+                out.append(proto.transformed(place.toMatrix(), False))
+                remember_volume(out[-1], solid_volume(proto))
     return glass, frames, problems
 
 

@@ -1,5 +1,7 @@
 """Footprint prisms and the solid checks every shape of the project goes through."""
 
+from collections import OrderedDict
+
 import FreeCAD
 import Part
 
@@ -106,6 +108,37 @@ def elliptic_prism(cx, cy, a, b, angle_deg, base_m, top_m):
     return face.extrude(FreeCAD.Vector(0, 0, height)).Solids[0]
 
 
+_VOLUMES = OrderedDict()  # hashCode -> [(solid, mm3)]: volumes already integrated
+VOLUME_MEMO = 8192  # hash codes remembered (their solids held, so none can be reused)
+
+
+def remember_volume(solid, volume):
+    """Note a solid's volume (mm3), integrated once: checks, reports and exports all want
+    it, and on a facade pierced by 40 windows one integral takes 16 ms."""
+    key = solid.hashCode()
+    known = [(k, v) for k, v in _VOLUMES.get(key, ()) if not k.isEqual(solid)]
+    _VOLUMES[key] = known + [(solid, volume)]
+    _VOLUMES.move_to_end(key)
+    while len(_VOLUMES) > VOLUME_MEMO:
+        _VOLUMES.popitem(last=False)
+
+
+def solid_volume(solid):
+    """The volume (mm3) of one solid, integrated unless this very solid (same geometry,
+    placement and orientation: isEqual) was measured before."""
+    for known, volume in _VOLUMES.get(solid.hashCode(), ()):
+        if known.isEqual(solid):
+            return volume
+    volume = solid.Volume
+    remember_volume(solid, volume)
+    return volume
+
+
+def shape_volume(shape):
+    """The volume (mm3) of a shape's solids."""
+    return sum(solid_volume(s) for s in shape.Solids)
+
+
 def solid_problems(shape):
     """What is wrong with a shape that should be one or more valid closed solids ([] if fine)."""
     if shape is None or shape.isNull():
@@ -119,19 +152,21 @@ def solid_problems(shape):
         label = f"solid {i + 1}: " if len(shape.Solids) > 1 else ""
         if not all(sh.isClosed() for sh in solid.Shells):
             problems.append(label + "open shell")
-        if solid.Volume <= 0:
-            problems.append(label + f"volume {solid.Volume:g} mm3 is not positive")
+        volume = solid_volume(solid)
+        if volume <= 0:
+            problems.append(label + f"volume {volume:g} mm3 is not positive")
     return problems
 
 
-def extrusion_problems(face, solid):
+def extrusion_problems(face, solid, volume=None):
     """The checks of solid_problems for a solid extruded from `face`: a prism of a valid
     planar face along a direction out of its plane is valid by construction, so the face
-    is checked (far cheaper than the solid, whose every face BRepCheck would walk)."""
+    is checked (far cheaper than the solid, whose every face BRepCheck would walk).
+    `volume`: the solid's, where the caller has it already."""
     problems = [] if face.isValid() else ["invalid face"]
     if not solid.Solids or not all(sh.isClosed() for sh in solid.Shells):
         problems.append("open shell")
-    elif solid.Volume <= 0:
+    elif (solid_volume(solid) if volume is None else volume) <= 0:
         problems.append("volume is not positive")
     return problems
 

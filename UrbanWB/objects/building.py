@@ -93,6 +93,8 @@ class Building(Proxy):
                mode=READ_ONLY)
         ensure(obj, "App::PropertyStringList", "BuildProblems", g, "Why the last build failed",
                mode=READ_ONLY)
+        ensure(obj, "App::PropertyVolume", "SolidVolume", g, "Volume of the built solids, "
+               "measured as they were checked", 0.0, mode=READ_ONLY)
         ensure(obj, "App::PropertyInteger", "SchemaVersion", g, "UrbanWB object version",
                SCHEMA_VERSION, mode=READ_ONLY)
 
@@ -106,6 +108,7 @@ class Building(Proxy):
 
     def execute(self, obj):
         from ..cad.builder import build_building_shape
+        from ..cad.solids import shape_volume
 
         shape, problems, note = build_building_shape(obj)
         obj.BuildProblems = problems
@@ -113,6 +116,11 @@ class Building(Proxy):
         obj.BuildStatus = "failed" if problems else ("fallback" if note else "built")
         if shape is not None:
             obj.Shape = shape
+        # now, while the solids are the builder's own (placing them on the object makes
+        # new locations, which solid_volume cannot tell from other solids)
+        parts = [p for p in obj.Parts if p is not None and "SolidVolume" in p.PropertiesList]
+        obj.SolidVolume = 0.0 if shape is None else (
+            sum(p.SolidVolume.Value for p in parts) if obj.Parts else shape_volume(shape))
         obj.PartNames = part_names(obj.Detail if not obj.Parts else 0, shape)
         if problems:
             FreeCAD.Console.PrintWarning(f"UrbanWB: {obj.SourceId}: {'; '.join(problems)}\n")

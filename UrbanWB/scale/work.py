@@ -11,8 +11,10 @@ import os
 
 def build_chunk(payload, failed, done, emit):
     """payload: {"specs": [top-level BuildingSpec], "lod": 1..3, "gis_options": GisOptions|None}.
-    Emits per building {"gis": {id: fields}, "shapes": {leaf id: (brep, problems, note)}}."""
+    Emits per building {"gis": {id: fields}, "shapes": {leaf id: (brep, problems, note,
+    volumes of its solids)}}."""
     from ..cad.builder import build_shape, params_from_spec
+    from ..cad.solids import solid_volume
     from ..core.plan import analyse_building, gis_results
 
     for spec in payload["specs"]:
@@ -24,7 +26,8 @@ def build_chunk(payload, failed, done, emit):
         for leaf in spec.parts or [spec]:
             shape, problems, note = build_shape(params_from_spec(leaf, payload["lod"]))
             shapes[leaf.id] = (shape.exportBrepToString() if shape is not None else None,
-                               problems, note)
+                               problems, note,
+                               [solid_volume(s) for s in shape.Solids] if shape is not None else [])
         emit("item", spec.id, {"gis": gis_results(spec), "shapes": shapes})
     return None
 

@@ -302,3 +302,42 @@ def test_building_carries_the_gis_results_and_shows_its_pieces(tmp_path, doc):
     assert len(pieces.Shape.Faces) == 2
     assert sum(f.Area for f in pieces.Shape.Faces) / 1e6 == pytest.approx(
         shapely.from_wkt(b.Footprint).area)
+
+
+def test_a_volume_is_integrated_once_per_solid_and_never_lent_to_another():
+    """solid_volume remembers what it integrated, for exactly that solid: a reversed one
+    (same geometry, other orientation) or a moved copy (same geometry, other placement)
+    is measured afresh."""
+    from UrbanWB.cad import solids as S
+
+    box = Part.makeBox(2000, 3000, 4000)
+    assert S.solid_volume(box) == pytest.approx(24e9)
+    S.remember_volume(box, 1.0)  # a planted value shows that the next call is a lookup
+    assert S.solid_volume(box) == 1.0
+    assert S.solid_volume(Part.Compound([box]).Solids[0]) == 1.0  # the same solid, in a compound
+    flipped = box.reversed()
+    assert flipped.isSame(box) and S.solid_volume(flipped) == pytest.approx(-24e9)
+    moved = box.transformed(FreeCAD.Placement(FreeCAD.Vector(5000, 0, 0), FreeCAD.Rotation()).toMatrix(), False)
+    assert moved.isPartner(box) and S.solid_volume(moved) == pytest.approx(24e9)
+    assert S.shape_volume(Part.Compound([box, moved])) == pytest.approx(1.0 + 24e9)
+    S._VOLUMES.clear()
+
+
+def test_level3_report_volumes_are_the_solids_volumes(tmp_path):
+    """The report's volumes come from the volumes the builder measured as it checked each
+    part: they must be what integrating the finished building gives."""
+    from bench.synthetic_city import city as synthetic_city
+
+    src = tmp_path / "mix.geojson"
+    src.write_text(json.dumps(synthetic_city(40, seed=3)))
+    doc = FreeCAD.newDocument("Vol3")
+    try:
+        city, report = api.import_footprints(str(src), doc, crs="EPSG:25832", lod=3, jobs=1)
+        built = api.city_buildings(city)
+        assert len(built) == 40 and sum(report.entry(b.SourceId).windows for b in built) > 200
+        for b in built:
+            e = report.entry(b.SourceId)
+            assert e.volume_m3 == pytest.approx(b.Shape.Volume / 1e9, abs=2e-3), b.SourceId
+            assert e.height_m == pytest.approx(b.Shape.optimalBoundingBox(False).ZMax / 1000, abs=2e-3)
+    finally:
+        FreeCAD.closeDocument(doc.Name)
