@@ -479,3 +479,19 @@ def test_step_written_in_chunks_is_one_file_with_every_product(city, tmp_path):
     products = dict(step_products(path))
     assert set(products) == {b.SourceId for b in city["buildings"]}
     assert all(products.values())  # every product kept its colours
+    # the joined models' entity numbers: each defined once, every reference to one defined
+    import re
+
+    text = open(path, encoding="utf-8").read().split("\nDATA;\n", 1)[1]
+    defined = re.findall(r"^#(\d+)\s*=", text, flags=re.M)
+    assert len(defined) == len(set(defined))
+    refs = set(re.findall(r"#(\d+)", re.sub(r"'(?:[^']|'')*'", "''", text)))
+    assert refs <= set(defined) and len(refs) > len(defined) / 2
+
+
+def test_step_renumbering_shifts_references_outside_strings_only():
+    from UrbanWB.export.step import _renumber
+
+    text = "#1=PRODUCT('a #5 ''q'' #7','',#2,(#3));\n#2=X(#10,'#11');\n#99=Y(#1,#9,#99);"
+    assert _renumber(text, 300, 2) == ("#301=PRODUCT('a #5 ''q'' #7','',#302,(#303));\n"
+                                       "#302=X(#310,'#11');\n#399=Y(#301,#309,#399);")
