@@ -515,7 +515,8 @@ def generate(input_path, outdir, crs=None, target_crs=None, lod=1, formats=DEFAU
 
         report_path = os.path.join(outdir, "report.json")
         city.ReportFile = os.path.abspath(report_path)
-        report.outputs = write_outputs(doc, city, outdir, stem, formats, report, nurbs)
+        report.outputs = write_outputs(doc, city, outdir, stem, formats, report, nurbs,
+                                       parallel=jobs > 1 and _can_spawn())
         report.write(report_path)
         report.outputs["report"] = report_path
         return report

@@ -54,15 +54,26 @@ def export_file(fmt, buildings, city, path, nurbs=False, progress=None):
     raise ValueError(f"unknown format {fmt}")
 
 
-def write_outputs(doc, city, outdir, stem, formats, report, nurbs=False):
-    """Write each requested format; returns {format: path}. Times go to report.timings_s."""
+def write_outputs(doc, city, outdir, stem, formats, report, nurbs=False, parallel=False):
+    """Write each requested format; returns {format: path}. Times go to report.timings_s.
+
+    parallel=True (a process that may start others, with cores to spare): once the FCStd is
+    saved, STEP is written from it by a second process while this one writes the rest, so
+    the two slowest writers run side by side."""
     from ..api import city_buildings, city_roads
 
     buildings, roads = city_buildings(city), city_roads(city)
     written = {}
+    side = None  # (process, pipe, path) of the STEP writer beside this one
+    if parallel and "step" in formats:  # the FCStd first: the STEP writer reads it
+        formats = sorted(formats, key=lambda f: f != "fcstd")
     for fmt in formats:
         t0 = time.perf_counter()
         path = os.path.join(outdir, stem + FORMATS[fmt][0])
+        if fmt == "step" and side is None and parallel and "fcstd" in written:
+            side = _start_side_step(written["fcstd"], city.Name, path, nurbs)
+            written[fmt] = path
+            continue
         if fmt == "fcstd":
             doc.saveAs(path)
         elif fmt == "png":
@@ -77,4 +88,47 @@ def write_outputs(doc, city, outdir, stem, formats, report, nurbs=False):
                     f"{k} {v}" for k, v in sorted(result[1].items()) if v))
         written[fmt] = path
         report.timings_s[f"write_{fmt}"] = round(time.perf_counter() - t0, 3)
+    if side is not None:
+        report.timings_s["write_step"] = _finish_side_step(side)
+        report.notes.append("STEP was written by a second process, beside the other formats")
     return written
+
+
+def _side_step(fcstd, city_name, path, nurbs, conn):
+    """In the second process: open the saved document and write its STEP."""
+    try:
+        import FreeCAD
+
+        from ..api import city_buildings
+        from .step import export_step
+
+        t0 = time.perf_counter()
+        doc = FreeCAD.openDocument(fcstd)
+        export_step(city_buildings(doc.getObject(city_name)), path, nurbs=nurbs)
+        conn.send(("ok", round(time.perf_counter() - t0, 3)))
+    except Exception as e:  # noqa: BLE001 - reported by the parent, which raises it
+        conn.send(("error", f"{type(e).__name__}: {e}"))
+
+
+def _start_side_step(fcstd, city_name, path, nurbs):
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("spawn")
+    parent, child = ctx.Pipe(duplex=False)
+    proc = ctx.Process(target=_side_step, args=(fcstd, city_name, path, nurbs, child))
+    proc.start()
+    child.close()
+    return proc, parent, path
+
+
+def _finish_side_step(side):
+    """Wait for the STEP writer; its seconds, or an error if it failed or died."""
+    proc, conn, path = side
+    try:
+        status, value = conn.recv()
+    except EOFError:
+        status, value = "error", None
+    proc.join()
+    if status != "ok":
+        raise RuntimeError(f"writing {path} failed: {value or f'exit code {proc.exitcode}'}")
+    return value

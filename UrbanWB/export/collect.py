@@ -51,6 +51,12 @@ def slab_thickness(obj):
     return v.get("slab_thickness_m", 0.3)
 
 
+def _volume(obj):
+    """The solids' volume (mm3): as measured when built, else integrated now."""
+    measured = getattr(obj, "SolidVolume", None)
+    return measured.Value if measured is not None and measured.Value > 0 else obj.Shape.Volume
+
+
 def building_record(obj, entry=None):
     """The BuildingRecord of a Building object (its parts become children)."""
     ok = obj.BuildStatus in ("built", "fallback") and not obj.Shape.isNull()
@@ -62,7 +68,7 @@ def building_record(obj, entry=None):
         roof_shape=obj.RoofShape, storeys=obj.Storeys, storey_height=obj.StoreyHeight.Value / MM,
         base=obj.MinHeight.Value / MM, top=(bb.ZMax / MM if ok else obj.Height.Value / MM),
         eave=None, footprint_area=obj.FootprintArea.Value / MM ** 2,
-        volume=(obj.Shape.Volume / MM ** 3 if ok else 0.0), detail=obj.Detail,
+        volume=(_volume(obj) / MM ** 3 if ok else 0.0), detail=obj.Detail,
         parameter_set=obj.ParameterSet, wall_colour=_rgb(obj, "BuildingColour", (0.85, 0.82, 0.76)),
         roof_colour=_rgb(obj, "RoofColour", (0.6, 0.3, 0.25)))
     if obj.Parts:

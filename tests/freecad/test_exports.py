@@ -437,6 +437,20 @@ def test_batch_writes_every_format_and_times_them(tmp_path):
         assert report["outputs"][fmt].endswith(suffix)
         assert report["timings_s"][f"write_{fmt}"] >= 0
     assert any(n.startswith("IFC elements: IfcBuilding 3") for n in report["notes"])
+    # with two workers, STEP was written from the saved FCStd by a second process
+    from UrbanWB.export.step_check import step_products
+
+    if api.default_jobs() > 1:
+        assert "STEP was written by a second process, beside the other formats" in report["notes"]
+    assert set(dict(step_products(str(out / "small.step")))) == {f["id"] for f in CITY[:3]}
+
+
+def test_a_failed_side_step_writer_is_an_error_not_a_missing_file(tmp_path):
+    from UrbanWB.export import _finish_side_step, _start_side_step
+
+    side = _start_side_step(str(tmp_path / "none.FCStd"), "City", str(tmp_path / "x.step"), False)
+    with pytest.raises(RuntimeError, match="x.step failed"):
+        _finish_side_step(side)
 
 
 def test_freecadcmd_script_exports_a_saved_city(tmp_path):
