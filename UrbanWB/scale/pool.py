@@ -11,8 +11,10 @@ and which it already delivered.
 A job function has the signature `func(payload, failed, done, emit)`:
 - `failed`: {building id: reason} to leave out (and report as failed);
 - `done`: ids whose results the parent already has (from `emit("item", id, result)`);
-- `emit("start", id)` before each building (`None`: a phase without a per-building clock,
-  such as writing a tile's files), `emit("item", id, result)` to deliver a result early.
+- `emit("start", id)` before each building; `emit("start", None, n)` before a phase that
+  is not one building's, such as writing a tile's files for n buildings: its clock is
+  `timeout x (1 + n / 20)`, and past it the job fails as a whole (a retry would hang
+  again); `emit("item", id, result)` to deliver a result early.
 It returns the job's result. It must be importable by dotted path ("package.module:name").
 
 A worker whose resident memory has grown past `recycle_mib` after a job is replaced by a
@@ -73,9 +75,11 @@ class _Worker:
         self.job = None  # (key, payload)
         self.current = None  # building id being built, or None
         self.started = 0.0
+        self.phase = None  # buildings the current non-building phase is for, or None
 
     def give(self, job, failed, done):
         self.job, self.current, self.started = job, None, time.monotonic()
+        self.phase = None
         self.conn.send((job[0], job[1], dict(failed), set(done)))
 
     def kill(self):
@@ -129,12 +133,15 @@ def run_jobs(func_path, jobs, workers, timeout=None, progress=None, recycle_mib=
             w = idle.pop()
             w.give(job, failed_by_job.get(job[0], {}), done_by_job.get(job[0], set()))
 
-    def replace(w, reason_for_current):
-        """Kill `w`, fail what it was on, start a fresh worker and requeue its job."""
+    def replace(w, reason_for_current, requeue=True):
+        """Kill `w`, fail what it was on, start a fresh worker and requeue its job (or,
+        requeue=False, fail the job as a whole)."""
         key = w.job[0]
         w.kill()
         out.restarts += 1
-        if w.current is not None:
+        if not requeue:
+            out.job_errors[key] = reason_for_current
+        elif w.current is not None:
             failed_by_job.setdefault(key, {})[w.current] = reason_for_current
             out.failed[w.current] = reason_for_current
             queue.append(w.job)
@@ -166,6 +173,7 @@ def run_jobs(func_path, jobs, workers, timeout=None, progress=None, recycle_mib=
                 key = w.job[0]
                 if kind == "start":
                     w.current, w.started = item_id, time.monotonic()
+                    w.phase = data if item_id is None else None
                 elif kind == "item":
                     out.items[item_id] = data
                     done_by_job.setdefault(key, set()).add(item_id)
@@ -185,8 +193,15 @@ def run_jobs(func_path, jobs, workers, timeout=None, progress=None, recycle_mib=
             if timeout is not None:
                 now = time.monotonic()
                 for w in list(pool):
-                    if w.job is not None and w.current is not None and now - w.started > timeout:
+                    if w.job is None:
+                        continue
+                    if w.current is not None and now - w.started > timeout:
                         replace(w, f"timed out after {timeout:g} s in the geometry kernel")
+                    elif w.current is None and w.phase is not None:
+                        limit = timeout * (1 + w.phase / 20)
+                        if now - w.started > limit:
+                            replace(w, f"timed out after {limit:g} s writing its files",
+                                    requeue=False)
             hand_out()
             if progress is not None and progress(out) is False:
                 out.cancelled = True

@@ -68,7 +68,7 @@ def run_tile(payload, failed, done, emit):
         city.Group = built + ([roads] if roads is not None else [])
         doc.recompute()
         t1 = time.perf_counter()
-        emit("start", None)  # writing files: no per-building clock
+        emit("start", None, len(payload["specs"]))  # writing files: the tile's own clock
         report.timings_s["solids"] = round(t1 - t0, 3)
         api.store_report(city, report)  # the Report command reads it from the tile's FCStd
         outputs = write_outputs(doc, city, out, payload["stem"], payload["formats"], report,

@@ -1,7 +1,8 @@
 """Job functions for the isolated pool that fail the way the geometry kernel does: they run
 the real job, but hang (a busy loop that never returns to Python's signal handlers matters
 less than never returning at all) or kill their own process with SIGSEGV when they reach a
-building named in payload["faults"] = {id: "hang" | "crash"}."""
+building named in payload["faults"] = {id: "hang" | "crash"} (or, with a key "writing",
+hang when the tile starts writing its files)."""
 
 import os
 import signal
@@ -13,6 +14,9 @@ from UrbanWB.scale import work
 def _faulty(emit, faults):
     def wrapped(kind, item_id=None, result=None):
         emit(kind, item_id, result)
+        if kind == "start" and item_id is None and "writing" in faults:
+            while True:  # a writer that never returns
+                time.sleep(60)
         if kind == "start" and item_id in faults:
             if faults[item_id] == "crash":
                 os.kill(os.getpid(), signal.SIGSEGV)

@@ -115,6 +115,22 @@ def test_a_hanging_building_in_a_tile_is_failed_and_the_tile_still_writes(city_f
         FreeCAD.closeDocument(doc.Name)
 
 
+def test_a_tile_that_hangs_writing_its_files_fails_as_a_whole_after_its_own_clock(
+        city_file, tmp_path):
+    """Writing has no building to blame: past timeout x (1 + buildings / 20) the tile fails
+    as one, with the reason, and is not handed out again (it would hang again)."""
+    plan = api.plan_file(city_file, crs=CRS, analyse=False)
+    key, payload = tile_jobs(plan, str(tmp_path), "synth", 1, ["fcstd"], 150)[0]
+    payload["faults"] = {"writing": True}
+    n = len(payload["specs"])
+    t0 = time.monotonic()
+    out = run_jobs("faulty_jobs:run_tile", [(key, payload)], 1, timeout=2)
+    limit = 2 * (1 + n / 20)
+    assert key not in out.results and not out.failed
+    assert out.job_errors == {key: f"timed out after {limit:g} s writing its files"}
+    assert out.restarts == 1 and time.monotonic() - t0 < limit + 60
+
+
 def test_pooled_run_matches_the_one_process_run(city_file, one_document, tmp_path):
     report = api.generate(city_file, str(tmp_path), crs=CRS, lod=2, formats=["fcstd"], jobs=2)
     _same_buildings(_by_id(report), one_document)
