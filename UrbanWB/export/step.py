@@ -205,20 +205,13 @@ def _built(objects):
 CHUNK = 20  # buildings per STEP model: OCC holds a whole model in memory, so go in parts
 
 
-def _renumber(text, offset, digits):
-    """STEP entity references #n -> #(offset + n), outside quoted strings. `offset` is a
-    multiple of 10**digits and no n has more digits, so the new number is the old one
-    zero-padded behind a prefix: plain regex templates, one per length, with no Python call
-    per reference (a level-3 file has millions)."""
+def _renumber(text, offset):
+    """STEP entity references #n -> #(n + offset), outside quoted strings."""
     import re
 
-    prefix = str(offset // 10 ** digits)
     parts = text.split("'")
     for i in range(0, len(parts), 2):  # even parts are outside strings ('' escapes split evenly)
-        part = parts[i]
-        for d in range(1, digits + 1):  # renumbered ones are longer than `digits`: left alone
-            part = re.sub(r"#(\d{%d})(?!\d)" % d, "#" + prefix + "0" * (digits - d) + r"\1", part)
-        parts[i] = part
+        parts[i] = re.sub(r"#(\d+)", lambda m: f"#{int(m.group(1)) + offset}", parts[i])
     return "'".join(parts)
 
 
@@ -234,7 +227,6 @@ def export_step(objects, path, nurbs=False, progress=None, chunk=CHUNK):
     chunks of `chunk` buildings, each through its own XCAF document and STEP model, and
     joined into one file (entity numbers shifted), so memory stays bounded."""
     import os
-    import re
     import tempfile
 
     objs = _built(objects)
@@ -250,16 +242,13 @@ def export_step(objects, path, nurbs=False, progress=None, chunk=CHUNK):
             del w
             with open(part, encoding="utf-8", errors="replace") as fh:
                 head, body = _data(fh.read())
-            top = max((int(x) for x in re.findall(r"^#(\d+)\s*=", body, flags=re.M)), default=0)
-            if first:  # the first chunk as it is: ids 1..top
+            if first:
                 out.write(head + "\nDATA;\n")
                 first = False
-            else:  # the next ids from a multiple of 10**digits on (STEP ids need not be dense)
-                digits = len(str(top))
-                offset = -(-(offset + 1) // 10 ** digits) * 10 ** digits
-                body = _renumber(body, offset, digits)
+            body = _renumber(body, offset) if offset else body
             out.write(body.rstrip("\n") + "\n")
-            offset += top
+            ids = [int(x) for x in __import__("re").findall(r"^#(\d+)\s*=", body, flags=8)]
+            offset = max(ids) if ids else offset
         out.write("ENDSEC;\nEND-ISO-10303-21;\n")
     return path
 

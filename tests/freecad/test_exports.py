@@ -507,5 +507,5 @@ def test_step_renumbering_shifts_references_outside_strings_only():
     from UrbanWB.export.step import _renumber
 
     text = "#1=PRODUCT('a #5 ''q'' #7','',#2,(#3));\n#2=X(#10,'#11');\n#99=Y(#1,#9,#99);"
-    assert _renumber(text, 300, 2) == ("#301=PRODUCT('a #5 ''q'' #7','',#302,(#303));\n"
-                                       "#302=X(#310,'#11');\n#399=Y(#301,#309,#399);")
+    assert _renumber(text, 300) == ("#301=PRODUCT('a #5 ''q'' #7','',#302,(#303));\n"
+                                    "#302=X(#310,'#11');\n#399=Y(#301,#309,#399);")
