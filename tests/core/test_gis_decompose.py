@@ -136,3 +136,17 @@ def test_remembered_division_equals_a_fresh_one_and_is_a_copy(geom):
     dec._MEMO.clear()
     assert key(again) == key(decompose(frame))
     assert again[0].name == "Box1"
+
+
+@settings(max_examples=150, deadline=None)
+@given(rect_unions())
+def test_the_lower_bound_shortcut_changes_no_division(geom):
+    """Skipping the second greedy order when the first meets the lower bound gives the
+    division that trying both gives, and no division beats the bound."""
+    from UrbanWB.core.gis import decompose as dec
+
+    frame = orient(shapely.simplify(max(getattr(geom, "geoms", [geom]), key=lambda g: g.area), 0))
+    both = min((dec._rects(frame, False), dec._rects(frame, True)), key=len)
+    assert [r.bounds for r, _ in dec._both_orders(frame)] == [r.bounds for r, _ in both]
+    if not frame.interiors:
+        assert len(both) >= dec.fewest_rects(frame)

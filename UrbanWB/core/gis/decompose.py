@@ -256,9 +256,24 @@ def decompose(frame_poly):
     return copy.deepcopy(pieces)
 
 
+def fewest_rects(frame_poly):
+    """A lower bound on the rectangles any division of a hole-free right-angled polygon
+    needs: R - L + 1 with R reflex vertices and L <= R / 2 disjoint chords between them."""
+    r = len(_reflex_vertices(_clean(frame_poly)))
+    return r - r // 2 + 1
+
+
+def _both_orders(frame_poly):
+    """Both greedy orders; the one with fewer pieces (branches peeled smallest first on
+    ties). The second is skipped where the first already meets the lower bound."""
+    first = _rects(frame_poly, False)
+    if not frame_poly.interiors and len(first) <= fewest_rects(frame_poly):
+        return first
+    return min((first, _rects(frame_poly, True)), key=len)
+
+
 def _decompose(frame_poly):
-    # Both greedy orders; keep the one with fewer pieces (branches peeled smallest first on ties).
-    rects = min((_rects(frame_poly, False), _rects(frame_poly, True)), key=len)
+    rects = _both_orders(frame_poly)
     rects.sort(key=lambda r: -r[0].area)
     pieces = [Piece(name=f"Box{i + 1}", rect=tuple(r.bounds)) for i, (r, _) in enumerate(rects)]
     geoms = [r for r, _ in rects]
