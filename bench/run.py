@@ -254,9 +254,13 @@ def plot(rows, peers, path):
     labels = [f"{r['workload']}\nL{r['lod']} {r['mode']}" for r in rows]
     ax.barh(range(len(rows)), [r["buildings"] / r["wall_s"] for r in rows], color="#4477aa")
     ax.set_yticks(range(len(rows)), labels, fontsize=6)
-    for p in peers:
-        ax.axvline(1 / p["bim_per"], color="#cc6677", lw=0.8, ls="--")
-    ax.set_xlabel("buildings per second, end to end (dashed: BIM/Arch baseline, solids only)")
+    for k, p in enumerate(sorted(peers, key=lambda p: p["bim_per"], reverse=True)):
+        x = 1 / p["bim_per"]
+        ax.axvline(x, color="#cc6677", lw=0.8, ls="--")
+        ax.text(x, -0.6 + 0.9 * k, f" BIM: {p['workload']}", color="#cc6677", fontsize=6,
+                va="top", rotation=0)
+    ax.set_xlabel("buildings per second, end to end (dashed: BIM/Arch baseline on the same "
+                  "footprints, solids only)")
     ax.invert_yaxis()
     fig.tight_layout()
     fig.savefig(path, dpi=130)
