@@ -67,31 +67,41 @@ def write_outputs(doc, city, outdir, stem, formats, report, nurbs=False, paralle
     side = None  # (process, pipe, path) of the STEP writer beside this one
     if parallel and "step" in formats:  # the FCStd first: the STEP writer reads it
         formats = sorted(formats, key=lambda f: f != "fcstd")
-    for fmt in formats:
-        t0 = time.perf_counter()
-        path = os.path.join(outdir, stem + FORMATS[fmt][0])
-        if fmt == "step" and side is None and parallel and "fcstd" in written:
-            side = _start_side_step(written["fcstd"], city.Name, path, nurbs)
+    try:
+        for fmt in formats:
+            t0 = time.perf_counter()
+            path = os.path.join(outdir, stem + FORMATS[fmt][0])
+            if fmt == "step" and side is None and parallel and "fcstd" in written:
+                side = _start_side_step(written["fcstd"], city.Name, path, nurbs)
+                written[fmt] = path
+                continue
+            _write_one(fmt, doc, city, buildings, roads, path, stem, report, nurbs)
             written[fmt] = path
-            continue
-        if fmt == "fcstd":
-            doc.saveAs(path)
-        elif fmt == "png":
-            from .preview import render_preview
-
-            title = f"{stem}: {len(buildings)} buildings" + (f", {len(roads)} roads" if roads else "")
-            render_preview(roads + buildings, path, title=title)
-        else:
-            result = export_file(fmt, buildings, city, path, nurbs=nurbs)
-            if fmt == "ifc":
-                report.notes.append("IFC elements: " + ", ".join(
-                    f"{k} {v}" for k, v in sorted(result[1].items()) if v))
-        written[fmt] = path
-        report.timings_s[f"write_{fmt}"] = round(time.perf_counter() - t0, 3)
+            report.timings_s[f"write_{fmt}"] = round(time.perf_counter() - t0, 3)
+    except BaseException:
+        if side is not None:  # no STEP without the rest of the run
+            side[0].kill()
+            side[0].join()
+        raise
     if side is not None:
         report.timings_s["write_step"] = _finish_side_step(side)
         report.notes.append("STEP was written by a second process, beside the other formats")
     return written
+
+
+def _write_one(fmt, doc, city, buildings, roads, path, stem, report, nurbs):
+    if fmt == "fcstd":
+        doc.saveAs(path)
+    elif fmt == "png":
+        from .preview import render_preview
+
+        title = f"{stem}: {len(buildings)} buildings" + (f", {len(roads)} roads" if roads else "")
+        render_preview(roads + buildings, path, title=title)
+    else:
+        result = export_file(fmt, buildings, city, path, nurbs=nurbs)
+        if fmt == "ifc":
+            report.notes.append("IFC elements: " + ", ".join(
+                f"{k} {v}" for k, v in sorted(result[1].items()) if v))
 
 
 def _side_step(fcstd, city_name, path, nurbs, conn):
