@@ -95,6 +95,11 @@ class StepWriter:
         XCAFApp_Application.GetApplication_s().InitDocument(self.doc)
         self.shapes = XCAFDoc_DocumentTool.ShapeTool_s(self.doc.Main())
         self.colours = XCAFDoc_DocumentTool.ColorTool_s(self.doc.Main())
+        self.curved = False  # any face not planar: then the file keeps its p-curves
+
+    def _note_surfaces(self, shape):
+        if not self.curved:
+            self.curved = any(not isinstance(f.Surface, Part.Plane) for f in shape.Faces)
 
     def _name(self, label, text):
         from OCP.TCollection import TCollection_ExtendedString
@@ -113,6 +118,7 @@ class StepWriter:
 
     def _simple(self, shape, name, rgbs):
         """A simple shape label, coloured face by face (one colour: the whole shape)."""
+        self._note_surfaces(shape)
         occ = _occ(shape)
         label = self.shapes.AddShape(occ, False)
         self._name(label, name)
@@ -136,6 +142,7 @@ class StepWriter:
         from OCP.TDF import TDF_Label
         from OCP.OCP.collections import Sequence_TDF_Label
 
+        self._note_surfaces(shape)
         label = self.shapes.AddShape(_occ(shape, instances=True), True)
         self._name(label, name)
         comps = Sequence_TDF_Label()
@@ -185,6 +192,9 @@ class StepWriter:
         self.shapes.UpdateAssemblies()
         Interface_Static.SetCVal_s("write.step.schema", "AP214IS")
         Interface_Static.SetCVal_s("write.step.unit", "MM")
+        # p-curves (each edge again in its faces' parameters) double a planar model's
+        # entities; readers rebuild them exactly on planes. Kept where a face is curved.
+        Interface_Static.SetIVal_s("write.surfacecurve.mode", 1 if self.curved else 0)
         w = STEPCAFControl_Writer()
         w.SetColorMode(True)
         w.SetNameMode(True)

@@ -503,6 +503,27 @@ def test_step_written_in_chunks_is_one_file_with_every_product(city, tmp_path):
     assert refs <= set(defined) and len(refs) > len(defined) / 2
 
 
+def test_step_of_planar_buildings_leaves_out_pcurves_and_reads_back_the_same(city, tmp_path):
+    """Planar chunks go without p-curves (half the entities), curved ones keep them; both
+    read back as the same valid solids."""
+    from UrbanWB.export.step import export_step
+
+    def planar(b):
+        return all(isinstance(f.Surface, Part.Plane) for f in b.Shape.Faces)
+
+    flat = [b for b in city["buildings"] if planar(b)]
+    round_ = [b for b in city["buildings"] if not planar(b)]
+    assert flat and round_
+    for group, name, pcurves in ((flat, "flat", False), (round_, "round", True)):
+        path = str(tmp_path / f"{name}.step")
+        export_step(group, path)
+        assert ("PCURVE(" in open(path, encoding="utf-8").read()) == pcurves
+        back, ours = Part.read(path), _solids(group)
+        assert len(back.Solids) == len(ours) and all(s.isValid() for s in back.Solids)
+        if not pcurves:
+            assert back.Volume == pytest.approx(sum(s.Volume for s in ours), rel=1e-9)
+
+
 def test_step_renumbering_shifts_references_outside_strings_only():
     from UrbanWB.export.step import _renumber
 
