@@ -235,11 +235,15 @@ def _data(text):
 def export_step(objects, path, nurbs=False, progress=None, chunk=CHUNK):
     """STEP AP214 of Building objects, one named, coloured product per building. Written in
     chunks of `chunk` buildings, each through its own XCAF document and STEP model, and
-    joined into one file (entity numbers shifted), so memory stays bounded."""
+    joined into one file (entity numbers shifted), so memory stays bounded. The planar
+    buildings come first, then those with curved faces."""
     import os
     import tempfile
 
     objs = _built(objects)
+    # planar buildings first, so that their chunks go without p-curves (StepWriter.curved)
+    flat = [not any(not isinstance(f.Surface, Part.Plane) for f in o.Shape.Faces) for o in objs]
+    objs = [o for o, f in zip(objs, flat) if f] + [o for o, f in zip(objs, flat) if not f]
     offset, first = 0, True
     with open(path, "w", encoding="utf-8") as out, tempfile.TemporaryDirectory() as tmp:
         for start in range(0, len(objs), chunk):
