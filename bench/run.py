@@ -258,7 +258,7 @@ def plot(rows, peers, path):
         x = 1 / p["bim_per"]
         ax.axvline(x, color="#cc6677", lw=0.8, ls="--")
         ax.text(x, -0.6 + 0.9 * k, f" BIM: {p['workload']}", color="#cc6677", fontsize=6,
-                va="top", rotation=0)
+                va="top", bbox={"facecolor": "white", "alpha": 0.8, "linewidth": 0, "pad": 1})
     ax.set_xlabel("buildings per second, end to end (dashed: BIM/Arch baseline on the same "
                   "footprints, solids only)")
     ax.invert_yaxis()
