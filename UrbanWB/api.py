@@ -405,23 +405,17 @@ def _build_in_workers(specs, lod, jobs, gis_options, timeout, progress, chunk=32
     return out.items, failed, out.cancelled
 
 
-def _set_shape(obj, brep, problems, note, volumes=()):
-    """Put a worker's solid on its object, as its own execute() would have. `volumes`: of
-    its solids in order, as the worker measured them (mm3)."""
+def _set_shape(obj, brep, problems, note, volume=0.0):
+    """Put a worker's solid on its object, as its own execute() would have. `volume`: of its
+    solids, as the worker measured them (mm3)."""
     import Part
-
-    from .cad.solids import remember_volume, shape_volume
 
     if brep is not None:
         shape = Part.Shape()
         shape.importBrepFromString(brep)
         obj.Shape = shape
         obj.PartNames = part_names(obj.Detail, shape)
-        solids = shape.Solids
-        if len(solids) == len(volumes):
-            for solid, volume in zip(solids, volumes):
-                remember_volume(solid, volume)
-        obj.SolidVolume = shape_volume(shape)
+        obj.SolidVolume = volume
     obj.BuildProblems = problems
     obj.BuildNote = note or ""
     obj.BuildStatus = "failed" if problems or brep is None else ("fallback" if note else "built")

@@ -82,7 +82,7 @@ def _pierced(a, d, n, s0, s1, z0, z1, holes, depth, problems=None):
         solid.reverse()
     remember_volume(solid, abs(volume))
     if problems is not None:
-        problems += extrusion_problems(face, solid, abs(volume))
+        problems += extrusion_problems(face, solid)
     return solid
 
 

@@ -158,15 +158,14 @@ def solid_problems(shape):
     return problems
 
 
-def extrusion_problems(face, solid, volume=None):
+def extrusion_problems(face, solid):
     """The checks of solid_problems for a solid extruded from `face`: a prism of a valid
     planar face along a direction out of its plane is valid by construction, so the face
-    is checked (far cheaper than the solid, whose every face BRepCheck would walk).
-    `volume`: the solid's, where the caller has it already."""
+    is checked (far cheaper than the solid, whose every face BRepCheck would walk)."""
     problems = [] if face.isValid() else ["invalid face"]
     if not solid.Solids or not all(sh.isClosed() for sh in solid.Shells):
         problems.append("open shell")
-    elif (solid_volume(solid) if volume is None else volume) <= 0:
+    elif solid_volume(solid) <= 0:
         problems.append("volume is not positive")
     return problems
 

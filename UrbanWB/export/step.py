@@ -12,6 +12,10 @@ import Part
 from ..objects.colours import face_colours, part_colours
 
 
+def _planar(shape):
+    return all(isinstance(f.Surface, Part.Plane) for f in shape.Faces)
+
+
 def _revolved(shape):
     return any(f.Surface.__class__.__name__ == "SurfaceOfRevolution" for f in shape.Faces)
 
@@ -99,7 +103,7 @@ class StepWriter:
 
     def _note_surfaces(self, shape):
         if not self.curved:
-            self.curved = any(not isinstance(f.Surface, Part.Plane) for f in shape.Faces)
+            self.curved = not _planar(shape)
 
     def _name(self, label, text):
         from OCP.TCollection import TCollection_ExtendedString
@@ -242,7 +246,7 @@ def export_step(objects, path, nurbs=False, progress=None, chunk=CHUNK):
 
     objs = _built(objects)
     # planar buildings first, so that their chunks go without p-curves (StepWriter.curved)
-    flat = [not any(not isinstance(f.Surface, Part.Plane) for f in o.Shape.Faces) for o in objs]
+    flat = [_planar(o.Shape) for o in objs]
     objs = [o for o, f in zip(objs, flat) if f] + [o for o, f in zip(objs, flat) if not f]
     offset, first = 0, True
     with open(path, "w", encoding="utf-8") as out, tempfile.TemporaryDirectory() as tmp:

@@ -12,9 +12,9 @@ import os
 def build_chunk(payload, failed, done, emit):
     """payload: {"specs": [top-level BuildingSpec], "lod": 1..3, "gis_options": GisOptions|None}.
     Emits per building {"gis": {id: fields}, "shapes": {leaf id: (brep, problems, note,
-    volumes of its solids)}}."""
+    volume of its solids in mm3)}}."""
     from ..cad.builder import build_shape, params_from_spec
-    from ..cad.solids import solid_volume
+    from ..cad.solids import shape_volume
     from ..core.plan import analyse_building, gis_results
 
     for spec in payload["specs"]:
@@ -27,7 +27,7 @@ def build_chunk(payload, failed, done, emit):
             shape, problems, note = build_shape(params_from_spec(leaf, payload["lod"]))
             shapes[leaf.id] = (shape.exportBrepToString() if shape is not None else None,
                                problems, note,
-                               [solid_volume(s) for s in shape.Solids] if shape is not None else [])
+                               shape_volume(shape) if shape is not None else 0.0)
         emit("item", spec.id, {"gis": gis_results(spec), "shapes": shapes})
     return None
 
