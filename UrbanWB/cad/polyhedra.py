@@ -32,3 +32,36 @@ def polyhedron_solid(ph):
     if solid.Volume < 0:
         solid.reverse()
     return solid.removeSplitter()
+
+
+def shell_solid(points_m, faces):
+    """One solid from planar faces that share their vertices (core/roofs/union.py's
+    output): every edge is made once, from shared vertices, so the faces close into a shell
+    without sewing. `faces`: [(outward normal, outer loop, [hole loops])], loops of indices
+    into `points_m` (metres), counter-clockwise seen from outside. Local mm out."""
+    pts = [FreeCAD.Vector(*(p * MM_PER_M)) for p in points_m]
+    vertices = [Part.Vertex(p) for p in pts]
+    edges = {}
+
+    def wire(loop):
+        # start on an edge that runs from the lower to the higher index, as the shared edge
+        # does, so that the wire runs the loop's way round
+        k0 = next(k for k in range(len(loop)) if loop[k] < loop[(k + 1) % len(loop)])
+        loop = loop[k0:] + loop[:k0]
+        out = []
+        for a, b in zip(loop, loop[1:] + loop[:1]):
+            key = (a, b) if a < b else (b, a)
+            e = edges.get(key)
+            if e is None:
+                e = edges[key] = Part.Edge(vertices[key[0]], vertices[key[1]])
+            out.append(e)
+        return Part.Wire(out)
+
+    made = []
+    for n, outer, holes in faces:
+        plane = Part.Plane(pts[outer[0]], FreeCAD.Vector(*n))
+        made.append(Part.Face(plane, [wire(outer)] + [wire(h) for h in holes]))
+    solid = Part.Solid(Part.Shell(made))
+    if solid.Volume < 0:
+        solid.reverse()
+    return solid

@@ -103,9 +103,51 @@ def piece_solids(piece, frame_angle_deg):
 
 def fused_building(plan, frame_angle_deg):
     """One solid: every piece's box and roof fused, coplanar faces merged. Parts that are
-    all roof (a vault on its walls' part) have no box."""
-    solids = [s for p in plan.pieces for s in piece_solids(p, frame_angle_deg)
-              if s is not None]
+    all roof (a vault on its walls' part) have no box. Built in the frame, then turned.
+
+    Planar pieces are convex polyhedra, and their union's faces are worked out directly
+    (core/roofs/union.py), 3-4x faster than OCC's fuse and removeSplitter; where that gives
+    no valid solid of the right volume, or a piece is curved (a barrel), OCC fuses them."""
+    from .solids import remember_volume, solid_problems
+
+    solids = [s for p in plan.pieces for s in piece_solids(p, 0.0) if s is not None]
+    turn = (FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1), frame_angle_deg)
+    union = _union_solid(solids)
+    if union is not None:
+        shape, volume = union
+        shape.rotate(*turn)
+        remember_volume(shape, volume)
+        if not solid_problems(shape):  # remembered: the builder's own check is free
+            return shape
+    shape = _occ_fused(solids)
+    shape.rotate(*turn)
+    return shape
+
+
+def _union_solid(solids):
+    """(the union of planar convex solids as one solid, its volume in mm3), or None where
+    the faces do not make one of the right volume."""
+    from ..core.roofs.union import UnionError, boundary_volume, union_boundary
+    from .polyhedra import shell_solid
+
+    if any(f.Surface.TypeId != "Part::GeomPlane" for s in solids for f in s.Faces):
+        return None
+    polys = [[[(p.x / MM_PER_M, p.y / MM_PER_M, p.z / MM_PER_M)
+               for p in (v.Point for v in f.OuterWire.OrderedVertexes)] for f in s.Faces]
+             for s in solids]
+    try:
+        points, faces = union_boundary(polys)
+        solid = shell_solid(points, faces)
+    except (UnionError, Part.OCCError, ValueError):
+        return None
+    volume = boundary_volume(points, faces) * MM_PER_M ** 3
+    biggest = max(s.Volume for s in solids)
+    if volume < biggest * (1 - 1e-9) or abs(solid.Volume - volume) > 1e-6 * volume:
+        return None
+    return solid, volume
+
+
+def _occ_fused(solids):
     shape = solids[0].fuse(solids[1:]) if len(solids) > 1 else solids[0]
     if not shape.Solids:  # the one-call fuse gives up on some crossing barrels: one by one
         shape = solids[0]

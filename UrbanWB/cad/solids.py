@@ -139,10 +139,33 @@ def shape_volume(shape):
     return sum(solid_volume(s) for s in shape.Solids)
 
 
+_VALID = OrderedDict()  # hashCode -> [shape]: shapes that passed solid_problems
+VALID_MEMO = 256
+
+
+def _known_valid(shape):
+    return any(k.isEqual(shape) for k in _VALID.get(shape.hashCode(), ()))
+
+
 def solid_problems(shape):
-    """What is wrong with a shape that should be one or more valid closed solids ([] if fine)."""
+    """What is wrong with a shape that should be one or more valid closed solids ([] if fine).
+    A shape that passed is remembered (by isEqual), so a builder checking the solid a
+    helper already checked pays nothing."""
     if shape is None or shape.isNull():
         return ["empty shape"]
+    if _known_valid(shape):
+        return []
+    problems = _problems(shape)
+    if not problems:
+        key = shape.hashCode()
+        _VALID[key] = _VALID.get(key, []) + [shape]
+        _VALID.move_to_end(key)
+        while len(_VALID) > VALID_MEMO:
+            _VALID.popitem(last=False)
+    return problems
+
+
+def _problems(shape):
     problems = []
     if not shape.Solids:
         problems.append("no solid")

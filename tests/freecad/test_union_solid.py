@@ -1,0 +1,81 @@
+"""Level-2 buildings of boxes and wedges united face by face (cad/roofs._union_solid) are the
+solids OCC's fuse and removeSplitter give: the same volume and faces, valid and closed."""
+
+import os
+import sys
+
+import pytest
+from hypothesis import HealthCheck, given, settings, strategies as st
+
+FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "core"))
+from strategies import orthogonal_footprints  # noqa: E402
+
+from UrbanWB.cad import roofs  # noqa: E402
+from UrbanWB.cad.solids import solid_problems  # noqa: E402
+from UrbanWB.core.gis.classify import analyse  # noqa: E402
+from UrbanWB.core.model import Heights  # noqa: E402
+from UrbanWB.core.roofs.plan import plan_roofs  # noqa: E402
+
+SHAPES = ["gabled", "hipped", "skillion", "mansard", "gambrel", "pyramidal", "saltbox"]
+
+
+def _both(poly, shape, storeys=2):
+    a = analyse(poly)
+    if not a.pieces:
+        return None
+    h = Heights(height=3.0 * storeys + 3.0, min_height=0.0, roof_height=3.0, storeys=storeys,
+                storey_height=3.0)
+    plan = plan_roofs(a.pieces, h, shape, a.frame_angle_deg, 35.0, None, None, False,
+                      hip_ratio=0.5)
+    solids = [s for p in plan.pieces for s in roofs.piece_solids(p, 0.0) if s is not None]
+    union = roofs._union_solid(solids)
+    return union, roofs._occ_fused(solids)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(orthogonal_footprints(), st.sampled_from(SHAPES))
+def test_union_is_the_fused_solid(footprint, shape):
+    poly, _ = footprint
+    both = _both(poly, shape)
+    if both is None:
+        return
+    union, occ = both
+    assert union is not None, "the face-by-face union gave no solid"
+    solid, volume = union
+    assert not solid_problems(solid)
+    assert solid.Volume == pytest.approx(occ.Volume, rel=1e-9)
+    assert volume == pytest.approx(occ.Volume, rel=1e-9)
+    # OCC's removeSplitter now and then leaves two coplanar neighbours unmerged
+    assert len(occ.Faces) - 2 <= len(solid.Faces) <= len(occ.Faces)
+
+
+@pytest.mark.parametrize("shape", SHAPES)
+def test_fused_building_takes_the_union_and_turns_it(shape):
+    import shapely
+
+    ring = [(0, 0), (20, 0), (20, 8), (8, 8), (8, 18), (0, 18)]
+    poly = shapely.affinity.rotate(shapely.Polygon(ring), 27, origin=(0, 0))
+    union, occ = _both(poly, shape)
+    assert union is not None
+    a = analyse(poly)
+    h = Heights(height=9.0, min_height=0.0, roof_height=3.0, storeys=2, storey_height=3.0)
+    plan = plan_roofs(a.pieces, h, shape, a.frame_angle_deg, 35.0, None, None, False,
+                      hip_ratio=0.5)
+    built = roofs.fused_building(plan, a.frame_angle_deg)
+    assert len(built.Faces) == len(union[0].Faces)
+    assert built.Volume == pytest.approx(occ.Volume, rel=1e-9)
+    # turned into the footprint's frame: its plan is the footprint
+    bb = built.BoundBox
+    minx, miny, maxx, maxy = poly.bounds
+    assert (bb.XMin, bb.YMin, bb.XMax, bb.YMax) == pytest.approx(
+        (minx * 1000, miny * 1000, maxx * 1000, maxy * 1000), abs=1e-3)
+
+
+def test_barrel_roofs_fall_back_to_the_boolean():
+    import shapely
+
+    union, occ = _both(shapely.Polygon([(0, 0), (20, 0), (20, 8), (8, 8), (8, 18), (0, 18)]),
+                       "round")
+    assert union is None and not solid_problems(occ)
