@@ -254,7 +254,7 @@ def _roof_split(p, natural):
 
 def _drum_roofed(p, shape, info):
     """A dome, onion or cone on each polygon of a footprint, fused with its drum."""
-    from .domes import drum_radius, drum_roof, natural_rise
+    from .domes import drum_building, drum_radius, natural_rise
 
     geom = shapely.from_wkt(p["footprint"])
     solids = []
@@ -264,11 +264,8 @@ def _drum_roofed(p, shape, info):
         eave, rise = _roof_split(p, natural_rise(shape, drum_radius(shape, poly)))
         if eave < p["base"] - 1e-9 or rise <= 0:
             return None, f"{shape} roof taller than the building; flat roof"
-        roof = drum_roof(shape, poly, eave, rise)
         info["eave"] = eave
-        if eave > p["base"] + 1e-6:
-            roof = prism(poly, p["base"], eave).fuse(roof).removeSplitter()
-        solids.extend(roof.Solids)
+        solids.extend(drum_building(shape, poly, p["base"], eave, rise).Solids)
     solid = solids[0] if len(solids) == 1 else Part.makeCompound(solids)
     problems = solid_problems(solid)
     if problems or len(solids) != len(getattr(geom, "geoms", [geom])):
@@ -280,15 +277,27 @@ ROUND_ROOF_RISE = {"dome": 1.0, "cone": 1.0, "onion": 1.5}  # share of the minor
 
 
 def _round_roofed(p, shape, info):
-    """Elliptic cylinder with a dome, onion or cone on top, fused."""
+    """Elliptic cylinder with a dome, onion or cone on top, fused; over a circle one solid
+    of revolution."""
+    import FreeCAD
+
+    from .domes import round_building
     from .roofs import round_roof
 
     cx, cy, a, b, angle = p["ellipse"][:5]
     eave, rise = _roof_split(p, ROUND_ROOF_RISE[shape] * b)
     if eave < p["base"] - 1e-9 or rise <= 0:
         return None, f"{shape} roof taller than the building; flat roof"
-    solid = round_roof(shape, cx, cy, a, b, angle, eave, rise)
     info["eave"] = eave
+    if a == b:  # the GIS module makes near circles exact ones
+        solid = round_building(shape, a * MM_PER_M, max(0.0, eave - p["base"]) * MM_PER_M,
+                               rise * MM_PER_M)
+        solid.translate(FreeCAD.Vector(cx * MM_PER_M, cy * MM_PER_M, p["base"] * MM_PER_M))
+        problems = solid_problems(solid)
+        if problems:
+            return None, f"{shape} roof is not one valid solid; flat roof"
+        return solid, None
+    solid = round_roof(shape, cx, cy, a, b, angle, eave, rise)
     if eave > p["base"] + 1e-6:
         body = elliptic_prism(cx, cy, a, b, angle, p["base"], eave)
         solid = body.fuse(solid).removeSplitter()

@@ -17,48 +17,114 @@ RISE = {"dome": 1.0, "cone": 1.0, "onion": 1.5}
 ONION = [(1.0, 0.0), (1.18, 0.18), (1.12, 0.38), (0.75, 0.6), (0.3, 0.8), (0.08, 0.93), (0.0, 1.0)]
 
 
-def _revolved(shape, radius_mm, rise_mm):
-    """The unit roof of `shape` about the z axis, base at z = 0."""
-    o, z = FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1)
+def _roof_edge(shape, radius_mm, rise_mm):
+    """The section of a dome or onion in the xz plane, from its rim (radius, 0, 0) to its
+    top on the axis: a quarter circle (so that revolving it gives a spherical face, which
+    STEP and IFC keep), a quarter ellipse, or the onion's B-spline."""
+    o = FreeCAD.Vector(0, 0, 0)
     if shape == "cone":
-        return Part.makeCone(radius_mm, 0.0, rise_mm)
+        return Part.makeLine(FreeCAD.Vector(radius_mm, 0, 0), FreeCAD.Vector(0, 0, rise_mm))
     if shape == "dome":
         if abs(radius_mm - rise_mm) < 1e-6:
-            return Part.makeSphere(radius_mm, o, z, 0, 90, 360)
-        arc = Part.ArcOfEllipse(Part.Ellipse(FreeCAD.Vector(radius_mm, 0, 0), FreeCAD.Vector(0, 0, rise_mm), o)
-                                if radius_mm >= rise_mm else
-                                Part.Ellipse(FreeCAD.Vector(0, 0, rise_mm), FreeCAD.Vector(radius_mm, 0, 0), o),
-                                0, math.pi / 2).toShape()
-        curve = [arc]
-    elif shape == "onion":
-        pts = [FreeCAD.Vector(r * radius_mm, 0, h * rise_mm) for r, h in ONION]
+            c = math.sqrt(0.5) * radius_mm
+            return Part.Arc(FreeCAD.Vector(radius_mm, 0, 0), FreeCAD.Vector(c, 0, c),
+                            FreeCAD.Vector(0, 0, radius_mm)).toShape()
+        return Part.ArcOfEllipse(Part.Ellipse(FreeCAD.Vector(radius_mm, 0, 0), FreeCAD.Vector(0, 0, rise_mm), o)
+                                 if radius_mm >= rise_mm else
+                                 Part.Ellipse(FreeCAD.Vector(0, 0, rise_mm), FreeCAD.Vector(radius_mm, 0, 0), o),
+                                 0, math.pi / 2).toShape()
+    if shape == "onion":
         bs = Part.BSplineCurve()
-        bs.interpolate(pts)
-        curve = [bs.toShape()]
-    else:
-        raise ValueError(f"no revolved {shape} roof")
-    ends = sorted((curve[0].Vertexes[0].Point, curve[0].Vertexes[-1].Point), key=lambda p: p.z)
-    profile = Part.Wire(curve + [Part.makeLine(ends[1], o), Part.makeLine(o, ends[0])])
-    solid = Part.Face(profile).revolve(o, z, 360)
+        bs.interpolate([FreeCAD.Vector(r * radius_mm, 0, h * rise_mm) for r, h in ONION])
+        return bs.toShape()
+    raise ValueError(f"no revolved {shape} roof")
+
+
+def _revolve(edges):
+    """A full turn about the z axis of a closed section in the xz plane."""
+    o, z = FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1)
+    solid = Part.Face(Part.Wire(edges)).revolve(o, z, 360)
     return solid.Solids[0] if solid.Solids else Part.Solid(Part.Shell(solid.Faces))
+
+
+def _section(shape, radius_mm, rise_mm, drum_mm=0.0):
+    """The closed section of a round building: axis, floor, drum wall (drum_mm high, none
+    at 0), roof edge."""
+    o = FreeCAD.Vector(0, 0, 0)
+    roof = _roof_edge(shape, radius_mm, rise_mm)
+    roof.translate(FreeCAD.Vector(0, 0, drum_mm))
+    rim, top = FreeCAD.Vector(radius_mm, 0, drum_mm), FreeCAD.Vector(0, 0, drum_mm + rise_mm)
+    edges = [Part.makeLine(o, FreeCAD.Vector(radius_mm, 0, 0))]
+    if drum_mm > 0:
+        edges.append(Part.makeLine(FreeCAD.Vector(radius_mm, 0, 0), rim))
+    return edges + [roof, Part.makeLine(top, o)]
+
+
+def _revolved(shape, radius_mm, rise_mm):
+    """The unit roof of `shape` about the z axis, base at z = 0."""
+    return _revolve(_section(shape, radius_mm, rise_mm))
+
+
+def round_building(shape, radius_mm, drum_mm, rise_mm):
+    """A round drum with its dome, onion or cone as one solid of revolution about the z
+    axis, base at z = 0: exact, and no boolean (fusing an onion's B-spline face onto its
+    drum took up to a second)."""
+    return _revolve(_section(shape, radius_mm, rise_mm, drum_mm))
 
 
 def natural_rise(shape, radius_m):
     return RISE[shape] * radius_m
 
 
-def drum_roof(shape, poly, eave_m, rise_m):
-    """Dome, onion or cone over a shapely polygon (no holes), local mm."""
+def drum_building(shape, poly, base_m, eave_m, rise_m):
+    """A polygonal drum from base to eave with its dome, onion or cone over a shapely
+    polygon (no holes), local mm. A dome or cone is the solid of revolution through the
+    drum's corners, drum and roof in one, cut by the drum's walls (one boolean); an onion
+    bulges out over the drum, fused onto it."""
     c = poly.centroid
     corners = list(poly.exterior.coords)[:-1]
     outer = max(math.hypot(x - c.x, y - c.y) for x, y in corners)
     inner = poly.exterior.distance(c)
-    radius = inner if shape == "onion" else outer
-    solid = _revolved(shape, radius * MM_PER_M, rise_m * MM_PER_M)
-    solid.translate(FreeCAD.Vector(c.x * MM_PER_M, c.y * MM_PER_M, eave_m * MM_PER_M))
+    drum = eave_m - base_m if eave_m > base_m + 1e-6 else 0.0
+    at = FreeCAD.Vector(c.x * MM_PER_M, c.y * MM_PER_M, base_m * MM_PER_M)
     if shape != "onion":
-        solid = solid.common(prism(poly, eave_m, eave_m + rise_m * 1.01))
-    return solid
+        solid = round_building(shape, outer * MM_PER_M, drum * MM_PER_M, rise_m * MM_PER_M)
+        solid.translate(at)
+        return solid.common(prism(poly, base_m, eave_m + rise_m * 1.01))
+    # the rim kept 0.1 % off the nearest wall: tangent to it, OCC's fuse split faces there
+    solid = _revolved(shape, inner * (1 - 1e-3) * MM_PER_M, rise_m * MM_PER_M)
+    solid.translate(at + FreeCAD.Vector(0, 0, drum * MM_PER_M))
+    if not drum:
+        return solid
+    body = prism(poly, base_m, eave_m)
+    return _stood_on(body, solid) or body.fuse(solid).removeSplitter()
+
+
+def _stood_on(body, roof):
+    """`roof` standing on `body`'s top face, its flat bottom inside that face, as one
+    solid made of their faces, the top holed where the roof stands (no boolean: 4 ms
+    instead of 60 ms for an onion on an octagon). None where that is not a valid solid."""
+    from .solids import solid_problems
+
+    def flat(shape, up):
+        z = shape.BoundBox.ZMax if up else shape.BoundBox.ZMin
+        for f in shape.Faces:
+            if f.Surface.TypeId == "Part::GeomPlane" and abs(f.BoundBox.ZMax - z) < 1e-6 \
+                    and abs(f.BoundBox.ZMin - z) < 1e-6:
+                return f
+        return None
+
+    top, bottom = flat(body, True), flat(roof, False)
+    if top is None or bottom is None or abs(top.BoundBox.ZMin - bottom.BoundBox.ZMin) > 1e-6:
+        return None
+    try:
+        holed = Part.Face(top.Surface, [top.OuterWire, bottom.OuterWire])
+        faces = [f for f in body.Faces if not f.isSame(top)] + [holed] + \
+                [f for f in roof.Faces if not f.isSame(bottom)]
+        solid = Part.Solid(Part.Shell(faces))
+    except Part.OCCError:
+        return None
+    return solid if not solid_problems(solid) else None
 
 
 def drum_radius(shape, poly):

@@ -87,6 +87,23 @@ def test_ellipse_fit_recovers_centre_and_axes_within_one_percent(n, a, b):
         assert e.is_circle
 
 
+@pytest.mark.parametrize("b", [10.0, 9.95, 9.92])
+def test_nearly_circular_footprint_becomes_an_exact_circle(b):
+    # OSM's round towers fit ellipses whose axes differ by 0.3 %: built as such they were
+    # B-spline solids 100x slower to fuse than the solid of revolution a circle gives
+    rng = np.random.default_rng(7)
+    a = analyse(Polygon(_ellipse_ring(48, 10.0, b, 0.4, 5.0, 3.0, 0.01, rng)))
+    assert a.footprint_class == "round"
+    assert a.ellipse.a == a.ellipse.b and abs(a.ellipse.a - (10 + b) / 2) < 0.05
+    assert abs(a.ellipse.cx - 5) < 0.02 and abs(a.ellipse.cy - 3) < 0.02
+
+
+def test_clear_ellipse_stays_an_ellipse():
+    rng = np.random.default_rng(8)
+    a = analyse(Polygon(_ellipse_ring(48, 10.0, 9.5, 0.4, 0.0, 0.0, 0.01, rng)))
+    assert a.ellipse.a > a.ellipse.b + 0.4
+
+
 @pytest.mark.parametrize("phase", [0.0, 0.5, 3.0])
 def test_round_footprint_classified_with_the_run_wrapping_the_start(phase):
     rng = np.random.default_rng(1)

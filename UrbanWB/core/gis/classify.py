@@ -165,7 +165,7 @@ def _analyse_polygon(poly, opts):
     even = n >= 12 and hull > 0 and clean.area / hull > 0.98
     if not poly.interiors and n >= 8 and (in_runs >= opts.round_share * n or even):
         try:
-            e = fit_ellipse(outer.points)
+            e = _circle_if_round(fit_ellipse(outer.points), outer.points, opts)
             if _fit_ok(e.residual, e.b, opts):
                 res.footprint_class, res.ellipse = "round", e
                 res.geometry = Polygon(e.points(144))
@@ -218,6 +218,15 @@ def _analyse_polygon(poly, opts):
     if res.arcs:
         res.footprint_class = "partly_round"
     return res
+
+
+def _circle_if_round(e, points, opts):
+    """A fitted ellipse whose axes differ by less than 1 % is a circle (a tower drawn by
+    hand, not an ellipse): refit it as one, so that it is built as a solid of revolution."""
+    if not e.is_circle:
+        return e
+    cx, cy, r, resid = fit_circle(points)
+    return Ellipse(cx, cy, r, r, 0.0, resid) if _fit_ok(resid, r, opts) else e
 
 
 def analyse(geom, opts=GisOptions()):
