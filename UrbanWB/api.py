@@ -294,11 +294,14 @@ def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=
     if jobs > 1 and not pooled:
         report.notes.append(f"--jobs {jobs} needs a Python executable; built in one process")
     results, failed, cancelled = {}, {}, False
+    built, rest = [], plan.buildings
     if pooled:
+        stream = _Stream(doc, plan.buildings, report, lod, gis_options)
         results, failed, cancelled = _build_in_workers(plan.buildings, lod, jobs, gis_options,
-                                                       timeout, progress)
-    built = build_into(doc, plan.buildings, report, lod, results, failed,
-                       None if pooled else progress, gis_options, cancelled=cancelled)
+                                                       timeout, progress, ready=stream.feed)
+        built, rest = stream.built, plan.buildings[stream.done:]
+    built += build_into(doc, rest, report, lod, results, failed,
+                        None if pooled else progress, gis_options, cancelled=cancelled)
     roads = make_roads(doc, plan.roads)
     city.Group = built + ([roads] if roads is not None else [])
     if pieces:
@@ -376,15 +379,39 @@ def build_into(doc, specs, report, lod, results=None, failed=None, progress=None
     return built
 
 
+class _Stream:
+    """Makes the objects of the buildings the workers have finished, in the plan's order,
+    while the workers go on (the parent would otherwise wait, then spend ~2 ms a building).
+    A few at a time, so that an idle worker is not kept waiting for its next chunk."""
+
+    PER_CALL = 8
+
+    def __init__(self, doc, specs, report, lod, gis_options):
+        self.doc, self.specs, self.report = doc, specs, report
+        self.lod, self.gis_options = lod, gis_options
+        self.built, self.done = [], 0
+
+    def feed(self, items, failed):
+        stop = self.done
+        while (stop < len(self.specs) and stop - self.done < self.PER_CALL
+               and (self.specs[stop].id in items or self.specs[stop].id in failed)):
+            stop += 1
+        if stop > self.done:
+            self.built += build_into(self.doc, self.specs[self.done:stop], self.report,
+                                     self.lod, items, failed, gis_options=self.gis_options)
+            self.done = stop
+
+
 def _can_spawn():
     import sys
 
     return os.path.basename(sys.executable).startswith("python")
 
 
-def _build_in_workers(specs, lod, jobs, gis_options, timeout, progress, chunk=32):
+def _build_in_workers(specs, lod, jobs, gis_options, timeout, progress, chunk=32, ready=None):
     """The GIS module and the solids of every building in `jobs` isolated workers.
-    Returns ({id: result}, {id: failure reason}, cancelled)."""
+    `ready(results, failed)` is called as results come in. Returns ({id: result},
+    {id: failure reason}, cancelled)."""
     from .scale.pool import run_jobs
 
     jobs_list = [(i, {"specs": specs[i:i + chunk], "lod": lod, "gis_options": gis_options})
@@ -392,6 +419,8 @@ def _build_in_workers(specs, lod, jobs, gis_options, timeout, progress, chunk=32
     total = len(specs)
 
     def tick(out):
+        if ready is not None:
+            ready(out.items, out.failed)
         if progress is None:
             return True
         return progress(len(out.items) + len(out.failed), total)

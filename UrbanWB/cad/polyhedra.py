@@ -1,4 +1,6 @@
-"""Planar-faced polyhedra (core/roofs/polyhedra.py) as one sewn B-rep solid, no booleans."""
+"""Planar-faced polyhedra as one B-rep solid, no booleans: the skeleton's buildings
+(core/roofs/polyhedra.py) sewn, the union of boxes and wedges (core/roofs/union.py), whose
+faces share their vertices already, written as BREP text."""
 
 import FreeCAD
 import Part
@@ -34,34 +36,82 @@ def polyhedron_solid(ph):
     return solid.removeSplitter()
 
 
-def shell_solid(points_m, faces):
+def brep_solid(points_m, faces):
     """One solid from planar faces that share their vertices (core/roofs/union.py's
-    output): every edge is made once, from shared vertices, so the faces close into a shell
-    without sewing. `faces`: [(outward normal, outer loop, [hole loops])], loops of indices
-    into `points_m` (metres), counter-clockwise seen from outside. Local mm out."""
-    pts = [FreeCAD.Vector(*(p * MM_PER_M)) for p in points_m]
-    vertices = [Part.Vertex(p) for p in pts]
+    output), written as BREP text and read in one call: every vertex and edge once, so the
+    faces close into a shell without sewing, and none of the per-face Python calls and the
+    shell check Part.Shell runs (3x faster; the caller checks the solid once). `faces`:
+    [(outward normal, outer loop, [hole loops])], loops of indices into `points_m`
+    (metres), counter-clockwise seen from outside. Planar faces need no p-curves: OCC
+    projects edges onto planes where it wants them. Local mm out."""
+    import numpy as np
+
+    pts = np.asarray(points_m, dtype=float) * MM_PER_M
+    used = sorted({k for _, outer, holes in faces for lp in [outer] + holes for k in lp})
+    vref = {}
     edges = {}
-
-    def wire(loop):
-        # start on an edge that runs from the lower to the higher index, as the shared edge
-        # does, so that the wire runs the loop's way round
-        k0 = next(k for k in range(len(loop)) if loop[k] < loop[(k + 1) % len(loop)])
-        loop = loop[k0:] + loop[:k0]
-        out = []
-        for a, b in zip(loop, loop[1:] + loop[:1]):
-            key = (a, b) if a < b else (b, a)
-            e = edges.get(key)
-            if e is None:
-                e = edges[key] = Part.Edge(vertices[key[0]], vertices[key[1]])
-            out.append(e)
-        return Part.Wire(out)
-
-    made = []
-    for n, outer, holes in faces:
-        plane = Part.Plane(pts[outer[0]], FreeCAD.Vector(*n))
-        made.append(Part.Face(plane, [wire(outer)] + [wire(h) for h in holes]))
-    solid = Part.Solid(Part.Shell(made))
+    loops = [[outer] + holes for _, outer, holes in faces]
+    for lps in loops:
+        for lp in lps:
+            for a, b in zip(lp, lp[1:] + lp[:1]):
+                edges.setdefault((a, b) if a < b else (b, a), len(edges))
+    n_wires = sum(len(lps) for lps in loops)
+    total = len(used) + len(edges) + n_wires + len(faces) + 2
+    for i, k in enumerate(used):
+        vref[k] = total - i
+    eref0 = total - len(used)  # edge j: eref0 - j
+    f17 = "{:.17g}".format
+    curves, surfaces, shapes = [], [], []
+    for k in used:
+        x, y, z = pts[k]
+        shapes.append(f"Ve\n1e-07\n{f17(x)} {f17(y)} {f17(z)}\n0 0\n\n0101101\n*")
+    for (a, b), j in sorted(edges.items(), key=lambda kv: kv[1]):
+        d = pts[b] - pts[a]
+        length = float(np.linalg.norm(d))
+        if length <= 1e-7:
+            raise ValueError("an edge is shorter than OCC's tolerance")
+        d = d / length
+        p = pts[a]
+        curves.append(f"1 {f17(p[0])} {f17(p[1])} {f17(p[2])} {f17(d[0])} {f17(d[1])} {f17(d[2])}")
+        shapes.append(f"Ed\n 1e-07 1 1 0\n1  {j + 1} 0 0 {f17(length)}\n0\n\n0101000\n"
+                      f"+{vref[a]} 0 -{vref[b]} 0 *")
+    wref = eref0 - len(edges)  # the next wire's number
+    face_wires = []
+    for lps in loops:
+        refs = []
+        for lp in lps:
+            parts = []
+            for a, b in zip(lp, lp[1:] + lp[:1]):
+                j = edges[(a, b) if a < b else (b, a)]
+                parts.append(f"{'+' if a < b else '-'}{eref0 - j} 0")
+            shapes.append("Wi\n\n0101100\n" + " ".join(parts) + " *")
+            refs.append(wref)
+            wref -= 1
+        face_wires.append(refs)
+    fref = wref
+    face_refs = []
+    for i, ((n, outer, _), refs) in enumerate(zip(faces, face_wires)):
+        n = np.asarray(n, dtype=float)
+        o = pts[outer[0]]
+        x = pts[outer[1]] - o
+        x = x - (x @ n) * n
+        x /= np.linalg.norm(x)
+        y = np.cross(n, x)
+        surfaces.append("1 " + " ".join(f17(v) for v in (*o, *n, *x, *y)))
+        shapes.append(f"Fa\n0  1e-07 {i + 1} 0\n\n0101000\n"
+                      + " ".join(f"+{r} 0" for r in refs) + " *")
+        face_refs.append(fref)
+        fref -= 1
+    shapes.append("Sh\n\n0101000\n" + " ".join(f"+{r} 0" for r in face_refs) + " *")
+    shapes.append("So\n\n1100000\n+2 0 *")
+    text = ("\nCASCADE Topology V1, (c) Matra-Datavision\nLocations 0\nCurve2ds 0\n"
+            f"Curves {len(curves)}\n" + "\n".join(curves) + "\nPolygon3D 0\n"
+            "PolygonOnTriangulations 0\n"
+            f"Surfaces {len(surfaces)}\n" + "\n".join(surfaces) + "\nTriangulations 0\n\n"
+            f"TShapes {total}\n" + "\n".join(shapes) + "\n\n+1 0 \n")
+    shape = Part.Shape()
+    shape.importBrepFromString(text)
+    solid = shape.Solids[0] if shape.Solids else shape
     if solid.Volume < 0:
         solid.reverse()
     return solid

@@ -128,7 +128,7 @@ def _union_solid(solids):
     """(the union of planar convex solids as one solid, its volume in mm3), or None where
     the faces do not make one of the right volume."""
     from ..core.roofs.union import UnionError, boundary_volume, union_boundary
-    from .polyhedra import shell_solid
+    from .polyhedra import brep_solid
 
     if any(f.Surface.TypeId != "Part::GeomPlane" for s in solids for f in s.Faces):
         return None
@@ -137,7 +137,7 @@ def _union_solid(solids):
              for s in solids]
     try:
         points, faces = union_boundary(polys)
-        solid = shell_solid(points, faces)
+        solid = brep_solid(points, faces)
     except (UnionError, Part.OCCError, ValueError):
         return None
     volume = boundary_volume(points, faces) * MM_PER_M ** 3

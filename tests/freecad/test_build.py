@@ -209,6 +209,13 @@ def test_worker_processes_build_the_same_city(tmp_path):
     two = api.generate(path, str(tmp_path / "j2"), formats=["fcstd"], jobs=2)
     assert [(e.id, e.status, e.volume_m3) for e in one.entries] == \
         [(e.id, e.status, e.volume_m3) for e in two.entries]
+    # The objects are made as the workers' results come in, in the same order.
+    labels = []
+    for run in ("j1", "j2"):
+        d = FreeCAD.openDocument(str(tmp_path / run / "LoD2_32_326_5727_1_NW.FCStd"))
+        labels.append([(o.Name, o.Label) for o in d.Objects])
+        FreeCAD.closeDocument(d.Name)
+    assert labels[0] == labels[1]
     # The workers' solids are on parametric objects that still rebuild themselves.
     doc = FreeCAD.openDocument(str(tmp_path / "j2" / "LoD2_32_326_5727_1_NW.FCStd"))
     try:
