@@ -291,8 +291,8 @@ def _round_roofed(p, shape, info):
     info["eave"] = eave
     if a == b:  # the GIS module makes near circles exact ones
         solid = round_building(shape, a * MM_PER_M, max(0.0, eave - p["base"]) * MM_PER_M,
-                               rise * MM_PER_M)
-        solid.translate(FreeCAD.Vector(cx * MM_PER_M, cy * MM_PER_M, p["base"] * MM_PER_M))
+                               rise * MM_PER_M,
+                               FreeCAD.Vector(cx * MM_PER_M, cy * MM_PER_M, p["base"] * MM_PER_M))
         problems = solid_problems(solid)
         if problems:
             return None, f"{shape} roof is not one valid solid; flat roof"

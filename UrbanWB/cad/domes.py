@@ -40,10 +40,14 @@ def _roof_edge(shape, radius_mm, rise_mm):
     raise ValueError(f"no revolved {shape} roof")
 
 
-def _revolve(edges):
-    """A full turn about the z axis of a closed section in the xz plane."""
-    o, z = FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1)
-    solid = Part.Face(Part.Wire(edges)).revolve(o, z, 360)
+def _revolve(edges, at=None):
+    """A full turn about the z axis of a closed section in the xz plane, moved to `at`
+    first (the result's geometry is in place, with no placement of its own)."""
+    face = Part.Face(Part.Wire(edges))
+    at = at or FreeCAD.Vector(0, 0, 0)
+    if at.Length:
+        face.translate(at)
+    solid = face.revolve(at, FreeCAD.Vector(0, 0, 1), 360)
     return solid.Solids[0] if solid.Solids else Part.Solid(Part.Shell(solid.Faces))
 
 
@@ -60,16 +64,16 @@ def _section(shape, radius_mm, rise_mm, drum_mm=0.0):
     return edges + [roof, Part.makeLine(top, o)]
 
 
-def _revolved(shape, radius_mm, rise_mm):
-    """The unit roof of `shape` about the z axis, base at z = 0."""
-    return _revolve(_section(shape, radius_mm, rise_mm))
+def _revolved(shape, radius_mm, rise_mm, at=None):
+    """The roof of `shape` about the z axis, base at z = 0 (or at `at`)."""
+    return _revolve(_section(shape, radius_mm, rise_mm), at)
 
 
-def round_building(shape, radius_mm, drum_mm, rise_mm):
-    """A round drum with its dome, onion or cone as one solid of revolution about the z
-    axis, base at z = 0: exact, and no boolean (fusing an onion's B-spline face onto its
-    drum took up to a second)."""
-    return _revolve(_section(shape, radius_mm, rise_mm, drum_mm))
+def round_building(shape, radius_mm, drum_mm, rise_mm, at=None):
+    """A round drum with its dome, onion or cone as one solid of revolution about the
+    vertical through `at` (its base centre; default the origin): exact, and no boolean
+    (fusing an onion's B-spline face onto its drum took up to a second)."""
+    return _revolve(_section(shape, radius_mm, rise_mm, drum_mm), at)
 
 
 def natural_rise(shape, radius_m):
@@ -79,8 +83,9 @@ def natural_rise(shape, radius_m):
 def drum_building(shape, poly, base_m, eave_m, rise_m):
     """A polygonal drum from base to eave with its dome, onion or cone over a shapely
     polygon (no holes), local mm. A dome or cone is the solid of revolution through the
-    drum's corners, drum and roof in one, cut by the drum's walls (one boolean); an onion
-    bulges out over the drum, fused onto it."""
+    drum's corners cut by the drum's walls, fused onto the drum (cutting drum and dome in
+    one, the drum's cylinder touches every corner, and OCC's common came back empty);
+    an onion bulges out over the drum and stands on it."""
     c = poly.centroid
     corners = list(poly.exterior.coords)[:-1]
     outer = max(math.hypot(x - c.x, y - c.y) for x, y in corners)
@@ -88,12 +93,13 @@ def drum_building(shape, poly, base_m, eave_m, rise_m):
     drum = eave_m - base_m if eave_m > base_m + 1e-6 else 0.0
     at = FreeCAD.Vector(c.x * MM_PER_M, c.y * MM_PER_M, base_m * MM_PER_M)
     if shape != "onion":
-        solid = round_building(shape, outer * MM_PER_M, drum * MM_PER_M, rise_m * MM_PER_M)
-        solid.translate(at)
-        return solid.common(prism(poly, base_m, eave_m + rise_m * 1.01))
+        roof = _revolved(shape, outer * MM_PER_M, rise_m * MM_PER_M)
+        roof.translate(at + FreeCAD.Vector(0, 0, drum * MM_PER_M))
+        roof = roof.common(prism(poly, eave_m, eave_m + rise_m * 1.01))
+        return prism(poly, base_m, eave_m).fuse(roof).removeSplitter() if drum else roof
     # the rim kept 0.1 % off the nearest wall: tangent to it, OCC's fuse split faces there
-    solid = _revolved(shape, inner * (1 - 1e-3) * MM_PER_M, rise_m * MM_PER_M)
-    solid.translate(at + FreeCAD.Vector(0, 0, drum * MM_PER_M))
+    solid = _revolved(shape, inner * (1 - 1e-3) * MM_PER_M, rise_m * MM_PER_M,
+                      at + FreeCAD.Vector(0, 0, drum * MM_PER_M))
     if not drum:
         return solid
     body = prism(poly, base_m, eave_m)

@@ -103,32 +103,34 @@ def piece_solids(piece, frame_angle_deg):
 
 def fused_building(plan, frame_angle_deg):
     """One solid: every piece's box and roof fused, coplanar faces merged. Parts that are
-    all roof (a vault on its walls' part) have no box. Built in the frame, then turned.
+    all roof (a vault on its walls' part) have no box.
 
     Planar pieces are convex polyhedra, and their union's faces are worked out directly
-    (core/roofs/union.py), 3-4x faster than OCC's fuse and removeSplitter; where that gives
-    no valid solid of the right volume, or a piece is curved (a barrel), OCC fuses them."""
-    from .solids import remember_volume, solid_problems
+    (core/roofs/union.py) in the frame and turned into place point by point (the solid
+    carries no placement of its own), 3-4x faster than OCC's fuse and removeSplitter;
+    where that gives no valid solid of the right volume, or a piece is curved (a barrel),
+    OCC fuses the pieces turned into place."""
+    from .solids import solid_problems
 
-    solids = [s for p in plan.pieces for s in piece_solids(p, 0.0) if s is not None]
-    turn = (FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1), frame_angle_deg)
-    union = _union_solid(solids)
-    if union is not None:
-        shape, volume = union
-        shape.rotate(*turn)
-        remember_volume(shape, volume)
-        if not solid_problems(shape):  # remembered: the builder's own check is free
-            return shape
-    shape = _occ_fused(solids)
-    shape.rotate(*turn)
-    return shape
+    framed = [s for p in plan.pieces for s in piece_solids(p, 0.0) if s is not None]
+    shape = _union_solid(framed, frame_angle_deg)
+    if shape is not None and not solid_problems(shape):  # remembered: the builder's check is free
+        return shape
+    return _occ_fused([s for p in plan.pieces for s in piece_solids(p, frame_angle_deg)
+                       if s is not None])
 
 
-def _union_solid(solids):
-    """(the union of planar convex solids as one solid, its volume in mm3), or None where
-    the faces do not make one of the right volume."""
+def _union_solid(solids, frame_angle_deg=0.0):
+    """The union of planar convex solids (frame coordinates) as one solid turned by the
+    frame angle, its volume remembered; None where the faces do not make one of the right
+    volume."""
+    import math
+
+    import numpy as np
+
     from ..core.roofs.union import UnionError, boundary_volume, union_boundary
     from .polyhedra import brep_solid
+    from .solids import remember_volume
 
     if any(f.Surface.TypeId != "Part::GeomPlane" for s in solids for f in s.Faces):
         return None
@@ -137,14 +139,18 @@ def _union_solid(solids):
              for s in solids]
     try:
         points, faces = union_boundary(polys)
-        solid = brep_solid(points, faces)
+        volume = boundary_volume(points, faces) * MM_PER_M ** 3
+        t = math.radians(frame_angle_deg)
+        turn = np.array([[math.cos(t), -math.sin(t), 0.0], [math.sin(t), math.cos(t), 0.0],
+                         [0.0, 0.0, 1.0]])
+        solid = brep_solid(points @ turn.T, [(turn @ np.asarray(n), o, h) for n, o, h in faces])
     except (UnionError, Part.OCCError, ValueError):
         return None
-    volume = boundary_volume(points, faces) * MM_PER_M ** 3
     biggest = max(s.Volume for s in solids)
     if volume < biggest * (1 - 1e-9) or abs(solid.Volume - volume) > 1e-6 * volume:
         return None
-    return solid, volume
+    remember_volume(solid, volume)
+    return solid
 
 
 def _occ_fused(solids):

@@ -53,9 +53,8 @@ def outward_normal(face):
     """Outward unit normal of a face at a point inside it (respects the face orientation)."""
     s = face.Surface
     if isinstance(s, Part.Plane):  # one normal everywhere: no centre of mass to project
-        n = s.Axis
-        if face.Orientation == "Reversed":
-            n = -n
+        # (not the plane's Axis: a revolved solid's floor has an axis up and faces down)
+        n = face.normalAt(0.0, 0.0)
         return (n.x, n.y, n.z)
     u0, u1, v0, v1 = face.ParameterRange
     try:

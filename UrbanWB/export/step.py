@@ -100,9 +100,10 @@ class StepWriter:
         self.shapes = XCAFDoc_DocumentTool.ShapeTool_s(self.doc.Main())
         self.colours = XCAFDoc_DocumentTool.ColorTool_s(self.doc.Main())
         self.curved = False  # any face not planar: then the file keeps its p-curves
+        self.planar = False  # the building being added is known to be planar
 
     def _note_surfaces(self, shape):
-        if not self.curved:
+        if not self.curved and not self.planar:
             self.curved = not _planar(shape)
 
     def _name(self, label, text):
@@ -169,20 +170,23 @@ class StepWriter:
             self.shapes.AddComponent(label, child, TopLoc_Location())
         return label
 
-    def add(self, obj, nurbs=False):
-        """A Building object (and its parts) as one top-level product."""
+    def add(self, obj, nurbs=False, planar=False):
+        """A Building object (and its parts) as one top-level product. planar=True: the
+        caller knows all its faces are planar (the checks per part are skipped)."""
+        self.planar = planar and not nurbs
         if obj.Parts:
-            kids = [self.add(p, nurbs) for p in obj.Parts if not p.Shape.isNull()]
+            kids = [self.add(p, nurbs, planar) for p in obj.Parts if not p.Shape.isNull()]
             return self._assembly(obj.SourceId, kids)
+        for_step = (lambda shape, nurbs: shape) if self.planar else _for_step
         parts = part_colours(obj)
         if parts:
             kids = [self._instanced(sub, f"{obj.SourceId} {name}", rgb)
                     if name in INSTANCED and not nurbs and len(sub.Solids) > 1
-                    else self._simple(_for_step(sub, nurbs), f"{obj.SourceId} {name}", [rgb])
+                    else self._simple(for_step(sub, nurbs), f"{obj.SourceId} {name}", [rgb])
                     for name, rgb, sub in parts if sub.Solids]
             return self._assembly(obj.SourceId, kids)
         rgbs = [tuple(round(c, 4) for c in rgb) for rgb in face_colours(obj)]
-        shape = _for_step(obj.Shape, nurbs)
+        shape = for_step(obj.Shape, nurbs)
         if len(shape.Faces) != len(rgbs):
             rgbs = rgbs[:1]
         return self._simple(shape, obj.SourceId, rgbs)
@@ -247,13 +251,14 @@ def export_step(objects, path, nurbs=False, progress=None, chunk=CHUNK):
     objs = _built(objects)
     # planar buildings first, so that their chunks go without p-curves (StepWriter.curved)
     flat = [_planar(o.Shape) for o in objs]
+    planar = set(id(o) for o, f in zip(objs, flat) if f)
     objs = [o for o, f in zip(objs, flat) if f] + [o for o, f in zip(objs, flat) if not f]
     offset, first = 0, True
     with open(path, "w", encoding="utf-8") as out, tempfile.TemporaryDirectory() as tmp:
         for start in range(0, len(objs), chunk):
             w = StepWriter()
             for obj in objs[start:start + chunk]:
-                w.add(obj, nurbs)
+                w.add(obj, nurbs, id(obj) in planar)
                 if progress:
                     progress(1)
             part = w.write(os.path.join(tmp, "part.step"))

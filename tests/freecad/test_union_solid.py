@@ -8,6 +8,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
 FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
+import Part  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "core"))
 from strategies import orthogonal_footprints  # noqa: E402
@@ -30,8 +31,7 @@ def _both(poly, shape, storeys=2):
     plan = plan_roofs(a.pieces, h, shape, a.frame_angle_deg, 35.0, None, None, False,
                       hip_ratio=0.5)
     solids = [s for p in plan.pieces for s in roofs.piece_solids(p, 0.0) if s is not None]
-    union = roofs._union_solid(solids)
-    return union, roofs._occ_fused(solids)
+    return roofs._union_solid(solids), roofs._occ_fused(solids)
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -43,12 +43,17 @@ def test_union_is_the_fused_solid(footprint, shape):
         return
     union, occ = both
     assert union is not None, "the face-by-face union gave no solid"
-    solid, volume = union
-    assert not solid_problems(solid)
-    assert solid.Volume == pytest.approx(occ.Volume, rel=1e-9)
-    assert volume == pytest.approx(occ.Volume, rel=1e-9)
-    # OCC's removeSplitter now and then leaves two coplanar neighbours unmerged
-    assert len(occ.Faces) - 2 <= len(solid.Faces) <= len(occ.Faces)
+    assert not solid_problems(union)
+    assert union.Volume == pytest.approx(occ.Volume, rel=1e-9)
+    solid = union
+    # as merged as removeSplitter's or more (it now and then leaves coplanar neighbours):
+    # no two faces that share an edge lie in one plane
+    assert len(solid.Faces) <= len(occ.Faces)
+    for e in solid.Edges:
+        a, b = solid.ancestorsOfType(e, Part.Face)
+        na, nb = a.normalAt(0, 0), b.normalAt(0, 0)
+        coplanar = na.getAngle(nb) < 1e-9 and abs(na.dot(a.Vertexes[0].Point - b.Vertexes[0].Point)) < 1e-6
+        assert not coplanar
 
 
 @pytest.mark.parametrize("shape", SHAPES)
@@ -64,7 +69,8 @@ def test_fused_building_takes_the_union_and_turns_it(shape):
     plan = plan_roofs(a.pieces, h, shape, a.frame_angle_deg, 35.0, None, None, False,
                       hip_ratio=0.5)
     built = roofs.fused_building(plan, a.frame_angle_deg)
-    assert len(built.Faces) == len(union[0].Faces)
+    assert len(built.Faces) == len(union.Faces)
+    assert built.Placement.isIdentity()  # turned point by point: no placement to carry
     assert built.Volume == pytest.approx(occ.Volume, rel=1e-9)
     # turned into the footprint's frame: its plan is the footprint
     bb = built.BoundBox
