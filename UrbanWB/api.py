@@ -453,7 +453,7 @@ def _set_shape(obj, brep, problems, note, volume=0.0):
 
 def _record(report, obj):
     """Copy a built object's result into its report entry (and its parts')."""
-    from .cad.solids import shape_volume
+    from .cad.solids import shape_volume, top_z
 
     for o in list(obj.Parts) + [obj]:
         e = report.entry(o.SourceId)
@@ -470,7 +470,7 @@ def _record(report, obj):
                 e.windows = len(subs[o.PartNames.index("Glass")].Solids)
                 roof = subs[o.PartNames.index("Roof")]
                 top = roof if roof.Solids else top
-            e.height_m = round(top.optimalBoundingBox(False).ZMax / MM, 3)
+            e.height_m = round(top_z(top) / MM, 3)
             if o.BuildStatus == "fallback":
                 e.status, e.reason = "fallback", o.BuildNote
         else:

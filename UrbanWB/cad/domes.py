@@ -93,8 +93,8 @@ def drum_building(shape, poly, base_m, eave_m, rise_m):
     drum = eave_m - base_m if eave_m > base_m + 1e-6 else 0.0
     at = FreeCAD.Vector(c.x * MM_PER_M, c.y * MM_PER_M, base_m * MM_PER_M)
     if shape != "onion":
-        roof = _revolved(shape, outer * MM_PER_M, rise_m * MM_PER_M)
-        roof.translate(at + FreeCAD.Vector(0, 0, drum * MM_PER_M))
+        roof = _revolved(shape, outer * MM_PER_M, rise_m * MM_PER_M,
+                         at + FreeCAD.Vector(0, 0, drum * MM_PER_M))
         roof = roof.common(prism(poly, eave_m, eave_m + rise_m * 1.01))
         return prism(poly, base_m, eave_m).fuse(roof).removeSplitter() if drum else roof
     # the rim kept 0.1 % off the nearest wall: tangent to it, OCC's fuse split faces there

@@ -108,16 +108,28 @@ def elliptic_prism(cx, cy, a, b, angle_deg, base_m, top_m):
     return face.extrude(FreeCAD.Vector(0, 0, height)).Solids[0]
 
 
-_VOLUMES = OrderedDict()  # hashCode -> [(solid, mm3)]: volumes already integrated
+_VOLUMES = OrderedDict()  # hashCode -> [(state, mm3)]: volumes already integrated
 VOLUME_MEMO = 8192  # hash codes remembered (their solids held, so none can be reused)
+
+
+def _state(shape):
+    """What a memo keeps of a shape: the shape, and its orientation and placement as they
+    were, so that a shape reversed or moved in place afterwards is not taken for itself."""
+    return shape, shape.Orientation, tuple(shape.Placement.toMatrix().A)
+
+
+def _same(state, shape):
+    known, orientation, placement = state
+    return (known.isEqual(shape) and shape.Orientation == orientation
+            and tuple(shape.Placement.toMatrix().A) == placement)
 
 
 def remember_volume(solid, volume):
     """Note a solid's volume (mm3), integrated once: checks, reports and exports all want
     it, and on a facade pierced by 40 windows one integral takes 16 ms."""
     key = solid.hashCode()
-    known = [(k, v) for k, v in _VOLUMES.get(key, ()) if not k.isEqual(solid)]
-    _VOLUMES[key] = known + [(solid, volume)]
+    known = [(k, v) for k, v in _VOLUMES.get(key, ()) if not _same(k, solid)]
+    _VOLUMES[key] = known + [(_state(solid), volume)]
     _VOLUMES.move_to_end(key)
     while len(_VOLUMES) > VOLUME_MEMO:
         _VOLUMES.popitem(last=False)
@@ -127,11 +139,21 @@ def solid_volume(solid):
     """The volume (mm3) of one solid, integrated unless this very solid (same geometry,
     placement and orientation: isEqual) was measured before."""
     for known, volume in _VOLUMES.get(solid.hashCode(), ()):
-        if known.isEqual(solid):
+        if _same(known, solid):
             return volume
     volume = solid.Volume
     remember_volume(solid, volume)
     return volume
+
+
+def top_z(shape):
+    """The highest point's z (mm). The plain bounding box is exact where the top is a vertex
+    (a ridge, an apex, a dome's crown on its axis) and cheap; elsewhere (a curved face bulging
+    above its edges) the optimal box, which costs a millisecond or more on B-splines."""
+    z = shape.BoundBox.ZMax
+    if shape.Vertexes and z - max(v.Point.z for v in shape.Vertexes) <= 1e-6:
+        return z
+    return shape.optimalBoundingBox(False).ZMax
 
 
 def shape_volume(shape):
@@ -139,12 +161,12 @@ def shape_volume(shape):
     return sum(solid_volume(s) for s in shape.Solids)
 
 
-_VALID = OrderedDict()  # hashCode -> [shape]: shapes that passed solid_problems
+_VALID = OrderedDict()  # hashCode -> [state]: shapes that passed solid_problems
 VALID_MEMO = 256
 
 
 def _known_valid(shape):
-    return any(k.isEqual(shape) for k in _VALID.get(shape.hashCode(), ()))
+    return any(_same(k, shape) for k in _VALID.get(shape.hashCode(), ()))
 
 
 def solid_problems(shape):
@@ -158,7 +180,7 @@ def solid_problems(shape):
     problems = _problems(shape)
     if not problems:
         key = shape.hashCode()
-        _VALID[key] = _VALID.get(key, []) + [shape]
+        _VALID[key] = _VALID.get(key, []) + [_state(shape)]
         _VALID.move_to_end(key)
         while len(_VALID) > VALID_MEMO:
             _VALID.popitem(last=False)

@@ -327,7 +327,30 @@ def test_a_volume_is_integrated_once_per_solid_and_never_lent_to_another():
     moved = box.transformed(FreeCAD.Placement(FreeCAD.Vector(5000, 0, 0), FreeCAD.Rotation()).toMatrix(), False)
     assert moved.isPartner(box) and S.solid_volume(moved) == pytest.approx(24e9)
     assert S.shape_volume(Part.Compound([box, moved])) == pytest.approx(1.0 + 24e9)
+    # the memos keep the state they saw: a solid reversed or moved in place is new to them
+    other = Part.makeBox(1000, 1000, 1000)
+    assert S.solid_volume(other) == pytest.approx(1e9) and S.solid_problems(other) == []
+    other.reverse()
+    assert S.solid_volume(other) == pytest.approx(-1e9)
+    assert any("not positive" in p for p in S.solid_problems(other))
+    other.reverse()
+    other.translate(FreeCAD.Vector(0, 0, 500))
+    assert S.solid_problems(other) == [] and S.solid_volume(other) == pytest.approx(1e9)
     S._VOLUMES.clear()
+
+
+def test_top_z_is_the_highest_point():
+    from UrbanWB.cad.domes import round_building
+    from UrbanWB.cad.solids import top_z
+
+    box = Part.makeBox(2000, 3000, 4000)
+    assert top_z(box) == pytest.approx(4000, abs=1e-6)
+    dome = round_building("dome", 5000, 9000, 5000)  # the crown is a vertex on the axis
+    assert top_z(dome) == pytest.approx(14000, abs=1e-6)
+    # a barrel lying on its side: its top is no vertex, the bounding box alone is loose
+    barrel = Part.makeCylinder(3000, 10000, FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(1, 0, 0))
+    barrel.rotate(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(1, 0, 0), 37)
+    assert top_z(barrel) == pytest.approx(3000, abs=1e-3)
 
 
 def test_level3_report_volumes_are_the_solids_volumes(tmp_path):
