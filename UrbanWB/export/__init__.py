@@ -54,21 +54,33 @@ def export_file(fmt, buildings, city, path, nurbs=False, progress=None):
     raise ValueError(f"unknown format {fmt}")
 
 
+SIDE_FORMATS = ("fcstd", "step")  # what a second process writes in a parallel run
+
+
 def write_outputs(doc, city, outdir, stem, formats, report, nurbs=False, parallel=False):
     """Write each requested format; returns {format: path}. Times go to report.timings_s.
 
-    parallel=True (a process that may start others, with cores to spare): once the FCStd is
-    saved, STEP is written from it by a second process while this one writes the rest, so
-    the two slowest writers run side by side."""
+    parallel=True (a process that may start others, with cores to spare): a second process
+    writes STEP beside this one, the two slowest writers side by side. Where processes fork
+    (Linux) it is a copy of this one, which saves the FCStd too, straight from memory;
+    elsewhere it is a fresh process that reads the FCStd this one saved first."""
     from ..api import city_buildings, city_roads
 
     buildings, roads = city_buildings(city), city_roads(city)
     written = {}
-    side = None  # (process, pipe, path) of the STEP writer beside this one
-    if parallel and "step" in formats:  # the FCStd first: the STEP writer reads it
+    side = None  # (process, pipe, {format: path}) of the writer beside this one
+    forked = parallel and "step" in formats and _can_fork()
+    if parallel and "step" in formats and not forked:  # the FCStd first: STEP reads it
         formats = sorted(formats, key=lambda f: f != "fcstd")
     try:
+        if forked:
+            jobs = {f: os.path.join(outdir, stem + FORMATS[f][0]) for f in SIDE_FORMATS
+                    if f in formats}
+            side = _start_side_fork(doc, city.Name, jobs, nurbs)
+            written.update(jobs)
         for fmt in formats:
+            if fmt in written:
+                continue
             t0 = time.perf_counter()
             path = os.path.join(outdir, stem + FORMATS[fmt][0])
             if fmt == "step" and side is None and parallel and "fcstd" in written:
@@ -84,9 +96,51 @@ def write_outputs(doc, city, outdir, stem, formats, report, nurbs=False, paralle
             side[0].join()
         raise
     if side is not None:
-        report.timings_s["write_step"] = _finish_side_step(side)
-        report.notes.append("STEP was written by a second process, beside the other formats")
+        for fmt, seconds in _finish_side(side).items():
+            report.timings_s[f"write_{fmt}"] = seconds
+            report.notes.append(f"{fmt.upper() if fmt == 'step' else 'FCStd'} was written by "
+                                "a second process, beside the other formats")
     return written
+
+
+def _can_fork():
+    import multiprocessing
+    import sys
+
+    return sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
+
+
+def _side_fork(doc_name, city_name, jobs, nurbs, conn):
+    """In the forked copy: the document is already here; save it and write its STEP."""
+    try:
+        import FreeCAD
+
+        from ..api import city_buildings
+        from .step import export_step
+
+        doc = FreeCAD.getDocument(doc_name)
+        seconds = {}
+        for fmt, path in jobs.items():
+            t0 = time.perf_counter()
+            if fmt == "fcstd":
+                doc.saveAs(path)
+            else:
+                export_step(city_buildings(doc.getObject(city_name)), path, nurbs=nurbs)
+            seconds[fmt] = round(time.perf_counter() - t0, 3)
+        conn.send(("ok", seconds))
+    except Exception as e:  # noqa: BLE001 - reported by the parent, which raises it
+        conn.send(("error", f"{type(e).__name__}: {e}"))
+
+
+def _start_side_fork(doc, city_name, jobs, nurbs):
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("fork")
+    parent, child = ctx.Pipe(duplex=False)
+    proc = ctx.Process(target=_side_fork, args=(doc.Name, city_name, jobs, nurbs, child))
+    proc.start()
+    child.close()
+    return proc, parent, jobs
 
 
 def _write_one(fmt, doc, city, buildings, roads, path, stem, report, nurbs):
@@ -115,7 +169,7 @@ def _side_step(fcstd, city_name, path, nurbs, conn):
         t0 = time.perf_counter()
         doc = FreeCAD.openDocument(fcstd)
         export_step(city_buildings(doc.getObject(city_name)), path, nurbs=nurbs)
-        conn.send(("ok", round(time.perf_counter() - t0, 3)))
+        conn.send(("ok", {"step": round(time.perf_counter() - t0, 3)}))
     except Exception as e:  # noqa: BLE001 - reported by the parent, which raises it
         conn.send(("error", f"{type(e).__name__}: {e}"))
 
@@ -128,17 +182,19 @@ def _start_side_step(fcstd, city_name, path, nurbs):
     proc = ctx.Process(target=_side_step, args=(fcstd, city_name, path, nurbs, child))
     proc.start()
     child.close()
-    return proc, parent, path
+    return proc, parent, {"step": path}
 
 
-def _finish_side_step(side):
-    """Wait for the STEP writer; its seconds, or an error if it failed or died."""
-    proc, conn, path = side
+def _finish_side(side):
+    """Wait for the writer beside this process; {format: seconds}, or an error if it failed
+    or died."""
+    proc, conn, jobs = side
     try:
         status, value = conn.recv()
     except EOFError:
         status, value = "error", None
     proc.join()
     if status != "ok":
-        raise RuntimeError(f"writing {path} failed: {value or f'exit code {proc.exitcode}'}")
+        raise RuntimeError(f"writing {', '.join(jobs.values())} failed: "
+                           f"{value or f'exit code {proc.exitcode}'}")
     return value

@@ -446,11 +446,43 @@ def test_batch_writes_every_format_and_times_them(tmp_path):
 
 
 def test_a_failed_side_step_writer_is_an_error_not_a_missing_file(tmp_path):
-    from UrbanWB.export import _finish_side_step, _start_side_step
+    from UrbanWB.export import _finish_side, _start_side_step
 
     side = _start_side_step(str(tmp_path / "none.FCStd"), "City", str(tmp_path / "x.step"), False)
     with pytest.raises(RuntimeError, match="x.step failed"):
-        _finish_side_step(side)
+        _finish_side(side)
+
+
+@pytest.mark.parametrize("fork", [True, False])
+def test_parallel_writers_give_the_files_one_process_gives(tmp_path, monkeypatch, fork):
+    """parallel=True: a forked copy saves the FCStd and writes STEP from memory (or, where
+    processes do not fork, a fresh one reads the saved FCStd); the same files as in one
+    process."""
+    import UrbanWB.export as ex
+    from UrbanWB.export.step_check import step_products
+
+    monkeypatch.setattr(ex, "_can_fork", lambda: fork)
+    doc = FreeCAD.newDocument("Par")
+    try:
+        city, report = api.import_footprints(_small_city(tmp_path), doc, crs="EPSG:25832", lod=2)
+        name, out = city.Name, {}
+        for mode in ("one", "two"):
+            d = tmp_path / mode
+            d.mkdir()
+            out[mode] = ex.write_outputs(doc, city, str(d), "small", ["fcstd", "step", "ifc"],
+                                         report, parallel=mode == "two")
+        assert set(out["one"]) == set(out["two"]) == {"fcstd", "step", "ifc"}
+        assert dict(step_products(out["one"]["step"])) == dict(step_products(out["two"]["step"]))
+        notes = [n for n in report.notes if "second process" in n]
+        assert "STEP was written by a second process, beside the other formats" in notes
+        assert ("FCStd was written by a second process, beside the other formats" in notes) == fork
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+    back = FreeCAD.openDocument(out["two"]["fcstd"])
+    try:
+        assert len(api.city_buildings(back.getObject(name))) == 3
+    finally:
+        FreeCAD.closeDocument(back.Name)
 
 
 def test_freecadcmd_script_exports_a_saved_city(tmp_path):
