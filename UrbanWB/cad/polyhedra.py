@@ -40,7 +40,8 @@ def brep_solid(points_m, faces):
     """One solid from planar faces that share their vertices (core/roofs/union.py's
     output), written as BREP text and read in one call: every vertex and edge once, so the
     faces close into a shell without sewing, and none of the per-face Python calls and the
-    shell check Part.Shell runs (3x faster; the caller checks the solid once). `faces`:
+    shell check Part.Shell runs (3x faster; the caller checks the solid, and its volume
+    against the faces', once: outward faces give a positive one). `faces`:
     [(outward normal, outer loop, [hole loops])], loops of indices into `points_m`
     (metres), counter-clockwise seen from outside. Planar faces need no p-curves: OCC
     projects edges onto planes where it wants them. Local mm out."""
@@ -111,7 +112,4 @@ def brep_solid(points_m, faces):
             f"TShapes {total}\n" + "\n".join(shapes) + "\n\n+1 0 \n")
     shape = Part.Shape()
     shape.importBrepFromString(text)
-    solid = shape.Solids[0] if shape.Solids else shape
-    if solid.Volume < 0:
-        solid.reverse()
-    return solid
+    return shape.Solids[0] if shape.Solids else shape

@@ -116,8 +116,9 @@ def fused_building(plan, frame_angle_deg):
     shape = _union_solid(framed, frame_angle_deg)
     if shape is not None and not solid_problems(shape):  # remembered: the builder's check is free
         return shape
-    return _occ_fused([s for p in plan.pieces for s in piece_solids(p, frame_angle_deg)
-                       if s is not None])
+    for s in framed:  # turned piece by piece: a boolean's result carries no placement
+        s.rotate(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1), frame_angle_deg)
+    return _occ_fused(framed)
 
 
 def _union_solid(solids, frame_angle_deg=0.0):
@@ -130,9 +131,9 @@ def _union_solid(solids, frame_angle_deg=0.0):
 
     from ..core.roofs.union import UnionError, boundary_volume, union_boundary
     from .polyhedra import brep_solid
-    from .solids import remember_volume
+    from .solids import is_planar, remember_volume
 
-    if any(f.Surface.TypeId != "Part::GeomPlane" for s in solids for f in s.Faces):
+    if not all(is_planar(s) for s in solids):
         return None
     polys = [[[(p.x / MM_PER_M, p.y / MM_PER_M, p.z / MM_PER_M)
                for p in (v.Point for v in f.OuterWire.OrderedVertexes)] for f in s.Faces]

@@ -146,6 +146,11 @@ def solid_volume(solid):
     return volume
 
 
+def is_planar(shape):
+    """Every face of the shape is planar."""
+    return all(isinstance(f.Surface, Part.Plane) for f in shape.Faces)
+
+
 def top_z(shape):
     """The highest point's z (mm). The plain bounding box is exact where the top is a vertex
     (a ridge, an apex, a dome's crown on its axis) and cheap; elsewhere (a curved face bulging

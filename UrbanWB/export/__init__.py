@@ -110,37 +110,51 @@ def _can_fork():
     return sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
 
 
-def _side_fork(doc_name, city_name, jobs, nurbs, conn):
-    """In the forked copy: the document is already here; save it and write its STEP."""
+def _side(doc_name, fcstd, city_name, jobs, nurbs, conn):
+    """In the second process: the document (by name in a forked copy, which has it already;
+    else opened from the FCStd the parent saved) written as {format: path}, FCStd and STEP.
+    Sends {format: seconds}, or the error."""
     try:
         import FreeCAD
 
         from ..api import city_buildings
         from .step import export_step
 
-        doc = FreeCAD.getDocument(doc_name)
+        t0 = time.perf_counter()
+        doc = FreeCAD.getDocument(doc_name) if doc_name else FreeCAD.openDocument(fcstd)
         seconds = {}
         for fmt, path in jobs.items():
-            t0 = time.perf_counter()
             if fmt == "fcstd":
                 doc.saveAs(path)
             else:
                 export_step(city_buildings(doc.getObject(city_name)), path, nurbs=nurbs)
             seconds[fmt] = round(time.perf_counter() - t0, 3)
+            t0 = time.perf_counter()
         conn.send(("ok", seconds))
     except Exception as e:  # noqa: BLE001 - reported by the parent, which raises it
         conn.send(("error", f"{type(e).__name__}: {e}"))
 
 
-def _start_side_fork(doc, city_name, jobs, nurbs):
+def _start_side(method, doc_name, fcstd, city_name, jobs, nurbs):
     import multiprocessing
 
-    ctx = multiprocessing.get_context("fork")
+    ctx = multiprocessing.get_context(method)
     parent, child = ctx.Pipe(duplex=False)
-    proc = ctx.Process(target=_side_fork, args=(doc.Name, city_name, jobs, nurbs, child))
+    proc = ctx.Process(target=_side, args=(doc_name, fcstd, city_name, jobs, nurbs, child))
     proc.start()
     child.close()
     return proc, parent, jobs
+
+
+def _start_side_fork(doc, city_name, jobs, nurbs):
+    """A forked copy, which has the document in memory already."""
+    return _start_side("fork", doc.Name, None, city_name, jobs, nurbs)
+
+
+def _start_side_step(fcstd, city_name, path, nurbs):
+    """A fresh process, which opens the FCStd the parent saved (loading it counts in STEP's
+    seconds)."""
+    return _start_side("spawn", None, fcstd, city_name, {"step": path}, nurbs)
 
 
 def _write_one(fmt, doc, city, buildings, roads, path, stem, report, nurbs):
@@ -156,33 +170,6 @@ def _write_one(fmt, doc, city, buildings, roads, path, stem, report, nurbs):
         if fmt == "ifc":
             report.notes.append("IFC elements: " + ", ".join(
                 f"{k} {v}" for k, v in sorted(result[1].items()) if v))
-
-
-def _side_step(fcstd, city_name, path, nurbs, conn):
-    """In the second process: open the saved document and write its STEP."""
-    try:
-        import FreeCAD
-
-        from ..api import city_buildings
-        from .step import export_step
-
-        t0 = time.perf_counter()
-        doc = FreeCAD.openDocument(fcstd)
-        export_step(city_buildings(doc.getObject(city_name)), path, nurbs=nurbs)
-        conn.send(("ok", {"step": round(time.perf_counter() - t0, 3)}))
-    except Exception as e:  # noqa: BLE001 - reported by the parent, which raises it
-        conn.send(("error", f"{type(e).__name__}: {e}"))
-
-
-def _start_side_step(fcstd, city_name, path, nurbs):
-    import multiprocessing
-
-    ctx = multiprocessing.get_context("spawn")
-    parent, child = ctx.Pipe(duplex=False)
-    proc = ctx.Process(target=_side_step, args=(fcstd, city_name, path, nurbs, child))
-    proc.start()
-    child.close()
-    return proc, parent, {"step": path}
 
 
 def _finish_side(side):

@@ -9,11 +9,8 @@ first, for tools that want B-spline surfaces only."""
 import FreeCAD  # noqa: F401  (before Part)
 import Part
 
+from ..cad.solids import is_planar as _planar
 from ..objects.colours import face_colours, part_colours
-
-
-def _planar(shape):
-    return all(isinstance(f.Surface, Part.Plane) for f in shape.Faces)
 
 
 def _revolved(shape):
