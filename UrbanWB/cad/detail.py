@@ -11,7 +11,7 @@ import Part
 import shapely
 
 from ..core.detail import PART_NAMES
-from ..core.detail.facade import plan_facade
+from ..core.detail.facade import opening_problems, plan_facade
 from .solids import MM_PER_M, extrusion_problems, prism, remember_volume, solid_problems, solid_volume
 
 
@@ -67,22 +67,28 @@ def _rect_wire(a, d, n, s0, s1, z0, z1, o=0.0, clockwise=False):
 def _pierced(a, d, n, s0, s1, z0, z1, holes, depth, problems=None):
     """A facade rectangle with rectangular holes, extruded `depth` metres outwards: a wall
     slab with its window openings, or a window frame, made without a boolean. Its checks
-    (extrusion_problems) go to `problems` when given.
+    go to `problems` when given.
 
     The face is its outer rectangle with the holes, wound the other way, cut into it: the
     plan already says which wire is outer (a face maker that sorts wires by containment
-    took 25 ms on a facade of 40 windows; this takes 0.3)."""
+    took 25 ms on a facade of 40 windows; this takes 0.3). It is checked as planned
+    (core opening_problems: holes inside and apart, so the face and its prism are valid)
+    and as made: its area is the rectangle's less the holes', and the prism one closed
+    shell. BRepCheck on such a face took 16 ms, and integrating the solid's volume 8."""
     face = Part.Face(_rect_wire(a, d, n, s0, s1, z0, z1))
     if holes:
         face.cutHoles([_rect_wire(a, d, n, h0, h1, v0, v1, clockwise=True)
                        for h0, h1, v0, v1 in holes])
     solid = face.extrude(FreeCAD.Vector(n[0] * depth * MM_PER_M, n[1] * depth * MM_PER_M, 0))
-    volume = solid.Volume
-    if volume < 0:
-        solid.reverse()
-    remember_volume(solid, abs(volume))
+    area = face.Area  # mm2; the extrusion runs along the face's normal
+    remember_volume(solid, area * depth * MM_PER_M)
     if problems is not None:
-        problems += extrusion_problems(face, solid)
+        problems += opening_problems(s0, s1, z0, z1, holes)
+        planned = (s1 - s0) * (z1 - z0) - sum((h1 - h0) * (v1 - v0) for h0, h1, v0, v1 in holes)
+        if abs(area / MM_PER_M ** 2 - planned) > 1e-9 * max(planned, 1.0):
+            problems.append(f"face area {area / MM_PER_M ** 2:g} m2 is not the planned {planned:g}")
+        if len(solid.Solids) != 1 or not all(sh.isClosed() for sh in solid.Shells):
+            problems.append("open shell")
     return solid
 
 
@@ -133,27 +139,58 @@ def _window_prototypes(width, height, ps, glass_t, wall_t):
     return pane, frame
 
 
+_PROTOTYPES = {}  # (width, height, frame width, glass, wall) -> (pane, frame, problems)
+PROTOTYPES_KEPT = 64  # window sizes remembered across buildings (a city has few)
+
+
+def _prototype(key, ps, glass_t, wall_t):
+    """The checked (pane, frame, problems) of one window size, made once per worker: the
+    buildings of one parameter set share their sizes, and OCC shapes are immutable."""
+    full = key + (ps["frame_width_m"], glass_t, wall_t)
+    if full not in _PROTOTYPES:
+        protos = _window_prototypes(key[0], key[1], ps, glass_t, wall_t)
+        problems = [f"{name}: {m}" for name, proto in zip(("Glass", "WindowFrames"), protos)
+                    if proto is not None for m in solid_problems(proto)]
+        if len(_PROTOTYPES) >= PROTOTYPES_KEPT:
+            _PROTOTYPES.pop(next(iter(_PROTOTYPES)))
+        _PROTOTYPES[full] = protos + (problems,)
+    return _PROTOTYPES[full]
+
+
 def _windows(plan, ps):
     """(glass panes, frames, problems): panes fill the glass layer behind each opening,
     frames line it on the outside; instances of one checked prototype per window size."""
-    glass, frames, problems, protos = [], [], [], {}
+    glass, frames, problems, seen = [], [], [], set()
     for w in plan.windows:
         key = (round(w.s1 - w.s0, 6), round(w.z1 - w.z0, 6))
-        if key not in protos:
-            protos[key] = _window_prototypes(key[0], key[1], ps, plan.glass_thickness,
-                                             plan.wall_thickness)
-            for name, proto in zip(("Glass", "WindowFrames"), protos[key]):
-                if proto is not None:
-                    problems += [f"{name}: {m}" for m in solid_problems(proto)]
+        pane, frame, bad = _prototype(key, ps, plan.glass_thickness, plan.wall_thickness)
+        if key not in seen:
+            seen.add(key)
+            problems += bad
         at = _facade_point(w.a, w.d, w.n, w.s0, w.z0)
         place = FreeCAD.Placement(at, FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1),
                                                        math.degrees(math.atan2(w.d[1], w.d[0]))))
-        pane, frame = protos[key]
         for proto, out in ((pane, glass), (frame, frames)):
             if proto is not None:  # a placed copy: its prototype's volume
                 out.append(proto.transformed(place.toMatrix(), False))
                 remember_volume(out[-1], solid_volume(proto))
     return glass, frames, problems
+
+
+def _slabs(region, levels, thickness):
+    """(solids, problems): the storey slabs, one checked prism at the lowest level and placed
+    copies of it above (they share its geometry, so its check and volume hold for them)."""
+    if not levels:
+        return [], []
+    first = prism(region, levels[0], levels[0] + thickness)
+    problems = [f"Slabs: {m}" for m in solid_problems(first)]
+    solids = list(first.Solids)
+    volumes = [solid_volume(s) for s in solids]
+    for z in levels[1:]:
+        for s, v in zip(first.Solids, volumes):
+            solids.append(s.translated(FreeCAD.Vector(0, 0, (z - levels[0]) * MM_PER_M)))
+            remember_volume(solids[-1], v)
+    return solids, problems
 
 
 def level3_shape(p):
@@ -194,12 +231,13 @@ def level3_shape(p):
         walls, problems = _walls(plan, base, wall_top)
         glass, frames, more = _windows(plan, ps)
         problems += more
-        slabs = [s for z in plan.slab_levels for s in prism(plan.slab_region, z, z + slab).Solids]
+        slabs, more = _slabs(plan.slab_region, plan.slab_levels, slab)
+        problems += more
     parts = [walls, glass, frames, roof, slabs]
     if not roof:
         problems.append("Roof: no solid")
     for name, solids in zip(PART_NAMES, parts):
-        if solids and name in ("Roof", "Slabs"):  # the others were checked as made
+        if solids and name == "Roof":  # the others were checked as made
             problems += [f"{name}: {m}" for m in solid_problems(Part.makeCompound(solids))]
     shape = Part.makeCompound([Part.makeCompound(s) for s in parts])
     return shape, sorted(set(problems)), note, len(plan.windows) if plan else 0

@@ -151,3 +151,24 @@ def test_flat_roof_parapet_at_level_three():
     ring = outline.area - outline.buffer(-t, join_style="mitre").area
     assert parapet.Volume / 1e9 == pytest.approx(ring * ph, rel=1e-9)
     assert _parts(shape)["Walls"].BoundBox.ZMax / 1000 == pytest.approx(10.5 - ph - ps["slab_thickness_m"])
+
+
+@pytest.mark.parametrize("n", [(0.0, -1.0), (0.6, 0.8), (-1.0, 0.0)])
+def test_pierced_wall_checked_as_planned_is_what_brepcheck_says(n):
+    """The wall slab's checks (planned openings, face area, closed shell) in place of
+    BRepCheck: where they pass, OCC finds the solid valid, and the volume the slab carries
+    is the one OCC integrates."""
+    from UrbanWB.cad import detail
+    from UrbanWB.cad.solids import solid_volume
+
+    d = (-n[1], n[0])
+    row = [(1 + 2 * i, 2 + 2 * i, 1 + 3 * j, 2.5 + 3 * j) for i in range(10) for j in range(3)]
+    problems = []
+    wall = detail._pierced((5.0, 7.0), d, n, 0.0, 21.0, 0.0, 10.0, row, 0.3, problems)
+    assert problems == [] and wall.isValid()
+    assert solid_volume(wall) == pytest.approx(wall.Volume, rel=1e-9)
+    assert wall.Volume == pytest.approx((21 * 10 - 30 * 1.5) * 0.3 * 1e9, rel=1e-9)
+    problems = []
+    bad = row + [(1.5, 2.5, 1.5, 2.0)]  # overlaps the first window
+    wrong = detail._pierced((5.0, 7.0), d, n, 0.0, 21.0, 0.0, 10.0, bad, 0.3, problems)
+    assert any("overlap" in p for p in problems) and not wrong.isValid()

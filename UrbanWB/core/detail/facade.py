@@ -153,6 +153,26 @@ def edge_windows(a, b, storey_bottoms, storey_height, wall_top, ps, long_edge, m
     return out
 
 
+def opening_problems(s0, s1, z0, z1, holes, gap=1e-4):
+    """Why rectangular holes [(h0, h1, v0, v1)] do not make a valid face with the facade
+    rectangle [s0, s1] x [z0, z1] ([] if they do): each must lie inside it and clear of the
+    others by `gap` metres (a hole touching an edge or another hole gives wires that meet).
+    A planar face of straight edges with such holes is valid, and so is its prism: this
+    check stands in for BRepCheck on the face, which walks every pair of its wires."""
+    problems = []
+    for h0, h1, v0, v1 in holes:
+        if not (s0 + gap <= h0 < h1 <= s1 - gap and z0 + gap <= v0 < v1 <= z1 - gap):
+            problems.append(f"opening [{h0:g}, {h1:g}] x [{v0:g}, {v1:g}] is not inside its wall")
+    ordered = sorted(holes)
+    for i, (h0, h1, v0, v1) in enumerate(ordered):
+        for g0, g1, w0, w1 in ordered[i + 1:]:
+            if g0 >= h1 + gap:
+                break  # sorted by h0: no later hole reaches back to this one
+            if w0 < v1 + gap and v0 < w1 + gap:
+                problems.append(f"openings at {h0:g} and {g0:g} m overlap or touch")
+    return problems
+
+
 def plan_facade(footprint, base, wall_top, storeys, storey_height, ps):
     """FacadePlan for a shapely (Multi)Polygon footprint whose walls rise from base to
     wall_top, with `storeys` storeys of `storey_height` (the top one may be cut by the roof)."""
