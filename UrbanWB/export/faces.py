@@ -226,10 +226,19 @@ def prism_of(solid, rel_tol=1e-7) -> Optional[Prism]:
     if any(k not in ("Plane", "Cylinder", "SurfaceOfExtrusion") for k in kinds):
         return None
     normals = [outward_normal(f) if k == "Plane" else None for f, k in zip(faces, kinds)]
-    areas = {i: faces[i].Area for i, n in enumerate(normals) if n is not None}
     by_normal = {}
-    for i in areas:
-        by_normal.setdefault(tuple(round(c, 6) for c in normals[i]), []).append(i)
+    for i, n in enumerate(normals):
+        if n is not None:
+            by_normal.setdefault(tuple(round(c, 6) for c in n), []).append(i)
+    # a base needs exactly one face opposite it; only those and their caps need areas (a
+    # wall's window reveals come in opposite pairs by the hundred)
+    areas = {}
+    for key, group in by_normal.items():
+        caps = by_normal.get(tuple(-round(c, 6) for c in key), [])
+        if len(caps) == 1:
+            for i in group + caps:
+                if i not in areas:
+                    areas[i] = faces[i].Area
     tries = 0
     for bi in sorted(areas, key=lambda i: -areas[i]):
         base, n = faces[bi], normals[bi]

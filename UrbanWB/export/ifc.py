@@ -15,6 +15,7 @@ from .. import __version__
 from .ifc_geometry import GeometryWriter
 
 GLASS_TRANSPARENCY = 0.6
+MAPS_KEPT = 32  # window prototypes remembered (a building has a few sizes)
 
 
 def _guid():
@@ -51,6 +52,7 @@ class IfcWriter:
         self._aggregate(self.project, [self.site])
         self.buildings = []
         self._styles = {}
+        self._maps = []  # [(prototype solid, its placement, (IfcRepresentationMap, style))]
         self.counts = {"IfcBuilding": 0, "IfcWall": 0, "IfcWindow": 0, "IfcOpeningElement": 0,
                        "IfcSlab": 0, "IfcRoof": 0, "IfcBuildingElementProxy": 0}
 
@@ -130,6 +132,37 @@ class IfcWriter:
             "Tessellation" if kinds == {"IfcTriangulatedFaceSet"} else "SolidModel"
         rep = f.createIfcShapeRepresentation(self.body, "Body", rtype, items)
         return f.createIfcProductDefinitionShape(None, None, [rep])
+
+    def _mapped(self, solid, style):
+        """IfcMappedItem of a window pane or frame. They are placed copies of one prototype
+        per window size (the same TShape), so the first copy met becomes an
+        IfcRepresentationMap, styled once, and every copy maps it with its placement
+        relative to that first one: a window costs a transform, not a profile and a solid."""
+        import FreeCAD
+
+        f = self.f
+        for proto, place, rmap in self._maps:
+            if solid.isPartner(proto) and rmap[1] is style:
+                break
+        else:
+            item = self.g.solid(solid)[0]
+            f.createIfcStyledItem(item, [style], None)
+            rtype = "SweptSolid" if item.is_a("IfcExtrudedAreaSolid") else "SolidModel"
+            rep = f.createIfcShapeRepresentation(self.body, "Body", rtype, [item])
+            origin = f.createIfcAxis2Placement3D(self.g.point((0.0, 0.0, 0.0)), None, None)
+            proto, place, rmap = solid, solid.Placement, (f.createIfcRepresentationMap(origin, rep),
+                                                          style)
+            self._maps.insert(0, (proto, place, rmap))
+            del self._maps[MAPS_KEPT:]
+        t = solid.Placement.multiply(place.inverse())
+        r = t.Rotation
+        axes = [r.multVec(FreeCAD.Vector(*e)) for e in ((1, 0, 0), (0, 1, 0), (0, 0, 1))]
+        g = self.g
+        op = f.createIfcCartesianTransformationOperator3D(
+            g.direction((axes[0].x, axes[0].y, axes[0].z)), g.direction((axes[1].x, axes[1].y, axes[1].z)),
+            g.point((t.Base.x / 1000, t.Base.y / 1000, t.Base.z / 1000)), 1.0,
+            g.direction((axes[2].x, axes[2].y, axes[2].z)))
+        return f.createIfcMappedItem(rmap[0], op)
 
     def _placement(self, rel):
         return self.f.createIfcLocalPlacement(rel, self.f.createIfcAxis2Placement3D(
@@ -337,14 +370,11 @@ class IfcWriter:
         for k, (pane, frame, hole_index) in enumerate(windows):
             z = pane.BoundBox.ZMin / 1000
             storey = storeys[storey_of(z)]
-            items = [self.g.solid(pane)[0]]
-            style = self._style(glass.colour, GLASS_TRANSPARENCY)
-            self.f.createIfcStyledItem(items[0], [style], None)
+            items = [self._mapped(pane, self._style(glass.colour, GLASS_TRANSPARENCY))]
             if frame is not None:
-                fi = self.g.solid(frame)[0]
-                self.f.createIfcStyledItem(fi, [self._style(frames.colour)], None)
-                items.append(fi)
-            rep = self.f.createIfcShapeRepresentation(self.body, "Body", "SweptSolid", items)
+                items.append(self._mapped(frame, self._style(frames.colour)))
+            rep = self.f.createIfcShapeRepresentation(self.body, "Body", "MappedRepresentation",
+                                                      items)
             bb = pane.BoundBox
             win = self.f.createIfcWindow(
                 _guid(), self.history, f"{rec.id} window {k + 1}", None, None,

@@ -6,6 +6,8 @@ writes no colours (fixed upstream only in FreeCAD PR #10895), hence OCP. Millime
 IGES and BREP come from FreeCAD's Part; `nurbs=True` converts every shape with toNurbs()
 first, for tools that want B-spline surfaces only."""
 
+import re
+
 import FreeCAD  # noqa: F401  (before Part)
 import Part
 
@@ -222,12 +224,17 @@ CHUNK = 20  # buildings per STEP model: OCC holds a whole model in memory, so go
 
 def _renumber(text, offset):
     """STEP entity references #n -> #(n + offset), outside quoted strings."""
-    import re
-
     parts = text.split("'")
     for i in range(0, len(parts), 2):  # even parts are outside strings ('' escapes split evenly)
         parts[i] = re.sub(r"#(\d+)", lambda m: f"#{int(m.group(1)) + offset}", parts[i])
     return "'".join(parts)
+
+
+def _last_id(body):
+    """The highest entity number of a chunk: OCC numbers its entities 1..N in file order."""
+    line = body[body.rfind("\n#") + 1:] if "\n#" in body else body
+    m = re.match(r"#(\d+)\s*=", line)
+    return int(m.group(1)) if m else 0
 
 
 def _data(text):
@@ -267,8 +274,7 @@ def export_step(objects, path, nurbs=False, progress=None, chunk=CHUNK):
                 first = False
             body = _renumber(body, offset) if offset else body
             out.write(body.rstrip("\n") + "\n")
-            ids = [int(x) for x in __import__("re").findall(r"^#(\d+)\s*=", body, flags=8)]
-            offset = max(ids) if ids else offset
+            offset = max(offset, _last_id(body))
         out.write("ENDSEC;\nEND-ISO-10303-21;\n")
     return path
 
