@@ -147,8 +147,25 @@ def solid_volume(solid):
 
 
 def is_planar(shape):
-    """Every face of the shape is planar."""
-    return all(isinstance(f.Surface, Part.Plane) for f in shape.Faces)
+    """Every face of the shape is planar. Placed copies of a solid already looked at (a
+    level-3 building's window panes and frames share a few prototypes) are not looked at
+    again: they held two thirds of the faces."""
+    seen = []
+
+    def planar(s):
+        if s.ShapeType in ("Compound", "CompSolid"):
+            return all(planar(c) for c in s.childShapes())
+        solid = s.ShapeType == "Solid"
+        if solid and any(s.isPartner(k) for k in seen):
+            return True
+        if not all(isinstance(f.Surface, Part.Plane) for f in s.Faces):
+            return False
+        if solid:
+            seen.insert(0, s)
+            del seen[32:]
+        return True
+
+    return planar(shape)
 
 
 def top_z(shape):

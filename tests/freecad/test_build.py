@@ -371,3 +371,16 @@ def test_level3_report_volumes_are_the_solids_volumes(tmp_path):
             assert e.height_m == pytest.approx(b.Shape.optimalBoundingBox(False).ZMax / 1000, abs=2e-3)
     finally:
         FreeCAD.closeDocument(doc.Name)
+
+
+def test_planarity_looks_through_compounds_and_copies_but_misses_no_face():
+    from UrbanWB.cad.solids import is_planar
+
+    box, cyl = Part.makeBox(1, 1, 1), Part.makeCylinder(1, 1)
+    sphere_face = Part.makeSphere(1).Faces[0]
+    assert is_planar(box) and not is_planar(cyl) and not is_planar(sphere_face)
+    copies = [box.translated(FreeCAD.Vector(3 * i, 0, 0)) for i in range(5)]
+    assert is_planar(Part.makeCompound(copies))
+    assert not is_planar(Part.makeCompound(copies + [Part.makeCompound([box.copy(), cyl])]))
+    assert not is_planar(Part.makeCompound([box, sphere_face]))  # a loose face beside a solid
+    assert is_planar(Part.makeCompound([box, box.Faces[0]]))
