@@ -62,21 +62,28 @@ def write_outputs(doc, city, outdir, stem, formats, report, nurbs=False, paralle
 
     parallel=True (a process that may start others, with cores to spare): a second process
     writes STEP beside this one, the two slowest writers side by side. Where processes fork
-    (Linux) it is a copy of this one, which saves the FCStd too, straight from memory;
-    elsewhere it is a fresh process that reads the FCStd this one saved first."""
+    (Linux) it is a copy of this one, which has the document in memory already: it takes
+    STEP's chunks from the front while this one writes the other formats and then takes
+    them from the back (step_share), and whichever is free first saves the FCStd.
+    Elsewhere it is a fresh process that reads the FCStd this one saved first."""
     from ..api import city_buildings, city_roads
 
     buildings, roads = city_buildings(city), city_roads(city)
     written = {}
-    side = None  # (process, pipe, {format: path}) of the writer beside this one
-    forked = parallel and "step" in formats and _can_fork()
+    side = share = None  # the writer beside this one: (process, pipe, {format: path})
+    forked = parallel and "step" in formats and _can_fork() and bool(buildings)
     if parallel and "step" in formats and not forked:  # the FCStd first: STEP reads it
         formats = sorted(formats, key=lambda f: f != "fcstd")
     try:
         if forked:
+            from .step import CHUNK, step_order
+            from .step_share import ChunkShare
+
             jobs = {f: os.path.join(outdir, stem + FORMATS[f][0]) for f in SIDE_FORMATS
                     if f in formats}
-            side = _start_side_fork(doc, city.Name, jobs, nurbs)
+            order = step_order(buildings)
+            share = ChunkShare(-(-len(order[0]) // CHUNK))
+            side = _start_side_fork(doc, city.Name, jobs, nurbs, order, share)
             written.update(jobs)
         for fmt in formats:
             if fmt in written:
@@ -90,17 +97,43 @@ def write_outputs(doc, city, outdir, stem, formats, report, nurbs=False, paralle
             _write_one(fmt, doc, city, buildings, roads, path, stem, report, nurbs)
             written[fmt] = path
             report.timings_s[f"write_{fmt}"] = round(time.perf_counter() - t0, 3)
+        if share is not None:
+            _help_side(doc, jobs, order, nurbs, share, report)
     except BaseException:
         if side is not None:  # no STEP without the rest of the run
             side[0].kill()
             side[0].join()
+        if share is not None:
+            share.close()
         raise
     if side is not None:
-        for fmt, seconds in _finish_side(side).items():
+        try:
+            done = _finish_side(side)
+        finally:
+            if share is not None:
+                share.close()
+        for fmt, seconds in done.items():
             report.timings_s[f"write_{fmt}"] = seconds
             report.notes.append(f"{fmt.upper() if fmt == 'step' else 'FCStd'} was written by "
                                 "a second process, beside the other formats")
     return written
+
+
+def _help_side(doc, jobs, order, nurbs, share, report):
+    """This process's share of the forked writer's jobs, once its own formats are written:
+    the FCStd if the other has not taken it, then STEP chunks from the back."""
+    from .step import help_step
+
+    t0 = time.perf_counter()
+    if "fcstd" in jobs and share.take_fcstd():
+        doc.saveAs(jobs["fcstd"])
+        report.timings_s["write_fcstd"] = round(time.perf_counter() - t0, 3)
+        t0 = time.perf_counter()
+    helped = help_step(order, nurbs, share)
+    if helped:
+        report.timings_s["write_step_helped"] = round(time.perf_counter() - t0, 3)
+        report.notes.append(f"STEP: {helped} of {share.count} chunks were written by this "
+                            "process once its own formats were done")
 
 
 def _can_fork():
@@ -110,10 +143,11 @@ def _can_fork():
     return sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
 
 
-def _side(doc_name, fcstd, city_name, jobs, nurbs, conn):
+def _side(doc_name, fcstd, city_name, jobs, nurbs, conn, order=None, share=None):
     """In the second process: the document (by name in a forked copy, which has it already;
     else opened from the FCStd the parent saved) written as {format: path}, FCStd and STEP.
-    Sends {format: seconds}, or the error."""
+    With a share (forked): STEP first, its chunks shared with the parent, then the FCStd if
+    the parent has not taken it. Sends {format: seconds}, or the error."""
     try:
         import FreeCAD
 
@@ -123,11 +157,14 @@ def _side(doc_name, fcstd, city_name, jobs, nurbs, conn):
         t0 = time.perf_counter()
         doc = FreeCAD.getDocument(doc_name) if doc_name else FreeCAD.openDocument(fcstd)
         seconds = {}
-        for fmt, path in jobs.items():
+        for fmt in sorted(jobs, key=lambda f: f != "step") if share is not None else jobs:
             if fmt == "fcstd":
-                doc.saveAs(path)
+                if share is not None and not share.take_fcstd():
+                    continue
+                doc.saveAs(jobs[fmt])
             else:
-                export_step(city_buildings(doc.getObject(city_name)), path, nurbs=nurbs)
+                export_step(city_buildings(doc.getObject(city_name)), jobs[fmt], nurbs=nurbs,
+                            order=order, share=share)
             seconds[fmt] = round(time.perf_counter() - t0, 3)
             t0 = time.perf_counter()
         conn.send(("ok", seconds))
@@ -135,20 +172,22 @@ def _side(doc_name, fcstd, city_name, jobs, nurbs, conn):
         conn.send(("error", f"{type(e).__name__}: {e}"))
 
 
-def _start_side(method, doc_name, fcstd, city_name, jobs, nurbs):
+def _start_side(method, doc_name, fcstd, city_name, jobs, nurbs, order=None, share=None):
     import multiprocessing
 
     ctx = multiprocessing.get_context(method)
     parent, child = ctx.Pipe(duplex=False)
-    proc = ctx.Process(target=_side, args=(doc_name, fcstd, city_name, jobs, nurbs, child))
+    proc = ctx.Process(target=_side, args=(doc_name, fcstd, city_name, jobs, nurbs, child,
+                                           order, share))
     proc.start()
     child.close()
     return proc, parent, jobs
 
 
-def _start_side_fork(doc, city_name, jobs, nurbs):
-    """A forked copy, which has the document in memory already."""
-    return _start_side("fork", doc.Name, None, city_name, jobs, nurbs)
+def _start_side_fork(doc, city_name, jobs, nurbs, order=None, share=None):
+    """A forked copy, which has the document (and the STEP order worked out here) in memory
+    already."""
+    return _start_side("fork", doc.Name, None, city_name, jobs, nurbs, order, share)
 
 
 def _start_side_step(fcstd, city_name, path, nurbs):

@@ -244,39 +244,89 @@ def _data(text):
     return head, body
 
 
-def export_step(objects, path, nurbs=False, progress=None, chunk=CHUNK):
+def step_order(objects):
+    """(built buildings in the file's order, ids of the planar ones): the planar buildings
+    first, so that their chunks go without p-curves (StepWriter.curved)."""
+    objs = _built(objects)
+    flat = [_planar(o.Shape) for o in objs]
+    planar = set(id(o) for o, f in zip(objs, flat) if f)
+    return [o for o, f in zip(objs, flat) if f] + [o for o, f in zip(objs, flat) if not f], planar
+
+
+def write_chunk(objs, planar, nurbs, path, progress=None):
+    """One STEP model of a few buildings, through its own XCAF document."""
+    w = StepWriter()
+    for obj in objs:
+        w.add(obj, nurbs, id(obj) in planar)
+        if progress:
+            progress(1)
+    return w.write(path)
+
+
+class _Joined:
+    """The one file the chunk models are joined into: the first one's header, then each
+    one's entities, numbers shifted past those before."""
+
+    def __init__(self, out):
+        self.out, self.offset, self.first = out, 0, True
+
+    def append(self, part):
+        with open(part, encoding="utf-8", errors="replace") as fh:
+            head, body = _data(fh.read())
+        if self.first:
+            self.out.write(head + "\nDATA;\n")
+            self.first = False
+        body = _renumber(body, self.offset) if self.offset else body
+        self.out.write(body.rstrip("\n") + "\n")
+        self.offset = max(self.offset, _last_id(body))
+
+    def close(self):
+        self.out.write("ENDSEC;\nEND-ISO-10303-21;\n")
+
+
+def export_step(objects, path, nurbs=False, progress=None, chunk=CHUNK, order=None, share=None):
     """STEP AP214 of Building objects, one named, coloured product per building. Written in
     chunks of `chunk` buildings, each through its own XCAF document and STEP model, and
     joined into one file (entity numbers shifted), so memory stays bounded. The planar
-    buildings come first, then those with curved faces."""
+    buildings come first, then those with curved faces.
+
+    order: step_order(objects), when worked out already. share (a ChunkShare made before
+    the fork): another process takes chunks from the back (help_step) while this one takes
+    them from the front, and this one joins theirs after its own."""
     import os
     import tempfile
 
-    objs = _built(objects)
-    # planar buildings first, so that their chunks go without p-curves (StepWriter.curved)
-    flat = [_planar(o.Shape) for o in objs]
-    planar = set(id(o) for o, f in zip(objs, flat) if f)
-    objs = [o for o, f in zip(objs, flat) if f] + [o for o, f in zip(objs, flat) if not f]
-    offset, first = 0, True
+    objs, planar = order or step_order(objects)
+    count = -(-len(objs) // chunk)
+    mine = iter(share.front, None) if share is not None else range(count)
     with open(path, "w", encoding="utf-8") as out, tempfile.TemporaryDirectory() as tmp:
-        for start in range(0, len(objs), chunk):
-            w = StepWriter()
-            for obj in objs[start:start + chunk]:
-                w.add(obj, nurbs, id(obj) in planar)
-                if progress:
-                    progress(1)
-            part = w.write(os.path.join(tmp, "part.step"))
-            del w
-            with open(part, encoding="utf-8", errors="replace") as fh:
-                head, body = _data(fh.read())
-            if first:
-                out.write(head + "\nDATA;\n")
-                first = False
-            body = _renumber(body, offset) if offset else body
-            out.write(body.rstrip("\n") + "\n")
-            offset = max(offset, _last_id(body))
-        out.write("ENDSEC;\nEND-ISO-10303-21;\n")
+        joined = _Joined(out)
+        for i in mine:
+            joined.append(write_chunk(objs[i * chunk:(i + 1) * chunk], planar, nurbs,
+                                      os.path.join(tmp, "part.step"), progress))
+        for part in share.helped() if share is not None else ():
+            joined.append(part)
+        joined.close()
     return path
+
+
+def help_step(order, nurbs, share, chunk=CHUNK):
+    """The other side of export_step(share=...): chunks from the back, each to the file the
+    share names for it, until the two meet. Returns how many it wrote."""
+    import os
+
+    objs, planar = order
+    done = 0
+    while (j := share.back()) is not None:
+        path = share.part(j)
+        try:
+            write_chunk(objs[j * chunk:(j + 1) * chunk], planar, nurbs, path + ".tmp")
+            os.replace(path + ".tmp", path)
+        except Exception as e:
+            share.fail(j, f"{type(e).__name__}: {e}")
+            raise
+        done += 1
+    return done
 
 
 def export_iges(objects, path, nurbs=False):

@@ -475,7 +475,8 @@ def test_parallel_writers_give_the_files_one_process_gives(tmp_path, monkeypatch
         assert dict(step_products(out["one"]["step"])) == dict(step_products(out["two"]["step"]))
         notes = [n for n in report.notes if "second process" in n]
         assert "STEP was written by a second process, beside the other formats" in notes
-        assert ("FCStd was written by a second process, beside the other formats" in notes) == fork
+        if not fork:  # forked, whichever process is free first saves it
+            assert "FCStd was written by a second process, beside the other formats" not in notes
     finally:
         FreeCAD.closeDocument(doc.Name)
     back = FreeCAD.openDocument(out["two"]["fcstd"])
@@ -483,6 +484,64 @@ def test_parallel_writers_give_the_files_one_process_gives(tmp_path, monkeypatch
         assert len(api.city_buildings(back.getObject(name))) == 3
     finally:
         FreeCAD.closeDocument(back.Name)
+
+
+@pytest.mark.parametrize("helped", [0, 1, 3])
+def test_step_chunks_taken_from_both_ends_join_into_the_same_file(city, tmp_path, helped):
+    """The forked writer's chunks from the front and the parent's from the back (here in
+    one process, the back's written first): the same entities as one process writes."""
+    from UrbanWB.export.step import export_step, help_step, step_order
+    from UrbanWB.export.step_share import ChunkShare
+
+    order = step_order(city["buildings"])
+    alone = str(tmp_path / "alone.step")
+    export_step(city["buildings"], alone, chunk=2)
+    share = ChunkShare(3)  # 6 buildings, 2 a chunk
+    back, taken = share.back, []
+
+    def limited():
+        j = back() if len(taken) < helped else None
+        taken.append(j)
+        return j
+
+    share.back = limited
+    try:
+        assert help_step(order, False, share, chunk=2) == helped
+        shared = str(tmp_path / "shared.step")
+        export_step(city["buildings"], shared, chunk=2, order=order, share=share)
+    finally:
+        share.close()
+    assert taken[:helped] == [2, 1, 0][:helped]
+
+    # (OCC's label order varies from run to run, so the files are compared by content)
+    import re
+    from collections import Counter
+
+    from UrbanWB.export.step_check import step_products
+
+    def kinds(path):
+        text = open(path, encoding="utf-8").read().split("\nDATA;\n", 1)[1]
+        ids = re.findall(r"^#(\d+)\s*=", text, flags=re.M)
+        assert len(ids) == len(set(ids))
+        return Counter(re.findall(r"^#\d+\s*=\s*([A-Z_0-9]+)", text, flags=re.M))
+
+    assert kinds(shared) == kinds(alone)
+    assert dict(step_products(shared)) == dict(step_products(alone))
+    assert Part.read(shared).Volume == pytest.approx(Part.read(alone).Volume, rel=1e-9)
+
+
+def test_a_failed_chunk_of_the_other_process_is_an_error():
+    from UrbanWB.export.step_share import ChunkShare
+
+    share = ChunkShare(2)
+    try:
+        assert share.back() == 1 and share.front() == 0 and share.front() is None
+        share.fail(1, "RuntimeError: no model")
+        with pytest.raises(RuntimeError, match="chunk 1 failed in the other process: Runtime"):
+            list(share.helped())
+        assert share.take_fcstd() and not share.take_fcstd()
+    finally:
+        share.close()
 
 
 def test_freecadcmd_script_exports_a_saved_city(tmp_path):
