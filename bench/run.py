@@ -134,7 +134,7 @@ def main(argv=None):
     ap.add_argument("--sizes", default="1000,10000")
     ap.add_argument("--with-100k", action="store_true", help="add 100,000 (levels 1 and 2, tiled)")
     ap.add_argument("--levels", default="1,2,3")
-    ap.add_argument("--level3-max", type=int, default=600,
+    ap.add_argument("--level3-max", type=int, default=1000,
                     help="skip level 3 for workloads larger than this (STEP holds ~1.5 MB "
                          "per level-3 building)")
     ap.add_argument("--real", dest="real", action="store_true", default=True)
@@ -198,15 +198,17 @@ def report(rows, peers, args):
         "(`python -m UrbanWB generate --format fcstd,step,ifc`). Stage times are seconds of "
         "wall time in one-document runs and summed worker seconds in tiled runs; peak RSS is "
         "the whole process tree.", "",
-        "| workload | level | mode | buildings | failed | total s | bldg/s | read+plan s | "
-        "solids s | FCStd s | STEP s | IFC s | peak RSS MiB |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        "bldg/s is end to end; built bldg/s counts read + plan + solids only (the model in "
+        "memory, before any file).", "",
+        "| workload | level | mode | buildings | failed | total s | bldg/s | built bldg/s | "
+        "read+plan s | solids s | FCStd s | STEP s | IFC s | peak RSS MiB |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         t = r["timings"]
         solids = t.get("solids")
         lines.append(
             f"| {r['workload']} | {r['lod']} | {r['mode']} | {r['buildings']:,} | {r['failed']} | "
-            f"{r['wall_s']:.1f} | {r['buildings'] / r['wall_s']:.1f} | "
+            f"{r['wall_s']:.1f} | {r['buildings'] / r['wall_s']:.1f} | {_built_rate(r):.1f} | "
             f"{_stage(t, 'read_and_plan')} | {solids:.1f} | {_stage(t, 'write_fcstd')} | "
             f"{_stage(t, 'write_step')} | {_stage(t, 'write_ifc')} | {r['rss_mib']:.0f} |")
     lines += ["", "## Beside the FreeCAD BIM/Arch way", "",
@@ -229,6 +231,13 @@ def report(rows, peers, args):
     return "\n".join(lines) + "\n"
 
 
+def _built_rate(r):
+    """Buildings per second to the model in memory: read + plan + solids (one-document runs:
+    wall seconds; tiled runs: summed worker seconds, so per core)."""
+    t = r["timings"]
+    return r["buildings"] / max(t.get("read_and_plan", 0) + t.get("solids", 0), 1e-9)
+
+
 def summary(rows, peers):
     l2 = [r for r in rows if r["lod"] == 2]
     best = max(l2, key=lambda r: r["buildings"] / r["wall_s"]) if l2 else None
@@ -240,7 +249,12 @@ def summary(rows, peers):
                      "BIM/Arch baseline,")
     if best:
         parts.append(f"{best['buildings'] / best['wall_s']:.0f} level-2 buildings/s end to end "
-                     f"({best['workload']}, {best['mode']}, FCStd+STEP+IFC)")
+                     f"({best['workload']}, {best['mode']}, FCStd+STEP+IFC);")
+    l3 = [r for r in rows if r["lod"] == 3 and r["buildings"] >= 100]
+    if l3:
+        parts.append("level 3 built at " + ", ".join(
+            f"{_built_rate(r):.0f}/s ({r['workload']}; {r['buildings'] / r['wall_s']:.1f}/s "
+            "with its files)" for r in l3))
     return " ".join(parts)
 
 

@@ -245,12 +245,14 @@ def _data(text):
 
 
 def step_order(objects):
-    """(built buildings in the file's order, ids of the planar ones): the planar buildings
-    first, so that their chunks go without p-curves (StepWriter.curved)."""
+    """(built buildings in the file's order, ids of the planar ones): those with curved
+    faces together, so that the planar buildings' chunks go without p-curves
+    (StepWriter.curved). The curved ones come first: they are the slow chunks, and the
+    chunks at the back are the ones two processes share at the end (step_share)."""
     objs = _built(objects)
     flat = [_planar(o.Shape) for o in objs]
     planar = set(id(o) for o, f in zip(objs, flat) if f)
-    return [o for o, f in zip(objs, flat) if f] + [o for o, f in zip(objs, flat) if not f], planar
+    return [o for o, f in zip(objs, flat) if not f] + [o for o, f in zip(objs, flat) if f], planar
 
 
 def write_chunk(objs, planar, nurbs, path, progress=None):
@@ -287,8 +289,8 @@ class _Joined:
 def export_step(objects, path, nurbs=False, progress=None, chunk=CHUNK, order=None, share=None):
     """STEP AP214 of Building objects, one named, coloured product per building. Written in
     chunks of `chunk` buildings, each through its own XCAF document and STEP model, and
-    joined into one file (entity numbers shifted), so memory stays bounded. The planar
-    buildings come first, then those with curved faces.
+    joined into one file (entity numbers shifted), so memory stays bounded. The buildings
+    with curved faces come first, then the planar ones.
 
     order: step_order(objects), when worked out already. share (a ChunkShare made before
     the fork): another process takes chunks from the back (help_step) while this one takes
