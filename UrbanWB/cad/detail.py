@@ -12,7 +12,7 @@ import shapely
 
 from ..core.detail import PART_NAMES
 from ..core.detail.facade import opening_problems, plan_facade
-from .solids import MM_PER_M, extrusion_problems, prism, remember_volume, solid_problems, solid_volume
+from .solids import MM_PER_M, prism, remember_volume, solid_problems, solid_volume
 
 
 def _facade_box(w, s0, s1, z0, z1, out0, out1):
@@ -97,8 +97,6 @@ def _walls(plan, base, top):
     between them, each checked as the extrusion of its face."""
     from shapely.geometry import Polygon
 
-    from .solids import polygon_face
-
     if not plan.pieces:  # no mitred joints here: the ring, with one multi-tool cut
         ring = prism(plan.walls, base, top)
         if plan.windows:
@@ -113,12 +111,28 @@ def _walls(plan, base, top):
     for piece in plan.pieces:
         solids.append(_pierced(piece.a, piece.d, piece.n, piece.s_lo, piece.s_hi, base, top,
                                by_edge.get(piece.a, []), plan.wall_thickness, problems))
-        for corner in piece.corners:
-            face = polygon_face(Polygon(corner), base)
-            solid = face.extrude(FreeCAD.Vector(0, 0, (top - base) * MM_PER_M))
-            problems += extrusion_problems(face, solid)
-            solids.append(solid)
+        solids += [_corner(Polygon(c), base, top, problems) for c in piece.corners]
     return solids, sorted(set(f"Walls: {m}" for m in problems))
+
+
+def _corner(polygon, base, top, problems):
+    """A corner joint of the mitred walls: a small plan polygon's prism, checked as planned
+    (a valid simple polygon, so a valid face of its one wire) and as made (the face's area
+    is the polygon's, one closed shell), as _pierced is."""
+    if not polygon.is_valid or polygon.interiors or polygon.area <= 0:
+        problems.append("corner joint is not a simple polygon")
+    pts = [FreeCAD.Vector(x * MM_PER_M, y * MM_PER_M, base * MM_PER_M)
+           for x, y in polygon.exterior.coords[:-1]]
+    face = Part.Face(Part.makePolygon(pts + [pts[0]]))
+    solid = face.extrude(FreeCAD.Vector(0, 0, (top - base) * MM_PER_M))
+    area = face.Area
+    remember_volume(solid, area * (top - base) * MM_PER_M)
+    if abs(area / MM_PER_M ** 2 - polygon.area) > 1e-9 * max(polygon.area, 1.0):
+        problems.append(f"corner face area {area / MM_PER_M ** 2:g} m2 is not the plan's "
+                        f"{polygon.area:g}")
+    if len(solid.Solids) != 1 or not all(sh.isClosed() for sh in solid.Shells):
+        problems.append("open shell")
+    return solid
 
 
 def _window_prototypes(width, height, ps, glass_t, wall_t):

@@ -225,17 +225,5 @@ def _problems(shape):
     return problems
 
 
-def extrusion_problems(face, solid):
-    """The checks of solid_problems for a solid extruded from `face`: a prism of a valid
-    planar face along a direction out of its plane is valid by construction, so the face
-    is checked (far cheaper than the solid, whose every face BRepCheck would walk)."""
-    problems = [] if face.isValid() else ["invalid face"]
-    if not solid.Solids or not all(sh.isClosed() for sh in solid.Shells):
-        problems.append("open shell")
-    elif solid_volume(solid) <= 0:
-        problems.append("volume is not positive")
-    return problems
-
-
 def is_valid_solid(shape):
     return not solid_problems(shape)

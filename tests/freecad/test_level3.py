@@ -172,3 +172,19 @@ def test_pierced_wall_checked_as_planned_is_what_brepcheck_says(n):
     bad = row + [(1.5, 2.5, 1.5, 2.0)]  # overlaps the first window
     wrong = detail._pierced((5.0, 7.0), d, n, 0.0, 21.0, 0.0, 10.0, bad, 0.3, problems)
     assert any("overlap" in p for p in problems) and not wrong.isValid()
+
+
+@pytest.mark.parametrize("ring", [[(0, 0), (0.4, 0), (0.4, 0.3), (0, 0.5)],
+                                  [(0, 0), (0, 0.5), (0.4, 0.3), (0.4, 0)]])
+def test_corner_joint_volume_and_checks_whichever_way_its_ring_runs(ring):
+    from UrbanWB.cad import detail
+    from UrbanWB.cad.solids import solid_volume
+
+    problems = []
+    joint = detail._corner(Polygon(ring), 1.0, 7.0, problems)
+    assert problems == [] and joint.isValid()
+    assert joint.Volume > 0 and solid_volume(joint) == pytest.approx(joint.Volume, rel=1e-9)
+    assert joint.Volume == pytest.approx(Polygon(ring).area * 6.0 * 1e9, rel=1e-9)
+    bow_tie = []
+    detail._corner(Polygon([(0, 0), (1, 1), (1, 0), (0, 1)]), 0.0, 3.0, bow_tie)
+    assert any("not a simple polygon" in p for p in bow_tie)

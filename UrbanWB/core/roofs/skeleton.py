@@ -222,6 +222,9 @@ def _alive(ring, edges, t, scale):
     return abs(_ring_area(pts)) > 1e-9 * scale * max(perimeter, 1e-12)
 
 
+_NEIGHBOURS = [(a, b, c) for a in (-1, 0, 1) for b in (-1, 0, 1) for c in (-1, 0, 1)]
+
+
 def straight_skeleton(polygon, max_events=None):
     """SkeletonRoof of a shapely Polygon (holes allowed); raises SkeletonError."""
     rings_in = _input_rings(polygon)
@@ -237,15 +240,27 @@ def straight_skeleton(polygon, max_events=None):
     pieces: Dict[int, list] = {i: [] for i in range(len(edges))}
     t = 0.0
     limit = max_events or (20 * len(edges) + 100)
-    nodes = []  # (time, point) of every event: events at one time and place share one point
+    # (order, time, point) of every event, by cell of side snap_tol in (time, x, y): events
+    # at one time and place share one point (the first met within the tolerance; a scan of
+    # every earlier node made a polygon of n vertices cost n^3)
+    cells: Dict[tuple, list] = {}
     snap_tol = 1e-7 * scale
 
     def snap(p, when):
-        for tn, q in nodes:
-            if abs(tn - when) <= snap_tol and abs(q[0] - p[0]) <= snap_tol and abs(q[1] - p[1]) <= snap_tol:
-                return q
-        nodes.append((when, p))
+        key = (math.floor(when / snap_tol), math.floor(p[0] / snap_tol), math.floor(p[1] / snap_tol))
+        best = None
+        for dk in _NEIGHBOURS:
+            for order, tn, q in cells.get((key[0] + dk[0], key[1] + dk[1], key[2] + dk[2]), ()):
+                if abs(tn - when) <= snap_tol and abs(q[0] - p[0]) <= snap_tol and \
+                        abs(q[1] - p[1]) <= snap_tol and (best is None or order < best[0]):
+                    best = (order, q)
+        if best is not None:
+            return best[1]
+        cells.setdefault(key, []).append((snap.count, when, p))
+        snap.count += 1
         return p
+
+    snap.count = 0
 
     for count in range(1, limit + 1):
         if not rings:
