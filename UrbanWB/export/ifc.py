@@ -37,7 +37,7 @@ class IfcWriter:
                  f.createIfcSIUnit(None, "VOLUMEUNIT", None, "CUBIC_METRE"),
                  f.createIfcSIUnit(None, "PLANEANGLEUNIT", None, "RADIAN")]
         self.metre = units[0]
-        wcs = f.createIfcAxis2Placement3D(self.g.point((0.0, 0.0, 0.0)), None, None)
+        wcs = self.identity = f.createIfcAxis2Placement3D(self.g.point((0.0, 0.0, 0.0)), None, None)
         self.context = f.createIfcGeometricRepresentationContext(
             None, "Model", 3, 1.0e-5, wcs, f.createIfcDirection((0.0, 1.0)))
         self.body = f.createIfcGeometricRepresentationSubContext(
@@ -53,6 +53,7 @@ class IfcWriter:
         self.buildings = []
         self._styles = {}
         self._maps = []  # [(prototype solid, its placement, (IfcRepresentationMap, style))]
+        self._shared = {}  # (pset name, values) -> (IfcPropertySet, [objects])
         self.counts = {"IfcBuilding": 0, "IfcWall": 0, "IfcWindow": 0, "IfcOpeningElement": 0,
                        "IfcSlab": 0, "IfcRoof": 0, "IfcBuildingElementProxy": 0}
 
@@ -111,6 +112,20 @@ class IfcWriter:
             pset = f.createIfcPropertySet(_guid(), self.history, name, None, props)
         f.createIfcRelDefinesByProperties(_guid(), self.history, None, None, [target], pset)
 
+    def _shared_pset(self, target, name, values):
+        """A property set whose values many objects share (every storey's
+        Pset_BuildingStoreyCommon is one of two): made once, and related to all its objects
+        by one IfcRelDefinesByProperties when the file is written."""
+        key = (name, tuple(sorted(values.items())))
+        if key not in self._shared:
+            f = self.f
+            props = [f.createIfcPropertySingleValue(k, None, f.create_entity("IfcBoolean", v), None)
+                     if isinstance(v, bool) else
+                     f.createIfcPropertySingleValue(k, None, f.create_entity("IfcLabel", str(v)), None)
+                     for k, v in values.items()]
+            self._shared[key] = (f.createIfcPropertySet(_guid(), self.history, name, None, props), [])
+        self._shared[key][1].append(target)
+
     def _style(self, rgb, transparency=0.0):
         key = (tuple(round(c, 4) for c in rgb), transparency)
         if key not in self._styles:
@@ -126,11 +141,7 @@ class IfcWriter:
         style = self._style(rgb, transparency)
         for item in items:
             f.createIfcStyledItem(item, [style], None)
-        kinds = {i.is_a() for i in items}
-        rtype = "SweptSolid" if kinds == {"IfcExtrudedAreaSolid"} else \
-            "Brep" if kinds == {"IfcFacetedBrep"} else \
-            "Tessellation" if kinds == {"IfcTriangulatedFaceSet"} else "SolidModel"
-        rep = f.createIfcShapeRepresentation(self.body, "Body", rtype, items)
+        rep = f.createIfcShapeRepresentation(self.body, "Body", _representation_type(items), items)
         return f.createIfcProductDefinitionShape(None, None, [rep])
 
     def _mapped(self, solid, style):
@@ -147,26 +158,24 @@ class IfcWriter:
         else:
             item = self.g.solid(solid)[0]
             f.createIfcStyledItem(item, [style], None)
-            rtype = "SweptSolid" if item.is_a("IfcExtrudedAreaSolid") else "SolidModel"
-            rep = f.createIfcShapeRepresentation(self.body, "Body", rtype, [item])
+            rep = f.createIfcShapeRepresentation(self.body, "Body", _representation_type([item]),
+                                                 [item])
             origin = f.createIfcAxis2Placement3D(self.g.point((0.0, 0.0, 0.0)), None, None)
             proto, place, rmap = solid, solid.Placement, (f.createIfcRepresentationMap(origin, rep),
                                                           style)
             self._maps.insert(0, (proto, place, rmap))
             del self._maps[MAPS_KEPT:]
-        t = solid.Placement.multiply(place.inverse())
-        r = t.Rotation
-        axes = [r.multVec(FreeCAD.Vector(*e)) for e in ((1, 0, 0), (0, 1, 0), (0, 0, 1))]
-        g = self.g
+        t = solid.Placement.multiply(place.inverse())  # this copy = t x the first one
+        x, y, z = [self.g.direction(tuple(t.Rotation.multVec(FreeCAD.Vector(*e))))
+                   for e in ((1, 0, 0), (0, 1, 0), (0, 0, 1))]
         op = f.createIfcCartesianTransformationOperator3D(
-            g.direction((axes[0].x, axes[0].y, axes[0].z)), g.direction((axes[1].x, axes[1].y, axes[1].z)),
-            g.point((t.Base.x / 1000, t.Base.y / 1000, t.Base.z / 1000)), 1.0,
-            g.direction((axes[2].x, axes[2].y, axes[2].z)))
+            x, y, self.g.point(tuple(c / 1000 for c in t.Base)), 1.0, z)
         return f.createIfcMappedItem(rmap[0], op)
 
     def _placement(self, rel):
-        return self.f.createIfcLocalPlacement(rel, self.f.createIfcAxis2Placement3D(
-            self.g.point((0.0, 0.0, 0.0)), None, None))
+        """A local placement at its parent's origin: one shared identity axis placement
+        (two entities fewer per product)."""
+        return self.f.createIfcLocalPlacement(rel, self.identity)
 
     # ---- buildings ---------------------------------------------------------------
     def add_building(self, rec):
@@ -214,8 +223,8 @@ class IfcWriter:
             s = f.createIfcBuildingStorey(_guid(), self.history, f"{rec.id} storey {i}", None,
                                           None, self._placement(place), None, str(i), "ELEMENT",
                                           rec.base + i * h)
-            self._pset(s, "Pset_BuildingStoreyCommon", {"EntranceLevel": i == 0,
-                                                        "AboveGround": True})
+            self._shared_pset(s, "Pset_BuildingStoreyCommon", {"EntranceLevel": i == 0,
+                                                               "AboveGround": True})
             storeys.append(s)
         self._aggregate(b, storeys)
 
@@ -291,7 +300,7 @@ class IfcWriter:
         if len(slabs) == 1:
             roof = self._element("IfcRoof", f"{rec.id} roof", [], rgb, storey,
                                  predefined=_roof_type(rec.roof_shape),
-                                 items=[self.g.faceted(slabs[0][0])])
+                                 items=[self.g.polygonal(slabs[0][0])])
             self._quantities(roof, "Qto_RoofBaseQuantities", volume=slabs[0][1])
             return roof
         roof = self.f.create_entity("IfcRoof", GlobalId=_guid(), OwnerHistory=self.history,
@@ -302,7 +311,7 @@ class IfcWriter:
         parts = []
         for k, (faces, vol) in enumerate(slabs):
             s = self._element("IfcSlab", f"{rec.id} roof slab {k + 1}", [], rgb, storey,
-                              predefined="ROOF", items=[self.g.faceted(faces)])
+                              predefined="ROOF", items=[self.g.polygonal(faces)])
             self._quantities(s, "Qto_SlabBaseQuantities", volume=vol)
             parts.append(s)
         self._aggregate(roof, parts)
@@ -406,8 +415,19 @@ class IfcWriter:
             contained[i].append(self._roof(rec, roof, storeys[i]))
 
     def write(self, path):
+        for pset, targets in self._shared.values():
+            self.f.createIfcRelDefinesByProperties(_guid(), self.history, None, None, targets, pset)
+        self._shared.clear()
         self.f.write(path)
         return path
+
+
+def _representation_type(items):
+    kinds = {i.is_a() for i in items}
+    return "SweptSolid" if kinds == {"IfcExtrudedAreaSolid"} else \
+        "Brep" if kinds == {"IfcFacetedBrep"} else \
+        "Tessellation" if kinds <= {"IfcTriangulatedFaceSet", "IfcPolygonalFaceSet"} else \
+        "SolidModel"
 
 
 def _profile_area(prof):

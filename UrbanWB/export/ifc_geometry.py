@@ -118,6 +118,32 @@ class GeometryWriter:
             ifc_faces.append(f.createIfcFace(bounds))
         return f.createIfcFacetedBrep(f.createIfcClosedShell(ifc_faces))
 
+    def polygonal(self, faces):
+        """Closed IfcPolygonalFaceSet of face loops [[outer, holes...], ...] (points in
+        metres): the same exact planar faces as faceted(), in one point list and one entity
+        a face instead of a point a vertex and a loop, a bound and a face a face (roof
+        slabs were half of a level-2 file's entities)."""
+        f = self.f
+        index, pts = {}, []
+
+        def at(q):
+            k = (round(q[0], 9), round(q[1], 9), round(q[2], 9))
+            if k not in index:
+                pts.append(k)
+                index[k] = len(pts)  # IFC counts from 1
+            return index[k]
+
+        ifc_faces = []
+        for poly in faces:
+            outer = [at(q) for q in poly[0]]
+            if len(poly) > 1:
+                ifc_faces.append(f.createIfcIndexedPolygonalFaceWithVoids(
+                    outer, [[at(q) for q in h] for h in poly[1:]]))
+            else:
+                ifc_faces.append(f.createIfcIndexedPolygonalFace(outer))
+        return f.createIfcPolygonalFaceSet(f.createIfcCartesianPointList3D(pts), True, ifc_faces,
+                                           None)
+
     def triangulated(self, fps):
         """Closed IfcTriangulatedFaceSet of FacePolys: compact where curved faces are meshed
         (planar faces are triangulated on their own vertices)."""
