@@ -66,8 +66,8 @@ def _rect_wire(a, d, n, s0, s1, z0, z1, o=0.0, clockwise=False):
 
 def _pierced(a, d, n, s0, s1, z0, z1, holes, depth, problems=None):
     """A facade rectangle with rectangular holes, extruded `depth` metres outwards: a wall
-    slab with its window openings, or a window frame, made without a boolean. Its checks
-    go to `problems` when given.
+    slab with its window openings, made without a boolean. Its checks go to `problems`
+    when given.
 
     The face is its outer rectangle with the holes, wound the other way, cut into it: the
     plan already says which wire is outer (a face maker that sorts wires by containment
@@ -94,7 +94,7 @@ def _pierced(a, d, n, s0, s1, z0, z1, holes, depth, problems=None):
 
 def _walls(plan, base, top):
     """(solids, problems): the wall slabs (pierced by their windows) and the corner joints
-    between them, each checked as the extrusion of its face."""
+    between them, each checked as planned and as made (_pierced, _corner)."""
     from shapely.geometry import Polygon
 
     if not plan.pieces:  # no mitred joints here: the ring, with one multi-tool cut
