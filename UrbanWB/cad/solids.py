@@ -146,23 +146,47 @@ def solid_volume(solid):
     return volume
 
 
+class SharedMemo:
+    """The last `size` shapes met, each with a value, found again by shared geometry
+    (isPartner: the same TShape under any placement), most recent first: placed copies of a
+    prototype (level-3 window panes and frames) are worked out once."""
+
+    def __init__(self, size=32):
+        self.size, self._items = size, []
+
+    def __len__(self):
+        return len(self._items)
+
+    def find(self, shape, accept=None):
+        """The value of the first shape met that shares shape's geometry (and that `accept`
+        takes), or None."""
+        for known, value in self._items:
+            if shape.isPartner(known) and (accept is None or accept(value)):
+                return value
+        return None
+
+    def add(self, shape, value):
+        self._items.insert(0, (shape, value))
+        del self._items[self.size:]
+        return value
+
+
 def is_planar(shape):
     """Every face of the shape is planar. Placed copies of a solid already looked at (a
     level-3 building's window panes and frames share a few prototypes) are not looked at
     again: they held two thirds of the faces."""
-    seen = []
+    seen = SharedMemo()
 
     def planar(s):
         if s.ShapeType in ("Compound", "CompSolid"):
             return all(planar(c) for c in s.childShapes())
         solid = s.ShapeType == "Solid"
-        if solid and any(s.isPartner(k) for k in seen):
+        if solid and seen.find(s):
             return True
         if not all(isinstance(f.Surface, Part.Plane) for f in s.Faces):
             return False
         if solid:
-            seen.insert(0, s)
-            del seen[32:]
+            seen.add(s, True)
         return True
 
     return planar(shape)

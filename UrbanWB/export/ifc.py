@@ -12,6 +12,7 @@ import ifcopenshell
 import ifcopenshell.guid
 
 from .. import __version__
+from ..cad.solids import SharedMemo
 from .ifc_geometry import GeometryWriter
 
 GLASS_TRANSPARENCY = 0.6
@@ -52,7 +53,7 @@ class IfcWriter:
         self._aggregate(self.project, [self.site])
         self.buildings = []
         self._styles = {}
-        self._maps = []  # [(prototype solid, its placement, (IfcRepresentationMap, style))]
+        self._maps = SharedMemo(MAPS_KEPT)  # solid -> (its placement, IfcRepresentationMap, style)
         self._shared = {}  # (pset name, values) -> (IfcPropertySet, [objects])
         self.counts = {"IfcBuilding": 0, "IfcWall": 0, "IfcWindow": 0, "IfcOpeningElement": 0,
                        "IfcSlab": 0, "IfcRoof": 0, "IfcBuildingElementProxy": 0}
@@ -152,25 +153,21 @@ class IfcWriter:
         import FreeCAD
 
         f = self.f
-        for proto, place, rmap in self._maps:
-            if solid.isPartner(proto) and rmap[1] is style:
-                break
-        else:
+        known = self._maps.find(solid, lambda v: v[2] is style)
+        if known is None:
             item = self.g.solid(solid)[0]
             f.createIfcStyledItem(item, [style], None)
             rep = f.createIfcShapeRepresentation(self.body, "Body", _representation_type([item]),
                                                  [item])
-            origin = f.createIfcAxis2Placement3D(self.g.point((0.0, 0.0, 0.0)), None, None)
-            proto, place, rmap = solid, solid.Placement, (f.createIfcRepresentationMap(origin, rep),
-                                                          style)
-            self._maps.insert(0, (proto, place, rmap))
-            del self._maps[MAPS_KEPT:]
+            known = self._maps.add(solid, (solid.Placement,
+                                           f.createIfcRepresentationMap(self.identity, rep), style))
+        place, rmap = known[0], known[1]
         t = solid.Placement.multiply(place.inverse())  # this copy = t x the first one
         x, y, z = [self.g.direction(tuple(t.Rotation.multVec(FreeCAD.Vector(*e))))
                    for e in ((1, 0, 0), (0, 1, 0), (0, 0, 1))]
         op = f.createIfcCartesianTransformationOperator3D(
             x, y, self.g.point(tuple(c / 1000 for c in t.Base)), 1.0, z)
-        return f.createIfcMappedItem(rmap[0], op)
+        return f.createIfcMappedItem(rmap, op)
 
     def _placement(self, rel):
         """A local placement at its parent's origin: one shared identity axis placement

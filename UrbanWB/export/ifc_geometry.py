@@ -5,6 +5,7 @@ polygons for planar faces, fine triangles for curved ones). Metres, local frame.
 
 import math
 
+from ..cad.solids import SharedMemo
 from .faces import Prism, prism_of, solid_faces
 
 PROTOTYPES = 32  # shared solids whose prisms GeometryWriter remembers
@@ -33,7 +34,7 @@ class GeometryWriter:
         self.z = self.direction((0.0, 0.0, 1.0))
         self.x = self.direction((1.0, 0.0, 0.0))
         self.origin2 = f.createIfcAxis2Placement2D(f.createIfcCartesianPoint((0.0, 0.0)))
-        self._protos = []  # [(solid, its placement, its prism)], most recent first
+        self._protos = SharedMemo(PROTOTYPES)  # solid -> (its placement, its prism)
 
     def direction(self, d):
         key = tuple(round(c, 12) for c in d)
@@ -183,15 +184,13 @@ class GeometryWriter:
         """prism_of(solid), worked out once per shared geometry: level-3 window panes and
         frames are placed copies of one prototype per size (the same TShape), so a copy's
         prism is the prototype's moved by the copy's placement."""
-        for proto, place, prism in self._protos:
-            if solid.isPartner(proto):
-                if prism is None:
-                    return None
-                return _moved(prism, solid.Placement.multiply(place.inverse()))
-        prism = prism_of(solid)
-        self._protos.insert(0, (solid, solid.Placement, prism))
-        del self._protos[PROTOTYPES:]
-        return prism
+        known = self._protos.find(solid)
+        if known is None:
+            return self._protos.add(solid, (solid.Placement, prism_of(solid)))[1]
+        place, prism = known
+        if prism is None:
+            return None
+        return _moved(prism, solid.Placement.multiply(place.inverse()))
 
     def solid(self, solid):
         """(item, prism or None) for a Part solid."""
