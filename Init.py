@@ -3,8 +3,10 @@ from UrbanWB import deps as _urbanwb_deps
 
 _urbanwb_deps.add_dependency_paths()
 
-# File > Export (and FreeCAD.export / Import-like scripts): UrbanWB/exporter.py
-FreeCAD.addExportType("UrbanWB IFC4 georeferenced city (*.ifc)", "UrbanWB.exporter")
-FreeCAD.addExportType("UrbanWB CityJSON 2.0 (*.json)", "UrbanWB.exporter")
-FreeCAD.addExportType("UrbanWB binary glTF (*.glb)", "UrbanWB.exporter")
-FreeCAD.addExportType("UrbanWB STEP AP214 with colours (*.step *.stp)", "UrbanWB.exporter")
+# File > Export (and FreeCAD.export / Import-like scripts): UrbanWB/exporter.py, with the
+# formats of the one table (UrbanWB/formats.py, pure data: cheap at start-up)
+from UrbanWB import formats as _urbanwb_formats
+
+for _f in _urbanwb_formats.exportable():
+    if _f.file_menu:
+        FreeCAD.addExportType("UrbanWB " + _urbanwb_formats.export_filter(_f, file_menu=True), "UrbanWB.exporter")

@@ -8,14 +8,22 @@ APT_PKGS := freecad-python3 freecad xvfb xauth python3-venv python3-pip python3-
 SAMPLE := samples/lavra-sp.osm
 OUT := out
 
-.PHONY: demo test test-core fidelity bench system venv mod clean cjval
+.PHONY: demo test test-fast test-core lint fidelity bench system venv mod clean cjval
 
 demo: venv mod
 	$(PY) -m UrbanWB generate $(SAMPLE) -o $(OUT) --lod 2 --format fcstd,step,ifc,cityjson,glb,png
 	$(PY) -m UrbanWB variants $(SAMPLE) --id way/118694706 -n 6 -o $(OUT)/variants > /dev/null
 
-test: venv mod cjval
+test: venv mod cjval lint
 	$(PY) -m pytest -q tests
+
+# The edit-run loop: ruff and every test not marked slow or gui (under 2 minutes).
+test-fast: venv lint
+	$(PY) -m pytest -q -m "not slow and not gui" tests
+
+lint: venv
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
 
 # Level 2 against the official NRW LoD2 tile (volume IoU per roof type).
 fidelity: venv

@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8" standalone="no" ?>
 <package format="1" xmlns="https://wiki.freecad.org/Package_Metadata">
   <name>UrbanWB</name>
-  <description>3-D city models of real CAD solids from 2-D GIS building footprints (OSM, CityGML, PLATEAU, GSI FG-GML, GeoJSON, GeoPackage, Shapefile).</description>
+  <description>Turns 2-D GIS building footprints and their attributes (storeys, height, roof type and colour) from OSM, CityGML (NRW, PLATEAU), GSI FG-GML, CityJSON, GeoJSON, GeoPackage or Shapefile into a 3-D city of checked CAD solids: level 1 blocks, level 2 bodies with gabled, hipped, lean-to, mansard, dome and onion roofs, level 3 walls, glass, windows and slabs; editable parameters per building, variants, and georeferenced IFC4, STEP with colours, CityJSON and glTF exports. After Sugihara and Hayashi's GIS and CG integrated method.</description>
   <version>0.1.0</version>
   <date>2026-12-14</date>
   <maintainer email="urbanwb@example.org">UrbanWB developers</maintainer>
@@ -26,4 +26,6 @@
   <depend type="python">tqdm</depend>
   <depend type="python">lxml</depend>
   <depend type="python">numpy</depend>
+  <!-- STEP with names and colours through OCC's XCAF (FreeCAD 0.20 headless has none) -->
+  <depend type="python">cadquery-ocp-novtk</depend>
 </package>

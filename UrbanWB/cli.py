@@ -4,6 +4,8 @@ import argparse
 import json
 import sys
 
+from .formats import DEFAULT_FORMATS, names_help
+
 
 def _parser():
     p = argparse.ArgumentParser(prog="python -m UrbanWB",
@@ -19,8 +21,8 @@ def _parser():
     g.add_argument("--lod", type=int, default=1, choices=(1, 2, 3),
                    help="level of detail: 1 extruded blocks, 2 bodies with roofs, 3 walls, "
                         "glass, windows, slabs and roof as named parts")
-    g.add_argument("--format", default="fcstd,step,png",
-                   help="comma list of outputs: fcstd, step, iges, brep, ifc, cityjson, glb, png")
+    g.add_argument("--format", default=",".join(DEFAULT_FORMATS),
+                   help=f"comma list of outputs: {names_help()}")
     g.add_argument("--nurbs", action="store_true",
                    help="convert the shapes to B-spline surfaces (toNurbs) for STEP, IGES, BREP")
     g.add_argument("--jobs", type=int, default=None,
@@ -136,7 +138,7 @@ def main(argv=None):
         print("error: FreeCAD's Python module is not importable; run `make demo` or add "
               "/usr/lib/freecad-python3/lib to PYTHONPATH", file=sys.stderr)
         return 2
-    from .api import UrbanError, generate
+    from .api import UrbanError, generate  # with FreeCAD: not needed by `plan`
 
     if args.command == "variants":
         from .variants import make_variants

@@ -6,7 +6,9 @@ import json
 
 import FreeCAD
 
-MM = 1000.0
+from .core.params import load_table
+from .core.roofs import types as roof_types
+from .units import MM_PER_M as MM
 # Building properties the Edit panel changes; lengths in mm as FreeCAD stores them.
 EDITABLE = ("Storeys", "StoreyHeight", "Height", "MinHeight", "RoofShape", "RoofHeight",
             "RoofPitch", "ParameterSet", "BuildingColour", "RoofColour")
@@ -95,12 +97,8 @@ def last_report(city):
 
 
 def parameter_sets(table="default"):
-    from .core.params import load_table
-
     return sorted(load_table(table or "default").sets)
 
 
 def roof_shapes():
-    from .core.attributes import ROOF_SHAPES
-
-    return list(ROOF_SHAPES)
+    return list(roof_types.names())

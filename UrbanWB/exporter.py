@@ -2,26 +2,17 @@
 Registered in Init.py. The selected City objects or Buildings go to the format given by the
 file name, through the same functions as the batch."""
 
-import os
+import FreeCAD
 
-SUFFIXES = {".ifc": "ifc", ".json": "cityjson", ".glb": "glb", ".step": "step", ".stp": "step",
-            ".iges": "iges", ".igs": "iges", ".brep": "brep"}
+from .export import export_file
+from .formats import format_of
+from .objects.queries import city_buildings
 
-
-def format_of(filename):
-    name = filename.lower()
-    if name.endswith(".city.json"):
-        return "cityjson"
-    fmt = SUFFIXES.get(os.path.splitext(name)[1])
-    if fmt is None:
-        raise ValueError(f"UrbanWB cannot export {filename}: use one of {', '.join(SUFFIXES)}")
-    return fmt
+__all__ = ["export", "buildings_and_city", "format_of"]
 
 
 def buildings_and_city(objects):
     """(top-level Building objects, their City) of a selection of Cities and Buildings."""
-    from .api import city_buildings
-
     buildings, city = [], None
     for obj in objects:
         proxy = getattr(obj, "Proxy", None)
@@ -41,10 +32,6 @@ def buildings_and_city(objects):
 
 def export(objects, filename, nurbs=False):
     """Write the buildings among `objects` to `filename`; returns the exporter's result."""
-    import FreeCAD
-
-    from .export import export_file
-
     buildings, city = buildings_and_city(objects)
     result = export_file(format_of(filename), buildings, city, filename, nurbs=nurbs)
     FreeCAD.Console.PrintMessage(f"UrbanWB: wrote {filename} ({len(buildings)} buildings)\n")

@@ -9,7 +9,10 @@ from dataclasses import dataclass
 
 import FreeCAD
 
-from .api import UrbanError, doc_name, make_building, make_city, plan_file
+from .build.document import doc_name
+from .build.plan import plan_file
+from .errors import UrbanError
+from .make import make_building, make_city
 from .core.params import load_table
 
 # Roof shapes tried after the footprint's own, in this order.

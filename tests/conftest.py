@@ -27,8 +27,24 @@ SHARED_DATASETS = {
 def shared(rel):
     path = os.path.join(SHARED, rel)
     if not os.path.exists(path):
-        pytest.skip(f"shared dataset {rel} not found under {SHARED}")
+        pytest.skip(f"needs the shared dataset {rel}: not found under {SHARED} "
+                    f"(set URBANWB_SHARED_DATA)")
     return path
+
+
+def pytest_sessionstart(session):
+    """`make test` must not pass by skipping: without the shared datasets it stops at once,
+    unless URBANWB_ALLOW_MISSING_DATA=1 says skipping them is meant (a clone elsewhere)."""
+    if not os.path.isdir(SHARED) and os.environ.get("URBANWB_ALLOW_MISSING_DATA") != "1":
+        pytest.exit(f"the shared datasets are not at {SHARED}: set URBANWB_SHARED_DATA, or "
+                    f"URBANWB_ALLOW_MISSING_DATA=1 to skip the tests that need them", returncode=3)
+
+
+def pytest_collection_modifyitems(config, items):
+    """Tests under tests/gui are marked `gui` (they start the FreeCAD window)."""
+    for item in items:
+        if f"{os.sep}tests{os.sep}gui{os.sep}" in str(item.fspath):
+            item.add_marker(pytest.mark.gui)
 
 
 @pytest.fixture(scope="session")

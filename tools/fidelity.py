@@ -25,7 +25,8 @@ import Part  # noqa: E402
 import shapely  # noqa: E402
 
 from conftest import SHARED  # noqa: E402
-from UrbanWB.cad.builder import build_shape, params_from_spec  # noqa: E402
+from UrbanWB.cad.build import build_shape  # noqa: E402
+from UrbanWB.core.build_params import from_spec  # noqa: E402
 from UrbanWB.cad.solids import prism  # noqa: E402
 from UrbanWB.core.plan import plan_city  # noqa: E402
 from UrbanWB.readers import read_features  # noqa: E402
@@ -132,7 +133,8 @@ def measure(path=TILE):
         spec.heights.min_height = 0.0
         spec.heights.roof_height = ridge - eave if spec.roof_shape != "flat" else 0.0
         spec.defaulted = [d for d in spec.defaulted if d != "height"]
-        ours, problems, note = build_shape(params_from_spec(spec, detail=2))
+        r = build_shape(from_spec(spec, detail=2))
+        ours, problems, note = r.shape, r.problems, r.note
         if ours is None or problems:
             skipped["ours failed"] += 1
             continue

@@ -8,10 +8,9 @@ import math
 import FreeCAD
 import Part
 
+from ..core.roofs import types as roof_types
 from .solids import MM_PER_M, prism
 
-# Default rise as a share of the radius, where no roof height is given.
-RISE = {"dome": 1.0, "cone": 1.0, "onion": 1.5}
 
 # Onion profile: (radius share, height share) from the drum's rim to the tip.
 ONION = [(1.0, 0.0), (1.18, 0.18), (1.12, 0.38), (0.75, 0.6), (0.3, 0.8), (0.08, 0.93), (0.0, 1.0)]
@@ -77,7 +76,7 @@ def round_building(shape, radius_mm, drum_mm, rise_mm, at=None):
 
 
 def natural_rise(shape, radius_m):
-    return RISE[shape] * radius_m
+    return roof_types.get(shape).rise_ratio * radius_m
 
 
 def drum_building(shape, poly, base_m, eave_m, rise_m):

@@ -5,7 +5,7 @@ from collections import OrderedDict
 import FreeCAD
 import Part
 
-MM_PER_M = 1000.0
+from ..units import MM_PER_M  # noqa: F401  (re-exported: cad.solids.MM_PER_M)
 
 
 def _wire(coords, z_mm):

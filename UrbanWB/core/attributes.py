@@ -10,6 +10,7 @@ from typing import List, Optional
 
 from . import values
 from .model import Heights
+from .roofs import types as roof_types
 
 # Documented defaults (README "Attribute defaults"): used only when the source has no value.
 DEFAULTS = {
@@ -20,17 +21,8 @@ DEFAULTS = {
     "building_type": "yes",
 }
 
-ROOF_SHAPES = (
-    "flat", "skillion", "gabled", "hipped", "half-hipped", "pyramidal", "mansard", "gambrel",
-    "saltbox", "dome", "onion", "cone", "round", "sawtooth", "butterfly", "side_hipped",
-)
-_ROOF_SYNONYMS = {
-    "shed": "skillion", "lean_to": "skillion", "lean-to": "skillion", "mono-pitched": "skillion",
-    "monopitch": "skillion", "pitched": "gabled", "gable": "gabled", "hip": "hipped",
-    "half_hipped": "half-hipped", "halfhipped": "half-hipped", "pyramid": "pyramidal",
-    "conical": "cone", "cupola": "dome", "onion_dome": "onion", "arched": "round",
-    "barrel": "round", "gambrel_roof": "gambrel", "flat_roof": "flat", "none": "flat",
-}
+# every registered roof shape (core/roofs/types.py); synonyms resolve there
+ROOF_SHAPES = roof_types.names()
 
 
 @dataclass
@@ -53,9 +45,9 @@ def normalise_roof_shape(raw):
     if text is None:
         return None, None
     key = text.lower().replace(" ", "_")
-    key = _ROOF_SYNONYMS.get(key, key)
-    if key in ROOF_SHAPES:
-        return key, None
+    canonical = roof_types.canonical(key)
+    if canonical is not None:
+        return canonical, None
     return None, f"roof shape {text!r} is not known"
 
 

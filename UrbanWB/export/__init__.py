@@ -4,22 +4,13 @@
 import os
 import time
 
-# format: (file suffix, what it is)
-FORMATS = {
-    "fcstd": (".FCStd", "FreeCAD document"),
-    "step": (".step", "STEP AP214: a named, coloured product per building"),
-    "iges": (".iges", "IGES solids"),
-    "brep": (".brep", "OCC BREP solids"),
-    "ifc": (".ifc", "IFC4: georeferenced buildings, storeys, walls, windows, slabs, roofs"),
-    "cityjson": (".city.json", "CityJSON 2.0 LoD2 with semantic surfaces"),
-    "glb": (".glb", "binary glTF with per-material colours"),
-    "png": (".png", "headless preview picture"),
-}
+from ..core.model import Georeference
+from ..formats import FORMATS, SIDE_FORMATS
+from ..objects.queries import city_buildings, city_roads
+
 
 
 def georeference_of(city):
-    from ..core.model import Georeference
-
     return Georeference(city.CRS, city.CRSName, city.OriginEasting, city.OriginNorthing,
                         city.SourceCRS)
 
@@ -54,9 +45,6 @@ def export_file(fmt, buildings, city, path, nurbs=False, progress=None):
     raise ValueError(f"unknown format {fmt}")
 
 
-SIDE_FORMATS = ("fcstd", "step")  # what a second process writes in a parallel run
-
-
 def write_outputs(doc, city, outdir, stem, formats, report, nurbs=False, parallel=False):
     """Write each requested format; returns {format: path}. Times go to report.timings_s.
 
@@ -66,7 +54,6 @@ def write_outputs(doc, city, outdir, stem, formats, report, nurbs=False, paralle
     STEP's chunks from the front while this one writes the other formats and then takes
     them from the back (step_share), and whichever is free first saves the FCStd.
     Elsewhere it is a fresh process that reads the FCStd this one saved first."""
-    from ..api import city_buildings, city_roads
 
     buildings, roads = city_buildings(city), city_roads(city)
     written = {}
@@ -79,7 +66,7 @@ def write_outputs(doc, city, outdir, stem, formats, report, nurbs=False, paralle
             from .step import CHUNK, step_order
             from .step_share import ChunkShare
 
-            jobs = {f: os.path.join(outdir, stem + FORMATS[f][0]) for f in SIDE_FORMATS
+            jobs = {f: os.path.join(outdir, stem + FORMATS[f].suffix) for f in SIDE_FORMATS
                     if f in formats}
             order = step_order(buildings)
             share = ChunkShare(-(-len(order[0]) // CHUNK))
@@ -89,7 +76,7 @@ def write_outputs(doc, city, outdir, stem, formats, report, nurbs=False, paralle
             if fmt in written:
                 continue
             t0 = time.perf_counter()
-            path = os.path.join(outdir, stem + FORMATS[fmt][0])
+            path = os.path.join(outdir, stem + FORMATS[fmt].suffix)
             if fmt == "step" and side is None and parallel and "fcstd" in written:
                 side = _start_side_step(written["fcstd"], city.Name, path, nurbs)
                 written[fmt] = path
@@ -151,7 +138,6 @@ def _side(doc_name, fcstd, city_name, jobs, nurbs, conn, order=None, share=None)
     try:
         import FreeCAD
 
-        from ..api import city_buildings
         from .step import export_step
 
         t0 = time.perf_counter()

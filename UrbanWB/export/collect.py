@@ -6,9 +6,10 @@ and it yields one building at a time so that writers can stream."""
 from dataclasses import dataclass, field
 from typing import List, Optional, Tuple
 
+from ..core.build_params import parameter_values
 from ..objects.colours import PART_COLOUR_PROPS, _rgb
 
-MM = 1000.0
+from ..units import MM_PER_M as MM
 
 
 @dataclass
@@ -45,9 +46,7 @@ class BuildingRecord:
 
 
 def slab_thickness(obj):
-    from ..cad.builder import parameter_values
-
-    v = parameter_values(obj.ParameterTable, obj.ParameterSet, dict(obj.ParameterOverrides))
+    v, _ = parameter_values(obj.ParameterTable, obj.ParameterSet, dict(obj.ParameterOverrides))
     return v.get("slab_thickness_m", 0.3)
 
 

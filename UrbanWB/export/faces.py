@@ -13,7 +13,7 @@ from typing import List, Optional, Tuple
 import FreeCAD  # noqa: F401  (before Part)
 import Part
 
-MM = 1000.0
+from ..units import MM_PER_M as MM
 DEFLECTION_MM = 5.0  # mesh deflection of curved faces (stated in the README)
 ANGULAR_DEFLECTION = 0.1  # radians
 

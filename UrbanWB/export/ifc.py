@@ -13,6 +13,7 @@ import ifcopenshell.guid
 
 from .. import __version__
 from ..cad.solids import SharedMemo
+from ..core.roofs import types as roof_types
 from .ifc_geometry import GeometryWriter
 
 GLASS_TRANSPARENCY = 0.6
@@ -437,11 +438,8 @@ def _zmin(solids):
 
 
 def _roof_type(shape):
-    return {"flat": "FLAT_ROOF", "skillion": "SHED_ROOF", "gabled": "GABLE_ROOF",
-            "hipped": "HIP_ROOF", "half-hipped": "HIPPED_GABLE_ROOF", "gambrel": "GAMBREL_ROOF",
-            "mansard": "MANSARD_ROOF", "round": "BARREL_ROOF", "pyramidal": "HIP_ROOF",
-            "dome": "DOME_ROOF", "onion": "FREEFORM", "saltbox": "GABLE_ROOF",
-            "cone": "FREEFORM"}.get(shape, "NOTDEFINED")
+    rt = roof_types.get(shape)
+    return rt.ifc if rt is not None else "NOTDEFINED"
 
 
 def export_ifc(buildings, georeference, path, progress=None):

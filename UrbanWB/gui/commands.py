@@ -4,6 +4,7 @@ console shows it and macros can replay it."""
 import FreeCAD
 import FreeCADGui
 
+from .. import formats
 from .view_providers import icon
 
 FILE_FILTER = ("GIS footprints (*.geojson *.json *.gpkg *.shp *.osm *.pbf *.gml *.xml);;"
@@ -186,10 +187,7 @@ class Variants:
             doc.commitTransaction()
 
 
-EXPORT_FILTER = ";;".join([
-    "IFC4, georeferenced (*.ifc)", "STEP AP214 with colours (*.step *.stp)",
-    "CityJSON 2.0 (*.city.json *.json)", "binary glTF (*.glb)", "IGES (*.iges *.igs)",
-    "OCC BREP (*.brep)"])
+EXPORT_FILTER = ";;".join(formats.export_filter(f) for f in formats.exportable())
 
 
 def _export_selection(doc):
@@ -232,7 +230,7 @@ class Export:
                 FreeCADGui.getMainWindow(), "Export city", "", EXPORT_FILTER)
             if not path:
                 return
-            if path.lower().endswith((".step", ".stp", ".iges", ".igs", ".brep")):
+            if formats.FORMATS[formats.format_of(path)].surfaces:
                 items = ["exact B-rep (planes, cylinders, cones, revolved domes)",
                          "NURBS: every face as a B-spline surface (toNurbs)"]
                 text, ok = QtGui.QInputDialog.getItem(FreeCADGui.getMainWindow(), "Export city",

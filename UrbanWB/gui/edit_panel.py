@@ -7,7 +7,7 @@ from PySide import QtCore, QtGui
 
 from .. import editing
 
-MM = 1000.0
+from ..units import MM_PER_M as MM
 
 
 def _colour_button(rgb):

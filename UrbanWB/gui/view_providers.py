@@ -146,3 +146,9 @@ def install_restore_observer():
         _observer = _RestoreObserver()
         FreeCAD.addDocumentObserver(_observer)
     return _observer
+
+
+# make_* give objects their view providers through objects/views.py
+from ..objects import views as _views  # noqa: E402
+
+_views.register(attach)

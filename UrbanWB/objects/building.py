@@ -4,10 +4,20 @@
 stores nothing else. A building with parts is the compound of its parts' solids.
 """
 
-import FreeCAD
+from types import MappingProxyType
 
-from ..core.attributes import ROOF_SHAPES
+import FreeCAD
+import Part
+
+from ..cad.build import build_shape
+from ..cad.result import BuildResult
+from ..cad.solids import shape_volume
+from ..core import build_params
+from ..core.build_params import BuildParams
 from ..core.detail import part_names
+from ..core.roofs import types as roof_types
+from ..units import MM_PER_M
+from .piece import footprint_from_pieces
 from .properties import READ_ONLY, Proxy, ensure
 
 SCHEMA_VERSION = 1
@@ -51,7 +61,7 @@ class Building(Proxy):
         ensure(obj, "App::PropertyLength", "MinHeight", g, "Bottom of the building above ground", 0.0)
         ensure(obj, "App::PropertyEnumeration", "RoofShape", g, "Roof shape (OSM roof:shape)")
         if not obj.getEnumerationsOfProperty("RoofShape"):
-            obj.RoofShape = list(ROOF_SHAPES)
+            obj.RoofShape = list(roof_types.names())
         ensure(obj, "App::PropertyLength", "RoofHeight", g, "Height of the roof above the eaves", 0.0)
         ensure(obj, "App::PropertyAngle", "RoofDirection", g,
                "Compass direction the roof slope faces (0 = north), used if HasRoofDirection", 0.0)
@@ -107,10 +117,8 @@ class Building(Proxy):
                 obj.Height = top
 
     def execute(self, obj):
-        from ..cad.builder import build_building_shape
-        from ..cad.solids import shape_volume
-
-        shape, problems, note = build_building_shape(obj)
+        result = build_building_shape(obj)
+        shape, problems, note = result.shape, list(result.problems), result.note
         obj.BuildProblems = problems
         obj.BuildNote = note or ""
         obj.BuildStatus = "failed" if problems else ("fallback" if note else "built")
@@ -124,3 +132,38 @@ class Building(Proxy):
         obj.PartNames = part_names(obj.Detail if not obj.Parts else 0, shape)
         if problems:
             FreeCAD.Console.PrintWarning(f"UrbanWB: {obj.SourceId}: {'; '.join(problems)}\n")
+
+
+def params_of(obj):
+    """The BuildParams of a Building object's properties (mm to m here, at the boundary)."""
+    footprint, footprint_class = obj.CleanFootprint or obj.Footprint, obj.FootprintClass
+    boxes = [b for b in getattr(obj, "PieceBoxes", []) if b is not None]
+    if boxes:  # the user's boxes are the footprint now
+        footprint, footprint_class = footprint_from_pieces(boxes)
+    pset, error = build_params.parameter_values(obj.ParameterTable, obj.ParameterSet,
+                                                dict(obj.ParameterOverrides))
+    return BuildParams(
+        footprint=footprint, footprint_class=footprint_class,
+        base=obj.MinHeight.Value / MM_PER_M, top=obj.Height.Value / MM_PER_M,
+        roof_height=obj.RoofHeight.Value / MM_PER_M, storeys=obj.Storeys,
+        storey_height=obj.StoreyHeight.Value / MM_PER_M, roof_shape=obj.RoofShape,
+        detail=obj.Detail,
+        ellipse=None if boxes else build_params.ellipse_of(obj.FootprintClass, obj.Ellipse),
+        arcs=None if boxes else build_params.arcs_of(obj.FootprintClass, obj.Arcs),
+        pitch=obj.RoofPitch.Value or None, orientation=obj.RoofOrientation or None,
+        direction=obj.RoofDirection.Value if obj.HasRoofDirection else None,
+        height_given=obj.HeightGiven, pset=MappingProxyType(pset), pset_error=error)
+
+
+def build_building_shape(obj):
+    """BuildResult of a Building object. A building with parts is the compound of its
+    parts' solids (each part checked its own when it was built; a failed one is reported)."""
+    parts = [p for p in obj.Parts if p is not None]
+    if parts:
+        solids = [s for p in parts if not p.Shape.isNull() for s in p.Shape.Solids]
+        if not solids:
+            return BuildResult(None, ("no part has a solid",))
+        notes = sorted({p.BuildNote for p in parts if p.BuildNote})
+        problems = tuple(f"part {p.SourceId} failed" for p in parts if p.BuildStatus == "failed")
+        return BuildResult(Part.makeCompound(solids), problems, "; ".join(notes) or None)
+    return build_shape(params_of(obj))

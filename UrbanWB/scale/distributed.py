@@ -15,7 +15,7 @@ Every Dask worker needs this repository and FreeCAD importable, and OUTDIR on a 
 they all share (the parent reads the tiles' report.json files from there).
 """
 
-from .tiled import TILE_FUNC
+from .work import TILE_FUNC
 
 
 def run_tile_isolated(key, payload, timeout=None):

@@ -11,10 +11,9 @@ import json
 import os
 import time
 
+from ..build.plan import gis_options_of, plan_file
 from .tiles import assign_roads, assign_tiles, inputs_digest, tile_bbox
-from .work import tile_dir
-
-TILE_FUNC = "UrbanWB.scale.work:run_tile"
+from .work import TILE_FUNC, tile_dir
 
 
 def tile_jobs(plan, outdir, stem, lod, formats, tile_size, gis_options=None, nurbs=False):
@@ -78,14 +77,12 @@ def generate_tiled(input_path, outdir, tile_size, crs=None, target_crs=None, lod
                    resume=False, timeout=None, dask_client=None):
     """The batch job over spatial tiles of `tile_size` metres; returns the merged Report.
     With `dask_client` (a dask.distributed Client) the tiles run on its cluster instead."""
-    from .. import api
-
     t0 = time.perf_counter()
     outdir = os.path.abspath(outdir)
     os.makedirs(outdir, exist_ok=True)
     stem = os.path.basename(input_path).split(".")[0] or "city"
-    gis_options = api.gis_options_of(gis_options)
-    plan = api.plan_file(input_path, crs, target_crs, mapping, layer, storey_height,
+    gis_options = gis_options_of(gis_options)
+    plan = plan_file(input_path, crs, target_crs, mapping, layer, storey_height,
                          gis_options, analyse=False)
     report = plan.report
     all_jobs = tile_jobs(plan, outdir, stem, lod, formats, tile_size, gis_options, nurbs)

@@ -8,13 +8,19 @@
 
 import os
 
+# the job functions by dotted path, as workers load them (keep: running pools name them)
+CHUNK_FUNC = "UrbanWB.scale.work:build_chunk"
+TILE_FUNC = "UrbanWB.scale.work:run_tile"
+
 
 def build_chunk(payload, failed, done, emit):
     """payload: {"specs": [top-level BuildingSpec], "lod": 1..3, "gis_options": GisOptions|None}.
     Emits per building {"gis": {id: fields}, "shapes": {leaf id: (brep, problems, note,
     volume of its solids in mm3)}}."""
-    from ..cad.builder import build_shape, params_from_spec
+    from ..cad.build import build_shape
+    from ..cad.result import SolidResult
     from ..cad.solids import shape_volume
+    from ..core.build_params import from_spec
     from ..core.plan import analyse_building, gis_results
 
     for spec in payload["specs"]:
@@ -24,10 +30,10 @@ def build_chunk(payload, failed, done, emit):
         analyse_building(spec, payload.get("gis_options"))
         shapes = {}
         for leaf in spec.parts or [spec]:
-            shape, problems, note = build_shape(params_from_spec(leaf, payload["lod"]))
-            shapes[leaf.id] = (shape.exportBrepToString() if shape is not None else None,
-                               problems, note,
-                               shape_volume(shape) if shape is not None else 0.0)
+            r = build_shape(from_spec(leaf, payload["lod"]))
+            shapes[leaf.id] = SolidResult(
+                r.shape.exportBrepToString() if r.shape is not None else None,
+                r.problems, r.note, shape_volume(r.shape) if r.shape is not None else 0.0)
         emit("item", spec.id, {"gis": gis_results(spec), "shapes": shapes})
     return None
 
@@ -46,9 +52,10 @@ def run_tile(payload, failed, done, emit):
 
     import FreeCAD
 
-    from .. import api
+    from ..build.document import build_into, doc_name, store_report
     from ..core.report import Report
     from ..export import write_outputs
+    from ..make import make_city, make_roads
 
     t0 = time.perf_counter()
     key = payload["key"]
@@ -56,21 +63,21 @@ def run_tile(payload, failed, done, emit):
     os.makedirs(out, exist_ok=True)
     report = Report(source=payload["source"], format=payload["format"],
                     entries=payload["entries"], georeference=dict(payload["report_georeference"]))
-    doc = FreeCAD.newDocument(api.doc_name(f"tile_{key}"))
+    doc = FreeCAD.newDocument(doc_name(f"tile_{key}"))
     try:
-        city = api.make_city(doc, payload["georeference"], payload["source"], payload["format"],
+        city = make_city(doc, payload["georeference"], payload["source"], payload["format"],
                              payload["report_georeference"].get("mapping", ""),
                              name="City")
         city.Label = f"City tile {key}"
-        built = api.build_into(doc, payload["specs"], report, payload["lod"], failed=failed,
+        built = build_into(doc, payload["specs"], report, payload["lod"], failed=failed,
                                gis_options=payload.get("gis_options"), emit=emit)
-        roads = api.make_roads(doc, payload.get("roads", []))
+        roads = make_roads(doc, payload.get("roads", []))
         city.Group = built + ([roads] if roads is not None else [])
         doc.recompute()
         t1 = time.perf_counter()
         emit("start", None, len(payload["specs"]))  # writing files: the tile's own clock
         report.timings_s["solids"] = round(t1 - t0, 3)
-        api.store_report(city, report)  # the Report command reads it from the tile's FCStd
+        store_report(city, report)  # the Report command reads it from the tile's FCStd
         outputs = write_outputs(doc, city, out, payload["stem"], payload["formats"], report,
                                 payload.get("nurbs", False))
     finally:

@@ -1,4 +1,6 @@
-"""The pure core and the readers import without FreeCAD; nothing outside gui/ imports GUI code."""
+"""The layers: the pure core and the readers import without FreeCAD; nothing outside gui/
+imports GUI code at module top; and no module imports a layer above its own or takes part in
+an import circle, counting the imports inside function bodies too (docs/architecture.md)."""
 
 import ast
 import os
@@ -50,3 +52,129 @@ def test_no_gui_imports_at_module_top_outside_gui():
                     if n.split(".")[0] in ("FreeCADGui", "PySide", "PySide2", "pivy"):
                         offenders.append(f"{path}: {n}")
     assert offenders == []
+
+
+# The layers from the bottom up (docs/architecture.md); a module may import its own layer and
+# those below it.
+LAYERS = [
+    ("UrbanWB", "UrbanWB.units", "UrbanWB.errors", "UrbanWB.formats", "UrbanWB.deps"),
+    ("UrbanWB.core",),
+    ("UrbanWB.readers",),
+    ("UrbanWB.cad",),
+    ("UrbanWB.objects",),
+    ("UrbanWB.make",),
+    ("UrbanWB.build",),
+    ("UrbanWB.export",),
+    ("UrbanWB.scale",),
+    ("UrbanWB.pipeline", "UrbanWB.editing", "UrbanWB.variants", "UrbanWB.import_preview",
+     "UrbanWB.preferences", "UrbanWB.exporter"),
+    ("UrbanWB.api",),
+    ("UrbanWB.cli", "UrbanWB.__main__", "UrbanWB.gui"),
+]
+
+
+def _all_modules():
+    mods = {}
+    for root, _, files in os.walk(PKG):
+        for name in files:
+            if name.endswith(".py"):
+                path = os.path.join(root, name)
+                mod = os.path.relpath(path[:-3], REPO).replace(os.sep, ".")
+                mods[mod[:-9] if mod.endswith(".__init__") else mod] = path
+    return mods
+
+
+def _layer(mod):
+    best = None
+    for rank, prefixes in enumerate(LAYERS):
+        for p in prefixes:
+            if (mod == p or mod.startswith(p + ".")) and (best is None or len(p) > best[1]):
+                best = (rank, len(p))
+    assert best is not None, f"{mod} is in no layer: add it to LAYERS"
+    return best[0]
+
+
+def _imports(mods):
+    """{module: {(imported module, line)}}, every import statement (function bodies too)
+    resolved to a module of the package."""
+    out = {}
+    for mod, path in mods.items():
+        is_pkg = path.endswith("__init__.py")
+        found = set()
+        for node in ast.walk(ast.parse(open(path, encoding="utf-8").read())):
+            targets = []
+            if isinstance(node, ast.Import):
+                targets = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom):
+                if node.level:
+                    base = mod.split(".") if is_pkg else mod.split(".")[:-1]
+                    base = base[:len(base) - node.level + 1]
+                    name = ".".join(base + ([node.module] if node.module else []))
+                else:
+                    name = node.module or ""
+                targets = [name] + [f"{name}.{a.name}" for a in node.names]
+            for t in targets:
+                while t and t not in mods:
+                    t = t.rpartition(".")[0]
+                if t and t != mod and t.startswith("UrbanWB"):
+                    found.add((t, node.lineno))
+        out[mod] = found
+    return out
+
+
+def test_no_module_imports_a_layer_above_its_own_even_inside_functions():
+    mods = _all_modules()
+    upward = [f"{mods[m]}:{line}: {m} imports {t}" for m, targets in _imports(mods).items()
+              for t, line in targets if _layer(t) > _layer(m)]
+    assert upward == []
+
+
+def test_no_import_circles_between_modules_even_inside_functions():
+    mods = _all_modules()
+    graph = {m: {t for t, _ in targets} for m, targets in _imports(mods).items()}
+    # a package's __init__ re-exporting its own submodules is not a circle of modules
+    graph = {m: {t for t in ts if not (t.startswith(m + ".") and mods[m].endswith("__init__.py"))}
+             for m, ts in graph.items()}
+    assert _circles(graph) == []
+
+
+def _circles(graph):
+    index, low, stack, on, circles = {}, {}, [], set(), []
+
+    def visit(v):  # Tarjan's strongly connected components
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in graph[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                circles.append(sorted(comp))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return circles
+
+
+def test_the_layering_checks_can_fail(tmp_path):
+    """The checks above see an upward import inside a function body, and a circle."""
+    mods = {"UrbanWB.core.x": str(tmp_path / "x.py"), "UrbanWB.api": str(tmp_path / "api.py")}
+    (tmp_path / "x.py").write_text("def f():\n    from .. import api\n")
+    (tmp_path / "api.py").write_text("from .core import x\n")
+    found = _imports(mods)
+    assert ("UrbanWB.api", 2) in found["UrbanWB.core.x"]
+    assert _layer("UrbanWB.api") > _layer("UrbanWB.core.x")
+    graph = {m: {t for t, _ in ts} for m, ts in found.items()}
+    assert _circles(graph) == [["UrbanWB.api", "UrbanWB.core.x"]]

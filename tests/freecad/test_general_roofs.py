@@ -11,16 +11,29 @@ FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
 from shapely.geometry import Polygon  # noqa: E402
 
 from UrbanWB import api  # noqa: E402
-from UrbanWB.cad.builder import build_shape, parameter_values  # noqa: E402
+from UrbanWB.cad.build import build_shape  # noqa: E402
+from UrbanWB.core.build_params import BuildParams  # noqa: E402
+from UrbanWB.core.build_params import parameter_values as _pv  # noqa: E402
 from UrbanWB.cad.solids import solid_problems  # noqa: E402
 from UrbanWB.core.roofs.polyhedra import HALF_HIP, general_building  # noqa: E402
 
 
+def parameter_values(*args):
+    values, error = _pv(*args)
+    assert error is None, error
+    return values
+
+
+def _built(p):
+    r = build_shape(p)
+    return r.shape, list(r.problems), r.note
+
+
 def _params(poly, shape, top=6.0, roof_height=3.0, base=0.0, given=True):
-    return {"footprint": poly.wkt, "footprint_class": "general", "base": base, "top": top,
-            "roof_height": roof_height, "storeys": 1, "storey_height": 3.0, "ellipse": None,
-            "arcs": None, "detail": 2, "roof_shape": shape, "pitch": None, "orientation": None,
-            "direction": None, "height_given": given, "pset": parameter_values()}
+    return BuildParams(footprint=poly.wkt, footprint_class="general", base=base, top=top,
+            roof_height=roof_height, storeys=1, storey_height=3.0, ellipse=None,
+            arcs=None, detail=2, roof_shape=shape, pitch=None, orientation=None,
+            direction=None, height_given=given, pset=parameter_values())
 
 
 def _rect(L, W, deg, dx=0.0):
@@ -39,7 +52,7 @@ def test_skeleton_roofs_on_a_rectangle_have_the_wedge_volumes(deg):
                 "skillion": L * W * (eave + rh / 2),
                 "pyramidal": L * W * (eave + rh / 3)}
     for shape, vol in expected.items():
-        solid, problems, note = build_shape(_params(_rect(L, W, deg), shape))
+        solid, problems, note = _built(_params(_rect(L, W, deg), shape))
         assert problems == [] and note is None, shape
         assert solid_problems(solid) == [] and len(solid.Solids) == 1
         assert solid.Volume / 1e9 == pytest.approx(vol, rel=1e-9), shape
@@ -54,7 +67,7 @@ def test_skeleton_roofs_on_a_rectangle_have_the_wedge_volumes(deg):
 def test_general_polygons_give_valid_solids_with_the_core_volume(coords):
     poly = Polygon(coords)
     for shape in ("hipped", "gabled", "half-hipped", "skillion", "pyramidal"):
-        solid, problems, note = build_shape(_params(poly, shape))
+        solid, problems, note = _built(_params(poly, shape))
         assert problems == [] and solid_problems(solid) == [], shape
         if note is None:  # the asked roof was built: the CAD solid is the core polyhedron
             ph = general_building(poly, shape, 0.0, 6.0, 3.0)
@@ -66,7 +79,7 @@ def test_general_polygons_give_valid_solids_with_the_core_volume(coords):
 
 def test_courtyard_keeps_its_hole_through_the_hipped_roof():
     poly = Polygon([(0, 0), (20, 0), (20, 20), (0, 20)], [[(3, 4), (5, 15), (16, 13), (15, 5)]])
-    solid, problems, note = build_shape(_params(poly, "hipped"))
+    solid, problems, note = _built(_params(poly, "hipped"))
     assert problems == [] and note is None and solid_problems(solid) == []
     assert solid.Volume / 1e9 == pytest.approx(general_building(poly, "hipped", 0, 6, 3).volume(),
                                                rel=1e-7)
@@ -80,7 +93,7 @@ def test_courtyard_keeps_its_hole_through_the_hipped_roof():
 def test_domes_and_onions_on_a_polygonal_drum(shape):
     octagon = Polygon([(5 * math.cos(i * math.pi / 4 + 0.1), 5 * math.sin(i * math.pi / 4 + 0.1))
                        for i in range(8)])
-    solid, problems, note = build_shape(_params(octagon, shape, top=20.0, roof_height=8.0))
+    solid, problems, note = _built(_params(octagon, shape, top=20.0, roof_height=8.0))
     assert problems == [] and note is None and solid_problems(solid) == []
     assert len(solid.Solids) == 1
     assert solid.BoundBox.ZMax / 1000 == pytest.approx(20.0, abs=0.01)
@@ -98,7 +111,7 @@ def test_domes_and_onions_on_a_polygonal_drum(shape):
 def test_all_roof_part_has_no_walls():
     """A spire part: roof:height = height - min_height."""
     sq = _rect(6, 6, 0)
-    solid, problems, note = build_shape(_params(sq, "pyramidal", top=30.0, roof_height=10.0,
+    solid, problems, note = _built(_params(sq, "pyramidal", top=30.0, roof_height=10.0,
                                                 base=20.0))
     assert problems == [] and note is None
     assert solid.Volume / 1e9 == pytest.approx(36 * 10 / 3, rel=1e-9)

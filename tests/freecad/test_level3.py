@@ -10,18 +10,31 @@ FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
 from shapely.geometry import Polygon, box  # noqa: E402
 
 from UrbanWB import api  # noqa: E402
-from UrbanWB.cad.builder import build_shape, parameter_values  # noqa: E402
+from UrbanWB.cad.build import build_shape  # noqa: E402
+from UrbanWB.core.build_params import BuildParams  # noqa: E402
+from UrbanWB.core.build_params import parameter_values as _pv  # noqa: E402
 from UrbanWB.cad.solids import solid_problems  # noqa: E402
 from UrbanWB.core.detail import PART_NAMES  # noqa: E402
 from UrbanWB.core.gis.contours import contours  # noqa: E402
 
 
+def parameter_values(*args):
+    values, error = _pv(*args)
+    assert error is None, error
+    return values
+
+
+def _built(p):
+    r = build_shape(p)
+    return r.shape, list(r.problems), r.note
+
+
 def _params(poly, shape="flat", top=6.25, rh=0.0, storeys=2, cls="rectangle", given=True,
             pset=None):
-    return {"footprint": poly.wkt, "footprint_class": cls, "base": 0.0, "top": top,
-            "roof_height": rh, "storeys": storeys, "storey_height": 3.0, "ellipse": None,
-            "arcs": None, "detail": 3, "roof_shape": shape, "pitch": None, "orientation": None,
-            "direction": None, "height_given": given, "pset": pset or parameter_values()}
+    return BuildParams(footprint=poly.wkt, footprint_class=cls, base=0.0, top=top,
+            roof_height=rh, storeys=storeys, storey_height=3.0, ellipse=None,
+            arcs=None, detail=3, roof_shape=shape, pitch=None, orientation=None,
+            direction=None, height_given=given, pset=pset or parameter_values())
 
 
 def _parts(shape):
@@ -32,7 +45,7 @@ def _parts(shape):
 def test_flat_house_has_the_methods_windows_and_exact_part_volumes():
     ps = parameter_values()  # generic: t 0.3, frame 0.06, intervals 3.0, ratios 0.4
     poly = box(0, 0, 14, 8)
-    shape, problems, note = build_shape(_params(poly, pset=ps))
+    shape, problems, note = _built(_params(poly, pset=ps))
     assert problems == [] and note is None
     parts = _parts(shape)
     for name, sub in parts.items():
@@ -68,14 +81,14 @@ def _plan(solid):
 
 
 def test_short_facades_get_no_windows_and_all_roof_parts_no_walls():
-    shape, problems, _ = build_shape(_params(box(0, 0, 2.5, 12)))
+    shape, problems, _ = _built(_params(box(0, 0, 2.5, 12)))
     parts = _parts(shape)
     assert problems == []
     # 2.5 m ends are shorter than one 3 m interval: windows only on the long sides
     for pane in parts["Glass"].Solids:
         n = pane.BoundBox
         assert n.XMax < 0.1 * 1000 or n.XMin > 2.4 * 1000
-    spire, problems, _ = build_shape(_params(box(0, 0, 4, 4), "pyramidal", top=20, rh=20,
+    spire, problems, _ = _built(_params(box(0, 0, 4, 4), "pyramidal", top=20, rh=20,
                                              cls="rectangle"))
     parts = _parts(spire)
     assert problems == [] and not parts["Walls"].Solids and parts["Roof"].Solids
@@ -85,7 +98,7 @@ def test_short_facades_get_no_windows_and_all_roof_parts_no_walls():
 def test_pitched_roof_overhangs_the_walls_at_the_same_slope(shape):
     ps = parameter_values("default", "house")
     poly = Polygon([(0, 0), (14, 0), (14, 6), (6, 6), (6, 12), (0, 12)])
-    result, problems, note = build_shape(_params(poly, shape, top=9.0, rh=3.0, cls="orthogonal",
+    result, problems, note = _built(_params(poly, shape, top=9.0, rh=3.0, cls="orthogonal",
                                                  pset=ps))
     assert problems == [] and note is None
     parts = _parts(result)
@@ -140,7 +153,7 @@ def test_level_three_on_the_nrw_tile(tmp_path):
 def test_flat_roof_parapet_at_level_three():
     ps = parameter_values("default", "office", {"parapet_height_m": "0.9"})
     poly = box(0, 0, 20, 12)
-    shape, problems, _ = build_shape(_params(poly, top=10.5, storeys=3, pset=ps))
+    shape, problems, _ = _built(_params(poly, top=10.5, storeys=3, pset=ps))
     assert problems == []
     roof = _parts(shape)["Roof"]
     slab, parapet = sorted(roof.Solids, key=lambda s: s.BoundBox.ZMax)
@@ -158,7 +171,7 @@ def test_pierced_wall_checked_as_planned_is_what_brepcheck_says(n):
     """The wall slab's checks (planned openings, face area, closed shell) in place of
     BRepCheck: where they pass, OCC finds the solid valid, and the volume the slab carries
     is the one OCC integrates."""
-    from UrbanWB.cad import detail
+    from UrbanWB.cad import level3 as detail
     from UrbanWB.cad.solids import solid_volume
 
     d = (-n[1], n[0])
@@ -177,7 +190,7 @@ def test_pierced_wall_checked_as_planned_is_what_brepcheck_says(n):
 @pytest.mark.parametrize("ring", [[(0, 0), (0.4, 0), (0.4, 0.3), (0, 0.5)],
                                   [(0, 0), (0, 0.5), (0.4, 0.3), (0.4, 0)]])
 def test_corner_joint_volume_and_checks_whichever_way_its_ring_runs(ring):
-    from UrbanWB.cad import detail
+    from UrbanWB.cad import level3 as detail
     from UrbanWB.cad.solids import solid_volume
 
     problems = []

@@ -9,13 +9,8 @@ import math
 from dataclasses import dataclass
 from typing import List, Optional, Tuple
 
-# Roof shapes the wedge builder makes; others fall back to flat at level 2 (reported).
-WEDGE_SHAPES = ("gabled", "hipped", "skillion", "pyramidal")
-# Roofs made from a cross-section run along the ridge (mansard: also across, as hipped is).
-PROFILE_SHAPES = ("gambrel", "mansard", "saltbox", "round")
-PIECE_SHAPES = WEDGE_SHAPES + PROFILE_SHAPES
-DEFAULT_PITCH_DEG = {"gabled": 30.0, "hipped": 30.0, "skillion": 15.0, "pyramidal": 35.0,
-                     "gambrel": 45.0, "mansard": 50.0, "saltbox": 35.0, "round": 45.0}
+from . import types as roof_types
+
 
 # Cross-sections as (run share of the half span, rise share) break points from the eave:
 # a gambrel's steep lower slope, a mansard's steeper one, the ridge of an asymmetric saltbox
@@ -67,7 +62,7 @@ def plan_roofs(pieces, heights, shape, frame_angle_deg=0.0, pitch_deg=None, orie
     without one the roof height follows from the pitch: under a given height (ridge), or on
     top of the storeys' eave when the height itself was derived.
     """
-    if shape not in PIECE_SHAPES:
+    if shape not in roof_types.with_pieces():
         raise ValueError(f"no piece roof for {shape!r}")
     main = max(pieces, key=lambda p: (p.frame_rect[2] - p.frame_rect[0]) * (p.frame_rect[3] - p.frame_rect[1]))
 
@@ -92,7 +87,7 @@ def plan_roofs(pieces, heights, shape, frame_angle_deg=0.0, pitch_deg=None, orie
         pitch = math.degrees(math.atan2(heights.roof_height,
                                         main_span if shape == "skillion" else main_span / 2))
     else:
-        pitch = pitch_deg if pitch_deg is not None else DEFAULT_PITCH_DEG[shape]
+        pitch = pitch_deg if pitch_deg is not None else roof_types.default_pitch(shape)
         r = rise(shape, main_span, pitch)
         if given_height:
             r = min(r, 0.5 * (top - base))  # keep at least half the wall under a given ridge

@@ -11,10 +11,10 @@ from typing import List, Optional, Tuple
 from shapely.geometry import Point, Polygon
 from shapely.geometry.polygon import orient
 
+from . import types as roof_types
 from .skeleton import SkeletonError, straight_skeleton
 
 P3 = Tuple[float, float, float]
-SKELETON_SHAPES = ("hipped", "gabled", "half-hipped", "skillion", "pyramidal")
 HALF_HIP = 0.4  # share of the gable's height that a half-hipped roof hips
 
 
@@ -263,10 +263,6 @@ def pyramid_building(poly, base, eave, rise=None, pitch_deg=None):
                       ridge=apex[2], roof_faces=n)
 
 
-DEFAULT_PITCH_DEG = {"hipped": 30.0, "gabled": 30.0, "half-hipped": 35.0, "skillion": 15.0,
-                     "pyramidal": 35.0}
-
-
 def compass_to_vector(direction_deg):
     """Unit xy vector of a compass bearing (0 = north, clockwise), x east, y north."""
     a = math.radians(direction_deg)
@@ -278,9 +274,9 @@ def general_building(poly, shape, base, top, roof_height=0.0, pitch_deg=None, gi
     """Polyhedron of a building on a general footprint, heights by the method's rule:
     given heights win (eave = top - roof height, the slope follows); else the roof rises at
     the pitch, under a given top (kept to at most half the wall) or on top of the storeys."""
-    if shape not in SKELETON_SHAPES:
+    if shape not in roof_types.from_skeleton():
         raise RoofError(f"no {shape} roof on general footprints")
-    pitch = pitch_deg or DEFAULT_PITCH_DEG[shape]
+    pitch = pitch_deg or roof_types.default_pitch(shape)
     downhill = compass_to_vector(direction) if direction is not None else None
     natural = 0.0 if roof_height and roof_height > 0 else natural_rise(poly, shape, pitch, downhill)
     eave, rise = roof_split(top, base, roof_height, natural, given_height)

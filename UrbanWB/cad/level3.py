@@ -12,7 +12,12 @@ import shapely
 
 from ..core.detail import PART_NAMES
 from ..core.detail.facade import opening_problems, plan_facade
-from .solids import MM_PER_M, prism, remember_volume, solid_problems, solid_volume
+from ..core.roofs.flat import box3_rect, parapet_ring, wants_box3
+from ..units import MM_PER_M
+from .level1 import block
+from .level2 import roofed
+from .result import BuildResult
+from .solids import prism, remember_volume, solid_problems, solid_volume
 
 
 def _facade_box(w, s0, s1, z0, z1, out0, out1):
@@ -37,17 +42,15 @@ def _above(solid, z_m):
     return solid.common(box)
 
 
-def _overhanging_roof(p, info, footprint, reach):
+def _overhanging_roof(p, level2, footprint, reach):
     """The level-2 roof rebuilt over the footprint grown by `reach` (walls + overhang), its
     planes carried down at the same slope: the ridge stays, the eave drops."""
-    from .builder import _roofed
-
-    k = math.tan(math.radians(info["pitch"]))
-    eave = info["eave"] - k * reach
+    k = math.tan(math.radians(level2.pitch))
+    eave = level2.eave - k * reach
     grown = footprint.buffer(reach, join_style="mitre", mitre_limit=4.0)
-    q = dict(p, footprint=grown.wkt, base=eave - 1.0, top=eave, roof_height=0.0,
-             pitch=info["pitch"], height_given=False, ellipse=None, arcs=None, detail=2)
-    solid, _ = _roofed(q, {})
+    q = p.but(footprint=grown.wkt, base=eave - 1.0, top=eave, roof_height=0.0,
+              pitch=level2.pitch, height_given=False, ellipse=None, arcs=None, detail=2)
+    solid = roofed(q).solid
     if solid is None or solid_problems(solid):
         return None, eave
     return _above(solid, eave), eave
@@ -208,16 +211,15 @@ def _slabs(region, levels, thickness):
 
 
 def level3_shape(p):
-    """(compound of the five named parts, problems, note, number of windows)."""
-    from .builder import _block, _box3_rect, _roofed, parapet_ring
-
-    info = {}
-    level2, note = _roofed(p, info)
-    ps = p["pset"]
-    footprint = shapely.from_wkt(p["footprint"])
-    base, top = p["base"], p["top"]
+    """BuildResult of BuildParams `p`: the compound of the five named parts, its problems,
+    the roof's note and the number of windows."""
+    r2 = roofed(p)
+    level2, note = r2.solid, r2.note
+    ps = p.pset
+    footprint = shapely.from_wkt(p.footprint)
+    base, top = p.base, p.top
     t, slab = ps["wall_thickness_m"], ps["slab_thickness_m"]
-    flat = level2 is None or p["roof_shape"] == "flat"
+    flat = level2 is None or p.roof_shape == "flat"
     if flat:
         ph = ps["parapet_height_m"] if top - ps["parapet_height_m"] - slab > base + 0.5 else 0.0
         wall_top = top - ph - slab
@@ -225,23 +227,22 @@ def level3_shape(p):
         roof = prism(outline, wall_top, top - ph).Solids
         if ph > 0:  # the parapet: the outer walls carried on above the roof slab
             roof += prism(parapet_ring(outline, t), top - ph, top).Solids
-        rect = _box3_rect(footprint, ps) if ps["box3_length_ratio"] > 0 and not p["height_given"] \
-            and footprint.geom_type == "Polygon" else None
+        rect = box3_rect(footprint, ps) if wants_box3(footprint, ps, p.height_given) else None
         if rect is not None:  # Box3 stands on the roof slab as a solid of its own
-            roof += prism(rect, top - ph, top - ph + p["storey_height"]).Solids
+            roof += prism(rect, top - ph, top - ph + p.storey_height).Solids
     else:
-        wall_top, roof = info["eave"], None
-        if info.get("pitch") and not p["ellipse"] and p["roof_shape"] != "skillion":
-            grown, lowered = _overhanging_roof(p, info, footprint, t + ps["overhang_m"])
+        wall_top, roof = r2.eave, None
+        if r2.pitch and not p.ellipse and p.roof_shape != "skillion":
+            grown, lowered = _overhanging_roof(p, r2, footprint, t + ps["overhang_m"])
             if grown is not None:
                 roof, wall_top = grown.Solids, lowered
         if roof is None:
-            roof = _above(level2 if level2 is not None else _block(p), info["eave"]).Solids
+            roof = _above(level2 if level2 is not None else block(p), r2.eave).Solids
     problems = []
     if wall_top <= base + 0.1:  # all roof (a spire, a dome on its drum): no walls
         plan, walls, glass, frames, slabs = None, [], [], [], []
     else:
-        plan = plan_facade(footprint, base, wall_top, p["storeys"], p["storey_height"], ps)
+        plan = plan_facade(footprint, base, wall_top, p.storeys, p.storey_height, ps)
         walls, problems = _walls(plan, base, wall_top)
         glass, frames, more = _windows(plan, ps)
         problems += more
@@ -254,4 +255,5 @@ def level3_shape(p):
         if solids and name == "Roof":  # the others were checked as made
             problems += [f"{name}: {m}" for m in solid_problems(Part.makeCompound(solids))]
     shape = Part.makeCompound([Part.makeCompound(s) for s in parts])
-    return shape, sorted(set(problems)), note, len(plan.windows) if plan else 0
+    return BuildResult(shape, tuple(sorted(set(problems))), note,
+                       len(plan.windows) if plan else 0)

@@ -1,0 +1,152 @@
+"""Planned buildings into a document: a Building object per spec, built here or from a
+worker's solid, and every spec accounted for in the report."""
+
+import json
+from dataclasses import asdict
+
+import FreeCAD  # noqa: F401  (before Part: Part.read fails silently otherwise)
+import Part
+
+from ..cad.solids import shape_volume, top_z
+from ..core.detail import part_names
+from ..core.plan import analyse_building, fill_entries, set_gis_results
+from ..make import make_building
+from ..units import MM3_PER_M3, MM_PER_M
+
+
+def store_report(city, report):
+    """Keep the run's report on the City (the Report command reads it back): the summary and
+    every feature that did not simply build, or built with warnings."""
+    rows = [{k: v for k, v in asdict(e).items() if k in ("id", "status", "reason", "role",
+                                                         "parent", "warnings")}
+            for e in report.entries if e.status != "built" or e.warnings]
+    city.RunReport = json.dumps({"source": report.source, "summary": report.summary(),
+                                 "timings_s": report.timings_s, "entries": rows})
+
+
+CANCELLED = "run cancelled before this building"
+
+
+def build_into(doc, specs, report, lod, results=None, failed=None, progress=None,
+               gis_options=None, emit=None, cancelled=False):
+    """Make a Building object per top-level spec in `doc`; returns those that built.
+
+    `results`: {id: worker result (see scale/work.build_chunk)} whose GIS fields and solids are
+    used as they are; other buildings are analysed and built here. `failed`: {id: reason}
+    for buildings that must not be tried again (a worker timed out or crashed on them).
+    `emit("start", id)` announces each building (the tile worker's clock). Every spec ends
+    in the report: built, fallback, or failed with a reason."""
+    results, failed = results or {}, failed or {}
+    built = []
+    total = len(specs)
+    for i, spec in enumerate(specs):
+        item = results.get(spec.id)
+        reason = failed.get(spec.id) or (CANCELLED if cancelled and item is None else None)
+        if reason:
+            fill_entries(report, spec)
+            for s in [spec] + spec.parts:
+                e = report.entry(s.id)
+                if e is not None:
+                    e.status, e.reason = "failed", reason
+            continue
+        if emit is not None:
+            emit("start", spec.id)
+        if item is not None:
+            set_gis_results(spec, item["gis"])
+        else:
+            analyse_building(spec, gis_options)
+        fill_entries(report, spec)
+        obj = make_building(doc, spec, lod)
+        for o in list(obj.Parts) + [obj]:
+            if item is not None and o.SourceId in item["shapes"]:
+                set_shape(o, item["shapes"][o.SourceId])
+            else:
+                o.recompute()
+                o.purgeTouched()  # recompute() leaves it touched: doc.recompute() would build it again
+        record(report, obj)
+        if obj.BuildStatus in ("built", "fallback"):
+            built.append(obj)
+        else:
+            remove(doc, obj)
+        if progress is not None and progress(i + 1, total) is False:
+            cancelled = True
+    return built
+
+
+class Stream:
+    """Makes the objects of the buildings the workers have finished, in the plan's order,
+    while the workers go on (the parent would otherwise wait, then spend ~2 ms a building).
+    A few at a time, so that an idle worker is not kept waiting for its next chunk."""
+
+    PER_CALL = 8
+
+    def __init__(self, doc, specs, report, lod, gis_options):
+        self.doc, self.specs, self.report = doc, specs, report
+        self.lod, self.gis_options = lod, gis_options
+        self.built, self.done = [], 0
+
+    def feed(self, items, failed):
+        stop = self.done
+        while (stop < len(self.specs) and stop - self.done < self.PER_CALL
+               and (self.specs[stop].id in items or self.specs[stop].id in failed)):
+            stop += 1
+        if stop > self.done:
+            self.built += build_into(self.doc, self.specs[self.done:stop], self.report,
+                                     self.lod, items, failed, gis_options=self.gis_options)
+            self.done = stop
+
+
+def set_shape(obj, result):
+    """Put a worker's SolidResult on its object, as its own execute() would have."""
+    if result.brep is not None:
+        shape = Part.Shape()
+        shape.importBrepFromString(result.brep)
+        obj.Shape = shape
+        obj.PartNames = part_names(obj.Detail, shape)
+        obj.SolidVolume = result.volume
+    obj.BuildProblems = list(result.problems)
+    obj.BuildNote = result.note or ""
+    obj.BuildStatus = ("failed" if result.problems or result.brep is None
+                       else ("fallback" if result.note else "built"))
+    obj.purgeTouched()
+
+
+def record(report, obj):
+    """Copy a built object's result into its report entry (and its parts')."""
+    for o in list(obj.Parts) + [obj]:
+        e = report.entry(o.SourceId)
+        if e is None:
+            continue
+        if o.BuildStatus in ("built", "fallback"):
+            volume = o.SolidVolume.Value or shape_volume(o.Shape)
+            e.volume_m3 = round(volume / MM3_PER_M3, 3)
+            # the solid's real top: the ridge, a dome's crown or Box3, above ground (at
+            # level 3 the roof part's, which carries those: walls and windows stay below)
+            top = o.Shape
+            if o.PartNames:
+                subs = top.SubShapes
+                e.windows = len(subs[o.PartNames.index("Glass")].Solids)
+                roof = subs[o.PartNames.index("Roof")]
+                top = roof if roof.Solids else top
+            e.height_m = round(top_z(top) / MM_PER_M, 3)
+            if o.BuildStatus == "fallback":
+                e.status, e.reason = "fallback", o.BuildNote
+        else:
+            e.status = "failed"
+            e.reason = "; ".join(o.BuildProblems) or "shape could not be built"
+    if obj.BuildStatus == "failed":
+        for p in obj.Parts:
+            e = report.entry(p.SourceId)
+            if e is not None and e.status == "built":
+                e.status, e.reason = "failed", f"its building {obj.SourceId} failed"
+
+
+def remove(doc, obj):
+    for p in list(obj.Parts):
+        doc.removeObject(p.Name)
+    doc.removeObject(obj.Name)
+
+
+def doc_name(stem):
+    name = "".join(c if c.isalnum() else "_" for c in stem)
+    return name if name and not name[0].isdigit() else "City_" + name

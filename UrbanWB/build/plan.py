@@ -1,0 +1,42 @@
+"""Reading and planning a file (pure core): whole-file problems become UrbanError."""
+
+from ..core.gis.classify import GisOptions, parse_gis_options
+from ..core.mapping import MappingError, load_mapping
+from ..core.params import ParameterError, load_table
+from ..core.plan import FeatureFilter, PlanError, plan_city
+from ..errors import UrbanError
+from ..readers import read_features
+from ..readers.errors import InputError
+
+
+def plan_file(path, crs=None, target_crs=None, mapping=None, layer=None, storey_height=None,
+              gis_options=None, analyse=True, params=None, ids=None, bbox=None):
+    """Read and plan a file (pure core). Raises UrbanError for whole-file problems.
+    `gis_options`: a GisOptions, or 'name=value' strings. analyse=False leaves the GIS
+    module to the builders (the workers, for a big city). `params`: the parameter-set
+    table (a name in templates/params or a file). `ids`, `bbox`: keep only those features
+    (see core.plan.FeatureFilter); the rest are reported skipped."""
+    try:
+        gis_options = gis_options_of(gis_options)
+        read = read_features(path, crs=crs, layer=layer)
+        mp = load_mapping(mapping) if mapping else None
+        select = FeatureFilter(tuple(ids or ()), tuple(bbox or ())) if ids or bbox else None
+        return plan_city(read, source_name=path, target_crs=target_crs, mapping=mp,
+                         storey_height=storey_height, gis_options=gis_options, analyse=analyse,
+                         params=params, select=select)
+    except (InputError, PlanError, MappingError, ValueError) as e:
+        raise UrbanError(str(e)) from None
+
+
+def check_overrides(overrides):
+    """UrbanError for a parameter override the table does not know or cannot take."""
+    try:
+        load_table("default").values("generic", overrides)
+    except ParameterError as e:
+        raise UrbanError(str(e)) from None
+
+
+def gis_options_of(gis_options):
+    if gis_options is not None and not isinstance(gis_options, GisOptions):
+        return parse_gis_options(gis_options)
+    return gis_options

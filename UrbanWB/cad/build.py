@@ -1,0 +1,29 @@
+"""From BuildParams to a checked shape at the asked level of detail: the one entry the
+Building's `execute` and the batch's workers share, so both give the same solid."""
+
+import FreeCAD  # noqa: F401  (before Part: Part.read fails silently otherwise)
+import Part
+import shapely
+
+from .level1 import block
+from .level2 import roofed
+from .level3 import level3_shape
+from .result import BuildResult
+from .solids import solid_problems
+
+
+def build_shape(p):
+    """BuildResult of BuildParams `p`; its note says why the roof is not the one asked for."""
+    try:
+        if p.detail >= 3:
+            return level3_shape(p)
+        note = None
+        if p.detail >= 2:
+            r = roofed(p)
+            note = r.note
+            if r.solid is not None:  # note: a roof built, but not the one asked for
+                return BuildResult(r.solid, (), note)
+        shape = block(p)
+    except (ValueError, Part.OCCError, shapely.errors.GEOSException) as e:
+        return BuildResult(None, (str(e),), None)
+    return BuildResult(shape, tuple(solid_problems(shape)), note)

@@ -1,0 +1,196 @@
+"""Level 2: body and roof as one solid. The roof type's registry entry (core/roofs/types.py)
+says which family builds it; each family here returns a Roofed, whose `solid` is None where
+the roof could not be built (then `note` says why, and the caller builds the flat block)."""
+
+from dataclasses import dataclass
+from typing import Optional
+
+import FreeCAD
+import Part
+import shapely
+
+from ..core.gis.classify import analyse
+from ..core.model import Heights
+from ..core.roofs import types as roof_types
+from ..core.roofs.flat import box3_rect, parapet_ring, wants_box3
+from ..core.roofs.plan import plan_roofs
+from ..core.roofs.polyhedra import RoofError, general_building, roof_split
+from ..units import MM_PER_M
+from .domes import drum_building, drum_radius, natural_rise, round_building
+from .level1 import block
+from .polyhedra import polyhedron_solid
+from .roofs import fused_building, round_roof
+from .solids import elliptic_prism, prism, solid_problems
+
+REVOLVED_ON_ELLIPSE = "cone"  # what a pitched roof on a round footprint becomes
+
+
+@dataclass(frozen=True)
+class Roofed:
+    solid: Optional[object]  # Part shape, or None: build the flat block instead
+    note: Optional[str] = None  # built but not as asked, or why it was not built
+    eave: Optional[float] = None  # wall top used (m); level 3 stands its walls under it
+    pitch: Optional[float] = None  # roof slope used (degrees), None for domes and flat roofs
+
+
+def roofed(p):
+    """The level-2 solid of BuildParams `p` as a Roofed."""
+    if p.pset_error:
+        raise ValueError(p.pset_error)
+    rt = roof_types.get(p.roof_shape)
+    if rt is None:
+        return Roofed(None, f"{p.roof_shape} roofs are not built yet; flat roof", p.top)
+    if rt.solid is not None:  # a plug-in type builds itself
+        return rt.solid(p)
+    if rt.family == "flat":
+        return Roofed(_flat_roofed(p), eave=p.top)
+    if p.ellipse:
+        if rt.family == "revolved":
+            return _round_roofed(p, rt)
+        # a pitched roof on a round footprint: every eave point sloping up to the centre, a
+        # cone. (The skeleton of the fitted polygon meets in dozens of near-coincident
+        # events, and sewing them hung OCC, for hipped and for gabled roofs alike.)
+        r = _round_roofed(p, roof_types.get(REVOLVED_ON_ELLIPSE))
+        return Roofed(r.solid, r.note or f"{p.roof_shape} roof on a round footprint built as a cone",
+                      r.eave)
+    if rt.family == "revolved":
+        return _drum_roofed(p, rt)
+    if rt.family == "none":
+        return Roofed(None, f"{p.roof_shape} roofs are not built yet; flat roof", p.top)
+    if rt.skeleton_first:
+        return _general_roofed(p, rt)
+    if not rt.pieces:
+        return _without_boxes(p, rt)
+    return _pieces_roofed(p, rt)
+
+
+def pitch_of(p, rt):
+    """The Building's RoofPitch, else the parameter set's gradient where the type takes it,
+    else None (the type's own default: lean-to and pyramidal roofs differ)."""
+    if p.pitch:
+        return p.pitch
+    return p.pset["roof_pitch_deg"] if rt.pitch_from_set else None
+
+
+def _without_boxes(p, rt, why=None):
+    """The skeleton's roof where the type has one, else flat with the reason."""
+    if rt.skeleton:
+        return _general_roofed(p, rt, why)
+    why = why or f"{rt.name} roof on a {p.footprint_class} footprint is not built yet"
+    return Roofed(None, f"{why}; flat roof", p.top)
+
+
+def _pieces_roofed(p, rt):
+    """The method's boxes with their wedge or profile roofs, fused into one solid."""
+    if p.footprint_class not in ("rectangle", "orthogonal"):
+        return _without_boxes(p, rt)
+    analysis = analyse(shapely.from_wkt(p.footprint))
+    if not analysis.pieces:
+        return _without_boxes(p, rt, "footprint did not divide into pieces")
+    heights = Heights(height=p.top, min_height=p.base, roof_height=p.roof_height,
+                      storeys=p.storeys, storey_height=p.storey_height)
+    plan = plan_roofs(analysis.pieces, heights, rt.name, analysis.frame_angle_deg,
+                      pitch_of(p, rt), p.orientation, p.direction, p.height_given,
+                      hip_ratio=p.pset["hip_top_ratio"])
+    if plan.eave < p.base - 1e-9:
+        return _without_boxes(p, rt, "the roof is taller than the building's boxes")
+    solid = fused_building(plan, analysis.frame_angle_deg)
+    problems = solid_problems(solid)
+    if problems or len(solid.Solids) != 1:
+        return _without_boxes(p, rt, f"fused {rt.name} roof is not one valid solid "
+                                     f"({'; '.join(problems) or 'several solids'})")
+    return Roofed(solid, None, plan.eave, plan.pitch_deg)
+
+
+def _flat_roofed(p):
+    """Flat roof with a parapet and the method's Box3 (an upper storey, e.g. a stair house)
+    where the set asks for them; None where the plain level-1 block is all there is. The
+    parapet stands within the building's height."""
+    ps = p.pset
+    ph = ps["parapet_height_m"]
+    geom = shapely.from_wkt(p.footprint)
+    rect = box3_rect(geom, ps) if wants_box3(geom, ps, p.height_given) else None
+    if (ph <= 0 and rect is None) or p.ellipse:
+        return None
+    if ph > 0 and p.top - ph <= p.base + 0.5:
+        ph = 0.0  # too low a building for a parapet
+    tools = []
+    body = block(p.but(top=p.top - ph)) if ph > 0 else block(p)
+    if ph > 0:
+        tools.append(prism(parapet_ring(geom, ps["wall_thickness_m"]), p.top - ph, p.top))
+    if rect is not None:
+        tools.append(prism(rect, p.top - ph, p.top - ph + p.storey_height))
+    if not tools:
+        return None
+    solid = body.fuse(tools).removeSplitter()
+    return solid if len(solid.Solids) == len(body.Solids) and not solid_problems(solid) else None
+
+
+def _general_roofed(p, rt, why=None):
+    """The roof from the straight skeleton (or one plane, or an apex): every footprint,
+    not only right-angled ones. `why` says why the method's boxes were not used."""
+    geom = shapely.from_wkt(p.footprint)
+    solids, notes, eave, pitch = [], [], p.top, None
+    try:
+        for poly in getattr(geom, "geoms", [geom]):
+            ph = general_building(poly, rt.name, p.base, p.top, p.roof_height, pitch_of(p, rt),
+                                  p.height_given, p.direction)
+            solids.append(polyhedron_solid(ph))
+            if ph.note:
+                notes.append(ph.note)
+            eave, pitch = ph.eave, ph.pitch_deg
+    except (RoofError, ValueError, Part.OCCError) as e:
+        reason = f"{why}; " if why else ""
+        return Roofed(None, f"{reason}{rt.name} roof not built: {e}; flat roof", p.top)
+    solid = solids[0] if len(solids) == 1 else Part.makeCompound(solids)
+    problems = solid_problems(solid)
+    if problems:
+        return Roofed(None, f"{rt.name} roof from the skeleton is not valid "
+                            f"({'; '.join(problems)}); flat roof", p.top)
+    return Roofed(solid, "; ".join(notes) or None, eave, pitch)
+
+
+def _split(p, natural):
+    return roof_split(p.top, p.base, p.roof_height, natural, p.height_given)
+
+
+def _drum_roofed(p, rt):
+    """A dome, onion or cone on each polygon of a footprint, fused with its drum."""
+    geom = shapely.from_wkt(p.footprint)
+    solids, eave = [], p.top
+    for poly in getattr(geom, "geoms", [geom]):
+        if poly.interiors:
+            return Roofed(None, f"{rt.name} roof over a courtyard is not defined; flat roof", eave)
+        e, rise = _split(p, natural_rise(rt.name, drum_radius(rt.name, poly)))
+        if e < p.base - 1e-9 or rise <= 0:
+            return Roofed(None, f"{rt.name} roof taller than the building; flat roof", eave)
+        eave = e
+        solids.extend(drum_building(rt.name, poly, p.base, eave, rise).Solids)
+    solid = solids[0] if len(solids) == 1 else Part.makeCompound(solids)
+    problems = solid_problems(solid)
+    if problems or len(solids) != len(getattr(geom, "geoms", [geom])):
+        return Roofed(None, f"{rt.name} roof is not one valid solid per polygon; flat roof", eave)
+    return Roofed(solid, None, eave)
+
+
+def _round_roofed(p, rt):
+    """Elliptic cylinder with a dome, onion or cone on top, fused; over a circle one solid
+    of revolution."""
+    cx, cy, a, b, angle = p.ellipse
+    eave, rise = _split(p, rt.rise_ratio * b)
+    if eave < p.base - 1e-9 or rise <= 0:
+        return Roofed(None, f"{rt.name} roof taller than the building; flat roof", p.top)
+    if a == b:  # the GIS module makes near circles exact ones
+        solid = round_building(rt.name, a * MM_PER_M, max(0.0, eave - p.base) * MM_PER_M,
+                               rise * MM_PER_M,
+                               FreeCAD.Vector(cx * MM_PER_M, cy * MM_PER_M, p.base * MM_PER_M))
+        if solid_problems(solid):
+            return Roofed(None, f"{rt.name} roof is not one valid solid; flat roof", eave)
+        return Roofed(solid, None, eave)
+    solid = round_roof(rt.name, cx, cy, a, b, angle, eave, rise)
+    if eave > p.base + 1e-6:
+        body = elliptic_prism(cx, cy, a, b, angle, p.base, eave)
+        solid = body.fuse(solid).removeSplitter()
+    if solid_problems(solid) or len(solid.Solids) != 1:
+        return Roofed(None, f"{rt.name} roof is not one valid solid; flat roof", eave)
+    return Roofed(solid.Solids[0], None, eave)

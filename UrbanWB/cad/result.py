@@ -1,0 +1,29 @@
+"""What a build gives back: the shape, or why there is none."""
+
+from dataclasses import dataclass
+from typing import Optional, Tuple
+
+
+@dataclass(frozen=True)
+class BuildResult:
+    shape: Optional[object]  # Part shape, None where it could not be built
+    problems: Tuple[str, ...] = ()  # why the build failed (empty: it did not)
+    note: Optional[str] = None  # built, but the roof is not the one asked for, and why
+    windows: int = 0  # level 3: windows cut
+
+    @property
+    def status(self):
+        """built, fallback or failed, as the report and the BuildStatus property say it."""
+        if self.problems or self.shape is None:
+            return "failed"
+        return "fallback" if self.note else "built"
+
+
+@dataclass(frozen=True)
+class SolidResult:
+    """A BuildResult as a worker process sends it: the shape as BREP text."""
+
+    brep: Optional[str]
+    problems: Tuple[str, ...] = ()
+    note: Optional[str] = None
+    volume: float = 0.0  # mm3 of its solids, as measured when they were checked

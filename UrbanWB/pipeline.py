@@ -1,0 +1,123 @@
+"""The two top-level runs: `import_footprints` (a file into a document) and `generate` (the
+batch: a file into OUTDIR). The toolbar, `python -m UrbanWB` and FreeCADCmd scripts all
+call these (through api.py)."""
+
+import os
+import time
+
+import FreeCAD
+
+from .build.document import Stream, build_into, doc_name, store_report
+from .build.plan import check_overrides, gis_options_of, plan_file
+from .errors import UrbanError
+from .export import write_outputs
+from .formats import DEFAULT_FORMATS, check_formats
+from .make import make_city, make_pieces, make_roads
+from .scale.chunks import DEFAULT_TIMEOUT_S, build_in_workers, can_spawn, default_jobs
+from .scale.tiled import generate_tiled
+
+
+def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=None,
+                      layer=None, storey_height=None, progress=None, jobs=1, pieces=False,
+                      gis_options=None, timeout=DEFAULT_TIMEOUT_S, params=None, ids=None,
+                      bbox=None, overrides=None):
+    """Read a GIS file and build its buildings in `doc` (the active or a new document).
+
+    Returns (city object, Report). `progress(done, total)` is called while building; it may
+    return False to stop, keeping the buildings made so far (the rest are reported failed).
+    With jobs > 1 the GIS module and the solids run in that many worker processes, where a
+    building that takes longer than `timeout` seconds, or crashes its worker, is reported
+    failed and the rest still build. With pieces=True a "Pieces" group shows how each
+    right-angled footprint divides (see make_pieces).
+    """
+    if lod not in (1, 2, 3):
+        raise UrbanError(f"level of detail must be 1, 2 or 3, not {lod}")
+    t0 = time.perf_counter()
+    gis_options = gis_options_of(gis_options)
+    if overrides:  # before reading: a bad key should not cost a whole plan
+        check_overrides(overrides)
+    pooled = jobs > 1 and can_spawn()
+    plan = plan_file(path, crs, target_crs, mapping, layer, storey_height, gis_options,
+                     analyse=not pooled, params=params, ids=ids, bbox=bbox)
+    if overrides:
+        for spec in plan.buildings:
+            for s in [spec] + spec.parts:
+                s.overrides = dict(overrides)
+    t1 = time.perf_counter()
+    if doc is None:
+        doc = FreeCAD.ActiveDocument or FreeCAD.newDocument("City")
+    city = make_city(doc, plan.georeference, os.path.abspath(path), plan.report.format,
+                     plan.report.georeference.get("mapping", ""))
+    report = plan.report
+    if jobs > 1 and not pooled:
+        report.notes.append(f"--jobs {jobs} needs a Python executable; built in one process")
+    results, failed, cancelled = {}, {}, False
+    built, rest = [], plan.buildings
+    if pooled:
+        stream = Stream(doc, plan.buildings, report, lod, gis_options)
+        results, failed, cancelled = build_in_workers(plan.buildings, lod, jobs, gis_options,
+                                                      timeout, progress, ready=stream.feed)
+        built, rest = stream.built, plan.buildings[stream.done:]
+    built += build_into(doc, rest, report, lod, results, failed,
+                        None if pooled else progress, gis_options, cancelled=cancelled)
+    roads = make_roads(doc, plan.roads)
+    city.Group = built + ([roads] if roads is not None else [])
+    if pieces:
+        group = doc.addObject("App::DocumentObjectGroup", "Pieces")
+        group.Group = [p for b in built for o in (list(b.Parts) or [b])
+                       if o.Pieces for p in [make_pieces(doc, o)] if p is not None]
+    doc.recompute()
+    t2 = time.perf_counter()
+    report.timings_s.update({"read_and_plan": round(t1 - t0, 3), "solids": round(t2 - t1, 3)})
+    store_report(city, report)
+    return city, report
+
+
+def generate(input_path, outdir, crs=None, target_crs=None, lod=1, formats=DEFAULT_FORMATS,
+             jobs=None, mapping=None, layer=None, storey_height=None, progress=None, pieces=False,
+             gis_options=None, nurbs=False, timeout=DEFAULT_TIMEOUT_S, tile_size=None,
+             resume=False, dask_client=None):
+    """The batch job: build a file's city and write OUTDIR/<stem>.FCStd, .step, .png (and
+    any of .iges, .brep, .ifc, .city.json, .glb) and report.json. Returns the Report.
+
+    `jobs`: worker processes (default: every CPU). `timeout`: seconds one building may
+    spend in the geometry kernel before it is reported failed. `tile_size` (metres): build
+    and write the city tile by tile (OUTDIR/tiles/, OUTDIR/index.json; see scale/tiled.py),
+    in bounded memory; `resume` keeps the tiles a killed run finished; `dask_client` runs
+    the tiles on a Dask cluster."""
+    formats = check_formats(formats)
+    if jobs is None:  # FreeCADCmd cannot start Python workers: build in its own process
+        jobs = default_jobs() if can_spawn() else 1
+    if jobs < 1:
+        raise UrbanError("--jobs must be at least 1")
+    if timeout is not None and timeout <= 0:
+        raise UrbanError("--timeout must be a positive number of seconds")
+    if (resume or dask_client is not None) and not tile_size:
+        raise UrbanError("--resume and Dask runs work tile by tile: give --tile-size METRES")
+    if tile_size:
+        if tile_size <= 0:
+            raise UrbanError("--tile-size must be a positive number of metres")
+        if pieces:
+            raise UrbanError("--pieces is not available in a tiled run")
+        if not can_spawn():
+            raise UrbanError("a tiled run starts Python workers: run it with "
+                             "`python -m UrbanWB`, not from FreeCADCmd")
+        return generate_tiled(input_path, outdir, tile_size, crs, target_crs, lod, formats,
+                              jobs, mapping, layer, storey_height, progress, gis_options,
+                              nurbs, resume, timeout, dask_client)
+    os.makedirs(outdir, exist_ok=True)
+    stem = os.path.basename(input_path).split(".")[0] or "city"
+    doc = FreeCAD.newDocument(doc_name(stem))
+    try:
+        city, report = import_footprints(input_path, doc, crs, target_crs, lod, mapping, layer,
+                                         storey_height, progress, jobs, pieces, gis_options,
+                                         timeout)
+        report_path = os.path.join(outdir, "report.json")
+        city.ReportFile = os.path.abspath(report_path)
+        report.outputs = write_outputs(doc, city, outdir, stem, formats, report, nurbs,
+                                       parallel=jobs > 1 and can_spawn())
+        report.write(report_path)
+        report.outputs["report"] = report_path
+        return report
+    finally:
+        FreeCAD.closeDocument(doc.Name)

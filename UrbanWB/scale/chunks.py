@@ -1,0 +1,48 @@
+"""The GIS module and the solids of a one-document run in worker processes (scale/pool.py),
+chunk by chunk; the parent puts each result into its document as it comes."""
+
+import os
+import sys
+
+from .pool import run_jobs
+from .work import CHUNK_FUNC
+
+
+def default_jobs():
+    """Worker processes by default: every CPU this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:
+        return max(1, os.cpu_count() or 1)
+
+
+DEFAULT_TIMEOUT_S = 120.0  # one building in the geometry kernel, in worker processes
+
+
+def can_spawn():
+    """Whether this process can start Python workers (FreeCADCmd cannot)."""
+    return os.path.basename(sys.executable).startswith("python")
+
+
+def build_in_workers(specs, lod, jobs, gis_options, timeout, progress, chunk=32, ready=None):
+    """The GIS module and the solids of every building in `jobs` isolated workers.
+    `ready(results, failed)` is called as results come in. Returns ({id: result},
+    {id: failure reason}, cancelled)."""
+    jobs_list = [(i, {"specs": specs[i:i + chunk], "lod": lod, "gis_options": gis_options})
+                 for i in range(0, len(specs), chunk)]
+    total = len(specs)
+
+    def tick(out):
+        if ready is not None:
+            ready(out.items, out.failed)
+        if progress is None:
+            return True
+        return progress(len(out.items) + len(out.failed), total)
+
+    out = run_jobs(CHUNK_FUNC, jobs_list, jobs, timeout, tick)
+    failed = dict(out.failed)
+    for key, reason in out.job_errors.items():  # a chunk lost as a whole: its unbuilt buildings
+        for spec in dict(jobs_list)[key]["specs"]:
+            if spec.id not in out.items:
+                failed.setdefault(spec.id, f"worker failed: {reason}")
+    return out.items, failed, out.cancelled

@@ -1,0 +1,43 @@
+"""Documents saved by earlier versions still open and rebuild: tests/data/lavra-9da251f.FCStd
+was written by commit 9da251f (before the layers were reorganised) with 12 Lavra buildings
+at level 2, one of them at level 3, and 6 roads. Its objects name UrbanWB.objects.* and
+UrbanWB.gui.view_providers; opened now, every object recomputes to the solid it was saved
+with."""
+
+import os
+import shutil
+
+import pytest
+
+FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
+
+from conftest import REPO  # noqa: E402
+
+SAVED = os.path.join(REPO, "tests", "data", "lavra-9da251f.FCStd")
+
+
+def test_a_document_saved_by_an_earlier_version_opens_and_recomputes_the_same(tmp_path):
+    path = tmp_path / "old.FCStd"
+    shutil.copy(SAVED, path)
+    doc = FreeCAD.openDocument(str(path))
+    try:
+        buildings = [o for o in doc.Objects if "BuildStatus" in o.PropertiesList]
+        roads = [o for o in doc.Objects if "Highway" in o.PropertiesList]
+        assert len(buildings) == 12 and len(roads) == 6
+        assert {type(o.Proxy).__module__ for o in buildings} == {"UrbanWB.objects.building"}
+        saved = {o.SourceId: (o.BuildStatus, o.Shape.Volume, len(o.Shape.Faces), o.Detail)
+                 for o in buildings}
+        saved.update({r.SourceId: (None, r.Shape.Volume, len(r.Shape.Faces), None) for r in roads})
+        assert [d for _, _, _, d in saved.values()].count(3) == 1
+        for o in buildings + roads:
+            o.touch()
+        doc.recompute()
+        for o in buildings:
+            status, volume, faces, _ = saved[o.SourceId]
+            assert o.BuildStatus == status, o.SourceId
+            assert o.Shape.isValid() and o.Shape.Volume == pytest.approx(volume, rel=1e-6), o.SourceId
+            assert len(o.Shape.Faces) == faces, o.SourceId
+        for r in roads:
+            assert r.Shape.Volume == pytest.approx(saved[r.SourceId][1], rel=1e-6)
+    finally:
+        FreeCAD.closeDocument(doc.Name)
