@@ -9,4 +9,6 @@ from UrbanWB import formats as _urbanwb_formats
 
 for _f in _urbanwb_formats.exportable():
     if _f.file_menu:
-        FreeCAD.addExportType("UrbanWB " + _urbanwb_formats.export_filter(_f, file_menu=True), "UrbanWB.exporter")
+        FreeCAD.addExportType(
+            "UrbanWB " + _urbanwb_formats.export_filter(_f, file_menu=True), "UrbanWB.exporter"
+        )

@@ -7,10 +7,12 @@ class UrbanWorkbench(Workbench):  # noqa: F821 (FreeCAD injects Workbench)
 
     def __init__(self):
         import os
+
         import UrbanWB
 
-        self.__class__.Icon = os.path.join(os.path.dirname(os.path.dirname(UrbanWB.__file__)),
-                                           "icons", "UrbanWB_Workbench.svg")
+        self.__class__.Icon = os.path.join(
+            os.path.dirname(os.path.dirname(UrbanWB.__file__)), "icons", "UrbanWB_Workbench.svg"
+        )
 
     def Initialize(self):
         from UrbanWB.gui import commands

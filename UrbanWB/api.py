@@ -20,9 +20,24 @@ from .scale.chunks import DEFAULT_TIMEOUT_S, default_jobs
 KNOWN_FORMATS = tuple(FORMATS)
 
 __all__ = [
-    "generate", "import_footprints", "plan_file", "UrbanError",
-    "make_city", "make_building", "make_roads", "make_pieces", "make_piece_boxes",
-    "build_into", "store_report", "city_buildings", "city_roads", "is_building",
-    "gis_options_of", "doc_name", "default_jobs", "DEFAULT_FORMATS", "KNOWN_FORMATS",
+    "generate",
+    "import_footprints",
+    "plan_file",
+    "UrbanError",
+    "make_city",
+    "make_building",
+    "make_roads",
+    "make_pieces",
+    "make_piece_boxes",
+    "build_into",
+    "store_report",
+    "city_buildings",
+    "city_roads",
+    "is_building",
+    "gis_options_of",
+    "doc_name",
+    "default_jobs",
+    "DEFAULT_FORMATS",
+    "KNOWN_FORMATS",
     "DEFAULT_TIMEOUT_S",
 ]

@@ -8,43 +8,85 @@ from .formats import DEFAULT_FORMATS, names_help
 
 
 def _parser():
-    p = argparse.ArgumentParser(prog="python -m UrbanWB",
-                                description="3-D city models of CAD solids from GIS footprints.")
+    p = argparse.ArgumentParser(
+        prog="python -m UrbanWB", description="3-D city models of CAD solids from GIS footprints."
+    )
     sub = p.add_subparsers(dest="command", required=True)
     g = sub.add_parser("generate", help="build a city from a GIS file and write its files")
-    g.add_argument("input", help="GeoJSON, GeoPackage, Shapefile, OSM XML/PBF, CityGML, "
-                                 "FG-GML or CityJSON file")
+    g.add_argument(
+        "input",
+        help="GeoJSON, GeoPackage, Shapefile, OSM XML/PBF, CityGML, FG-GML or CityJSON file",
+    )
     g.add_argument("-o", "--output", required=True, help="output folder")
     g.add_argument("--crs", help="CRS of the input, overriding the file's (EPSG:N)")
-    g.add_argument("--target-crs", help="metric CRS to build in (default: the file's own if "
-                                        "projected, else the UTM zone of the data)")
-    g.add_argument("--lod", type=int, default=1, choices=(1, 2, 3),
-                   help="level of detail: 1 extruded blocks, 2 bodies with roofs, 3 walls, "
-                        "glass, windows, slabs and roof as named parts")
-    g.add_argument("--format", default=",".join(DEFAULT_FORMATS),
-                   help=f"comma list of outputs: {names_help()}")
-    g.add_argument("--nurbs", action="store_true",
-                   help="convert the shapes to B-spline surfaces (toNurbs) for STEP, IGES, BREP")
-    g.add_argument("--jobs", type=int, default=None,
-                   help="worker processes (default: every CPU; 1 builds in this process)")
-    g.add_argument("--timeout", type=float, default=120.0,
-                   help="seconds one building may take in a worker before it is reported "
-                        "failed and its worker restarted (default 120)")
-    g.add_argument("--tile-size", type=float, metavar="METRES",
-                   help="build and write the city in square tiles of this size: "
-                        "OUTDIR/tiles/COL_ROW/ and OUTDIR/index.json, in bounded memory")
-    g.add_argument("--resume", action="store_true",
-                   help="with --tile-size: keep the tiles an earlier (killed) run finished")
-    g.add_argument("--dask", metavar="ADDRESS",
-                   help="with --tile-size: run the tiles on a Dask scheduler (tcp://host:8786), "
-                        "or 'local:N' for a local cluster of N workers")
-    g.add_argument("--mapping", help="attribute mapping: a name in templates/mapping or a JSON file")
+    g.add_argument(
+        "--target-crs",
+        help="metric CRS to build in (default: the file's own if "
+        "projected, else the UTM zone of the data)",
+    )
+    g.add_argument(
+        "--lod",
+        type=int,
+        default=1,
+        choices=(1, 2, 3),
+        help="level of detail: 1 extruded blocks, 2 bodies with roofs, 3 walls, "
+        "glass, windows, slabs and roof as named parts",
+    )
+    g.add_argument(
+        "--format", default=",".join(DEFAULT_FORMATS), help=f"comma list of outputs: {names_help()}"
+    )
+    g.add_argument(
+        "--nurbs",
+        action="store_true",
+        help="convert the shapes to B-spline surfaces (toNurbs) for STEP, IGES, BREP",
+    )
+    g.add_argument(
+        "--jobs",
+        type=int,
+        default=None,
+        help="worker processes (default: every CPU; 1 builds in this process)",
+    )
+    g.add_argument(
+        "--timeout",
+        type=float,
+        default=120.0,
+        help="seconds one building may take in a worker before it is reported "
+        "failed and its worker restarted (default 120)",
+    )
+    g.add_argument(
+        "--tile-size",
+        type=float,
+        metavar="METRES",
+        help="build and write the city in square tiles of this size: "
+        "OUTDIR/tiles/COL_ROW/ and OUTDIR/index.json, in bounded memory",
+    )
+    g.add_argument(
+        "--resume",
+        action="store_true",
+        help="with --tile-size: keep the tiles an earlier (killed) run finished",
+    )
+    g.add_argument(
+        "--dask",
+        metavar="ADDRESS",
+        help="with --tile-size: run the tiles on a Dask scheduler (tcp://host:8786), "
+        "or 'local:N' for a local cluster of N workers",
+    )
+    g.add_argument(
+        "--mapping", help="attribute mapping: a name in templates/mapping or a JSON file"
+    )
     g.add_argument("--layer", help="layer of a multi-layer file (GeoPackage)")
     g.add_argument("--storey-height", type=float, help="default storey height in metres")
-    g.add_argument("--gis", action="append", metavar="NAME=VALUE",
-                   help="a GIS module tolerance, e.g. flat_tol_deg=8 (repeatable; see GisOptions)")
-    g.add_argument("--pieces", action="store_true",
-                   help="add a Pieces group showing how each footprint divides (debug)")
+    g.add_argument(
+        "--gis",
+        action="append",
+        metavar="NAME=VALUE",
+        help="a GIS module tolerance, e.g. flat_tol_deg=8 (repeatable; see GisOptions)",
+    )
+    g.add_argument(
+        "--pieces",
+        action="store_true",
+        help="add a Pieces group showing how each footprint divides (debug)",
+    )
     g.add_argument("--quiet", action="store_true", help="no progress bar")
     pl = sub.add_parser("plan", help="draw one footprint's GIS analysis as a picture")
     pl.add_argument("input")
@@ -77,8 +119,12 @@ def plan_command(args):
 
     try:
         opts = parse_gis_options(args.gis)
-        plan = plan_city(read_features(args.input, crs=args.crs), args.input,
-                         target_crs=args.target_crs, gis_options=opts)
+        plan = plan_city(
+            read_features(args.input, crs=args.crs),
+            args.input,
+            target_crs=args.target_crs,
+            gis_options=opts,
+        )
     except (InputError, PlanError, ValueError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 1
@@ -91,9 +137,17 @@ def plan_command(args):
     source = shapely.from_wkt(spec.footprint_wkt)
     analysis = analyse(source, opts)
     plot_analysis(source, analysis, args.png, title=f"{args.id} ({args.input})", wall=args.wall)
-    print(json.dumps({"id": args.id, "png": args.png, **{k: v for k, v in spec.gis.items()
-                                                        if k not in ("pieces",)},
-                      "pieces": [p["name"] for p in spec.gis["pieces"]]}, indent=1))
+    print(
+        json.dumps(
+            {
+                "id": args.id,
+                "png": args.png,
+                **{k: v for k, v in spec.gis.items() if k not in ("pieces",)},
+                "pieces": [p["name"] for p in spec.gis["pieces"]],
+            },
+            indent=1,
+        )
+    )
     return 0
 
 
@@ -135,8 +189,11 @@ def main(argv=None):
     try:
         import FreeCAD  # noqa: F401
     except ImportError:
-        print("error: FreeCAD's Python module is not importable; run `make demo` or add "
-              "/usr/lib/freecad-python3/lib to PYTHONPATH", file=sys.stderr)
+        print(
+            "error: FreeCAD's Python module is not importable; run `make demo` or add "
+            "/usr/lib/freecad-python3/lib to PYTHONPATH",
+            file=sys.stderr,
+        )
         return 2
     from .api import UrbanError, generate  # with FreeCAD: not needed by `plan`
 
@@ -144,8 +201,16 @@ def main(argv=None):
         from .variants import make_variants
 
         try:
-            rows = make_variants(args.input, args.id, args.n, args.output, crs=args.crs,
-                                 target_crs=args.target_crs, lod=args.lod, mapping=args.mapping)
+            rows = make_variants(
+                args.input,
+                args.id,
+                args.n,
+                args.output,
+                crs=args.crs,
+                target_crs=args.target_crs,
+                lod=args.lod,
+                mapping=args.mapping,
+            )
         except UrbanError as e:
             print(f"error: {e}", file=sys.stderr)
             return 1
@@ -154,13 +219,26 @@ def main(argv=None):
 
     bar, progress = _progress_bar(args.quiet)
     try:
-        report = generate(args.input, args.output, crs=args.crs, target_crs=args.target_crs,
-                          lod=args.lod, formats=args.format.split(","), jobs=args.jobs,
-                          mapping=args.mapping, layer=args.layer,
-                          storey_height=args.storey_height, progress=progress,
-                          pieces=args.pieces, gis_options=args.gis, nurbs=args.nurbs,
-                          timeout=args.timeout, tile_size=args.tile_size, resume=args.resume,
-                          dask_client=_dask_client(args.dask))
+        report = generate(
+            args.input,
+            args.output,
+            crs=args.crs,
+            target_crs=args.target_crs,
+            lod=args.lod,
+            formats=args.format.split(","),
+            jobs=args.jobs,
+            mapping=args.mapping,
+            layer=args.layer,
+            storey_height=args.storey_height,
+            progress=progress,
+            pieces=args.pieces,
+            gis_options=args.gis,
+            nurbs=args.nurbs,
+            timeout=args.timeout,
+            tile_size=args.tile_size,
+            resume=args.resume,
+            dask_client=_dask_client(args.dask),
+        )
     except UrbanError as e:
         if bar:
             bar.close()

@@ -4,14 +4,22 @@ read back the last run's report."""
 
 import json
 
-import FreeCAD
-
 from .core.params import load_table
 from .core.roofs import types as roof_types
-from .units import MM_PER_M as MM
+
 # Building properties the Edit panel changes; lengths in mm as FreeCAD stores them.
-EDITABLE = ("Storeys", "StoreyHeight", "Height", "MinHeight", "RoofShape", "RoofHeight",
-            "RoofPitch", "ParameterSet", "BuildingColour", "RoofColour")
+EDITABLE = (
+    "Storeys",
+    "StoreyHeight",
+    "Height",
+    "MinHeight",
+    "RoofShape",
+    "RoofHeight",
+    "RoofPitch",
+    "ParameterSet",
+    "BuildingColour",
+    "RoofColour",
+)
 
 
 def is_building(obj):
@@ -90,9 +98,12 @@ def last_report(city):
                 data = json.load(f)
         except (OSError, ValueError):
             return None
-        return {"source": data.get("source", ""), "summary": data["summary"],
-                "timings_s": data.get("timings_s", {}),
-                "entries": [e for e in data["buildings"] if e["status"] != "built" or e["warnings"]]}
+        return {
+            "source": data.get("source", ""),
+            "summary": data["summary"],
+            "timings_s": data.get("timings_s", {}),
+            "entries": [e for e in data["buildings"] if e["status"] != "built" or e["warnings"]],
+        }
     return None
 
 

@@ -23,8 +23,10 @@ def buildings_and_city(objects):
         elif kind == "Building" and obj.Role != "building:part" and obj not in buildings:
             buildings.append(obj)
             if city is None:
-                city = next((p for p in obj.InList if type(getattr(p, "Proxy", None)).__name__
-                             == "City"), None)
+                city = next(
+                    (p for p in obj.InList if type(getattr(p, "Proxy", None)).__name__ == "City"),
+                    None,
+                )
     if city is None:
         raise ValueError("select a City or its Buildings to export (the City holds the CRS)")
     return buildings, city

@@ -19,19 +19,48 @@ class Format:
     file_menu: bool = False  # registered in File > Export (IGES and BREP: FreeCAD's own serve)
 
 
-FORMATS = {f.name: f for f in (
-    Format("fcstd", ".FCStd", "FreeCAD document"),
-    Format("step", ".step", "STEP AP214: a named, coloured product per building",
-           "STEP AP214 with colours", (".step", ".stp"), surfaces=True, file_menu=True),
-    Format("iges", ".iges", "IGES solids", "IGES", (".iges", ".igs"), surfaces=True),
-    Format("brep", ".brep", "OCC BREP solids", "OCC BREP", (".brep",), surfaces=True),
-    Format("ifc", ".ifc", "IFC4: georeferenced buildings, storeys, walls, windows, slabs, roofs",
-           "IFC4, georeferenced", (".ifc",), file_menu=True),
-    Format("cityjson", ".city.json", "CityJSON 2.0 LoD2 with semantic surfaces",
-           "CityJSON 2.0", (".city.json", ".json"), file_menu=True),
-    Format("glb", ".glb", "binary glTF with per-material colours", "binary glTF", (".glb",), file_menu=True),
-    Format("png", ".png", "headless preview picture"),
-)}
+FORMATS = {
+    f.name: f
+    for f in (
+        Format("fcstd", ".FCStd", "FreeCAD document"),
+        Format(
+            "step",
+            ".step",
+            "STEP AP214: a named, coloured product per building",
+            "STEP AP214 with colours",
+            (".step", ".stp"),
+            surfaces=True,
+            file_menu=True,
+        ),
+        Format("iges", ".iges", "IGES solids", "IGES", (".iges", ".igs"), surfaces=True),
+        Format("brep", ".brep", "OCC BREP solids", "OCC BREP", (".brep",), surfaces=True),
+        Format(
+            "ifc",
+            ".ifc",
+            "IFC4: georeferenced buildings, storeys, walls, windows, slabs, roofs",
+            "IFC4, georeferenced",
+            (".ifc",),
+            file_menu=True,
+        ),
+        Format(
+            "cityjson",
+            ".city.json",
+            "CityJSON 2.0 LoD2 with semantic surfaces",
+            "CityJSON 2.0",
+            (".city.json", ".json"),
+            file_menu=True,
+        ),
+        Format(
+            "glb",
+            ".glb",
+            "binary glTF with per-material colours",
+            "binary glTF",
+            (".glb",),
+            file_menu=True,
+        ),
+        Format("png", ".png", "headless preview picture"),
+    )
+}
 DEFAULT_FORMATS = ("fcstd", "step", "png")
 SIDE_FORMATS = ("fcstd", "step")  # what a second process writes in a parallel run
 
@@ -41,8 +70,9 @@ def check_formats(formats):
     formats = [f.strip().lower() for f in formats if f.strip()]
     unknown = [f for f in formats if f not in FORMATS]
     if unknown:
-        raise UrbanError(f"unknown output format(s): {', '.join(unknown)} "
-                         f"(known: {', '.join(FORMATS)})")
+        raise UrbanError(
+            f"unknown output format(s): {', '.join(unknown)} (known: {', '.join(FORMATS)})"
+        )
     return formats
 
 
@@ -61,7 +91,9 @@ def export_filter(f, file_menu=False):
 def format_of(filename):
     """The export format a file name asks for (longest suffix first: .city.json)."""
     name = filename.lower()
-    matches = [(len(s), f.name) for f in exportable() for s in f.export_suffixes if name.endswith(s)]
+    matches = [
+        (len(s), f.name) for f in exportable() for s in f.export_suffixes if name.endswith(s)
+    ]
     if not matches:
         suffixes = [s for f in exportable() for s in f.export_suffixes]
         raise ValueError(f"UrbanWB cannot export {filename}: use one of {', '.join(suffixes)}")

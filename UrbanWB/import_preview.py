@@ -23,9 +23,15 @@ def preview(path, crs=None, mapping=None, layer=None, rows=5):
             if name is not None:
                 feeds[parameter] = name
                 break
-    return {"format": read.format, "crs": read.crs or "", "mapping": mp.name,
-            "features": len(read.features), "footprints": sum(1 for f in read.features if f.polygons),
-            "bbox": [float(v) for v in (*xy.min(axis=0), *xy.max(axis=0))] if len(xy) else [],
-            "fields": fields, "ids": [f.id for f in first],
-            "rows": [{k: str(f.attrs.get(k, "")) for k in fields} for f in first],
-            "feeds": feeds}
+    return {
+        "format": read.format,
+        "crs": read.crs or "",
+        "mapping": mp.name,
+        "features": len(read.features),
+        "footprints": sum(1 for f in read.features if f.polygons),
+        "bbox": [float(v) for v in (*xy.min(axis=0), *xy.max(axis=0))] if len(xy) else [],
+        "fields": fields,
+        "ids": [f.id for f in first],
+        "rows": [{k: str(f.attrs.get(k, "")) for k in fields} for f in first],
+        "feeds": feeds,
+    }

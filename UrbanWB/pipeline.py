@@ -17,10 +17,25 @@ from .scale.chunks import DEFAULT_TIMEOUT_S, build_in_workers, can_spawn, defaul
 from .scale.tiled import generate_tiled
 
 
-def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=None,
-                      layer=None, storey_height=None, progress=None, jobs=1, pieces=False,
-                      gis_options=None, timeout=DEFAULT_TIMEOUT_S, params=None, ids=None,
-                      bbox=None, overrides=None):
+def import_footprints(
+    path,
+    doc=None,
+    crs=None,
+    target_crs=None,
+    lod=1,
+    mapping=None,
+    layer=None,
+    storey_height=None,
+    progress=None,
+    jobs=1,
+    pieces=False,
+    gis_options=None,
+    timeout=DEFAULT_TIMEOUT_S,
+    params=None,
+    ids=None,
+    bbox=None,
+    overrides=None,
+):
     """Read a GIS file and build its buildings in `doc` (the active or a new document).
 
     Returns (city object, Report). `progress(done, total)` is called while building; it may
@@ -37,8 +52,19 @@ def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=
     if overrides:  # before reading: a bad key should not cost a whole plan
         check_overrides(overrides)
     pooled = jobs > 1 and can_spawn()
-    plan = plan_file(path, crs, target_crs, mapping, layer, storey_height, gis_options,
-                     analyse=not pooled, params=params, ids=ids, bbox=bbox)
+    plan = plan_file(
+        path,
+        crs,
+        target_crs,
+        mapping,
+        layer,
+        storey_height,
+        gis_options,
+        analyse=not pooled,
+        params=params,
+        ids=ids,
+        bbox=bbox,
+    )
     if overrides:
         for spec in plan.buildings:
             for s in [spec] + spec.parts:
@@ -46,8 +72,13 @@ def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=
     t1 = time.perf_counter()
     if doc is None:
         doc = FreeCAD.ActiveDocument or FreeCAD.newDocument("City")
-    city = make_city(doc, plan.georeference, os.path.abspath(path), plan.report.format,
-                     plan.report.georeference.get("mapping", ""))
+    city = make_city(
+        doc,
+        plan.georeference,
+        os.path.abspath(path),
+        plan.report.format,
+        plan.report.georeference.get("mapping", ""),
+    )
     report = plan.report
     if jobs > 1 and not pooled:
         report.notes.append(f"--jobs {jobs} needs a Python executable; built in one process")
@@ -55,17 +86,33 @@ def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=
     built, rest = [], plan.buildings
     if pooled:
         stream = Stream(doc, plan.buildings, report, lod, gis_options)
-        results, failed, cancelled = build_in_workers(plan.buildings, lod, jobs, gis_options,
-                                                      timeout, progress, ready=stream.feed)
-        built, rest = stream.built, plan.buildings[stream.done:]
-    built += build_into(doc, rest, report, lod, results, failed,
-                        None if pooled else progress, gis_options, cancelled=cancelled)
+        results, failed, cancelled = build_in_workers(
+            plan.buildings, lod, jobs, gis_options, timeout, progress, ready=stream.feed
+        )
+        built, rest = stream.built, plan.buildings[stream.done :]
+    built += build_into(
+        doc,
+        rest,
+        report,
+        lod,
+        results,
+        failed,
+        None if pooled else progress,
+        gis_options,
+        cancelled=cancelled,
+    )
     roads = make_roads(doc, plan.roads)
     city.Group = built + ([roads] if roads is not None else [])
     if pieces:
         group = doc.addObject("App::DocumentObjectGroup", "Pieces")
-        group.Group = [p for b in built for o in (list(b.Parts) or [b])
-                       if o.Pieces for p in [make_pieces(doc, o)] if p is not None]
+        group.Group = [
+            p
+            for b in built
+            for o in (list(b.Parts) or [b])
+            if o.Pieces
+            for p in [make_pieces(doc, o)]
+            if p is not None
+        ]
     doc.recompute()
     t2 = time.perf_counter()
     report.timings_s.update({"read_and_plan": round(t1 - t0, 3), "solids": round(t2 - t1, 3)})
@@ -73,10 +120,26 @@ def import_footprints(path, doc=None, crs=None, target_crs=None, lod=1, mapping=
     return city, report
 
 
-def generate(input_path, outdir, crs=None, target_crs=None, lod=1, formats=DEFAULT_FORMATS,
-             jobs=None, mapping=None, layer=None, storey_height=None, progress=None, pieces=False,
-             gis_options=None, nurbs=False, timeout=DEFAULT_TIMEOUT_S, tile_size=None,
-             resume=False, dask_client=None):
+def generate(
+    input_path,
+    outdir,
+    crs=None,
+    target_crs=None,
+    lod=1,
+    formats=DEFAULT_FORMATS,
+    jobs=None,
+    mapping=None,
+    layer=None,
+    storey_height=None,
+    progress=None,
+    pieces=False,
+    gis_options=None,
+    nurbs=False,
+    timeout=DEFAULT_TIMEOUT_S,
+    tile_size=None,
+    resume=False,
+    dask_client=None,
+):
     """The batch job: build a file's city and write OUTDIR/<stem>.FCStd, .step, .png (and
     any of .iges, .brep, .ifc, .city.json, .glb) and report.json. Returns the Report.
 
@@ -100,22 +163,53 @@ def generate(input_path, outdir, crs=None, target_crs=None, lod=1, formats=DEFAU
         if pieces:
             raise UrbanError("--pieces is not available in a tiled run")
         if not can_spawn():
-            raise UrbanError("a tiled run starts Python workers: run it with "
-                             "`python -m UrbanWB`, not from FreeCADCmd")
-        return generate_tiled(input_path, outdir, tile_size, crs, target_crs, lod, formats,
-                              jobs, mapping, layer, storey_height, progress, gis_options,
-                              nurbs, resume, timeout, dask_client)
+            raise UrbanError(
+                "a tiled run starts Python workers: run it with "
+                "`python -m UrbanWB`, not from FreeCADCmd"
+            )
+        return generate_tiled(
+            input_path,
+            outdir,
+            tile_size,
+            crs,
+            target_crs,
+            lod,
+            formats,
+            jobs,
+            mapping,
+            layer,
+            storey_height,
+            progress,
+            gis_options,
+            nurbs,
+            resume,
+            timeout,
+            dask_client,
+        )
     os.makedirs(outdir, exist_ok=True)
     stem = os.path.basename(input_path).split(".")[0] or "city"
     doc = FreeCAD.newDocument(doc_name(stem))
     try:
-        city, report = import_footprints(input_path, doc, crs, target_crs, lod, mapping, layer,
-                                         storey_height, progress, jobs, pieces, gis_options,
-                                         timeout)
+        city, report = import_footprints(
+            input_path,
+            doc,
+            crs,
+            target_crs,
+            lod,
+            mapping,
+            layer,
+            storey_height,
+            progress,
+            jobs,
+            pieces,
+            gis_options,
+            timeout,
+        )
         report_path = os.path.join(outdir, "report.json")
         city.ReportFile = os.path.abspath(report_path)
-        report.outputs = write_outputs(doc, city, outdir, stem, formats, report, nurbs,
-                                       parallel=jobs > 1 and can_spawn())
+        report.outputs = write_outputs(
+            doc, city, outdir, stem, formats, report, nurbs, parallel=jobs > 1 and can_spawn()
+        )
         report.write(report_path)
         report.outputs["report"] = report_path
         return report

@@ -49,6 +49,11 @@ def set(**values):  # noqa: A001 (the module's verb)
 def import_options(prefs=None):
     """Keyword arguments for api.import_footprints from the preferences."""
     p = get() if prefs is None else prefs
-    return {"lod": p["Level"], "crs": p["CRS"] or None, "target_crs": p["TargetCRS"] or None,
-            "storey_height": p["StoreyHeight"] or None, "params": p["Template"] or None,
-            "overrides": {"wall_thickness_m": p["WallThickness"]} if p["WallThickness"] else None}
+    return {
+        "lod": p["Level"],
+        "crs": p["CRS"] or None,
+        "target_crs": p["TargetCRS"] or None,
+        "storey_height": p["StoreyHeight"] or None,
+        "params": p["Template"] or None,
+        "overrides": {"wall_thickness_m": p["WallThickness"]} if p["WallThickness"] else None,
+    }

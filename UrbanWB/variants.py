@@ -8,12 +8,14 @@ import os
 from dataclasses import dataclass
 
 import FreeCAD
+from shapely import affinity, wkt
 
 from .build.document import doc_name
 from .build.plan import plan_file
+from .core.model import BuildingSpec, Heights
+from .core.params import load_table
 from .errors import UrbanError
 from .make import make_building, make_city
-from .core.params import load_table
 
 # Roof shapes tried after the footprint's own, in this order.
 ALTERNATIVE_ROOFS = ("gabled", "hipped", "half-hipped", "flat", "mansard", "gambrel")
@@ -38,8 +40,6 @@ def candidates(spec, n, table):
 
 def _shifted(spec, dx, variant):
     """A copy of spec moved dx metres east, with the variant's set and roof."""
-    from shapely import affinity, wkt
-
     s = copy.deepcopy(spec)
     s.id = f"{spec.id} [{variant.index + 1}: {variant.parameter_set}, {variant.roof_shape}]"
     s.parameter_set, s.roof_shape = variant.parameter_set, variant.roof_shape
@@ -81,20 +81,35 @@ def make_variants(path, fid, n, outdir, crs=None, target_crs=None, lod=3, mappin
             obj = make_building(doc, _shifted(spec, v.index * step, v), lod)
             obj.recompute()
             objs.append(obj)
-            rows.append({"variant": v.index + 1, "parameter_set": v.parameter_set,
-                         "roof_shape": v.roof_shape, "status": obj.BuildStatus,
-                         "note": obj.BuildNote or None,
-                         "volume_m3": round(obj.Shape.Volume / 1e9, 3) if not obj.Shape.isNull() else None,
-                         "windows": (len(obj.Shape.SubShapes[obj.PartNames.index("Glass")].Solids)
-                                     if obj.PartNames else None)})
+            rows.append(
+                {
+                    "variant": v.index + 1,
+                    "parameter_set": v.parameter_set,
+                    "roof_shape": v.roof_shape,
+                    "status": obj.BuildStatus,
+                    "note": obj.BuildNote or None,
+                    "volume_m3": round(obj.Shape.Volume / 1e9, 3)
+                    if not obj.Shape.isNull()
+                    else None,
+                    "windows": (
+                        len(obj.Shape.SubShapes[obj.PartNames.index("Glass")].Solids)
+                        if obj.PartNames
+                        else None
+                    ),
+                }
+            )
         city.Group = objs
         doc.recompute()
         from .export.preview import render_preview
 
         base = os.path.join(outdir, stem)
         doc.saveAs(base + ".FCStd")
-        render_preview(objs, base + ".png", title=f"{fid}: {len(objs)} variants",
-                       labels=[(o, str(r["variant"])) for o, r in zip(objs, rows)])
+        render_preview(
+            objs,
+            base + ".png",
+            title=f"{fid}: {len(objs)} variants",
+            labels=[(o, str(r["variant"])) for o, r in zip(objs, rows)],
+        )
         with open(base + ".json", "w", encoding="utf-8") as f:
             json.dump({"source": path, "id": fid, "variants": rows}, f, indent=1)
         return rows
@@ -123,22 +138,31 @@ def propose(building, n=6):
 
 def _spec_of(building):
     """A BuildingSpec from a Building object (its current properties)."""
-    from .core.model import BuildingSpec, Heights
-
     mm = 1000.0
-    h = Heights(height=building.Height.Value / mm, min_height=building.MinHeight.Value / mm,
-                roof_height=building.RoofHeight.Value / mm, storeys=building.Storeys,
-                storey_height=building.StoreyHeight.Value / mm)
+    h = Heights(
+        height=building.Height.Value / mm,
+        min_height=building.MinHeight.Value / mm,
+        roof_height=building.RoofHeight.Value / mm,
+        storeys=building.Storeys,
+        storey_height=building.StoreyHeight.Value / mm,
+    )
     return BuildingSpec(
-        id=building.SourceId, role=building.Role, footprint_wkt=building.Footprint,
-        area_m2=building.FootprintArea.Value / mm / mm, heights=h,
-        roof_shape=building.RoofShape, building_type=building.BuildingType,
+        id=building.SourceId,
+        role=building.Role,
+        footprint_wkt=building.Footprint,
+        area_m2=building.FootprintArea.Value / mm / mm,
+        heights=h,
+        roof_shape=building.RoofShape,
+        building_type=building.BuildingType,
         roof_direction=building.RoofDirection.Value if building.HasRoofDirection else None,
         roof_orientation=building.RoofOrientation or None,
-        footprint_class=building.FootprintClass, clean_wkt=building.CleanFootprint,
+        footprint_class=building.FootprintClass,
+        clean_wkt=building.CleanFootprint,
         defaulted=[] if building.HeightGiven else ["height"],
-        parameter_set=building.ParameterSet, parameter_table=building.ParameterTable,
-        attrs=dict(building.SourceAttributes))
+        parameter_set=building.ParameterSet,
+        parameter_table=building.ParameterTable,
+        attrs=dict(building.SourceAttributes),
+    )
 
 
 def choose(building, group, index):

@@ -21,8 +21,9 @@ import Part
 
 
 def _wires(rings, z=0.0):
-    return [Part.makePolygon([FreeCAD.Vector(x, y, z) for x, y in ring + [ring[0]]])
-            for ring in rings]
+    return [
+        Part.makePolygon([FreeCAD.Vector(x, y, z) for x, y in ring + [ring[0]]]) for ring in rings
+    ]
 
 
 def _face(rings, z=0.0):

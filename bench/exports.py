@@ -41,39 +41,61 @@ def main(argv=None):
     ap.add_argument("--out")
     ap.add_argument("--formats", default=",".join(FORMATS))
     ap.add_argument("--jobs", type=int, default=1, help="worker processes for the solids")
-    ap.add_argument("--one-process", action="store_true",
-                    help="all formats in one process (faster for big cities; later writers may "
-                         "reuse memory freed by earlier ones, so their peaks read lower)")
+    ap.add_argument(
+        "--one-process",
+        action="store_true",
+        help="all formats in one process (faster for big cities; later writers may "
+        "reuse memory freed by earlier ones, so their peaks read lower)",
+    )
     args = ap.parse_args(argv)
     formats = args.formats.split(",")
-    if len(formats) > 1 and not args.one_process:  # one process per format, so that no writer inherits another's heap
+    if (
+        len(formats) > 1 and not args.one_process
+    ):  # one process per format, so that no writer inherits another's heap
         import subprocess
 
         for i, fmt in enumerate(formats):
-            cmd = [sys.executable, __file__, args.input, "--lod", str(args.lod), "--formats", fmt,
-                   "--jobs", str(args.jobs)]
-            cmd += (["--crs", args.crs] if args.crs else []) + (["--out", args.out] if args.out else [])
-            lines = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout.splitlines()
+            cmd = [
+                sys.executable,
+                __file__,
+                args.input,
+                "--lod",
+                str(args.lod),
+                "--formats",
+                fmt,
+                "--jobs",
+                str(args.jobs),
+            ]
+            cmd += (["--crs", args.crs] if args.crs else []) + (
+                ["--out", args.out] if args.out else []
+            )
+            lines = subprocess.run(
+                cmd, capture_output=True, text=True, check=True
+            ).stdout.splitlines()
             print("\n".join(lines if i == 0 else lines[-1:]), flush=True)
         return
     import FreeCAD
 
     import UrbanWB.api as urban
-    from UrbanWB.export import FORMATS as SUFFIX, export_file
+    from UrbanWB.export import FORMATS as SUFFIX
+    from UrbanWB.export import export_file
 
     out = args.out or tempfile.mkdtemp(prefix="urbanwb-bench-")
     os.makedirs(out, exist_ok=True)
     base = _status("VmRSS")
     t0 = time.perf_counter()
     doc = FreeCAD.newDocument("Bench")
-    city, report = urban.import_footprints(args.input, doc, crs=args.crs, lod=args.lod,
-                                           jobs=args.jobs)
+    city, report = urban.import_footprints(
+        args.input, doc, crs=args.crs, lod=args.lod, jobs=args.jobs
+    )
     build = time.perf_counter() - t0
     buildings = urban.city_buildings(city)
     city_mb = _status("VmRSS") - base
     n = len(buildings)
-    print(f"{os.path.basename(args.input)}, level {args.lod}: {n} buildings built in "
-          f"{build:.1f} s; the city takes {city_mb:.0f} MiB\n")
+    print(
+        f"{os.path.basename(args.input)}, level {args.lod}: {n} buildings built in "
+        f"{build:.1f} s; the city takes {city_mb:.0f} MiB\n"
+    )
     print("| format | time s | buildings/s | file MiB | peak above city MiB | overhead / city |")
     print("|---|---|---|---|---|---|")
     for fmt in formats:
@@ -84,9 +106,11 @@ def main(argv=None):
         export_file(fmt, buildings, city, path)
         dt = time.perf_counter() - t
         peak = _status("VmHWM") - before
-        size = os.path.getsize(path) / 2 ** 20
-        print(f"| {fmt} | {dt:.1f} | {n / dt:.0f} | {size:.1f} | {peak:.0f} | "
-              f"{peak / max(city_mb, 1):.2f} |")
+        size = os.path.getsize(path) / 2**20
+        print(
+            f"| {fmt} | {dt:.1f} | {n / dt:.0f} | {size:.1f} | {peak:.0f} | "
+            f"{peak / max(city_mb, 1):.2f} |"
+        )
     FreeCAD.closeDocument(doc.Name)
 
 

@@ -17,37 +17,43 @@ workload.
 """
 
 import argparse
-from datetime import date
 import json
 import os
 import platform
 import subprocess
 import sys
 import time
+from datetime import date
 
 import psutil
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 sys.path.insert(0, REPO)
-SHARED = os.environ.get("URBANWB_SHARED_DATA", os.path.join(os.path.dirname(REPO), "shared", "data"))
-REAL = [("Lavra (OSM)", "osm/lavra-sp.osm", None),
-        ("NRW LoD2 tile (CityGML)", "nrw-lod2/LoD2_32_326_5727_1_NW.gml", None),
-        ("PLATEAU (CityGML)", "plateau/53392633_bldg_6697_2_op.gml", None)]
+SHARED = os.environ.get(
+    "URBANWB_SHARED_DATA", os.path.join(os.path.dirname(REPO), "shared", "data")
+)
+REAL = [
+    ("Lavra (OSM)", "osm/lavra-sp.osm", None),
+    ("NRW LoD2 tile (CityGML)", "nrw-lod2/LoD2_32_326_5727_1_NW.gml", None),
+    ("PLATEAU (CityGML)", "plateau/53392633_bldg_6697_2_op.gml", None),
+]
 FORMATS = "fcstd,step,ifc"
 
 
 def measure(cmd, env=None):
     """(wall seconds, peak RSS of the process tree in MiB, return code)."""
     t0 = time.perf_counter()
-    proc = subprocess.Popen(cmd, cwd=REPO, env=env, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        cmd, cwd=REPO, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
+    )
     root = psutil.Process(proc.pid)
     peak = 0
     while proc.poll() is None:
         try:
-            rss = root.memory_info().rss + sum(c.memory_info().rss
-                                               for c in root.children(recursive=True))
+            rss = root.memory_info().rss + sum(
+                c.memory_info().rss for c in root.children(recursive=True)
+            )
             peak = max(peak, rss)
         except psutil.Error:
             pass
@@ -55,12 +61,26 @@ def measure(cmd, env=None):
     err = proc.stderr.read()
     if proc.returncode:
         print(err[-2000:], file=sys.stderr)
-    return time.perf_counter() - t0, peak / 2 ** 20, proc.returncode
+    return time.perf_counter() - t0, peak / 2**20, proc.returncode
 
 
 def run_ours(path, crs, lod, outdir, jobs, tile_size=None):
-    cmd = [sys.executable, "-m", "UrbanWB", "generate", path, "-o", outdir, "--lod", str(lod),
-           "--format", FORMATS, "--jobs", str(jobs), "--quiet"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "UrbanWB",
+        "generate",
+        path,
+        "-o",
+        outdir,
+        "--lod",
+        str(lod),
+        "--format",
+        FORMATS,
+        "--jobs",
+        str(jobs),
+        "--quiet",
+    ]
     if crs:
         cmd += ["--crs", crs]
     if tile_size:
@@ -75,9 +95,15 @@ def run_ours(path, crs, lod, outdir, jobs, tile_size=None):
                 for k, v in tile.get("timings_s", {}).items():
                     t[k] = t.get(k, 0.0) + v
     s = report["summary"]
-    return {"wall_s": wall, "rss_mib": rss, "rc": rc, "timings": t,
-            "buildings": s["top_level_solids"] + s["failed"], "failed": s["failed"],
-            "features": s["features"]}
+    return {
+        "wall_s": wall,
+        "rss_mib": rss,
+        "rc": rc,
+        "timings": t,
+        "buildings": s["top_level_solids"] + s["failed"],
+        "failed": s["failed"],
+        "features": s["features"],
+    }
 
 
 def run_peer(path, crs, sample, workdir):
@@ -94,9 +120,13 @@ def run_peer(path, crs, sample, workdir):
         poly = max(polys, key=lambda p: p.area)
         rings = [list(poly.exterior.coords)[:-1]] + [list(r.coords)[:-1] for r in poly.interiors]
         h = spec.heights
-        rows.append({"rings": [[[x * 1000, y * 1000] for x, y in r] for r in rings],
-                     "eave": max(1.0, h.height - h.roof_height - h.min_height) * 1000,
-                     "pitched": spec.roof_shape not in ("flat", "")})
+        rows.append(
+            {
+                "rings": [[[x * 1000, y * 1000] for x, y in r] for r in rings],
+                "eave": max(1.0, h.height - h.roof_height - h.min_height) * 1000,
+                "pitched": spec.roof_shape not in ("flat", ""),
+            }
+        )
     src, dst = os.path.join(workdir, "peer_in.json"), os.path.join(workdir, "peer_out.json")
     with open(src, "w") as f:
         json.dump(rows, f)
@@ -134,19 +164,28 @@ def main(argv=None):
     ap.add_argument("--sizes", default="1000,10000")
     ap.add_argument("--with-100k", action="store_true", help="add 100,000 (levels 1 and 2, tiled)")
     ap.add_argument("--levels", default="1,2,3")
-    ap.add_argument("--level3-max", type=int, default=1000,
-                    help="skip level 3 for workloads larger than this (STEP holds ~1.5 MB "
-                         "per level-3 building)")
+    ap.add_argument(
+        "--level3-max",
+        type=int,
+        default=1000,
+        help="skip level 3 for workloads larger than this (STEP holds ~1.5 MB "
+        "per level-3 building)",
+    )
     ap.add_argument("--real", dest="real", action="store_true", default=True)
     ap.add_argument("--no-real", dest="real", action="store_false")
     ap.add_argument("--jobs", type=int, default=len(os.sched_getaffinity(0)))
-    ap.add_argument("--peer-sample", type=int, default=500,
-                    help="footprints the BIM baseline builds per workload (it is slow)")
+    ap.add_argument(
+        "--peer-sample",
+        type=int,
+        default=500,
+        help="footprints the BIM baseline builds per workload (it is slow)",
+    )
     ap.add_argument("--work", default="/tmp/urbanwb-bench")
     ap.add_argument("--out", default=os.path.join(HERE, "results.md"))
     args = ap.parse_args(argv)
-    args.commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO,
-                                 capture_output=True, text=True).stdout.strip()
+    args.commit = subprocess.run(
+        ["git", "rev-parse", "--short", "HEAD"], cwd=REPO, capture_output=True, text=True
+    ).stdout.strip()
     os.makedirs(args.work, exist_ok=True)
     levels = [int(v) for v in args.levels.split(",")]
     rows, peers = [], []
@@ -157,7 +196,9 @@ def main(argv=None):
             if n is not None and n >= 100000 and lod > 2:
                 continue
             # one document (one set of files) up to 10,000 at level 2; tiles from 10,000 on
-            modes = [("one document", None)] if (n or 0) < 10000 or (n < 100000 and lod == 2) else []
+            modes = (
+                [("one document", None)] if (n or 0) < 10000 or (n < 100000 and lod == 2) else []
+            )
             if (n or 0) >= 10000:
                 modes.append(("tiles 500 m", 500))
             for mode, tile in modes:
@@ -166,17 +207,27 @@ def main(argv=None):
                 r = run_ours(path, crs, lod, out, args.jobs, tile)
                 r.update(workload=name, lod=lod, mode=mode)
                 rows.append(r)
-                print(f"  {name} L{lod} {mode}: {r['wall_s']:.1f} s, {r['rss_mib']:.0f} MiB",
-                      file=sys.stderr)
+                print(
+                    f"  {name} L{lod} {mode}: {r['wall_s']:.1f} s, {r['rss_mib']:.0f} MiB",
+                    file=sys.stderr,
+                )
         if 2 in levels:
             peer = run_peer(path, crs, args.peer_sample, args.work)
             ours = next(r for r in rows if r["workload"] == name and r["lod"] == 2)
-            ours_per = (ours["timings"]["read_and_plan"] + ours["timings"]["solids"]) / ours["buildings"]
-            peers.append({"workload": name, "sample": peer["footprints"],
-                          "bim_per": peer["bim"]["seconds"] / peer["footprints"],
-                          "bim_valid": peer["bim"]["valid_solids"], "bim_objects": peer["bim"]["objects"],
-                          "prism_per": peer["prism"]["seconds"] / peer["footprints"],
-                          "ours_per": ours_per})
+            ours_per = (ours["timings"]["read_and_plan"] + ours["timings"]["solids"]) / ours[
+                "buildings"
+            ]
+            peers.append(
+                {
+                    "workload": name,
+                    "sample": peer["footprints"],
+                    "bim_per": peer["bim"]["seconds"] / peer["footprints"],
+                    "bim_valid": peer["bim"]["valid_solids"],
+                    "bim_objects": peer["bim"]["objects"],
+                    "prism_per": peer["prism"]["seconds"] / peer["footprints"],
+                    "ours_per": ours_per,
+                }
+            )
             print(f"  {name} peer: BIM {peers[-1]['bim_per'] * 1000:.1f} ms/bldg", file=sys.stderr)
     text = report(rows, peers, args)
     with open(args.out, "w") as f:
@@ -190,19 +241,24 @@ def report(rows, peers, args):
     commit = args.commit
     cpu = platform.processor() or platform.machine()
     lines = [
-        "# UrbanWB benchmark", "",
+        "# UrbanWB benchmark",
+        "",
         f"{date.today().isoformat()}, commit `{commit}`, {len(os.sched_getaffinity(0))} CPUs "
-        f"({cpu}), {psutil.virtual_memory().total / 2 ** 30:.0f} GiB, --jobs {args.jobs}. "
-        "Reproduce with `make bench` (see bench/run.py).", "",
-        f"Each run reads the file, builds every solid and writes FCStd + STEP + IFC "
+        f"({cpu}), {psutil.virtual_memory().total / 2**30:.0f} GiB, --jobs {args.jobs}. "
+        "Reproduce with `make bench` (see bench/run.py).",
+        "",
+        "Each run reads the file, builds every solid and writes FCStd + STEP + IFC "
         "(`python -m UrbanWB generate --format fcstd,step,ifc`). Stage times are seconds of "
         "wall time in one-document runs and summed worker seconds in tiled runs; peak RSS is "
-        "the whole process tree.", "",
+        "the whole process tree.",
+        "",
         "bldg/s is end to end; built bldg/s counts read + plan + solids only (the model in "
-        "memory, before any file).", "",
+        "memory, before any file).",
+        "",
         "| workload | level | mode | buildings | failed | total s | bldg/s | built bldg/s | "
         "read+plan s | solids s | FCStd s | STEP s | IFC s | peak RSS MiB |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
         t = r["timings"]
         solids = t.get("solids")
@@ -210,24 +266,31 @@ def report(rows, peers, args):
             f"| {r['workload']} | {r['lod']} | {r['mode']} | {r['buildings']:,} | {r['failed']} | "
             f"{r['wall_s']:.1f} | {r['buildings'] / r['wall_s']:.1f} | {_built_rate(r):.1f} | "
             f"{_stage(t, 'read_and_plan')} | {solids:.1f} | {_stage(t, 'write_fcstd')} | "
-            f"{_stage(t, 'write_step')} | {_stage(t, 'write_ifc')} | {r['rss_mib']:.0f} |")
-    lines += ["", "## Beside the FreeCAD BIM/Arch way", "",
-              "BIM: `Arch.makeStructure` on each footprint plus `Arch.makeRoof(angles=[30])` on "
-              "its eave wire where the roof is pitched, one document recompute "
-              "(bench/bim_baseline.py, run by freecadcmd on the first footprints of the "
-              "workload). Prism: one `Part.Face(wire).extrude()` per footprint, the floor. "
-              "Ours: UrbanWB level 2, read + plan + solids per building in the one-document "
-              "run (the peer is handed its footprints already read). Ratios are time per "
-              "building.", "",
-              "| workload | peer footprints | BIM ms/bldg | BIM valid solids | prism ms/bldg | "
-              "ours L2 ms/bldg | ours ÷ BIM | speed-up over BIM | ours ÷ prism |",
-              "|---|---|---|---|---|---|---|---|---|"]
+            f"{_stage(t, 'write_step')} | {_stage(t, 'write_ifc')} | {r['rss_mib']:.0f} |"
+        )
+    lines += [
+        "",
+        "## Beside the FreeCAD BIM/Arch way",
+        "",
+        "BIM: `Arch.makeStructure` on each footprint plus `Arch.makeRoof(angles=[30])` on "
+        "its eave wire where the roof is pitched, one document recompute "
+        "(bench/bim_baseline.py, run by freecadcmd on the first footprints of the "
+        "workload). Prism: one `Part.Face(wire).extrude()` per footprint, the floor. "
+        "Ours: UrbanWB level 2, read + plan + solids per building in the one-document "
+        "run (the peer is handed its footprints already read). Ratios are time per "
+        "building.",
+        "",
+        "| workload | peer footprints | BIM ms/bldg | BIM valid solids | prism ms/bldg | "
+        "ours L2 ms/bldg | ours ÷ BIM | speed-up over BIM | ours ÷ prism |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for p in peers:
         lines.append(
             f"| {p['workload']} | {p['sample']:,} | {p['bim_per'] * 1000:.1f} | "
             f"{p['bim_valid']} of {p['bim_objects']} | {p['prism_per'] * 1000:.2f} | "
             f"{p['ours_per'] * 1000:.1f} | {p['ours_per'] / p['bim_per']:.3f} | "
-            f"{p['bim_per'] / p['ours_per']:.1f}× | {p['ours_per'] / p['prism_per']:.0f} |")
+            f"{p['bim_per'] / p['ours_per']:.1f}× | {p['ours_per'] / p['prism_per']:.0f} |"
+        )
     return "\n".join(lines) + "\n"
 
 
@@ -244,17 +307,26 @@ def summary(rows, peers):
     syn = [p for p in peers if p["workload"].startswith("synthetic")] or peers
     parts = ["UrbanWB bench:"]
     if syn:
-        parts.append(f"level 2 is {min(p['bim_per'] / p['ours_per'] for p in syn):.1f}×"
-                     f"–{max(p['bim_per'] / p['ours_per'] for p in syn):.1f}× faster than the "
-                     "BIM/Arch baseline,")
+        parts.append(
+            f"level 2 is {min(p['bim_per'] / p['ours_per'] for p in syn):.1f}×"
+            f"–{max(p['bim_per'] / p['ours_per'] for p in syn):.1f}× faster than the "
+            "BIM/Arch baseline,"
+        )
     if best:
-        parts.append(f"{best['buildings'] / best['wall_s']:.0f} level-2 buildings/s end to end "
-                     f"({best['workload']}, {best['mode']}, FCStd+STEP+IFC);")
+        parts.append(
+            f"{best['buildings'] / best['wall_s']:.0f} level-2 buildings/s end to end "
+            f"({best['workload']}, {best['mode']}, FCStd+STEP+IFC);"
+        )
     l3 = [r for r in rows if r["lod"] == 3 and r["buildings"] >= 100]
     if l3:
-        parts.append("level 3 built at " + ", ".join(
-            f"{_built_rate(r):.0f}/s ({r['workload']}; {r['buildings'] / r['wall_s']:.1f}/s "
-            "with its files)" for r in l3))
+        parts.append(
+            "level 3 built at "
+            + ", ".join(
+                f"{_built_rate(r):.0f}/s ({r['workload']}; {r['buildings'] / r['wall_s']:.1f}/s "
+                "with its files)"
+                for r in l3
+            )
+        )
     return " ".join(parts)
 
 
@@ -271,10 +343,19 @@ def plot(rows, peers, path):
     for k, p in enumerate(sorted(peers, key=lambda p: p["bim_per"], reverse=True)):
         x = 1 / p["bim_per"]
         ax.axvline(x, color="#cc6677", lw=0.8, ls="--")
-        ax.text(x, -0.6 + 0.9 * k, f" BIM: {p['workload']}", color="#cc6677", fontsize=6,
-                va="top", bbox={"facecolor": "white", "alpha": 0.8, "linewidth": 0, "pad": 1})
-    ax.set_xlabel("buildings per second, end to end (dashed: BIM/Arch baseline on the same "
-                  "footprints, solids only)")
+        ax.text(
+            x,
+            -0.6 + 0.9 * k,
+            f" BIM: {p['workload']}",
+            color="#cc6677",
+            fontsize=6,
+            va="top",
+            bbox={"facecolor": "white", "alpha": 0.8, "linewidth": 0, "pad": 1},
+        )
+    ax.set_xlabel(
+        "buildings per second, end to end (dashed: BIM/Arch baseline on the same "
+        "footprints, solids only)"
+    )
     ax.invert_yaxis()
     fig.tight_layout()
     fig.savefig(path, dpi=130)

@@ -7,8 +7,9 @@ REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 if REPO not in sys.path:
     sys.path.insert(0, REPO)
 
-SHARED = os.environ.get("URBANWB_SHARED_DATA",
-                        os.path.join(os.path.dirname(REPO), "shared", "data"))
+SHARED = os.environ.get(
+    "URBANWB_SHARED_DATA", os.path.join(os.path.dirname(REPO), "shared", "data")
+)
 ARTIFACTS = os.path.join(REPO, "tests", "artifacts")
 
 # Every shared dataset, with the CRS a user must give where the file states none.
@@ -27,8 +28,9 @@ SHARED_DATASETS = {
 def shared(rel):
     path = os.path.join(SHARED, rel)
     if not os.path.exists(path):
-        pytest.skip(f"needs the shared dataset {rel}: not found under {SHARED} "
-                    f"(set URBANWB_SHARED_DATA)")
+        pytest.skip(
+            f"needs the shared dataset {rel}: not found under {SHARED} (set URBANWB_SHARED_DATA)"
+        )
     return path
 
 
@@ -36,8 +38,11 @@ def pytest_sessionstart(session):
     """`make test` must not pass by skipping: without the shared datasets it stops at once,
     unless URBANWB_ALLOW_MISSING_DATA=1 says skipping them is meant (a clone elsewhere)."""
     if not os.path.isdir(SHARED) and os.environ.get("URBANWB_ALLOW_MISSING_DATA") != "1":
-        pytest.exit(f"the shared datasets are not at {SHARED}: set URBANWB_SHARED_DATA, or "
-                    f"URBANWB_ALLOW_MISSING_DATA=1 to skip the tests that need them", returncode=3)
+        pytest.exit(
+            f"the shared datasets are not at {SHARED}: set URBANWB_SHARED_DATA, or "
+            f"URBANWB_ALLOW_MISSING_DATA=1 to skip the tests that need them",
+            returncode=3,
+        )
 
 
 def pytest_collection_modifyitems(config, items):

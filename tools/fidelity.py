@@ -23,11 +23,11 @@ sys.path.insert(0, os.path.join(ROOT, "tests"))
 import FreeCAD  # noqa: E402,F401
 import Part  # noqa: E402
 import shapely  # noqa: E402
-
 from conftest import SHARED  # noqa: E402
+
 from UrbanWB.cad.build import build_shape  # noqa: E402
-from UrbanWB.core.build_params import from_spec  # noqa: E402
 from UrbanWB.cad.solids import prism  # noqa: E402
+from UrbanWB.core.build_params import from_spec  # noqa: E402
 from UrbanWB.core.plan import plan_city  # noqa: E402
 from UrbanWB.readers import read_features  # noqa: E402
 from UrbanWB.readers.citygml import _own  # noqa: E402
@@ -49,8 +49,11 @@ def _units(path):
                 for s in _own(el, kind):
                     for el_poly in s.iter():
                         if isinstance(el_poly.tag, str) and local(el_poly) == "Polygon":
-                            pos = [p for p in el_poly.iter() if isinstance(p.tag, str)
-                                   and local(p) == "posList"]
+                            pos = [
+                                p
+                                for p in el_poly.iter()
+                                if isinstance(p.tag, str) and local(p) == "posList"
+                            ]
                             if pos:
                                 pts = np.array(pos[0].text.split(), float).reshape(-1, 3)
                                 found[kind].append(pts)
@@ -87,8 +90,10 @@ def _truth_solid(surfaces, origin, ground):
     faces = []
     for kind in SURFACES:
         for pts in surfaces.get(kind, []):
-            local_pts = [((x - origin[0]) * 1000, (y - origin[1]) * 1000, (z - ground) * 1000)
-                         for x, y, z in pts]
+            local_pts = [
+                ((x - origin[0]) * 1000, (y - origin[1]) * 1000, (z - ground) * 1000)
+                for x, y, z in pts
+            ]
             faces += _faces(local_pts)
     sewed = Part.makeCompound(faces)
     try:
@@ -150,14 +155,18 @@ def measure(path=TILE):
 
 def main(path=TILE):
     rows, skipped = measure(path)
-    print("| roof type | units | level 2 median | level 2 p10 | LoD1 to height median | "
-          "LoD1 to mid-roof median |")
+    print(
+        "| roof type | units | level 2 median | level 2 p10 | LoD1 to height median | "
+        "LoD1 to mid-roof median |"
+    )
     print("|---|---|---|---|---|---|")
     for kind in sorted(rows, key=lambda k: -len(rows[k]["ours"])):
         r = rows[kind]
-        print(f"| {kind} | {len(r['ours'])} | {np.median(r['ours']):.3f} | "
-              f"{np.percentile(r['ours'], 10):.3f} | {np.median(r['lod1_top']):.3f} | "
-              f"{np.median(r['lod1_mid']):.3f} |")
+        print(
+            f"| {kind} | {len(r['ours'])} | {np.median(r['ours']):.3f} | "
+            f"{np.percentile(r['ours'], 10):.3f} | {np.median(r['lod1_top']):.3f} | "
+            f"{np.median(r['lod1_mid']):.3f} |"
+        )
     print(f"\nnot compared: {dict(skipped)}")
 
 

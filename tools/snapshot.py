@@ -15,7 +15,9 @@ import os
 import sys
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SHARED = os.environ.get("URBANWB_SHARED_DATA", os.path.join(os.path.dirname(REPO), "shared", "data"))
+SHARED = os.environ.get(
+    "URBANWB_SHARED_DATA", os.path.join(os.path.dirname(REPO), "shared", "data")
+)
 DATASETS = {
     "osm/lavra-sp.osm": None,
     "osm/MID_building.osm": None,
@@ -41,18 +43,24 @@ def snapshot(datasets, lod, jobs):
     out = {}
     for rel in datasets:
         doc = FreeCAD.newDocument("Snap")
-        _, report = urban.import_footprints(os.path.join(SHARED, rel), doc, crs=DATASETS.get(rel),
-                                            lod=lod, jobs=jobs)
+        _, report = urban.import_footprints(
+            os.path.join(SHARED, rel), doc, crs=DATASETS.get(rel), lod=lod, jobs=jobs
+        )
         rows = {}
         for o in doc.Objects:
             if "BuildStatus" not in o.PropertiesList:
                 continue
             shape = o.Shape
-            rows[o.SourceId] = {"status": o.BuildStatus,
-                                "volume": shape.Volume if not shape.isNull() else 0.0,
-                                "faces": len(shape.Faces) if not shape.isNull() else 0}
-        out[rel] = {"summary": report.summary(), "buildings": rows,
-                    "entries": {e.id: e.status for e in report.entries}}
+            rows[o.SourceId] = {
+                "status": o.BuildStatus,
+                "volume": shape.Volume if not shape.isNull() else 0.0,
+                "faces": len(shape.Faces) if not shape.isNull() else 0,
+            }
+        out[rel] = {
+            "summary": report.summary(),
+            "buildings": rows,
+            "entries": {e.id: e.status for e in report.entries},
+        }
         FreeCAD.closeDocument(doc.Name)
         print(rel, report.summary(), file=sys.stderr)
     return out

@@ -17,18 +17,40 @@ from ..units import MM3_PER_M3, MM_PER_M
 def store_report(city, report):
     """Keep the run's report on the City (the Report command reads it back): the summary and
     every feature that did not simply build, or built with warnings."""
-    rows = [{k: v for k, v in asdict(e).items() if k in ("id", "status", "reason", "role",
-                                                         "parent", "warnings")}
-            for e in report.entries if e.status != "built" or e.warnings]
-    city.RunReport = json.dumps({"source": report.source, "summary": report.summary(),
-                                 "timings_s": report.timings_s, "entries": rows})
+    rows = [
+        {
+            k: v
+            for k, v in asdict(e).items()
+            if k in ("id", "status", "reason", "role", "parent", "warnings")
+        }
+        for e in report.entries
+        if e.status != "built" or e.warnings
+    ]
+    city.RunReport = json.dumps(
+        {
+            "source": report.source,
+            "summary": report.summary(),
+            "timings_s": report.timings_s,
+            "entries": rows,
+        }
+    )
 
 
 CANCELLED = "run cancelled before this building"
 
 
-def build_into(doc, specs, report, lod, results=None, failed=None, progress=None,
-               gis_options=None, emit=None, cancelled=False):
+def build_into(
+    doc,
+    specs,
+    report,
+    lod,
+    results=None,
+    failed=None,
+    progress=None,
+    gis_options=None,
+    emit=None,
+    cancelled=False,
+):
     """Make a Building object per top-level spec in `doc`; returns those that built.
 
     `results`: {id: worker result (see scale/work.build_chunk)} whose GIS fields and solids are
@@ -62,7 +84,8 @@ def build_into(doc, specs, report, lod, results=None, failed=None, progress=None
                 set_shape(o, item["shapes"][o.SourceId])
             else:
                 o.recompute()
-                o.purgeTouched()  # recompute() leaves it touched: doc.recompute() would build it again
+                # recompute() leaves it touched: doc.recompute() would build it again
+                o.purgeTouched()
         record(report, obj)
         if obj.BuildStatus in ("built", "fallback"):
             built.append(obj)
@@ -87,12 +110,22 @@ class Stream:
 
     def feed(self, items, failed):
         stop = self.done
-        while (stop < len(self.specs) and stop - self.done < self.PER_CALL
-               and (self.specs[stop].id in items or self.specs[stop].id in failed)):
+        while (
+            stop < len(self.specs)
+            and stop - self.done < self.PER_CALL
+            and (self.specs[stop].id in items or self.specs[stop].id in failed)
+        ):
             stop += 1
         if stop > self.done:
-            self.built += build_into(self.doc, self.specs[self.done:stop], self.report,
-                                     self.lod, items, failed, gis_options=self.gis_options)
+            self.built += build_into(
+                self.doc,
+                self.specs[self.done : stop],
+                self.report,
+                self.lod,
+                items,
+                failed,
+                gis_options=self.gis_options,
+            )
             self.done = stop
 
 
@@ -106,8 +139,11 @@ def set_shape(obj, result):
         obj.SolidVolume = result.volume
     obj.BuildProblems = list(result.problems)
     obj.BuildNote = result.note or ""
-    obj.BuildStatus = ("failed" if result.problems or result.brep is None
-                       else ("fallback" if result.note else "built"))
+    obj.BuildStatus = (
+        "failed"
+        if result.problems or result.brep is None
+        else ("fallback" if result.note else "built")
+    )
     obj.purgeTouched()
 
 

@@ -9,8 +9,19 @@ from ..readers import read_features
 from ..readers.errors import InputError
 
 
-def plan_file(path, crs=None, target_crs=None, mapping=None, layer=None, storey_height=None,
-              gis_options=None, analyse=True, params=None, ids=None, bbox=None):
+def plan_file(
+    path,
+    crs=None,
+    target_crs=None,
+    mapping=None,
+    layer=None,
+    storey_height=None,
+    gis_options=None,
+    analyse=True,
+    params=None,
+    ids=None,
+    bbox=None,
+):
     """Read and plan a file (pure core). Raises UrbanError for whole-file problems.
     `gis_options`: a GisOptions, or 'name=value' strings. analyse=False leaves the GIS
     module to the builders (the workers, for a big city). `params`: the parameter-set
@@ -21,9 +32,17 @@ def plan_file(path, crs=None, target_crs=None, mapping=None, layer=None, storey_
         read = read_features(path, crs=crs, layer=layer)
         mp = load_mapping(mapping) if mapping else None
         select = FeatureFilter(tuple(ids or ()), tuple(bbox or ())) if ids or bbox else None
-        return plan_city(read, source_name=path, target_crs=target_crs, mapping=mp,
-                         storey_height=storey_height, gis_options=gis_options, analyse=analyse,
-                         params=params, select=select)
+        return plan_city(
+            read,
+            source_name=path,
+            target_crs=target_crs,
+            mapping=mp,
+            storey_height=storey_height,
+            gis_options=gis_options,
+            analyse=analyse,
+            params=params,
+            select=select,
+        )
     except (InputError, PlanError, MappingError, ValueError) as e:
         raise UrbanError(str(e)) from None
 

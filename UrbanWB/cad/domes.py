@@ -9,8 +9,7 @@ import FreeCAD
 import Part
 
 from ..core.roofs import types as roof_types
-from .solids import MM_PER_M, prism
-
+from .solids import MM_PER_M, prism, solid_problems
 
 # Onion profile: (radius share, height share) from the drum's rim to the tip.
 ONION = [(1.0, 0.0), (1.18, 0.18), (1.12, 0.38), (0.75, 0.6), (0.3, 0.8), (0.08, 0.93), (0.0, 1.0)]
@@ -26,12 +25,18 @@ def _roof_edge(shape, radius_mm, rise_mm):
     if shape == "dome":
         if abs(radius_mm - rise_mm) < 1e-6:
             c = math.sqrt(0.5) * radius_mm
-            return Part.Arc(FreeCAD.Vector(radius_mm, 0, 0), FreeCAD.Vector(c, 0, c),
-                            FreeCAD.Vector(0, 0, radius_mm)).toShape()
-        return Part.ArcOfEllipse(Part.Ellipse(FreeCAD.Vector(radius_mm, 0, 0), FreeCAD.Vector(0, 0, rise_mm), o)
-                                 if radius_mm >= rise_mm else
-                                 Part.Ellipse(FreeCAD.Vector(0, 0, rise_mm), FreeCAD.Vector(radius_mm, 0, 0), o),
-                                 0, math.pi / 2).toShape()
+            return Part.Arc(
+                FreeCAD.Vector(radius_mm, 0, 0),
+                FreeCAD.Vector(c, 0, c),
+                FreeCAD.Vector(0, 0, radius_mm),
+            ).toShape()
+        return Part.ArcOfEllipse(
+            Part.Ellipse(FreeCAD.Vector(radius_mm, 0, 0), FreeCAD.Vector(0, 0, rise_mm), o)
+            if radius_mm >= rise_mm
+            else Part.Ellipse(FreeCAD.Vector(0, 0, rise_mm), FreeCAD.Vector(radius_mm, 0, 0), o),
+            0,
+            math.pi / 2,
+        ).toShape()
     if shape == "onion":
         bs = Part.BSplineCurve()
         bs.interpolate([FreeCAD.Vector(r * radius_mm, 0, h * rise_mm) for r, h in ONION])
@@ -92,13 +97,18 @@ def drum_building(shape, poly, base_m, eave_m, rise_m):
     drum = eave_m - base_m if eave_m > base_m + 1e-6 else 0.0
     at = FreeCAD.Vector(c.x * MM_PER_M, c.y * MM_PER_M, base_m * MM_PER_M)
     if shape != "onion":
-        roof = _revolved(shape, outer * MM_PER_M, rise_m * MM_PER_M,
-                         at + FreeCAD.Vector(0, 0, drum * MM_PER_M))
+        roof = _revolved(
+            shape, outer * MM_PER_M, rise_m * MM_PER_M, at + FreeCAD.Vector(0, 0, drum * MM_PER_M)
+        )
         roof = roof.common(prism(poly, eave_m, eave_m + rise_m * 1.01))
         return prism(poly, base_m, eave_m).fuse(roof).removeSplitter() if drum else roof
     # the rim kept 0.1 % off the nearest wall: tangent to it, OCC's fuse split faces there
-    solid = _revolved(shape, inner * (1 - 1e-3) * MM_PER_M, rise_m * MM_PER_M,
-                      at + FreeCAD.Vector(0, 0, drum * MM_PER_M))
+    solid = _revolved(
+        shape,
+        inner * (1 - 1e-3) * MM_PER_M,
+        rise_m * MM_PER_M,
+        at + FreeCAD.Vector(0, 0, drum * MM_PER_M),
+    )
     if not drum:
         return solid
     body = prism(poly, base_m, eave_m)
@@ -109,13 +119,15 @@ def _stood_on(body, roof):
     """`roof` standing on `body`'s top face, its flat bottom inside that face, as one
     solid made of their faces, the top holed where the roof stands (no boolean: 4 ms
     instead of 60 ms for an onion on an octagon). None where that is not a valid solid."""
-    from .solids import solid_problems
 
     def flat(shape, up):
         z = shape.BoundBox.ZMax if up else shape.BoundBox.ZMin
         for f in shape.Faces:
-            if f.Surface.TypeId == "Part::GeomPlane" and abs(f.BoundBox.ZMax - z) < 1e-6 \
-                    and abs(f.BoundBox.ZMin - z) < 1e-6:
+            if (
+                f.Surface.TypeId == "Part::GeomPlane"
+                and abs(f.BoundBox.ZMax - z) < 1e-6
+                and abs(f.BoundBox.ZMin - z) < 1e-6
+            ):
                 return f
         return None
 
@@ -124,8 +136,11 @@ def _stood_on(body, roof):
         return None
     try:
         holed = Part.Face(top.Surface, [top.OuterWire, bottom.OuterWire])
-        faces = [f for f in body.Faces if not f.isSame(top)] + [holed] + \
-                [f for f in roof.Faces if not f.isSame(bottom)]
+        faces = (
+            [f for f in body.Faces if not f.isSame(top)]
+            + [holed]
+            + [f for f in roof.Faces if not f.isSame(bottom)]
+        )
         solid = Part.Solid(Part.Shell(faces))
     except Part.OCCError:
         return None

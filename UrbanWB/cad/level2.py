@@ -51,8 +51,9 @@ def roofed(p):
         # cone. (The skeleton of the fitted polygon meets in dozens of near-coincident
         # events, and sewing them hung OCC, for hipped and for gabled roofs alike.)
         r = _round_roofed(p, roof_types.get(REVOLVED_ON_ELLIPSE))
-        return Roofed(r.solid, r.note or f"{p.roof_shape} roof on a round footprint built as a cone",
-                      r.eave)
+        return Roofed(
+            r.solid, r.note or f"{p.roof_shape} roof on a round footprint built as a cone", r.eave
+        )
     if rt.family == "revolved":
         return _drum_roofed(p, rt)
     if rt.family == "none":
@@ -87,18 +88,35 @@ def _pieces_roofed(p, rt):
     analysis = analyse(shapely.from_wkt(p.footprint))
     if not analysis.pieces:
         return _without_boxes(p, rt, "footprint did not divide into pieces")
-    heights = Heights(height=p.top, min_height=p.base, roof_height=p.roof_height,
-                      storeys=p.storeys, storey_height=p.storey_height)
-    plan = plan_roofs(analysis.pieces, heights, rt.name, analysis.frame_angle_deg,
-                      pitch_of(p, rt), p.orientation, p.direction, p.height_given,
-                      hip_ratio=p.pset["hip_top_ratio"])
+    heights = Heights(
+        height=p.top,
+        min_height=p.base,
+        roof_height=p.roof_height,
+        storeys=p.storeys,
+        storey_height=p.storey_height,
+    )
+    plan = plan_roofs(
+        analysis.pieces,
+        heights,
+        rt.name,
+        analysis.frame_angle_deg,
+        pitch_of(p, rt),
+        p.orientation,
+        p.direction,
+        p.height_given,
+        hip_ratio=p.pset["hip_top_ratio"],
+    )
     if plan.eave < p.base - 1e-9:
         return _without_boxes(p, rt, "the roof is taller than the building's boxes")
     solid = fused_building(plan, analysis.frame_angle_deg)
     problems = solid_problems(solid)
     if problems or len(solid.Solids) != 1:
-        return _without_boxes(p, rt, f"fused {rt.name} roof is not one valid solid "
-                                     f"({'; '.join(problems) or 'several solids'})")
+        return _without_boxes(
+            p,
+            rt,
+            f"fused {rt.name} roof is not one valid solid "
+            f"({'; '.join(problems) or 'several solids'})",
+        )
     return Roofed(solid, None, plan.eave, plan.pitch_deg)
 
 
@@ -133,8 +151,16 @@ def _general_roofed(p, rt, why=None):
     solids, notes, eave, pitch = [], [], p.top, None
     try:
         for poly in getattr(geom, "geoms", [geom]):
-            ph = general_building(poly, rt.name, p.base, p.top, p.roof_height, pitch_of(p, rt),
-                                  p.height_given, p.direction)
+            ph = general_building(
+                poly,
+                rt.name,
+                p.base,
+                p.top,
+                p.roof_height,
+                pitch_of(p, rt),
+                p.height_given,
+                p.direction,
+            )
             solids.append(polyhedron_solid(ph))
             if ph.note:
                 notes.append(ph.note)
@@ -145,8 +171,11 @@ def _general_roofed(p, rt, why=None):
     solid = solids[0] if len(solids) == 1 else Part.makeCompound(solids)
     problems = solid_problems(solid)
     if problems:
-        return Roofed(None, f"{rt.name} roof from the skeleton is not valid "
-                            f"({'; '.join(problems)}); flat roof", p.top)
+        return Roofed(
+            None,
+            f"{rt.name} roof from the skeleton is not valid ({'; '.join(problems)}); flat roof",
+            p.top,
+        )
     return Roofed(solid, "; ".join(notes) or None, eave, pitch)
 
 
@@ -181,9 +210,13 @@ def _round_roofed(p, rt):
     if eave < p.base - 1e-9 or rise <= 0:
         return Roofed(None, f"{rt.name} roof taller than the building; flat roof", p.top)
     if a == b:  # the GIS module makes near circles exact ones
-        solid = round_building(rt.name, a * MM_PER_M, max(0.0, eave - p.base) * MM_PER_M,
-                               rise * MM_PER_M,
-                               FreeCAD.Vector(cx * MM_PER_M, cy * MM_PER_M, p.base * MM_PER_M))
+        solid = round_building(
+            rt.name,
+            a * MM_PER_M,
+            max(0.0, eave - p.base) * MM_PER_M,
+            rise * MM_PER_M,
+            FreeCAD.Vector(cx * MM_PER_M, cy * MM_PER_M, p.base * MM_PER_M),
+        )
         if solid_problems(solid):
             return Roofed(None, f"{rt.name} roof is not one valid solid; flat roof", eave)
         return Roofed(solid, None, eave)

@@ -9,6 +9,7 @@ import math
 import FreeCAD
 import Part
 import shapely
+from shapely.geometry import Polygon
 
 from ..core.detail import PART_NAMES
 from ..core.detail.facade import opening_problems, plan_facade
@@ -25,8 +26,13 @@ def _facade_box(w, s0, s1, z0, z1, out0, out1):
     out1 metres along the outward normal (negative: into the building)."""
     pts = []
     for s, o in ((s0, out0), (s1, out0), (s1, out1), (s0, out1)):
-        pts.append(FreeCAD.Vector((w.a[0] + w.d[0] * s + w.n[0] * o) * MM_PER_M,
-                                  (w.a[1] + w.d[1] * s + w.n[1] * o) * MM_PER_M, z0 * MM_PER_M))
+        pts.append(
+            FreeCAD.Vector(
+                (w.a[0] + w.d[0] * s + w.n[0] * o) * MM_PER_M,
+                (w.a[1] + w.d[1] * s + w.n[1] * o) * MM_PER_M,
+                z0 * MM_PER_M,
+            )
+        )
     face = Part.Face(Part.makePolygon(pts + [pts[0]]))
     solid = face.extrude(FreeCAD.Vector(0, 0, (z1 - z0) * MM_PER_M))
     if solid.Volume < 0:
@@ -37,8 +43,12 @@ def _facade_box(w, s0, s1, z0, z1, out0, out1):
 def _above(solid, z_m):
     """The part of `solid` above height z (a half-space as a box around it)."""
     bb = solid.BoundBox
-    box = Part.makeBox(bb.XLength + 2000, bb.YLength + 2000, max(bb.ZMax - z_m * MM_PER_M, 0) + 1000,
-                       FreeCAD.Vector(bb.XMin - 1000, bb.YMin - 1000, z_m * MM_PER_M))
+    box = Part.makeBox(
+        bb.XLength + 2000,
+        bb.YLength + 2000,
+        max(bb.ZMax - z_m * MM_PER_M, 0) + 1000,
+        FreeCAD.Vector(bb.XMin - 1000, bb.YMin - 1000, z_m * MM_PER_M),
+    )
     return solid.common(box)
 
 
@@ -48,8 +58,17 @@ def _overhanging_roof(p, level2, footprint, reach):
     k = math.tan(math.radians(level2.pitch))
     eave = level2.eave - k * reach
     grown = footprint.buffer(reach, join_style="mitre", mitre_limit=4.0)
-    q = p.but(footprint=grown.wkt, base=eave - 1.0, top=eave, roof_height=0.0,
-              pitch=level2.pitch, height_given=False, ellipse=None, arcs=None, detail=2)
+    q = p.but(
+        footprint=grown.wkt,
+        base=eave - 1.0,
+        top=eave,
+        roof_height=0.0,
+        pitch=level2.pitch,
+        height_given=False,
+        ellipse=None,
+        arcs=None,
+        detail=2,
+    )
     solid = roofed(q).solid
     if solid is None or solid_problems(solid):
         return None, eave
@@ -57,8 +76,11 @@ def _overhanging_roof(p, level2, footprint, reach):
 
 
 def _facade_point(a, d, n, s, z, o=0.0):
-    return FreeCAD.Vector((a[0] + d[0] * s + n[0] * o) * MM_PER_M,
-                          (a[1] + d[1] * s + n[1] * o) * MM_PER_M, z * MM_PER_M)
+    return FreeCAD.Vector(
+        (a[0] + d[0] * s + n[0] * o) * MM_PER_M,
+        (a[1] + d[1] * s + n[1] * o) * MM_PER_M,
+        z * MM_PER_M,
+    )
 
 
 def _rect_wire(a, d, n, s0, s1, z0, z1, o=0.0, clockwise=False):
@@ -80,16 +102,17 @@ def _pierced(a, d, n, s0, s1, z0, z1, holes, depth, problems=None):
     shell. BRepCheck on such a face took 16 ms, and integrating the solid's volume 8."""
     face = Part.Face(_rect_wire(a, d, n, s0, s1, z0, z1))
     if holes:
-        face.cutHoles([_rect_wire(a, d, n, h0, h1, v0, v1, clockwise=True)
-                       for h0, h1, v0, v1 in holes])
+        face.cutHoles(
+            [_rect_wire(a, d, n, h0, h1, v0, v1, clockwise=True) for h0, h1, v0, v1 in holes]
+        )
     solid = face.extrude(FreeCAD.Vector(n[0] * depth * MM_PER_M, n[1] * depth * MM_PER_M, 0))
     area = face.Area  # mm2; the extrusion runs along the face's normal
     remember_volume(solid, area * depth * MM_PER_M)
     if problems is not None:
         problems += opening_problems(s0, s1, z0, z1, holes)
         planned = (s1 - s0) * (z1 - z0) - sum((h1 - h0) * (v1 - v0) for h0, h1, v0, v1 in holes)
-        if abs(area / MM_PER_M ** 2 - planned) > 1e-9 * max(planned, 1.0):
-            problems.append(f"face area {area / MM_PER_M ** 2:g} m2 is not the planned {planned:g}")
+        if abs(area / MM_PER_M**2 - planned) > 1e-9 * max(planned, 1.0):
+            problems.append(f"face area {area / MM_PER_M**2:g} m2 is not the planned {planned:g}")
         if len(solid.Solids) != 1 or not all(sh.isClosed() for sh in solid.Shells):
             problems.append("open shell")
     return solid
@@ -98,22 +121,35 @@ def _pierced(a, d, n, s0, s1, z0, z1, holes, depth, problems=None):
 def _walls(plan, base, top):
     """(solids, problems): the wall slabs (pierced by their windows) and the corner joints
     between them, each checked as planned and as made (_pierced, _corner)."""
-    from shapely.geometry import Polygon
-
     if not plan.pieces:  # no mitred joints here: the ring, with one multi-tool cut
         ring = prism(plan.walls, base, top)
         if plan.windows:
             t = plan.wall_thickness
-            ring = ring.cut(Part.makeCompound(
-                [_facade_box(w, w.s0, w.s1, w.z0, w.z1, -0.001, t + 0.05) for w in plan.windows]))
+            ring = ring.cut(
+                Part.makeCompound(
+                    [_facade_box(w, w.s0, w.s1, w.z0, w.z1, -0.001, t + 0.05) for w in plan.windows]
+                )
+            )
         return ring.Solids, [f"Walls: {m}" for m in solid_problems(ring)]
     by_edge = {}
     for w in plan.windows:
         by_edge.setdefault(w.a, []).append((w.s0, w.s1, w.z0, w.z1))
     solids, problems = [], []
     for piece in plan.pieces:
-        solids.append(_pierced(piece.a, piece.d, piece.n, piece.s_lo, piece.s_hi, base, top,
-                               by_edge.get(piece.a, []), plan.wall_thickness, problems))
+        solids.append(
+            _pierced(
+                piece.a,
+                piece.d,
+                piece.n,
+                piece.s_lo,
+                piece.s_hi,
+                base,
+                top,
+                by_edge.get(piece.a, []),
+                plan.wall_thickness,
+                problems,
+            )
+        )
         solids += [_corner(Polygon(c), base, top, problems) for c in piece.corners]
     return solids, sorted(set(f"Walls: {m}" for m in problems))
 
@@ -124,15 +160,18 @@ def _corner(polygon, base, top, problems):
     is the polygon's, one closed shell), as _pierced is."""
     if not polygon.is_valid or polygon.interiors or polygon.area <= 0:
         problems.append("corner joint is not a simple polygon")
-    pts = [FreeCAD.Vector(x * MM_PER_M, y * MM_PER_M, base * MM_PER_M)
-           for x, y in polygon.exterior.coords[:-1]]
+    pts = [
+        FreeCAD.Vector(x * MM_PER_M, y * MM_PER_M, base * MM_PER_M)
+        for x, y in polygon.exterior.coords[:-1]
+    ]
     face = Part.Face(Part.makePolygon(pts + [pts[0]]))
     solid = face.extrude(FreeCAD.Vector(0, 0, (top - base) * MM_PER_M))
     area = face.Area
     remember_volume(solid, area * (top - base) * MM_PER_M)
-    if abs(area / MM_PER_M ** 2 - polygon.area) > 1e-9 * max(polygon.area, 1.0):
-        problems.append(f"corner face area {area / MM_PER_M ** 2:g} m2 is not the plan's "
-                        f"{polygon.area:g}")
+    if abs(area / MM_PER_M**2 - polygon.area) > 1e-9 * max(polygon.area, 1.0):
+        problems.append(
+            f"corner face area {area / MM_PER_M**2:g} m2 is not the plan's {polygon.area:g}"
+        )
     if len(solid.Solids) != 1 or not all(sh.isClosed() for sh in solid.Shells):
         problems.append("open shell")
     return solid
@@ -147,11 +186,18 @@ def _window_prototypes(width, height, ps, glass_t, wall_t):
     fw, depth = ps["frame_width_m"], min(0.1, wall_t)
     frame = None
     if fw > 0 and width > 2 * fw and height > 2 * fw:
+
         def rect(x0, x1, z0, z1):
-            pts = [FreeCAD.Vector(x * mm, 0, z * mm) for x, z in ((x0, z0), (x1, z0), (x1, z1), (x0, z1))]
+            pts = [
+                FreeCAD.Vector(x * mm, 0, z * mm)
+                for x, z in ((x0, z0), (x1, z0), (x1, z1), (x0, z1))
+            ]
             return Part.makePolygon(pts + [pts[0]])
-        face = Part.makeFace([rect(0, width, 0, height), rect(fw, width - fw, fw, height - fw)],
-                             "Part::FaceMakerBullseye")
+
+        face = Part.makeFace(
+            [rect(0, width, 0, height), rect(fw, width - fw, fw, height - fw)],
+            "Part::FaceMakerBullseye",
+        )
         frame = face.extrude(FreeCAD.Vector(0, -depth * mm, 0))
     return pane, frame
 
@@ -166,8 +212,12 @@ def _prototype(key, ps, glass_t, wall_t):
     full = key + (ps["frame_width_m"], glass_t, wall_t)
     if full not in _PROTOTYPES:
         protos = _window_prototypes(key[0], key[1], ps, glass_t, wall_t)
-        problems = [f"{name}: {m}" for name, proto in zip(("Glass", "WindowFrames"), protos)
-                    if proto is not None for m in solid_problems(proto)]
+        problems = [
+            f"{name}: {m}"
+            for name, proto in zip(("Glass", "WindowFrames"), protos)
+            if proto is not None
+            for m in solid_problems(proto)
+        ]
         if len(_PROTOTYPES) >= PROTOTYPES_KEPT:
             _PROTOTYPES.pop(next(iter(_PROTOTYPES)))
         _PROTOTYPES[full] = protos + (problems,)
@@ -185,8 +235,9 @@ def _windows(plan, ps):
             seen.add(key)
             problems += bad
         at = _facade_point(w.a, w.d, w.n, w.s0, w.z0)
-        place = FreeCAD.Placement(at, FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1),
-                                                       math.degrees(math.atan2(w.d[1], w.d[0]))))
+        place = FreeCAD.Placement(
+            at, FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1), math.degrees(math.atan2(w.d[1], w.d[0])))
+        )
         for proto, out in ((pane, glass), (frame, frames)):
             if proto is not None:  # a placed copy: its prototype's volume
                 out.append(proto.transformed(place.toMatrix(), False))
@@ -255,5 +306,4 @@ def level3_shape(p):
         if solids and name == "Roof":  # the others were checked as made
             problems += [f"{name}: {m}" for m in solid_problems(Part.makeCompound(solids))]
     shape = Part.makeCompound([Part.makeCompound(s) for s in parts])
-    return BuildResult(shape, tuple(sorted(set(problems))), note,
-                       len(plan.windows) if plan else 0)
+    return BuildResult(shape, tuple(sorted(set(problems))), note, len(plan.windows) if plan else 0)

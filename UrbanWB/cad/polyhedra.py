@@ -3,6 +3,7 @@
 faces share their vertices already, written as BREP text."""
 
 import FreeCAD
+import numpy as np
 import Part
 
 from .solids import MM_PER_M, polygon_face
@@ -45,8 +46,6 @@ def brep_solid(points_m, faces):
     [(outward normal, outer loop, [hole loops])], loops of indices into `points_m`
     (metres), counter-clockwise seen from outside. Planar faces need no p-curves: OCC
     projects edges onto planes where it wants them. Local mm out."""
-    import numpy as np
-
     pts = np.asarray(points_m, dtype=float) * MM_PER_M
     used = sorted({k for _, outer, holes in faces for lp in [outer] + holes for k in lp})
     vref = {}
@@ -74,8 +73,10 @@ def brep_solid(points_m, faces):
         d = d / length
         p = pts[a]
         curves.append(f"1 {f17(p[0])} {f17(p[1])} {f17(p[2])} {f17(d[0])} {f17(d[1])} {f17(d[2])}")
-        shapes.append(f"Ed\n 1e-07 1 1 0\n1  {j + 1} 0 0 {f17(length)}\n0\n\n0101000\n"
-                      f"+{vref[a]} 0 -{vref[b]} 0 *")
+        shapes.append(
+            f"Ed\n 1e-07 1 1 0\n1  {j + 1} 0 0 {f17(length)}\n0\n\n0101000\n"
+            f"+{vref[a]} 0 -{vref[b]} 0 *"
+        )
     wref = eref0 - len(edges)  # the next wire's number
     face_wires = []
     for lps in loops:
@@ -99,17 +100,20 @@ def brep_solid(points_m, faces):
         x /= np.linalg.norm(x)
         y = np.cross(n, x)
         surfaces.append("1 " + " ".join(f17(v) for v in (*o, *n, *x, *y)))
-        shapes.append(f"Fa\n0  1e-07 {i + 1} 0\n\n0101000\n"
-                      + " ".join(f"+{r} 0" for r in refs) + " *")
+        shapes.append(
+            f"Fa\n0  1e-07 {i + 1} 0\n\n0101000\n" + " ".join(f"+{r} 0" for r in refs) + " *"
+        )
         face_refs.append(fref)
         fref -= 1
     shapes.append("Sh\n\n0101000\n" + " ".join(f"+{r} 0" for r in face_refs) + " *")
     shapes.append("So\n\n1100000\n+2 0 *")
-    text = ("\nCASCADE Topology V1, (c) Matra-Datavision\nLocations 0\nCurve2ds 0\n"
-            f"Curves {len(curves)}\n" + "\n".join(curves) + "\nPolygon3D 0\n"
-            "PolygonOnTriangulations 0\n"
-            f"Surfaces {len(surfaces)}\n" + "\n".join(surfaces) + "\nTriangulations 0\n\n"
-            f"TShapes {total}\n" + "\n".join(shapes) + "\n\n+1 0 \n")
+    text = (
+        "\nCASCADE Topology V1, (c) Matra-Datavision\nLocations 0\nCurve2ds 0\n"
+        f"Curves {len(curves)}\n" + "\n".join(curves) + "\nPolygon3D 0\n"
+        "PolygonOnTriangulations 0\n"
+        f"Surfaces {len(surfaces)}\n" + "\n".join(surfaces) + "\nTriangulations 0\n\n"
+        f"TShapes {total}\n" + "\n".join(shapes) + "\n\n+1 0 \n"
+    )
     shape = Part.Shape()
     shape.importBrepFromString(text)
     return shape.Solids[0] if shape.Solids else shape

@@ -1,10 +1,16 @@
 """Level-2 solids: a box per piece and a wedge roof on it (Part.makeWedge), fused into one
 solid per building. Input in the footprint's frame, metres; output in local millimetres."""
 
+import math
+
 import FreeCAD
+import numpy as np
 import Part
 
-from .solids import MM_PER_M
+from ..core.roofs.plan import GAMBREL_BREAK, MANSARD_BREAK, SALTBOX_RIDGE
+from ..core.roofs.union import UnionError, boundary_volume, union_boundary
+from .polyhedra import brep_solid
+from .solids import MM_PER_M, is_planar, remember_volume, solid_problems
 
 
 def _wedge(shape, length, width, rise, high_side_max=True, hip_ratio=0.0):
@@ -29,8 +35,6 @@ def _wedge(shape, length, width, rise, high_side_max=True, hip_ratio=0.0):
 def _profile_roof(shape, length, width, rise):
     """Gambrel, mansard, saltbox or barrel roof over [0, length] x [0, width], in the wedge
     axes of _wedge (x along the ridge, y up, z across), metres in, mm out."""
-    from ..core.roofs.plan import GAMBREL_BREAK, MANSARD_BREAK, SALTBOX_RIDGE
-
     mm = MM_PER_M
     L, W, H = length * mm, width * mm, rise * mm
 
@@ -43,10 +47,17 @@ def _profile_roof(shape, length, width, rise):
 
         c = FreeCAD.Vector(0, 0, W / 2)
         if W / 2 >= H:  # major axis across: u = 0 at z = W, pi at z = 0, through the top
-            ell, u0, u1 = Part.Ellipse(c + FreeCAD.Vector(0, 0, W / 2), c + FreeCAD.Vector(0, H, 0), c), 0.0, math.pi
+            ell, u0, u1 = (
+                Part.Ellipse(c + FreeCAD.Vector(0, 0, W / 2), c + FreeCAD.Vector(0, H, 0), c),
+                0.0,
+                math.pi,
+            )
         else:  # major axis up
-            ell, u0, u1 = Part.Ellipse(c + FreeCAD.Vector(0, H, 0), c + FreeCAD.Vector(0, 0, W / 2), c), \
-                -math.pi / 2, math.pi / 2
+            ell, u0, u1 = (
+                Part.Ellipse(c + FreeCAD.Vector(0, H, 0), c + FreeCAD.Vector(0, 0, W / 2), c),
+                -math.pi / 2,
+                math.pi / 2,
+            )
         arc = Part.ArcOfEllipse(ell, u0, u1).toShape()
         ends = [arc.Vertexes[0].Point, arc.Vertexes[-1].Point]
         face = Part.Face(Part.Wire([arc, Part.makeLine(ends[1], ends[0])]))
@@ -86,9 +97,12 @@ def piece_solids(piece, frame_angle_deg):
     x0, y0, x1, y1 = piece.body
     body = None  # all roof: no box
     if piece.eave - piece.base >= 1e-6:
-        body = Part.makeBox((x1 - x0) * MM_PER_M, (y1 - y0) * MM_PER_M,
-                            (piece.eave - piece.base) * MM_PER_M,
-                            FreeCAD.Vector(x0 * MM_PER_M, y0 * MM_PER_M, piece.base * MM_PER_M))
+        body = Part.makeBox(
+            (x1 - x0) * MM_PER_M,
+            (y1 - y0) * MM_PER_M,
+            (piece.eave - piece.base) * MM_PER_M,
+            FreeCAD.Vector(x0 * MM_PER_M, y0 * MM_PER_M, piece.base * MM_PER_M),
+        )
     if body is not None:
         body.rotate(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1), frame_angle_deg)
     rx0, ry0, rx1, ry1 = piece.roof
@@ -110,8 +124,6 @@ def fused_building(plan, frame_angle_deg):
     carries no placement of its own), 3-4x faster than OCC's fuse and removeSplitter;
     where that gives no valid solid of the right volume, or a piece is curved (a barrel),
     OCC fuses the pieces turned into place."""
-    from .solids import solid_problems
-
     framed = [s for p in plan.pieces for s in piece_solids(p, 0.0) if s is not None]
     shape = _union_solid(framed, frame_angle_deg)
     if shape is not None and not solid_problems(shape):  # remembered: the builder's check is free
@@ -125,25 +137,25 @@ def _union_solid(solids, frame_angle_deg=0.0):
     """The union of planar convex solids (frame coordinates) as one solid turned by the
     frame angle, its volume remembered; None where the faces do not make one of the right
     volume."""
-    import math
-
-    import numpy as np
-
-    from ..core.roofs.union import UnionError, boundary_volume, union_boundary
-    from .polyhedra import brep_solid
-    from .solids import is_planar, remember_volume
-
     if not all(is_planar(s) for s in solids):
         return None
-    polys = [[[(p.x / MM_PER_M, p.y / MM_PER_M, p.z / MM_PER_M)
-               for p in (v.Point for v in f.OuterWire.OrderedVertexes)] for f in s.Faces]
-             for s in solids]
+    polys = [
+        [
+            [
+                (p.x / MM_PER_M, p.y / MM_PER_M, p.z / MM_PER_M)
+                for p in (v.Point for v in f.OuterWire.OrderedVertexes)
+            ]
+            for f in s.Faces
+        ]
+        for s in solids
+    ]
     try:
         points, faces = union_boundary(polys)
-        volume = boundary_volume(points, faces) * MM_PER_M ** 3
+        volume = boundary_volume(points, faces) * MM_PER_M**3
         t = math.radians(frame_angle_deg)
-        turn = np.array([[math.cos(t), -math.sin(t), 0.0], [math.sin(t), math.cos(t), 0.0],
-                         [0.0, 0.0, 1.0]])
+        turn = np.array(
+            [[math.cos(t), -math.sin(t), 0.0], [math.sin(t), math.cos(t), 0.0], [0.0, 0.0, 1.0]]
+        )
         solid = brep_solid(points @ turn.T, [(turn @ np.asarray(n), o, h) for n, o, h in faces])
     except (UnionError, Part.OCCError, ValueError):
         return None
@@ -174,8 +186,6 @@ def round_roof(shape, cx, cy, a, b, angle_deg, eave_m, rise_m):
     the axis scaling; OCC integrates B-spline volumes only to about 1 %, though the surface
     is exact.
     """
-    import math
-
     o = FreeCAD.Vector(0, 0, 0)
     z = FreeCAD.Vector(0, 0, 1)
     ra, rb, h = a * MM_PER_M, b * MM_PER_M, rise_m * MM_PER_M
@@ -194,19 +204,26 @@ def round_roof(shape, cx, cy, a, b, angle_deg, eave_m, rise_m):
         elif abs(h - ra) <= 1e-6 * ra:  # a hemisphere: a spherical face, which STEP keeps
             solid = Part.makeSphere(ra, o, z, 0, 90, 360)
         else:
-            quarter = Part.ArcOfEllipse(Part.Ellipse(FreeCAD.Vector(ra, 0, 0) if ra >= h else
-                                                     FreeCAD.Vector(0, 0, h),
-                                                     FreeCAD.Vector(0, 0, h) if ra >= h else
-                                                     FreeCAD.Vector(ra, 0, 0), o),
-                                        0, math.pi / 2)
+            quarter = Part.ArcOfEllipse(
+                Part.Ellipse(
+                    FreeCAD.Vector(ra, 0, 0) if ra >= h else FreeCAD.Vector(0, 0, h),
+                    FreeCAD.Vector(0, 0, h) if ra >= h else FreeCAD.Vector(ra, 0, 0),
+                    o,
+                ),
+                0,
+                math.pi / 2,
+            )
             edge = quarter.toShape()
             ends = sorted((edge.Vertexes[0].Point, edge.Vertexes[-1].Point), key=lambda p: p.z)
             profile = Part.Wire([edge, Part.makeLine(ends[1], o), Part.makeLine(o, ends[0])])
             solid = Part.Face(profile).revolve(o, z, 360)
             solid = solid.Solids[0] if solid.Solids else Part.Solid(Part.Shell(solid.Faces))
     else:
-        unit = (Part.makeSphere(1.0, o, z, 0, 90, 360) if shape == "dome"
-                else Part.makeCone(1.0, 0.0, 1.0)).toNurbs()
+        unit = (
+            Part.makeSphere(1.0, o, z, 0, 90, 360)
+            if shape == "dome"
+            else Part.makeCone(1.0, 0.0, 1.0)
+        ).toNurbs()
         m = FreeCAD.Matrix()
         m.scale(ra, rb, h)
         solid = unit.transformGeometry(m)

@@ -1,5 +1,6 @@
 """Footprint prisms and the solid checks every shape of the project goes through."""
 
+import math
 from collections import OrderedDict
 
 import FreeCAD
@@ -19,8 +20,6 @@ def _arc_wire(coords, arcs, z_mm):
     """Outer ring with arc edges: each arc [start, end, cx, cy, r] (vertex indices of the open
     ring, inclusive, may wrap) becomes one circular edge through points projected onto the
     fitted circle; the straight edges keep their vertices."""
-    import math
-
     pts = [(x, y) for x, y in coords[:-1]] if coords[0] == coords[-1] else list(coords)
     n = len(pts)
     on_arc = {}
@@ -30,10 +29,12 @@ def _arc_wire(coords, arcs, z_mm):
         if span < 2:
             continue
         on_arc[s] = (e, a[2], a[3], a[4], span)
+
     def project(i, cx, cy, r):
         x, y = pts[i]
         ang = math.atan2(y - cy, x - cx)
         return (cx + r * math.cos(ang), cy + r * math.sin(ang)), ang
+
     starts = sorted(on_arc)
     moved = {}
     for s in starts:
@@ -47,14 +48,21 @@ def _arc_wire(coords, arcs, z_mm):
             mid = (i + span // 2) % n
             m = project(mid, cx, cy, r)[0]
             a, b = moved[i], moved[e]
-            edges.append(Part.Arc(*(FreeCAD.Vector(x * MM_PER_M, y * MM_PER_M, z_mm)
-                                    for x, y in (a, m, b))).toShape())
+            edges.append(
+                Part.Arc(
+                    *(FreeCAD.Vector(x * MM_PER_M, y * MM_PER_M, z_mm) for x, y in (a, m, b))
+                ).toShape()
+            )
             i, steps = e, steps + span
         else:
             j = (i + 1) % n
             a, b = moved.get(i, pts[i]), moved.get(j, pts[j])
-            edges.append(Part.makeLine(FreeCAD.Vector(a[0] * MM_PER_M, a[1] * MM_PER_M, z_mm),
-                                       FreeCAD.Vector(b[0] * MM_PER_M, b[1] * MM_PER_M, z_mm)))
+            edges.append(
+                Part.makeLine(
+                    FreeCAD.Vector(a[0] * MM_PER_M, a[1] * MM_PER_M, z_mm),
+                    FreeCAD.Vector(b[0] * MM_PER_M, b[1] * MM_PER_M, z_mm),
+                )
+            )
             i, steps = j, steps + 1
     return Part.Wire(edges)
 
@@ -63,8 +71,11 @@ def polygon_face(polygon, z_m=0.0, arcs=None):
     """A planar face (mm) from a shapely Polygon in metres, holes kept; `arcs` turn runs of
     the outer ring into circular edges."""
     z = z_m * MM_PER_M
-    outer = _arc_wire(list(polygon.exterior.coords), arcs, z) if arcs else \
-        _wire(polygon.exterior.coords, z)
+    outer = (
+        _arc_wire(list(polygon.exterior.coords), arcs, z)
+        if arcs
+        else _wire(polygon.exterior.coords, z)
+    )
     wires = [outer] + [_wire(r.coords, z) for r in polygon.interiors]
     face = Part.makeFace(wires, "Part::FaceMakerBullseye")
     if face.isNull() or not face.Faces:
@@ -90,8 +101,6 @@ def elliptic_prism(cx, cy, a, b, angle_deg, base_m, top_m):
     """An elliptic (or circular) cylinder: an analytic B-rep, not a faceted prism. The
     ellipse is made of two half arcs so that its side faces have seams, which STEP and IGES
     readers need for a valid solid."""
-    import math
-
     if top_m <= base_m:
         raise ValueError(f"top {top_m:g} m is not above base {base_m:g} m")
     centre = FreeCAD.Vector(cx * MM_PER_M, cy * MM_PER_M, base_m * MM_PER_M)
@@ -102,8 +111,10 @@ def elliptic_prism(cx, cy, a, b, angle_deg, base_m, top_m):
     major = centre + FreeCAD.Vector(math.cos(t), math.sin(t), 0) * (a * MM_PER_M)
     minor = centre + FreeCAD.Vector(-math.sin(t), math.cos(t), 0) * (b * MM_PER_M)
     ellipse = Part.Ellipse(major, minor, centre)
-    halves = [Part.ArcOfEllipse(ellipse, 0.0, math.pi).toShape(),
-              Part.ArcOfEllipse(ellipse, math.pi, 2 * math.pi).toShape()]
+    halves = [
+        Part.ArcOfEllipse(ellipse, 0.0, math.pi).toShape(),
+        Part.ArcOfEllipse(ellipse, math.pi, 2 * math.pi).toShape(),
+    ]
     face = Part.Face(Part.Wire(halves))
     return face.extrude(FreeCAD.Vector(0, 0, height)).Solids[0]
 
@@ -120,8 +131,11 @@ def _state(shape):
 
 def _same(state, shape):
     known, orientation, placement = state
-    return (known.isEqual(shape) and shape.Orientation == orientation
-            and tuple(shape.Placement.toMatrix().A) == placement)
+    return (
+        known.isEqual(shape)
+        and shape.Orientation == orientation
+        and tuple(shape.Placement.toMatrix().A) == placement
+    )
 
 
 def remember_volume(solid, volume):
@@ -167,7 +181,7 @@ class SharedMemo:
 
     def add(self, shape, value):
         self._items.insert(0, (shape, value))
-        del self._items[self.size:]
+        del self._items[self.size :]
         return value
 
 

@@ -82,8 +82,9 @@ def resolve(attrs, mapping, storey_height=None, default_storeys=None):
         roof_height = roof_levels * sh
 
     if height is not None and height <= min_height:
-        warnings.append(f"height {height:g} m is not above min_height {min_height:g} m; "
-                        "height from levels used")
+        warnings.append(
+            f"height {height:g} m is not above min_height {min_height:g} m; height from levels used"
+        )
         height = None
     if height is None:
         if levels is None:
@@ -95,8 +96,10 @@ def resolve(attrs, mapping, storey_height=None, default_storeys=None):
         roof_height = 0.0
         defaulted.append("roof_height")
     elif roof_height > height - min_height + 1e-6:  # all-roof parts (domes, spires) are fine
-        warnings.append(f"roof height {roof_height:g} m exceeds the building's "
-                        f"{height - min_height:g} m; set to 0")
+        warnings.append(
+            f"roof height {roof_height:g} m exceeds the building's "
+            f"{height - min_height:g} m; set to 0"
+        )
         roof_height = 0.0
     if levels is None:
         levels = max(1.0, round((height - min_height - roof_height) / sh))
@@ -126,8 +129,13 @@ def resolve(attrs, mapping, storey_height=None, default_storeys=None):
 
     _, name = mapping.lookup(attrs, "name")
     return Resolved(
-        heights=Heights(height=height, min_height=min_height, roof_height=roof_height,
-                        storeys=storeys, storey_height=sh),
+        heights=Heights(
+            height=height,
+            min_height=min_height,
+            roof_height=roof_height,
+            storeys=storeys,
+            storey_height=sh,
+        ),
         roof_shape=roof_shape,
         building_type=building_type,
         roof_direction=direction,

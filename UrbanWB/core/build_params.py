@@ -60,7 +60,7 @@ def arcs_of(footprint_class, flat):
     them, 5 numbers each), else None."""
     if footprint_class != "partly_round" or not flat:
         return None
-    return tuple(tuple(float(v) for v in flat[i:i + 5]) for i in range(0, len(flat) - 4, 5))
+    return tuple(tuple(float(v) for v in flat[i : i + 5]) for i in range(0, len(flat) - 4, 5))
 
 
 def from_spec(spec, detail=1):
@@ -72,10 +72,21 @@ def from_spec(spec, detail=1):
     h = spec.heights
     pset, error = parameter_values(spec.parameter_table, spec.parameter_set, spec.overrides)
     return BuildParams(
-        footprint=spec.clean_wkt or spec.footprint_wkt, footprint_class=spec.footprint_class,
-        base=h.min_height, top=h.height, roof_height=h.roof_height, storeys=h.storeys,
-        storey_height=h.storey_height, roof_shape=spec.roof_shape, detail=detail,
-        ellipse=ellipse_of(spec.footprint_class, ell), arcs=arcs_of(spec.footprint_class, flat),
-        pitch=None, orientation=spec.roof_orientation, direction=spec.roof_direction,
-        height_given="height" not in spec.defaulted, pset=MappingProxyType(pset),
-        pset_error=error)
+        footprint=spec.clean_wkt or spec.footprint_wkt,
+        footprint_class=spec.footprint_class,
+        base=h.min_height,
+        top=h.height,
+        roof_height=h.roof_height,
+        storeys=h.storeys,
+        storey_height=h.storey_height,
+        roof_shape=spec.roof_shape,
+        detail=detail,
+        ellipse=ellipse_of(spec.footprint_class, ell),
+        arcs=arcs_of(spec.footprint_class, flat),
+        pitch=None,
+        orientation=spec.roof_orientation,
+        direction=spec.roof_direction,
+        height_given="height" not in spec.defaulted,
+        pset=MappingProxyType(pset),
+        pset_error=error,
+    )

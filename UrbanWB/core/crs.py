@@ -83,11 +83,15 @@ _PLAIN_UTM = re.compile(r"/ UTM zone \d+[NS]$")
 
 def utm_for(lon, lat, datum="WGS 84"):
     """The UTM zone CRS of a point, for the data's datum where EPSG has one (easting first)."""
-    aoi = AreaOfInterest(west_lon_degree=lon, south_lat_degree=lat,
-                         east_lon_degree=lon, north_lat_degree=lat)
+    aoi = AreaOfInterest(
+        west_lon_degree=lon, south_lat_degree=lat, east_lon_degree=lon, north_lat_degree=lat
+    )
     for name in dict.fromkeys((datum, "WGS 84")):
-        infos = [i for i in query_utm_crs_info(datum_name=name, area_of_interest=aoi)
-                 if _PLAIN_UTM.search(i.name) and i.name.startswith(name + " /")]
+        infos = [
+            i
+            for i in query_utm_crs_info(datum_name=name, area_of_interest=aoi)
+            if _PLAIN_UTM.search(i.name) and i.name.startswith(name + " /")
+        ]
         if infos:
             return CRS.from_epsg(int(infos[0].code))
     zone = int((lon + 180.0) // 6.0) % 60 + 1
@@ -111,22 +115,28 @@ class Frame:
         if target is not None:
             self.target = parse_crs(target)
             if self.target.is_geographic:
-                raise CRSError(f"target CRS {crs_label(self.target)} is geographic; "
-                               "give a projected (metric) CRS")
+                raise CRSError(
+                    f"target CRS {crs_label(self.target)} is geographic; "
+                    "give a projected (metric) CRS"
+                )
         elif self.source.is_geographic:
             if sample_xy is None or len(sample_xy) == 0:
                 raise CRSError("cannot pick a UTM zone without coordinates")
             lon, lat = np.nanmedian(np.asarray(sample_xy, dtype=float), axis=0)
             if not (-180 <= lon <= 180 and -90 <= lat <= 90):
-                raise CRSError(f"coordinates ({lon:g}, {lat:g}) are not longitude/latitude "
-                               f"as {crs_label(self.source)} says")
+                raise CRSError(
+                    f"coordinates ({lon:g}, {lat:g}) are not longitude/latitude "
+                    f"as {crs_label(self.source)} says"
+                )
             self.target = utm_for(lon, lat, _utm_datum(self.source))
         else:
             self.target = self.source
         unit = self.target.axis_info[0].unit_name if self.target.axis_info else "metre"
         if unit not in ("metre", "meter"):
-            raise CRSError(f"target CRS {crs_label(self.target)} is in {unit}, not metres; "
-                           "give a metric CRS with --target-crs")
+            raise CRSError(
+                f"target CRS {crs_label(self.target)} is in {unit}, not metres; "
+                "give a metric CRS with --target-crs"
+            )
         self._to_target = None
         if not self.source.equals(self.target):
             self._to_target = Transformer.from_crs(self.source, self.target, always_xy=True)
@@ -148,8 +158,10 @@ class Frame:
             self.origin = (0.0, 0.0)
         else:
             lo, hi = pts.min(axis=0), pts.max(axis=0)
-            self.origin = (float(math.floor((lo[0] + hi[0]) / 2)),
-                           float(math.floor((lo[1] + hi[1]) / 2)))
+            self.origin = (
+                float(math.floor((lo[0] + hi[0]) / 2)),
+                float(math.floor((lo[1] + hi[1]) / 2)),
+            )
 
     def to_local(self, projected_xy):
         return np.asarray(projected_xy, dtype=float) - np.asarray(self.origin)
@@ -158,13 +170,19 @@ class Frame:
         return np.asarray(local_xy, dtype=float) + np.asarray(self.origin)
 
     def georeference(self):
-        return Georeference(crs=crs_label(self.target), crs_name=self.target.name,
-                            origin_e=self.origin[0], origin_n=self.origin[1],
-                            source_crs=crs_label(self.source))
+        return Georeference(
+            crs=crs_label(self.target),
+            crs_name=self.target.name,
+            origin_e=self.origin[0],
+            origin_n=self.origin[1],
+            source_crs=crs_label(self.source),
+        )
 
 
 def looks_geographic(xy):
     """True when every coordinate fits lon/lat ranges (for files that state no CRS)."""
     pts = np.asarray(xy, dtype=float).reshape(-1, 2)
     pts = pts[np.all(np.isfinite(pts), axis=1)]
-    return len(pts) > 0 and bool(np.all(np.abs(pts[:, 0]) <= 180) and np.all(np.abs(pts[:, 1]) <= 90))
+    return len(pts) > 0 and bool(
+        np.all(np.abs(pts[:, 0]) <= 180) and np.all(np.abs(pts[:, 1]) <= 90)
+    )

@@ -8,12 +8,27 @@ import json
 import os
 from dataclasses import dataclass, field
 
-TEMPLATES_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
-    os.path.abspath(__file__)))), "templates", "mapping")
+from .params import ParameterError, parse_rules
+
+TEMPLATES_DIR = os.path.join(
+    os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+    "templates",
+    "mapping",
+)
 
 PARAMETERS = (
-    "height", "min_height", "levels", "min_level", "roof_shape", "roof_height", "roof_levels",
-    "roof_direction", "roof_orientation", "building_colour", "roof_colour", "building_type",
+    "height",
+    "min_height",
+    "levels",
+    "min_level",
+    "roof_shape",
+    "roof_height",
+    "roof_levels",
+    "roof_direction",
+    "roof_orientation",
+    "building_colour",
+    "roof_colour",
+    "building_type",
     "name",
 )
 
@@ -32,7 +47,8 @@ class Mapping:
     set_rules: tuple = ()  # ((conditions, set name), ...) tried before the table's own
 
     def lookup(self, attrs, parameter):
-        """(source field, raw value) for the first mapped field present in attrs, else (None, None)."""
+        """(source field, raw value) for the first mapped field present in attrs, else
+        (None, None)."""
         for name in self.fields.get(parameter, ()):
             raw = attrs.get(name)
             if raw is None or (isinstance(raw, str) and not raw.strip()):
@@ -57,8 +73,9 @@ def _validate(data, where):
         raise MappingError(f"{where}: 'fields' must be a non-empty object")
     for key, names in fields.items():
         if key not in PARAMETERS:
-            raise MappingError(f"{where}: unknown parameter {key!r} in 'fields' "
-                               f"(known: {', '.join(PARAMETERS)})")
+            raise MappingError(
+                f"{where}: unknown parameter {key!r} in 'fields' (known: {', '.join(PARAMETERS)})"
+            )
         if isinstance(names, str):
             names = [names]
         if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
@@ -77,8 +94,6 @@ def _validate(data, where):
 
 
 def _parameter_sets(data, where):
-    from .params import ParameterError, parse_rules
-
     raw = data.get("parameter_sets", {})
     if not isinstance(raw, dict):
         raise MappingError(f"{where}: 'parameter_sets' must be an object with 'table' and 'rules'")
@@ -98,15 +113,21 @@ def mapping_from_dict(data, where="mapping"):
     fields = {k: tuple([v] if isinstance(v, str) else v) for k, v in data["fields"].items()}
     codes = {k: {str(c): v for c, v in t.items()} for k, t in data.get("codes", {}).items()}
     nulls = {k: frozenset(str(v) for v in t) for k, t in data.get("null_values", {}).items()}
-    return Mapping(name=str(data.get("name", where)), fields=fields, codes=codes, null_values=nulls,
-                   parameter_table=table, set_rules=rules)
+    return Mapping(
+        name=str(data.get("name", where)),
+        fields=fields,
+        codes=codes,
+        null_values=nulls,
+        parameter_table=table,
+        set_rules=rules,
+    )
 
 
 def load_mapping(name_or_path):
     """A bundled mapping by name ('osm', 'plateau', 'adv', 'gsi', 'cityjson', 'generic'),
     or a user's JSON file by path."""
     path = name_or_path
-    if not os.path.sep in name_or_path and not name_or_path.endswith(".json"):
+    if os.path.sep not in name_or_path and not name_or_path.endswith(".json"):
         path = os.path.join(TEMPLATES_DIR, name_or_path + ".json")
     try:
         with open(path, encoding="utf-8") as f:

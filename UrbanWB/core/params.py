@@ -17,8 +17,11 @@ from typing import Dict, List, Tuple
 
 from . import values
 
-TEMPLATES_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
-    os.path.abspath(__file__)))), "templates", "params")
+TEMPLATES_DIR = os.path.join(
+    os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+    "templates",
+    "params",
+)
 
 # key: (minimum, maximum, what it is). Colours are checked separately.
 NUMBERS = {
@@ -70,8 +73,9 @@ class ParameterTable:
     def values(self, name, overrides=None):
         """The set's values, with overrides (as strings from a property map) applied."""
         if name not in self.sets:
-            raise ParameterError(f"{self.path}: no parameter set {name!r} "
-                                 f"(sets: {', '.join(sorted(self.sets))})")
+            raise ParameterError(
+                f"{self.path}: no parameter set {name!r} (sets: {', '.join(sorted(self.sets))})"
+            )
         out = dict(self.sets[name])
         for key, raw in (overrides or {}).items():
             out[key] = _check_value(key, raw, f"override {key}")
@@ -107,7 +111,9 @@ def _conditions(raw, where):
     out = {}
     for k, v in raw.items():
         if k not in MATCH_KEYS:
-            raise ParameterError(f"{where}: unknown condition {k!r} (known: {', '.join(MATCH_KEYS)})")
+            raise ParameterError(
+                f"{where}: unknown condition {k!r} (known: {', '.join(MATCH_KEYS)})"
+            )
         v = [v] if isinstance(v, str) else v
         if not isinstance(v, list) or not all(isinstance(x, str) for x in v):
             raise ParameterError(f"{where}.{k}: must be a string or a list of strings")
@@ -169,9 +175,14 @@ def table_from_dict(data, path, base=None):
     if default not in sets:
         raise ParameterError(f"{path}: 'default' must name one of the sets, not {default!r}")
     all_rules = tuple(rules) + (base.rules if base else ())
-    return ParameterTable(name=str(data.get("name", os.path.basename(path))), path=path,
-                          sets=sets, rules=all_rules, default=default,
-                          descriptions={k: v[2] for k, v in NUMBERS.items()})
+    return ParameterTable(
+        name=str(data.get("name", os.path.basename(path))),
+        path=path,
+        sets=sets,
+        rules=all_rules,
+        default=default,
+        descriptions={k: v[2] for k, v in NUMBERS.items()},
+    )
 
 
 def _path(name_or_path):

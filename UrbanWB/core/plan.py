@@ -12,10 +12,10 @@ from shapely.strtree import STRtree
 
 from . import attributes
 from .crs import CRSError, Frame, looks_geographic
-from .mapping import load_mapping
-from .params import load_table
-from .model import ROLE_BUILDING, ROLE_PART, BuildingSpec, Georeference
 from .gis.summary import analyse_spec
+from .mapping import load_mapping
+from .model import ROLE_BUILDING, ROLE_PART, BuildingSpec, Georeference
+from .params import load_table
 from .repair import MIN_AREA_M2, MIN_PART_AREA_M2, repair_footprint
 from .report import Report, ReportEntry
 from .roads import RoadSpec, plan_road
@@ -36,8 +36,13 @@ class CityPlan:
 
 
 def _all_xy(features):
-    chunks = [np.asarray(r, dtype=float).reshape(-1, 2)
-              for f in features for poly in f.polygons for r in poly if len(r)]
+    chunks = [
+        np.asarray(r, dtype=float).reshape(-1, 2)
+        for f in features
+        for poly in f.polygons
+        for r in poly
+        if len(r)
+    ]
     return np.vstack(chunks) if chunks else np.zeros((0, 2))
 
 
@@ -47,8 +52,9 @@ def make_frame(read_result, target_crs=None):
     if src is None:
         if looks_geographic(xy):
             src = "EPSG:4326"
-            read_result.notes.append("file states no CRS; coordinates look like lon/lat, "
-                                     "EPSG:4326 assumed")
+            read_result.notes.append(
+                "file states no CRS; coordinates look like lon/lat, EPSG:4326 assumed"
+            )
         else:
             raise PlanError("the file states no CRS; pass --crs EPSG:N")
     finite = xy[np.all(np.isfinite(xy), axis=1)] if len(xy) else xy
@@ -94,8 +100,17 @@ class FeatureFilter:
         return None
 
 
-def plan_city(read_result, source_name="", target_crs=None, mapping=None, storey_height=None,
-              gis_options=None, params=None, analyse=True, select=None):
+def plan_city(
+    read_result,
+    source_name="",
+    target_crs=None,
+    mapping=None,
+    storey_height=None,
+    gis_options=None,
+    params=None,
+    analyse=True,
+    select=None,
+):
     """Plan every feature of a ReadResult. Per-feature problems go to the report.
     `gis_options` (a GisOptions) tunes the GIS module's tolerances; `params` names the
     parameter table (else the mapping's, else templates/params/default.json).
@@ -107,12 +122,21 @@ def plan_city(read_result, source_name="", target_crs=None, mapping=None, storey
     if isinstance(mp, str):
         mp = load_mapping(mp)
     table = load_table(params or mp.parameter_table)
-    report = Report(source=source_name, format=read_result.format,
-                    notes=list(read_result.notes), ignored=dict(read_result.ignored))
+    report = Report(
+        source=source_name,
+        format=read_result.format,
+        notes=list(read_result.notes),
+        ignored=dict(read_result.ignored),
+    )
     geo = frame.georeference()
-    report.georeference = {"crs": geo.crs, "crs_name": geo.crs_name, "source_crs": geo.source_crs,
-                           "origin_e": geo.origin_e, "origin_n": geo.origin_n,
-                           "mapping": mp.name}
+    report.georeference = {
+        "crs": geo.crs,
+        "crs_name": geo.crs_name,
+        "source_crs": geo.source_crs,
+        "origin_e": geo.origin_e,
+        "origin_n": geo.origin_n,
+        "mapping": mp.name,
+    }
     specs, entries = {}, {}
     seen = {}
     for f in read_result.features:
@@ -122,8 +146,9 @@ def plan_city(read_result, source_name="", target_crs=None, mapping=None, storey
             fid = f"{f.id}#{seen[f.id]}"
         else:
             seen[fid] = 1
-        entry = ReportEntry(id=fid, status="built", role=f.role, parent=f.parent_id,
-                            warnings=list(f.warnings))
+        entry = ReportEntry(
+            id=fid, status="built", role=f.role, parent=f.parent_id, warnings=list(f.warnings)
+        )
         entries[fid] = entry
         report.entries.append(entry)
         if f.skip_reason:
@@ -141,8 +166,7 @@ def plan_city(read_result, source_name="", target_crs=None, mapping=None, storey
         if storey_height is None:  # the set's storey height and box height stand in
             pset = table.values(set_name)
             sh = pset["storey_height_m"]
-            resolved = attributes.resolve(f.attrs, mp, sh,
-                                          max(1, round(pset["box_height_m"] / sh)))
+            resolved = attributes.resolve(f.attrs, mp, sh, max(1, round(pset["box_height_m"] / sh)))
         entry.parameter_set = set_name
         entry.warnings += resolved.warnings
         entry.defaulted = resolved.defaulted
@@ -158,15 +182,26 @@ def plan_city(read_result, source_name="", target_crs=None, mapping=None, storey
                 continue
             geom = fixed.geometry
         specs[fid] = BuildingSpec(
-            id=fid, role=f.role, footprint_wkt=geom.wkt if geom is not None else "",
-            area_m2=geom.area if geom is not None else 0.0, heights=resolved.heights,
-            roof_shape=resolved.roof_shape, building_type=resolved.building_type,
-            roof_direction=resolved.roof_direction, roof_orientation=resolved.roof_orientation,
-            building_colour=resolved.building_colour, roof_colour=resolved.roof_colour,
+            id=fid,
+            role=f.role,
+            footprint_wkt=geom.wkt if geom is not None else "",
+            area_m2=geom.area if geom is not None else 0.0,
+            heights=resolved.heights,
+            roof_shape=resolved.roof_shape,
+            building_type=resolved.building_type,
+            roof_direction=resolved.roof_direction,
+            roof_orientation=resolved.roof_orientation,
+            building_colour=resolved.building_colour,
+            roof_colour=resolved.roof_colour,
             attrs={k: str(v) for k, v in f.attrs.items() if not k.startswith("_")},
-            parent_id=f.parent_id, ground_z=f.ground_z, warnings=entry.warnings,
-            repairs=entry.repairs, defaulted=entry.defaulted, parameter_set=set_name,
-            parameter_table=params or mp.parameter_table)
+            parent_id=f.parent_id,
+            ground_z=f.ground_z,
+            warnings=entry.warnings,
+            repairs=entry.repairs,
+            defaulted=entry.defaulted,
+            parameter_set=set_name,
+            parameter_table=params or mp.parameter_table,
+        )
         if resolved.name:
             specs[fid].attrs.setdefault("name", resolved.name)
 
@@ -187,14 +222,15 @@ def plan_city(read_result, source_name="", target_crs=None, mapping=None, storey
     for fid, bearing in lean_to_bearings(list(specs.values())).items():
         specs[fid].roof_direction = bearing
         specs[fid].defaulted.append("roof_direction")
-        entries[fid].warnings.append(f"lean-to falls away from its neighbour (bearing {bearing:.0f} deg)")
+        entries[fid].warnings.append(
+            f"lean-to falls away from its neighbour (bearing {bearing:.0f} deg)"
+        )
     for spec in top:
         if analyse:
             analyse_building(spec, gis_options)
         fill_entries(report, spec)
     roads = _plan_roads(frame, read_result.roads, report)
-    return CityPlan(georeference=geo, buildings=top, report=report, specs_by_id=specs,
-                    roads=roads)
+    return CityPlan(georeference=geo, buildings=top, report=report, specs_by_id=specs, roads=roads)
 
 
 def _plan_roads(frame, sources, report):
@@ -208,8 +244,11 @@ def _plan_roads(frame, sources, report):
             line.update(status="failed", reason=str(e))
         else:
             out.append(spec)
-            line.update(width_m=round(spec.width_m, 2), width_from=spec.width_from,
-                        length_m=round(spec.length_m, 2))
+            line.update(
+                width_m=round(spec.width_m, 2),
+                width_from=spec.width_from,
+                length_m=round(spec.length_m, 2),
+            )
         report.roads.append(line)
     return out
 
@@ -222,7 +261,9 @@ def analyse_building(spec, gis_options=None):
                 analyse_spec(s, gis_options)
             except Exception as e:  # the GIS module must never lose a building: keep the polygon
                 s.footprint_class = "general"
-                s.gis_failure = f"GIS analysis failed ({type(e).__name__}: {e}); footprint used as it is"
+                s.gis_failure = (
+                    f"GIS analysis failed ({type(e).__name__}: {e}); footprint used as it is"
+                )
 
 
 GIS_FIELDS = ("gis", "footprint_class", "clean_wkt", "gis_failure")
@@ -257,7 +298,9 @@ def _fill_entry(entry, spec):
         entry.ellipse = g["ellipse"]
         entry.removed_vertices = g["removed_vertices"]
         entry.max_snap_m = round(g["max_snap_m"], 4)
-        entry.warnings += [w for w in g["notes"] + g["contours"]["notes"] if w not in entry.warnings]
+        entry.warnings += [
+            w for w in g["notes"] + g["contours"]["notes"] if w not in entry.warnings
+        ]
     entry.height_m = round(spec.heights.height, 3)
     entry.area_m2 = round(spec.area_m2, 3)
     entry.roof_shape = spec.roof_shape
@@ -276,8 +319,9 @@ def _attach_parts(specs, entries):
             continue
         parent = specs.get(spec.parent_id) if spec.parent_id else None
         if parent is None and spec.parent_id:
-            entries[spec.id].warnings.append(f"parent {spec.parent_id} was not built; "
-                                             "part stands alone")
+            entries[spec.id].warnings.append(
+                f"parent {spec.parent_id} was not built; part stands alone"
+            )
         if parent is None and tree is not None and spec.footprint_wkt:
             g = shapely.from_wkt(spec.footprint_wkt)
             best, best_share = None, 0.5

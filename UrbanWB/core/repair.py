@@ -49,8 +49,10 @@ def _clean_ring(ring, what, repairs):
         next_pts = np.roll(open_pts, -1, axis=0)
         chord = next_pts - prev_pts
         length = np.linalg.norm(chord, axis=1)
-        cross = np.abs(chord[:, 0] * (open_pts[:, 1] - prev_pts[:, 1])
-                       - chord[:, 1] * (open_pts[:, 0] - prev_pts[:, 0]))
+        cross = np.abs(
+            chord[:, 0] * (open_pts[:, 1] - prev_pts[:, 1])
+            - chord[:, 1] * (open_pts[:, 0] - prev_pts[:, 0])
+        )
         with np.errstate(invalid="ignore", divide="ignore"):
             dist = np.where(length > 0, cross / length, 0.0)
         between = np.einsum("ij,ij->i", open_pts - prev_pts, next_pts - open_pts) > 0
@@ -74,7 +76,9 @@ def repair_footprint(polygons, min_area=MIN_AREA_M2):
         result.skip_reason = "no polygon geometry"
         return result
     n_vertices = sum(len(r) for poly in polygons for r in poly)
-    all_pts = [np.asarray(r, dtype=float).reshape(-1, 2) for poly in polygons for r in poly if len(r)]
+    all_pts = [
+        np.asarray(r, dtype=float).reshape(-1, 2) for poly in polygons for r in poly if len(r)
+    ]
     if all_pts and not np.all(np.isfinite(np.vstack(all_pts))):
         result.fail_reason = "non-finite (NaN or infinite) coordinates"
         return result
@@ -105,7 +109,9 @@ def repair_footprint(polygons, min_area=MIN_AREA_M2):
     if not geom.is_valid:
         why = shapely.is_valid_reason(geom)
         fixed = shapely.make_valid(geom, method="structure", keep_collapsed=False)
-        polys = [g for g in getattr(fixed, "geoms", [fixed]) if isinstance(g, (Polygon, MultiPolygon))]
+        polys = [
+            g for g in getattr(fixed, "geoms", [fixed]) if isinstance(g, (Polygon, MultiPolygon))
+        ]
         flat = []
         for g in polys:
             flat.extend(getattr(g, "geoms", [g]))

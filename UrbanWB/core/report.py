@@ -67,8 +67,9 @@ class Report:
             "volume_m3": round(sum(e.volume_m3 or 0.0 for e in built), 3),
             "roads": sum(1 for r in self.roads if r["status"] == "built"),
             "roads_failed": sum(1 for r in self.roads if r["status"] != "built"),
-            "footprint_classes": dict(Counter(e.footprint_class for e in self.entries
-                                              if e.footprint_class)),
+            "footprint_classes": dict(
+                Counter(e.footprint_class for e in self.entries if e.footprint_class)
+            ),
         }
 
     def to_dict(self):

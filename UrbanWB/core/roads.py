@@ -5,6 +5,8 @@ class (OSM wiki, Key:highway and Key:width; typical European cross-sections). Pu
 from dataclasses import dataclass, field
 from typing import List, Optional
 
+import numpy as np
+from shapely import wkt
 from shapely.geometry import LineString
 
 from . import values
@@ -12,15 +14,39 @@ from . import values
 LANE_WIDTH_M = 3.25
 # Carriageway widths, metres, where the way says neither width nor lanes.
 DEFAULT_WIDTH_M = {
-    "motorway": 11.0, "trunk": 9.0, "primary": 8.0, "secondary": 7.0, "tertiary": 6.5,
-    "unclassified": 5.5, "residential": 5.5, "living_street": 4.5, "service": 3.5,
-    "motorway_link": 5.0, "trunk_link": 5.0, "primary_link": 5.0, "secondary_link": 4.5,
-    "tertiary_link": 4.5, "pedestrian": 5.0, "track": 3.0, "footway": 2.0, "cycleway": 2.0,
-    "path": 1.5, "steps": 2.0, "bridleway": 2.0,
+    "motorway": 11.0,
+    "trunk": 9.0,
+    "primary": 8.0,
+    "secondary": 7.0,
+    "tertiary": 6.5,
+    "unclassified": 5.5,
+    "residential": 5.5,
+    "living_street": 4.5,
+    "service": 3.5,
+    "motorway_link": 5.0,
+    "trunk_link": 5.0,
+    "primary_link": 5.0,
+    "secondary_link": 4.5,
+    "tertiary_link": 4.5,
+    "pedestrian": 5.0,
+    "track": 3.0,
+    "footway": 2.0,
+    "cycleway": 2.0,
+    "path": 1.5,
+    "steps": 2.0,
+    "bridleway": 2.0,
 }
 OTHER_WIDTH_M = 4.0
-NOT_ROADS = ("proposed", "construction", "abandoned", "razed", "platform", "bus_stop",
-             "elevator", "corridor")
+NOT_ROADS = (
+    "proposed",
+    "construction",
+    "abandoned",
+    "razed",
+    "platform",
+    "bus_stop",
+    "elevator",
+    "corridor",
+)
 SLAB_THICKNESS_M = 0.2
 
 
@@ -68,21 +94,24 @@ def plan_road(source, to_local):
         raise ValueError(source.fail_reason)
     if len(source.coords) < 2:
         raise ValueError("fewer than two nodes")
-    import numpy as np
-
     xy = to_local(np.asarray(source.coords, dtype=float))
     line = LineString(xy)
     if line.length <= 0.1:
         raise ValueError("centre line shorter than 10 cm")
     width, origin = road_width(source.attrs)
-    return RoadSpec(id=source.id, highway=source.attrs.get("highway", ""),
-                    centreline_wkt=line.wkt, width_m=width, width_from=origin,
-                    length_m=line.length, attrs=dict(source.attrs))
+    return RoadSpec(
+        id=source.id,
+        highway=source.attrs.get("highway", ""),
+        centreline_wkt=line.wkt,
+        width_m=width,
+        width_from=origin,
+        length_m=line.length,
+        attrs=dict(source.attrs),
+    )
 
 
 def slab_outline(spec):
     """The road's outline in plan: the centre line buffered by half its width, flat ends."""
-    from shapely import wkt
-
-    return wkt.loads(spec.centreline_wkt).buffer(spec.width_m / 2, cap_style="flat",
-                                                 join_style="round")
+    return wkt.loads(spec.centreline_wkt).buffer(
+        spec.width_m / 2, cap_style="flat", join_style="round"
+    )

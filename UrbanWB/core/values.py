@@ -15,24 +15,58 @@ _NUMBER = r"[-+]?(?:\d+(?:[.,]\d*)?|[.,]\d+)(?:[eE][-+]?\d+)?"
 _LENGTH_RE = re.compile(r"^\s*(" + _NUMBER + r")\s*(m|metres?|meters?|ft|feet|foot|')?\s*$", re.I)
 _FEET_INCHES_RE = re.compile(r"^\s*(\d+)\s*'\s*(\d+(?:\.\d+)?)\s*\"\s*$")
 _DIRECTIONS = {
-    "N": 0, "NNE": 22.5, "NE": 45, "ENE": 67.5, "E": 90, "ESE": 112.5, "SE": 135, "SSE": 157.5,
-    "S": 180, "SSW": 202.5, "SW": 225, "WSW": 247.5, "W": 270, "WNW": 292.5, "NW": 315,
+    "N": 0,
+    "NNE": 22.5,
+    "NE": 45,
+    "ENE": 67.5,
+    "E": 90,
+    "ESE": 112.5,
+    "SE": 135,
+    "SSE": 157.5,
+    "S": 180,
+    "SSW": 202.5,
+    "SW": 225,
+    "WSW": 247.5,
+    "W": 270,
+    "WNW": 292.5,
+    "NW": 315,
     "NNW": 337.5,
 }
 _COLOUR_NAMES = {
-    "white": "#ffffff", "black": "#000000", "grey": "#808080", "gray": "#808080",
-    "red": "#c0392b", "brown": "#8b5a2b", "yellow": "#f1c40f", "green": "#2e8b57",
-    "blue": "#2f6db5", "orange": "#e67e22", "beige": "#e8d9b5", "maroon": "#800000",
-    "pink": "#e8a0b0", "purple": "#7d3c98", "silver": "#c0c0c0", "gold": "#d4af37",
-    "darkgrey": "#505050", "darkgray": "#505050", "lightgrey": "#d3d3d3", "lightgray": "#d3d3d3",
-    "cream": "#fffdd0", "tan": "#d2b48c", "olive": "#808000", "teal": "#008080",
+    "white": "#ffffff",
+    "black": "#000000",
+    "grey": "#808080",
+    "gray": "#808080",
+    "red": "#c0392b",
+    "brown": "#8b5a2b",
+    "yellow": "#f1c40f",
+    "green": "#2e8b57",
+    "blue": "#2f6db5",
+    "orange": "#e67e22",
+    "beige": "#e8d9b5",
+    "maroon": "#800000",
+    "pink": "#e8a0b0",
+    "purple": "#7d3c98",
+    "silver": "#c0c0c0",
+    "gold": "#d4af37",
+    "darkgrey": "#505050",
+    "darkgray": "#505050",
+    "lightgrey": "#d3d3d3",
+    "lightgray": "#d3d3d3",
+    "cream": "#fffdd0",
+    "tan": "#d2b48c",
+    "olive": "#808000",
+    "teal": "#008080",
 }
 _HEX_RE = re.compile(r"^#?([0-9a-fA-F]{6}|[0-9a-fA-F]{3})$")
 
 
 def _is_blank(raw):
-    return raw is None or (isinstance(raw, str) and not raw.strip()) or (
-        isinstance(raw, float) and math.isnan(raw))
+    return (
+        raw is None
+        or (isinstance(raw, str) and not raw.strip())
+        or (isinstance(raw, float) and math.isnan(raw))
+    )
 
 
 def _to_float(text):
@@ -130,4 +164,4 @@ def parse_text(raw):
 def colour_to_rgb(hex_colour):
     """'#rrggbb' -> (r, g, b) floats in 0..1."""
     h = hex_colour.lstrip("#")
-    return tuple(int(h[i:i + 2], 16) / 255.0 for i in (0, 2, 4))
+    return tuple(int(h[i : i + 2], 16) / 255.0 for i in (0, 2, 4))

@@ -2,6 +2,7 @@
 `export_file` is the one entry for File > Export, the toolbar's Export command and scripts."""
 
 import os
+import sys
 import time
 
 from ..core.model import Georeference
@@ -9,10 +10,10 @@ from ..formats import FORMATS, SIDE_FORMATS
 from ..objects.queries import city_buildings, city_roads
 
 
-
 def georeference_of(city):
-    return Georeference(city.CRS, city.CRSName, city.OriginEasting, city.OriginNorthing,
-                        city.SourceCRS)
+    return Georeference(
+        city.CRS, city.CRSName, city.OriginEasting, city.OriginNorthing, city.SourceCRS
+    )
 
 
 def export_file(fmt, buildings, city, path, nurbs=False, progress=None):
@@ -66,8 +67,11 @@ def write_outputs(doc, city, outdir, stem, formats, report, nurbs=False, paralle
             from .step import CHUNK, step_order
             from .step_share import ChunkShare
 
-            jobs = {f: os.path.join(outdir, stem + FORMATS[f].suffix) for f in SIDE_FORMATS
-                    if f in formats}
+            jobs = {
+                f: os.path.join(outdir, stem + FORMATS[f].suffix)
+                for f in SIDE_FORMATS
+                if f in formats
+            }
             order = step_order(buildings)
             share = ChunkShare(-(-len(order[0]) // CHUNK))
             side = _start_side_fork(doc, city.Name, jobs, nurbs, order, share)
@@ -101,8 +105,10 @@ def write_outputs(doc, city, outdir, stem, formats, report, nurbs=False, paralle
                 share.close()
         for fmt, seconds in done.items():
             report.timings_s[f"write_{fmt}"] = seconds
-            report.notes.append(f"{fmt.upper() if fmt == 'step' else 'FCStd'} was written by "
-                                "a second process, beside the other formats")
+            report.notes.append(
+                f"{fmt.upper() if fmt == 'step' else 'FCStd'} was written by "
+                "a second process, beside the other formats"
+            )
     return written
 
 
@@ -119,13 +125,14 @@ def _help_side(doc, jobs, order, nurbs, share, report):
     helped = help_step(order, nurbs, share)
     if helped:
         report.timings_s["write_step_helped"] = round(time.perf_counter() - t0, 3)
-        report.notes.append(f"STEP: {helped} of {share.count} chunks were written by this "
-                            "process once its own formats were done")
+        report.notes.append(
+            f"STEP: {helped} of {share.count} chunks were written by this "
+            "process once its own formats were done"
+        )
 
 
 def _can_fork():
     import multiprocessing
-    import sys
 
     return sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
 
@@ -149,8 +156,13 @@ def _side(doc_name, fcstd, city_name, jobs, nurbs, conn, order=None, share=None)
                     continue
                 doc.saveAs(jobs[fmt])
             else:
-                export_step(city_buildings(doc.getObject(city_name)), jobs[fmt], nurbs=nurbs,
-                            order=order, share=share)
+                export_step(
+                    city_buildings(doc.getObject(city_name)),
+                    jobs[fmt],
+                    nurbs=nurbs,
+                    order=order,
+                    share=share,
+                )
             seconds[fmt] = round(time.perf_counter() - t0, 3)
             t0 = time.perf_counter()
         conn.send(("ok", seconds))
@@ -163,8 +175,9 @@ def _start_side(method, doc_name, fcstd, city_name, jobs, nurbs, order=None, sha
 
     ctx = multiprocessing.get_context(method)
     parent, child = ctx.Pipe(duplex=False)
-    proc = ctx.Process(target=_side, args=(doc_name, fcstd, city_name, jobs, nurbs, child,
-                                           order, share))
+    proc = ctx.Process(
+        target=_side, args=(doc_name, fcstd, city_name, jobs, nurbs, child, order, share)
+    )
     proc.start()
     child.close()
     return proc, parent, jobs
@@ -193,8 +206,9 @@ def _write_one(fmt, doc, city, buildings, roads, path, stem, report, nurbs):
     else:
         result = export_file(fmt, buildings, city, path, nurbs=nurbs)
         if fmt == "ifc":
-            report.notes.append("IFC elements: " + ", ".join(
-                f"{k} {v}" for k, v in sorted(result[1].items()) if v))
+            report.notes.append(
+                "IFC elements: " + ", ".join(f"{k} {v}" for k, v in sorted(result[1].items()) if v)
+            )
 
 
 def _finish_side(side):
@@ -207,6 +221,7 @@ def _finish_side(side):
         status, value = "error", None
     proc.join()
     if status != "ok":
-        raise RuntimeError(f"writing {', '.join(jobs.values())} failed: "
-                           f"{value or f'exit code {proc.exitcode}'}")
+        raise RuntimeError(
+            f"writing {', '.join(jobs.values())} failed: {value or f'exit code {proc.exitcode}'}"
+        )
     return value

@@ -6,8 +6,10 @@ objects go out one by one, the shared vertex list at the end."""
 
 import json
 
+from pyproj import CRS
+
+from ..cad.brep.faces import solid_faces
 from .collect import records
-from .faces import solid_faces
 from .semantics import surface_type
 
 SCALE = 0.001
@@ -22,8 +24,13 @@ class CityJSONWriter:
         self.first = True
         self.count = 0
         fh.write('{"type":"CityJSON","version":"2.0","transform":')
-        json.dump({"scale": [SCALE] * 3, "translate": [georeference.origin_e,
-                                                        georeference.origin_n, 0.0]}, fh)
+        json.dump(
+            {
+                "scale": [SCALE] * 3,
+                "translate": [georeference.origin_e, georeference.origin_n, 0.0],
+            },
+            fh,
+        )
         fh.write(',"CityObjects":{')
         self.title = title
 
@@ -73,15 +80,32 @@ class CityJSONWriter:
             return []
         sem = {"surfaces": [{"type": t} for t in sorted(surfaces, key=surfaces.get)]}
         if rec.detail >= 3 or len(boundaries) > 1:
-            return [{"type": "CompositeSolid", "lod": "3.2" if rec.detail >= 3 else "2.2",
-                     "boundaries": boundaries, "semantics": dict(sem, values=values)}]
-        return [{"type": "Solid", "lod": "2.2" if rec.detail >= 2 else "1.2",
-                 "boundaries": boundaries[0], "semantics": dict(sem, values=values[0])}]
+            return [
+                {
+                    "type": "CompositeSolid",
+                    "lod": "3.2" if rec.detail >= 3 else "2.2",
+                    "boundaries": boundaries,
+                    "semantics": dict(sem, values=values),
+                }
+            ]
+        return [
+            {
+                "type": "Solid",
+                "lod": "2.2" if rec.detail >= 2 else "1.2",
+                "boundaries": boundaries[0],
+                "semantics": dict(sem, values=values[0]),
+            }
+        ]
 
     def _attributes(self, rec):
         a = {k: v for k, v in sorted(rec.attrs.items())}
-        a.update({"measuredHeight": round(rec.top - rec.base, 3), "roofType": rec.roof_shape,
-                  "urbanwb_status": rec.status})
+        a.update(
+            {
+                "measuredHeight": round(rec.top - rec.base, 3),
+                "roofType": rec.roof_shape,
+                "urbanwb_status": rec.status,
+            }
+        )
         if rec.storeys:
             a["storeysAboveGround"] = int(rec.storeys)
         if rec.reason:
@@ -98,8 +122,11 @@ class CityJSONWriter:
         self.count += 1
 
     def add(self, rec, parent=None):
-        obj = {"type": "BuildingPart" if parent else "Building",
-               "attributes": self._attributes(rec), "geometry": self._geometry(rec)}
+        obj = {
+            "type": "BuildingPart" if parent else "Building",
+            "attributes": self._attributes(rec),
+            "geometry": self._geometry(rec),
+        }
         if parent:
             obj["parents"] = [parent]
         if rec.children:
@@ -109,8 +136,6 @@ class CityJSONWriter:
             self.add(c, rec.id)
 
     def close(self):
-        from pyproj import CRS
-
         fh = self.fh
         fh.write('},"vertices":')
         json.dump(self.vertices, fh, separators=(",", ":"))
@@ -122,8 +147,9 @@ class CityJSONWriter:
             lo = [min(v[i] for v in self.vertices) for i in range(3)]
             hi = [max(v[i] for v in self.vertices) for i in range(3)]
             t = (self.geo.origin_e, self.geo.origin_n, 0.0)
-            meta["geographicalExtent"] = [round(lo[i] * SCALE + t[i], 3) for i in range(3)] + \
-                [round(hi[i] * SCALE + t[i], 3) for i in range(3)]
+            meta["geographicalExtent"] = [round(lo[i] * SCALE + t[i], 3) for i in range(3)] + [
+                round(hi[i] * SCALE + t[i], 3) for i in range(3)
+            ]
         fh.write(',"metadata":')
         json.dump(meta, fh)
         fh.write("}")

@@ -8,7 +8,6 @@ from typing import List, Optional, Tuple
 
 from ..core.build_params import parameter_values
 from ..objects.colours import PART_COLOUR_PROPS, _rgb
-
 from ..units import MM_PER_M as MM
 
 
@@ -61,15 +60,25 @@ def building_record(obj, entry=None):
     ok = obj.BuildStatus in ("built", "fallback") and not obj.Shape.isNull()
     bb = obj.Shape.BoundBox if ok else None
     rec = BuildingRecord(
-        id=obj.SourceId, role=obj.Role, status=obj.BuildStatus or "failed",
+        id=obj.SourceId,
+        role=obj.Role,
+        status=obj.BuildStatus or "failed",
         reason=obj.BuildNote or "; ".join(obj.BuildProblems),
-        attrs=dict(obj.SourceAttributes), building_type=obj.BuildingType,
-        roof_shape=obj.RoofShape, storeys=obj.Storeys, storey_height=obj.StoreyHeight.Value / MM,
-        base=obj.MinHeight.Value / MM, top=(bb.ZMax / MM if ok else obj.Height.Value / MM),
-        eave=None, footprint_area=obj.FootprintArea.Value / MM ** 2,
-        volume=(_volume(obj) / MM ** 3 if ok else 0.0), detail=obj.Detail,
-        parameter_set=obj.ParameterSet, wall_colour=_rgb(obj, "BuildingColour", (0.85, 0.82, 0.76)),
-        roof_colour=_rgb(obj, "RoofColour", (0.6, 0.3, 0.25)))
+        attrs=dict(obj.SourceAttributes),
+        building_type=obj.BuildingType,
+        roof_shape=obj.RoofShape,
+        storeys=obj.Storeys,
+        storey_height=obj.StoreyHeight.Value / MM,
+        base=obj.MinHeight.Value / MM,
+        top=(bb.ZMax / MM if ok else obj.Height.Value / MM),
+        eave=None,
+        footprint_area=obj.FootprintArea.Value / MM**2,
+        volume=(_volume(obj) / MM**3 if ok else 0.0),
+        detail=obj.Detail,
+        parameter_set=obj.ParameterSet,
+        wall_colour=_rgb(obj, "BuildingColour", (0.85, 0.82, 0.76)),
+        roof_colour=_rgb(obj, "RoofColour", (0.6, 0.3, 0.25)),
+    )
     if obj.Parts:
         rec.children = [building_record(p) for p in obj.Parts]
         return rec

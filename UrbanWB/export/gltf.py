@@ -9,8 +9,8 @@ import struct
 
 import numpy as np
 
+from ..cad.brep.faces import DEFLECTION_MM, solid_faces, weld
 from .collect import records
-from .faces import DEFLECTION_MM, solid_faces, weld
 from .semantics import surface_type
 
 GLASS_ALPHA = 0.45
@@ -30,23 +30,41 @@ class GlbWriter:
         self.geo = georeference
         self.deflection = deflection
         self.bin = bytearray()
-        self.g = {"asset": {"version": "2.0", "generator": "UrbanWB",
-                            "extras": {"crs": georeference.crs,
-                                       "origin_easting": georeference.origin_e,
-                                       "origin_northing": georeference.origin_n,
-                                       "deflection_mm": deflection}},
-                  "scene": 0, "scenes": [{"nodes": []}], "nodes": [], "meshes": [],
-                  "materials": [], "accessors": [], "bufferViews": [], "buffers": []}
+        self.g = {
+            "asset": {
+                "version": "2.0",
+                "generator": "UrbanWB",
+                "extras": {
+                    "crs": georeference.crs,
+                    "origin_easting": georeference.origin_e,
+                    "origin_northing": georeference.origin_n,
+                    "deflection_mm": deflection,
+                },
+            },
+            "scene": 0,
+            "scenes": [{"nodes": []}],
+            "nodes": [],
+            "meshes": [],
+            "materials": [],
+            "accessors": [],
+            "bufferViews": [],
+            "buffers": [],
+        }
         self._materials = {}
         self.buildings = 0
 
     def _material(self, rgb, alpha=1.0):
         key = (tuple(round(c, 4) for c in rgb), alpha)
         if key not in self._materials:
-            m = {"name": "rgb(%d,%d,%d)" % tuple(round(c * 255) for c in key[0]),
-                 "pbrMetallicRoughness": {"baseColorFactor": list(key[0]) + [alpha],
-                                          "metallicFactor": 0.0, "roughnessFactor": 0.9},
-                 "doubleSided": False}
+            m = {
+                "name": "rgb(%d,%d,%d)" % tuple(round(c * 255) for c in key[0]),
+                "pbrMetallicRoughness": {
+                    "baseColorFactor": list(key[0]) + [alpha],
+                    "metallicFactor": 0.0,
+                    "roughnessFactor": 0.9,
+                },
+                "doubleSided": False,
+            }
             if alpha < 1:
                 m["alphaMode"] = "BLEND"
             self._materials[key] = len(self.g["materials"])
@@ -56,8 +74,9 @@ class GlbWriter:
     def _view(self, data, target):
         while len(self.bin) % 4:
             self.bin.append(0)
-        self.g["bufferViews"].append({"buffer": 0, "byteOffset": len(self.bin),
-                                      "byteLength": len(data), "target": target})
+        self.g["bufferViews"].append(
+            {"buffer": 0, "byteOffset": len(self.bin), "byteLength": len(data), "target": target}
+        )
         self.bin += data
         return len(self.g["bufferViews"]) - 1
 
@@ -65,8 +84,14 @@ class GlbWriter:
         if kind == "VEC3":
             a = np.asarray(array, np.float32)
             view = self._view(a.tobytes(), 34962)
-            acc = {"bufferView": view, "componentType": 5126, "count": len(a), "type": "VEC3",
-                   "min": a.min(axis=0).tolist(), "max": a.max(axis=0).tolist()}
+            acc = {
+                "bufferView": view,
+                "componentType": 5126,
+                "count": len(a),
+                "type": "VEC3",
+                "min": a.min(axis=0).tolist(),
+                "max": a.max(axis=0).tolist(),
+            }
         else:
             a = np.asarray(array, np.uint32).ravel()
             view = self._view(a.tobytes(), 34963)
@@ -88,9 +113,16 @@ class GlbWriter:
             return None
         p = np.asarray(pts, float)
         pos = self._accessor(np.column_stack([p[:, 0], p[:, 2], -p[:, 1]]), "VEC3")
-        prims = [{"attributes": {"POSITION": pos}, "indices": self._accessor(t, "SCALAR"),
-                  "material": self._material(rgb, alpha), "mode": 4}
-                 for rgb, t in groups.items() if t]
+        prims = [
+            {
+                "attributes": {"POSITION": pos},
+                "indices": self._accessor(t, "SCALAR"),
+                "material": self._material(rgb, alpha),
+                "mode": 4,
+            }
+            for rgb, t in groups.items()
+            if t
+        ]
         self.g["meshes"].append({"name": name, "primitives": prims})
         self.g["nodes"].append({"name": name, "mesh": len(self.g["meshes"]) - 1})
         return len(self.g["nodes"]) - 1
@@ -104,8 +136,10 @@ class GlbWriter:
                     children.append(n)
         for c in rec.children:
             children.append(self.add(c))
-        node = {"name": rec.id, "extras": {"status": rec.status, "role": rec.role,
-                                           "attributes": rec.attrs}}
+        node = {
+            "name": rec.id,
+            "extras": {"status": rec.status, "role": rec.role, "attributes": rec.attrs},
+        }
         if children:
             node["children"] = children
         self.g["nodes"].append(node)

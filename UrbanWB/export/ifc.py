@@ -8,13 +8,20 @@ Property sets, quantities and surface styles go with every element."""
 import math
 import time
 
+import FreeCAD
 import ifcopenshell
 import ifcopenshell.guid
+from pyproj import CRS
+from shapely.geometry import Point
 
 from .. import __version__
+from ..cad.brep.faces import prism_of
 from ..cad.solids import SharedMemo
 from ..core.roofs import types as roof_types
+from .collect import records
 from .ifc_geometry import GeometryWriter
+from .ifc_split import polygon_prism, solid_roof_slabs, split_solid, wall_rings
+from .windows import hole_centre, pair_windows
 
 GLASS_TRANSPARENCY = 0.6
 MAPS_KEPT = 32  # window prototypes remembered (a building has a few sizes)
@@ -31,38 +38,76 @@ class IfcWriter:
         person = f.createIfcPerson(None, None, "UrbanWB")
         org = f.createIfcOrganization(None, "UrbanWB")
         app = f.createIfcApplication(org, __version__, "UrbanWB", "UrbanWB")
-        self.history = f.createIfcOwnerHistory(f.createIfcPersonAndOrganization(person, org),
-                                               app, None, "ADDED", None, None, None,
-                                               int(time.time()))
-        units = [f.createIfcSIUnit(None, "LENGTHUNIT", None, "METRE"),
-                 f.createIfcSIUnit(None, "AREAUNIT", None, "SQUARE_METRE"),
-                 f.createIfcSIUnit(None, "VOLUMEUNIT", None, "CUBIC_METRE"),
-                 f.createIfcSIUnit(None, "PLANEANGLEUNIT", None, "RADIAN")]
+        self.history = f.createIfcOwnerHistory(
+            f.createIfcPersonAndOrganization(person, org),
+            app,
+            None,
+            "ADDED",
+            None,
+            None,
+            None,
+            int(time.time()),
+        )
+        units = [
+            f.createIfcSIUnit(None, "LENGTHUNIT", None, "METRE"),
+            f.createIfcSIUnit(None, "AREAUNIT", None, "SQUARE_METRE"),
+            f.createIfcSIUnit(None, "VOLUMEUNIT", None, "CUBIC_METRE"),
+            f.createIfcSIUnit(None, "PLANEANGLEUNIT", None, "RADIAN"),
+        ]
         self.metre = units[0]
         wcs = self.identity = f.createIfcAxis2Placement3D(self.g.point((0.0, 0.0, 0.0)), None, None)
         self.context = f.createIfcGeometricRepresentationContext(
-            None, "Model", 3, 1.0e-5, wcs, f.createIfcDirection((0.0, 1.0)))
+            None, "Model", 3, 1.0e-5, wcs, f.createIfcDirection((0.0, 1.0))
+        )
         self.body = f.createIfcGeometricRepresentationSubContext(
-            "Body", "Model", None, None, None, None, self.context, None, "MODEL_VIEW", None)
-        self.project = f.createIfcProject(_guid(), self.history, project_name, None, None, None,
-                                          None, [self.context], f.createIfcUnitAssignment(units))
+            "Body", "Model", None, None, None, None, self.context, None, "MODEL_VIEW", None
+        )
+        self.project = f.createIfcProject(
+            _guid(),
+            self.history,
+            project_name,
+            None,
+            None,
+            None,
+            None,
+            [self.context],
+            f.createIfcUnitAssignment(units),
+        )
         self._georeference(georeference)
         self.site_placement = f.createIfcLocalPlacement(None, wcs)
-        self.site = f.createIfcSite(_guid(), self.history, "Site", None, None,
-                                    self.site_placement, None, None, "ELEMENT", None, None,
-                                    None, None, None)
+        self.site = f.createIfcSite(
+            _guid(),
+            self.history,
+            "Site",
+            None,
+            None,
+            self.site_placement,
+            None,
+            None,
+            "ELEMENT",
+            None,
+            None,
+            None,
+            None,
+            None,
+        )
         self._aggregate(self.project, [self.site])
         self.buildings = []
         self._styles = {}
         self._maps = SharedMemo(MAPS_KEPT)  # solid -> (its placement, IfcRepresentationMap, style)
         self._shared = {}  # (pset name, values) -> (IfcPropertySet, [objects])
-        self.counts = {"IfcBuilding": 0, "IfcWall": 0, "IfcWindow": 0, "IfcOpeningElement": 0,
-                       "IfcSlab": 0, "IfcRoof": 0, "IfcBuildingElementProxy": 0}
+        self.counts = {
+            "IfcBuilding": 0,
+            "IfcWall": 0,
+            "IfcWindow": 0,
+            "IfcOpeningElement": 0,
+            "IfcSlab": 0,
+            "IfcRoof": 0,
+            "IfcBuildingElementProxy": 0,
+        }
 
     # ---- project-level -----------------------------------------------------------
     def _georeference(self, geo):
-        from pyproj import CRS
-
         f = self.f
         crs = CRS.from_user_input(geo.crs)
         auth = crs.to_authority()
@@ -71,7 +116,8 @@ class IfcWriter:
         projection = crs.coordinate_operation.name if crs.coordinate_operation else None
         target = f.createIfcProjectedCRS(name, crs.name, datum, None, projection, None, self.metre)
         self.map_conversion = f.createIfcMapConversion(
-            self.context, target, float(geo.origin_e), float(geo.origin_n), 0.0, 1.0, 0.0, 1.0)
+            self.context, target, float(geo.origin_e), float(geo.origin_n), 0.0, 1.0, 0.0, 1.0
+        )
 
     def _aggregate(self, whole, parts):
         if parts:
@@ -79,8 +125,9 @@ class IfcWriter:
 
     def _contain(self, structure, elements):
         if elements:
-            self.f.createIfcRelContainedInSpatialStructure(_guid(), self.history, None, None,
-                                                           elements, structure)
+            self.f.createIfcRelContainedInSpatialStructure(
+                _guid(), self.history, None, None, elements, structure
+            )
 
     def _pset(self, target, name, values, quantities=False):
         f = self.f
@@ -121,11 +168,18 @@ class IfcWriter:
         key = (name, tuple(sorted(values.items())))
         if key not in self._shared:
             f = self.f
-            props = [f.createIfcPropertySingleValue(k, None, f.create_entity("IfcBoolean", v), None)
-                     if isinstance(v, bool) else
-                     f.createIfcPropertySingleValue(k, None, f.create_entity("IfcLabel", str(v)), None)
-                     for k, v in values.items()]
-            self._shared[key] = (f.createIfcPropertySet(_guid(), self.history, name, None, props), [])
+            props = [
+                f.createIfcPropertySingleValue(k, None, f.create_entity("IfcBoolean", v), None)
+                if isinstance(v, bool)
+                else f.createIfcPropertySingleValue(
+                    k, None, f.create_entity("IfcLabel", str(v)), None
+                )
+                for k, v in values.items()
+            ]
+            self._shared[key] = (
+                f.createIfcPropertySet(_guid(), self.history, name, None, props),
+                [],
+            )
         self._shared[key][1].append(target)
 
     def _style(self, rgb, transparency=0.0):
@@ -135,7 +189,8 @@ class IfcWriter:
             colour = f.createIfcColourRgb(None, *map(float, key[0]))
             shading = f.createIfcSurfaceStyleShading(colour, float(transparency))
             self._styles[key] = f.createIfcSurfaceStyle(
-                "rgb(%d,%d,%d)" % tuple(round(c * 255) for c in key[0]), "BOTH", [shading])
+                "rgb(%d,%d,%d)" % tuple(round(c * 255) for c in key[0]), "BOTH", [shading]
+            )
         return self._styles[key]
 
     def _shape(self, items, rgb, transparency=0.0):
@@ -151,23 +206,26 @@ class IfcWriter:
         per window size (the same TShape), so the first copy met becomes an
         IfcRepresentationMap, styled once, and every copy maps it with its placement
         relative to that first one: a window costs a transform, not a profile and a solid."""
-        import FreeCAD
-
         f = self.f
         known = self._maps.find(solid, lambda v: v[2] is style)
         if known is None:
             item = self.g.solid(solid)[0]
             f.createIfcStyledItem(item, [style], None)
-            rep = f.createIfcShapeRepresentation(self.body, "Body", _representation_type([item]),
-                                                 [item])
-            known = self._maps.add(solid, (solid.Placement,
-                                           f.createIfcRepresentationMap(self.identity, rep), style))
+            rep = f.createIfcShapeRepresentation(
+                self.body, "Body", _representation_type([item]), [item]
+            )
+            known = self._maps.add(
+                solid, (solid.Placement, f.createIfcRepresentationMap(self.identity, rep), style)
+            )
         place, rmap = known[0], known[1]
         t = solid.Placement.multiply(place.inverse())  # this copy = t x the first one
-        x, y, z = [self.g.direction(tuple(t.Rotation.multVec(FreeCAD.Vector(*e))))
-                   for e in ((1, 0, 0), (0, 1, 0), (0, 0, 1))]
+        x, y, z = [
+            self.g.direction(tuple(t.Rotation.multVec(FreeCAD.Vector(*e))))
+            for e in ((1, 0, 0), (0, 1, 0), (0, 0, 1))
+        ]
         op = f.createIfcCartesianTransformationOperator3D(
-            x, y, self.g.point(tuple(c / 1000 for c in t.Base)), 1.0, z)
+            x, y, self.g.point(tuple(c / 1000 for c in t.Base)), 1.0, z
+        )
         return f.createIfcMappedItem(rmap, op)
 
     def _placement(self, rel):
@@ -185,29 +243,63 @@ class IfcWriter:
     def _building(self, rec, rel, composition):
         f = self.f
         place = self._placement(rel)
-        b = f.createIfcBuilding(_guid(), self.history, rec.id, rec.building_type, rec.role,
-                                place, None, rec.id, composition, None, None, None)
+        b = f.createIfcBuilding(
+            _guid(),
+            self.history,
+            rec.id,
+            rec.building_type,
+            rec.role,
+            place,
+            None,
+            rec.id,
+            composition,
+            None,
+            None,
+            None,
+        )
         self.counts["IfcBuilding"] += 1
         if composition == "ELEMENT":
             self.f.createIfcRelAggregates(_guid(), self.history, None, None, self.site, [b])
-        self._pset(b, "Pset_BuildingCommon", {
-            "Reference": rec.id, "BuildingID": rec.id, "IsPermanentID": False,
-            "NumberOfStoreys": int(rec.storeys) if not rec.children else None,
-            "YearOfConstruction": rec.attrs.get("start_date") or rec.attrs.get("construction_year")})
+        self._pset(
+            b,
+            "Pset_BuildingCommon",
+            {
+                "Reference": rec.id,
+                "BuildingID": rec.id,
+                "IsPermanentID": False,
+                "NumberOfStoreys": int(rec.storeys) if not rec.children else None,
+                "YearOfConstruction": rec.attrs.get("start_date")
+                or rec.attrs.get("construction_year"),
+            },
+        )
         self._pset(b, "UrbanWB_SourceAttributes", dict(sorted(rec.attrs.items())))
-        self._pset(b, "UrbanWB_Build", {
-            "Status": rec.status, "Reason": rec.reason or None, "RoofShape": rec.roof_shape,
-            "ParameterSet": rec.parameter_set, "LevelOfDetail": int(rec.detail),
-            "Role": rec.role})
+        self._pset(
+            b,
+            "UrbanWB_Build",
+            {
+                "Status": rec.status,
+                "Reason": rec.reason or None,
+                "RoofShape": rec.roof_shape,
+                "ParameterSet": rec.parameter_set,
+                "LevelOfDetail": int(rec.detail),
+                "Role": rec.role,
+            },
+        )
         if rec.children:
             parts = [self._building(c, place, "PARTIAL") for c in rec.children]
             self._aggregate(b, parts)
             return b
-        self._pset(b, "Qto_BuildingBaseQuantities", {
-            "Height": ("length", rec.top - rec.base),
-            "EavesHeight": ("length", rec.eave - rec.base) if rec.eave is not None else None,
-            "FootPrintArea": ("area", rec.footprint_area),
-            "GrossVolume": ("volume", rec.volume)}, quantities=True)
+        self._pset(
+            b,
+            "Qto_BuildingBaseQuantities",
+            {
+                "Height": ("length", rec.top - rec.base),
+                "EavesHeight": ("length", rec.eave - rec.base) if rec.eave is not None else None,
+                "FootPrintArea": ("area", rec.footprint_area),
+                "GrossVolume": ("volume", rec.volume),
+            },
+            quantities=True,
+        )
         if rec.parts:
             self._storeys_and_elements(rec, b, place)
         return b
@@ -218,11 +310,21 @@ class IfcWriter:
         h = rec.storey_height or 3.0
         storeys = []
         for i in range(n):
-            s = f.createIfcBuildingStorey(_guid(), self.history, f"{rec.id} storey {i}", None,
-                                          None, self._placement(place), None, str(i), "ELEMENT",
-                                          rec.base + i * h)
-            self._shared_pset(s, "Pset_BuildingStoreyCommon", {"EntranceLevel": i == 0,
-                                                               "AboveGround": True})
+            s = f.createIfcBuildingStorey(
+                _guid(),
+                self.history,
+                f"{rec.id} storey {i}",
+                None,
+                None,
+                self._placement(place),
+                None,
+                str(i),
+                "ELEMENT",
+                rec.base + i * h,
+            )
+            self._shared_pset(
+                s, "Pset_BuildingStoreyCommon", {"EntranceLevel": i == 0, "AboveGround": True}
+            )
             storeys.append(s)
         self._aggregate(b, storeys)
 
@@ -238,13 +340,19 @@ class IfcWriter:
         for i, els in contained.items():
             self._contain(storeys[i], els)
 
-    def _element(self, ifc_class, name, solids, rgb, storey, predefined=None, transparency=0.0,
-                 items=None):
+    def _element(
+        self, ifc_class, name, solids, rgb, storey, predefined=None, transparency=0.0, items=None
+    ):
         items = items if items is not None else [self.g.solid(s)[0] for s in solids]
         shape = self._shape(items, rgb, transparency)
-        el = self.f.create_entity(ifc_class, GlobalId=_guid(), OwnerHistory=self.history,
-                                  Name=name, ObjectPlacement=self._placement(storey.ObjectPlacement),
-                                  Representation=shape)
+        el = self.f.create_entity(
+            ifc_class,
+            GlobalId=_guid(),
+            OwnerHistory=self.history,
+            Name=name,
+            ObjectPlacement=self._placement(storey.ObjectPlacement),
+            Representation=shape,
+        )
         if predefined and hasattr(el, "PredefinedType"):
             el.PredefinedType = predefined
         self.counts[ifc_class] = self.counts.get(ifc_class, 0) + 1
@@ -258,16 +366,20 @@ class IfcWriter:
 
     def _level2(self, rec, solids, storeys, storey_of, contained):
         """Levels 1-2: an IfcBuildingElementProxy body and (level 2) an IfcRoof per solid."""
-        from .faces import prism_of
-        from .ifc_split import split_solid
-
         for solid in solids:
             if rec.detail < 2:
                 prism = prism_of(solid)
                 items = [self.g.extrusion(prism) if prism is not None else None]
                 items = [i if i is not None else self.g.brep(solid) for i in items]
-                body = self._element("IfcBuildingElementProxy", f"{rec.id} body", [], rec.wall_colour,
-                                     storeys[0], predefined="ELEMENT", items=items)
+                body = self._element(
+                    "IfcBuildingElementProxy",
+                    f"{rec.id} body",
+                    [],
+                    rec.wall_colour,
+                    storeys[0],
+                    predefined="ELEMENT",
+                    items=items,
+                )
                 self._quantities(body, "Qto_BuildingElementProxyQuantities", [solid])
                 contained[0].append(body)
                 continue
@@ -275,10 +387,19 @@ class IfcWriter:
             items = [self.g.extrusion(p) for p in sp.body_prisms]
             items += [self.g.solid(s)[0] for s in sp.body_solids]
             if items:
-                vol = sum(p.area * p.depth for p in sp.body_prisms) + \
-                    sum(s.Volume for s in sp.body_solids) / 1e9
-                body = self._element("IfcBuildingElementProxy", f"{rec.id} body", [],
-                                     rec.wall_colour, storeys[0], predefined="ELEMENT", items=items)
+                vol = (
+                    sum(p.area * p.depth for p in sp.body_prisms)
+                    + sum(s.Volume for s in sp.body_solids) / 1e9
+                )
+                body = self._element(
+                    "IfcBuildingElementProxy",
+                    f"{rec.id} body",
+                    [],
+                    rec.wall_colour,
+                    storeys[0],
+                    predefined="ELEMENT",
+                    items=items,
+                )
                 self._quantities(body, "Qto_BuildingElementProxyQuantities", volume=vol)
                 contained[0].append(body)
             z = sp.eave if sp.eave is not None else solid.BoundBox.ZMin / 1000
@@ -286,8 +407,14 @@ class IfcWriter:
             if sp.roof_slabs:
                 roof = self._roof_of_slabs(rec, sp.roof_slabs, rec.roof_colour, storey)
             elif sp.roof_solids:
-                roof = self._element("IfcRoof", f"{rec.id} roof", sp.roof_solids, rec.roof_colour,
-                                     storey, predefined=_roof_type(rec.roof_shape))
+                roof = self._element(
+                    "IfcRoof",
+                    f"{rec.id} roof",
+                    sp.roof_solids,
+                    rec.roof_colour,
+                    storey,
+                    predefined=_roof_type(rec.roof_shape),
+                )
                 self._quantities(roof, "Qto_RoofBaseQuantities", sp.roof_solids)
             else:
                 continue
@@ -296,20 +423,37 @@ class IfcWriter:
     def _roof_of_slabs(self, rec, slabs, rgb, storey):
         """IfcRoof aggregating one IfcSlab ROOF per roof plane (the roof itself when one)."""
         if len(slabs) == 1:
-            roof = self._element("IfcRoof", f"{rec.id} roof", [], rgb, storey,
-                                 predefined=_roof_type(rec.roof_shape),
-                                 items=[self.g.polygonal(slabs[0][0])])
+            roof = self._element(
+                "IfcRoof",
+                f"{rec.id} roof",
+                [],
+                rgb,
+                storey,
+                predefined=_roof_type(rec.roof_shape),
+                items=[self.g.polygonal(slabs[0][0])],
+            )
             self._quantities(roof, "Qto_RoofBaseQuantities", volume=slabs[0][1])
             return roof
-        roof = self.f.create_entity("IfcRoof", GlobalId=_guid(), OwnerHistory=self.history,
-                                    Name=f"{rec.id} roof",
-                                    ObjectPlacement=self._placement(storey.ObjectPlacement),
-                                    PredefinedType=_roof_type(rec.roof_shape))
+        roof = self.f.create_entity(
+            "IfcRoof",
+            GlobalId=_guid(),
+            OwnerHistory=self.history,
+            Name=f"{rec.id} roof",
+            ObjectPlacement=self._placement(storey.ObjectPlacement),
+            PredefinedType=_roof_type(rec.roof_shape),
+        )
         self.counts["IfcRoof"] += 1
         parts = []
         for k, (faces, vol) in enumerate(slabs):
-            s = self._element("IfcSlab", f"{rec.id} roof slab {k + 1}", [], rgb, storey,
-                              predefined="ROOF", items=[self.g.polygonal(faces)])
+            s = self._element(
+                "IfcSlab",
+                f"{rec.id} roof slab {k + 1}",
+                [],
+                rgb,
+                storey,
+                predefined="ROOF",
+                items=[self.g.polygonal(faces)],
+            )
             self._quantities(s, "Qto_SlabBaseQuantities", volume=vol)
             parts.append(s)
         self._aggregate(roof, parts)
@@ -317,8 +461,6 @@ class IfcWriter:
 
     def _roof(self, rec, part, storey):
         """The IfcRoof of a level-3 roof part: roof slabs where its solids allow."""
-        from .ifc_split import solid_roof_slabs
-
         slabs = []
         for solid in part.solids:
             s = solid_roof_slabs(solid)
@@ -328,19 +470,18 @@ class IfcWriter:
             slabs += s
         if slabs:
             return self._roof_of_slabs(rec, slabs, part.colour, storey)
-        roof = self._element("IfcRoof", f"{rec.id} roof", part.solids, part.colour, storey,
-                             predefined=_roof_type(rec.roof_shape))
+        roof = self._element(
+            "IfcRoof",
+            f"{rec.id} roof",
+            part.solids,
+            part.colour,
+            storey,
+            predefined=_roof_type(rec.roof_shape),
+        )
         self._quantities(roof, "Qto_RoofBaseQuantities", part.solids)
         return roof
 
     def _level3(self, rec, parts, storeys, storey_of, contained):
-        from .windows import pair_windows
-
-        from shapely.geometry import Point
-
-        from .ifc_split import polygon_prism, wall_rings
-        from .windows import hole_centre
-
         walls = parts["Walls"]
         prisms = [self.g.prism(s) for s in walls.solids]
         holes = [(p, h) for p in prisms if p is not None for h in p.holes]
@@ -353,41 +494,68 @@ class IfcWriter:
         openings = []  # (wall element, prism, hole profile)
         if rings is not None:
             for k, (g, z0, z1) in enumerate(rings):
-                wall = self._element("IfcWall", f"{rec.id} wall {k + 1}", [], walls.colour,
-                                     storeys[0], predefined="SOLIDWALL",
-                                     items=[self.g.extrusion(polygon_prism(g, z0, z1))])
+                wall = self._element(
+                    "IfcWall",
+                    f"{rec.id} wall {k + 1}",
+                    [],
+                    walls.colour,
+                    storeys[0],
+                    predefined="SOLIDWALL",
+                    items=[self.g.extrusion(polygon_prism(g, z0, z1))],
+                )
                 around = g.buffer(1e-3)
                 mine = [(p, h) for p, h in holes if around.contains(Point(hole_centre(p, h)[:2]))]
-                self._quantities(wall, "Qto_WallBaseQuantities", volume=g.area * (z1 - z0) - sum(
-                    p.depth * _profile_area(h) for p, h in mine),
-                    extra={"Height": ("length", z1 - z0)})
+                self._quantities(
+                    wall,
+                    "Qto_WallBaseQuantities",
+                    volume=g.area * (z1 - z0) - sum(p.depth * _profile_area(h) for p, h in mine),
+                    extra={"Height": ("length", z1 - z0)},
+                )
                 contained[0].append(wall)
                 openings += [(wall, p, h) for p, h in mine]
         else:  # walls as they are, their openings already in them
             for k, (solid, prism) in enumerate(zip(walls.solids, prisms)):
                 item = self.g.extrusion(prism) if prism is not None else None
-                wall = self._element("IfcWall", f"{rec.id} wall {k + 1}", [solid], walls.colour,
-                                     storeys[0], predefined="SOLIDWALL",
-                                     items=[item] if item is not None else None)
+                wall = self._element(
+                    "IfcWall",
+                    f"{rec.id} wall {k + 1}",
+                    [solid],
+                    walls.colour,
+                    storeys[0],
+                    predefined="SOLIDWALL",
+                    items=[item] if item is not None else None,
+                )
                 self._quantities(wall, "Qto_WallBaseQuantities", [solid])
                 contained[storey_of(solid.BoundBox.ZMin / 1000)].append(wall)
         glass, frames = parts["Glass"], parts.get("WindowFrames")
-        windows = pair_windows(glass.solids, frames.solids if frames else [],
-                               [(p, h) for _, p, h in openings])
+        windows = pair_windows(
+            glass.solids, frames.solids if frames else [], [(p, h) for _, p, h in openings]
+        )
         for k, (pane, frame, hole_index) in enumerate(windows):
             z = pane.BoundBox.ZMin / 1000
             storey = storeys[storey_of(z)]
             items = [self._mapped(pane, self._style(glass.colour, GLASS_TRANSPARENCY))]
             if frame is not None:
                 items.append(self._mapped(frame, self._style(frames.colour)))
-            rep = self.f.createIfcShapeRepresentation(self.body, "Body", "MappedRepresentation",
-                                                      items)
+            rep = self.f.createIfcShapeRepresentation(
+                self.body, "Body", "MappedRepresentation", items
+            )
             bb = pane.BoundBox
             win = self.f.createIfcWindow(
-                _guid(), self.history, f"{rec.id} window {k + 1}", None, None,
+                _guid(),
+                self.history,
+                f"{rec.id} window {k + 1}",
+                None,
+                None,
                 self._placement(storey.ObjectPlacement),
-                self.f.createIfcProductDefinitionShape(None, None, [rep]), None,
-                bb.ZLength / 1000, max(bb.XLength, bb.YLength) / 1000, "WINDOW", None, None)
+                self.f.createIfcProductDefinitionShape(None, None, [rep]),
+                None,
+                bb.ZLength / 1000,
+                max(bb.XLength, bb.YLength) / 1000,
+                "WINDOW",
+                None,
+                None,
+            )
             self.counts["IfcWindow"] += 1
             contained[storey_of(z)].append(win)
             if hole_index is not None:
@@ -395,16 +563,29 @@ class IfcWriter:
                 body = self.g.extrusion(prism, outer=hole, holes=[], extra=0.02, shift=0.01)
                 orep = self.f.createIfcShapeRepresentation(self.body, "Body", "SweptSolid", [body])
                 op = self.f.createIfcOpeningElement(
-                    _guid(), self.history, f"{rec.id} opening {k + 1}", None, None,
+                    _guid(),
+                    self.history,
+                    f"{rec.id} opening {k + 1}",
+                    None,
+                    None,
                     self._placement(wall.ObjectPlacement),
-                    self.f.createIfcProductDefinitionShape(None, None, [orep]), None, "OPENING")
+                    self.f.createIfcProductDefinitionShape(None, None, [orep]),
+                    None,
+                    "OPENING",
+                )
                 self.counts["IfcOpeningElement"] += 1
                 self.f.createIfcRelVoidsElement(_guid(), self.history, None, None, wall, op)
                 self.f.createIfcRelFillsElement(_guid(), self.history, None, None, op, win)
         for solid in parts["Slabs"].solids:
             z = solid.BoundBox.ZMin / 1000
-            s = self._element("IfcSlab", f"{rec.id} slab {storey_of(z)}", [solid],
-                              parts["Slabs"].colour, storeys[storey_of(z)], predefined="FLOOR")
+            s = self._element(
+                "IfcSlab",
+                f"{rec.id} slab {storey_of(z)}",
+                [solid],
+                parts["Slabs"].colour,
+                storeys[storey_of(z)],
+                predefined="FLOOR",
+            )
             self._quantities(s, "Qto_SlabBaseQuantities", [solid])
             contained[storey_of(z)].append(s)
         roof = parts["Roof"]
@@ -422,10 +603,15 @@ class IfcWriter:
 
 def _representation_type(items):
     kinds = {i.is_a() for i in items}
-    return "SweptSolid" if kinds == {"IfcExtrudedAreaSolid"} else \
-        "Brep" if kinds == {"IfcFacetedBrep"} else \
-        "Tessellation" if kinds <= {"IfcTriangulatedFaceSet", "IfcPolygonalFaceSet"} else \
-        "SolidModel"
+    return (
+        "SweptSolid"
+        if kinds == {"IfcExtrudedAreaSolid"}
+        else "Brep"
+        if kinds == {"IfcFacetedBrep"}
+        else "Tessellation"
+        if kinds <= {"IfcTriangulatedFaceSet", "IfcPolygonalFaceSet"}
+        else "SolidModel"
+    )
 
 
 def _profile_area(prof):
@@ -444,8 +630,6 @@ def _roof_type(shape):
 
 def export_ifc(buildings, georeference, path, progress=None):
     """Write the IFC4 file of Building objects; returns (path, counts)."""
-    from .collect import records
-
     w = IfcWriter(georeference)
     for rec in records(buildings):
         w.add_building(rec)

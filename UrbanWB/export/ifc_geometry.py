@@ -3,25 +3,26 @@ ellipse profiles for round buildings, arcs kept as IfcArcIndex), IfcRevolvedArea
 it is a solid of revolution (domes and cones over circles), IfcFacetedBrep otherwise (exact
 polygons for planar faces, fine triangles for curved ones). Metres, local frame."""
 
+import dataclasses
 import math
 
+import FreeCAD
+
+from ..cad.brep.faces import Prism, prism_of, solid_faces, weld
+from ..cad.brep.revolved import revolution_of
 from ..cad.solids import SharedMemo
-from .faces import Prism, prism_of, solid_faces
 
 PROTOTYPES = 32  # shared solids whose prisms GeometryWriter remembers
 
 
 def _moved(prism, place):
     """The prism under a placement (mm): origin and axes move, the profile stays."""
-    import dataclasses
-
-    import FreeCAD
-
     o = place.multVec(FreeCAD.Vector(*prism.origin) * 1000.0) / 1000.0
     x = place.Rotation.multVec(FreeCAD.Vector(*prism.x_axis))
     z = place.Rotation.multVec(FreeCAD.Vector(*prism.z_axis))
-    return dataclasses.replace(prism, origin=(o.x, o.y, o.z), x_axis=(x.x, x.y, x.z),
-                               z_axis=(z.x, z.y, z.z))
+    return dataclasses.replace(
+        prism, origin=(o.x, o.y, o.z), x_axis=(x.x, x.y, x.z), z_axis=(z.x, z.y, z.z)
+    )
 
 
 IFC_DEFLECTION_MM = 1.0  # curved faces: fine enough for the 0.1 % volume check
@@ -56,7 +57,8 @@ class GeometryWriter:
 
             pos = f.createIfcAxis2Placement2D(
                 f.createIfcCartesianPoint(outer.centre),
-                f.createIfcDirection((math.cos(outer.angle), math.sin(outer.angle))))
+                f.createIfcDirection((math.cos(outer.angle), math.sin(outer.angle))),
+            )
             return f.createIfcEllipseProfileDef("AREA", None, pos, *outer.semi_axes)
         curves = [self.curve(p) for p in [outer] + holes]
         if None in curves:
@@ -82,8 +84,7 @@ class GeometryWriter:
             segs.append(ids)
         segs[-1][-1] = 1  # close the loop on its first point
         plist = f.createIfcCartesianPointList2D([tuple(map(float, q)) for q in pts])
-        items = [f.create_entity("IfcArcIndex" if len(i) == 3 else "IfcLineIndex", i)
-                 for i in segs]
+        items = [f.create_entity("IfcArcIndex" if len(i) == 3 else "IfcLineIndex", i) for i in segs]
         if all(len(i) == 2 for i in segs):
             return f.createIfcIndexedPolyCurve(plist, None, False)
         return f.createIfcIndexedPolyCurve(plist, items, False)
@@ -96,8 +97,9 @@ class GeometryWriter:
         if prof is None:
             return None
         o = tuple(prism.origin[i] - prism.z_axis[i] * shift for i in range(3))
-        pos = self.f.createIfcAxis2Placement3D(self.point(o), self.direction(prism.z_axis),
-                                               self.direction(prism.x_axis))
+        pos = self.f.createIfcAxis2Placement3D(
+            self.point(o), self.direction(prism.z_axis), self.direction(prism.x_axis)
+        )
         return self.f.createIfcExtrudedAreaSolid(prof, pos, self.z, prism.depth + extra)
 
     def faceted(self, faces):
@@ -113,9 +115,13 @@ class GeometryWriter:
 
         ifc_faces = []
         for poly in faces:
-            bounds = [f.createIfcFaceOuterBound(f.createIfcPolyLoop([pt(q) for q in poly[0]]), True)]
-            bounds += [f.createIfcFaceBound(f.createIfcPolyLoop([pt(q) for q in h]), True)
-                       for h in poly[1:]]
+            bounds = [
+                f.createIfcFaceOuterBound(f.createIfcPolyLoop([pt(q) for q in poly[0]]), True)
+            ]
+            bounds += [
+                f.createIfcFaceBound(f.createIfcPolyLoop([pt(q) for q in h]), True)
+                for h in poly[1:]
+            ]
             ifc_faces.append(f.createIfcFace(bounds))
         return f.createIfcFacetedBrep(f.createIfcClosedShell(ifc_faces))
 
@@ -138,23 +144,26 @@ class GeometryWriter:
         for poly in faces:
             outer = [at(q) for q in poly[0]]
             if len(poly) > 1:
-                ifc_faces.append(f.createIfcIndexedPolygonalFaceWithVoids(
-                    outer, [[at(q) for q in h] for h in poly[1:]]))
+                ifc_faces.append(
+                    f.createIfcIndexedPolygonalFaceWithVoids(
+                        outer, [[at(q) for q in h] for h in poly[1:]]
+                    )
+                )
             else:
                 ifc_faces.append(f.createIfcIndexedPolygonalFace(outer))
-        return f.createIfcPolygonalFaceSet(f.createIfcCartesianPointList3D(pts), True, ifc_faces,
-                                           None)
+        return f.createIfcPolygonalFaceSet(
+            f.createIfcCartesianPointList3D(pts), True, ifc_faces, None
+        )
 
     def triangulated(self, fps):
         """Closed IfcTriangulatedFaceSet of FacePolys: compact where curved faces are meshed
         (planar faces are triangulated on their own vertices)."""
-        from .faces import weld
-
         pts, faces = weld(fps, 9)
         tris = [[i + 1 for i in t] for _, ts in faces for t in ts]  # IFC counts from 1
         f = self.f
-        return f.createIfcTriangulatedFaceSet(f.createIfcCartesianPointList3D(pts), None, True,
-                                              tris, None)
+        return f.createIfcTriangulatedFaceSet(
+            f.createIfcCartesianPointList3D(pts), None, True, tris, None
+        )
 
     def brep(self, solid):
         """Exact IfcFacetedBrep of a planar solid; a closed IfcPolygonalFaceSet with its
@@ -174,10 +183,12 @@ class GeometryWriter:
         if prof is None:
             return None
         x = rev.x_axis  # horizontal; local z = x cross up, so that local y is up
-        pos = f.createIfcAxis2Placement3D(self.point(rev.origin), self.direction((x[1], -x[0], 0.0)),
-                                          self.direction(x))
-        axis = f.createIfcAxis1Placement(self.point((0.0, 0.0, 0.0)),
-                                         self.direction((0.0, 1.0, 0.0)))
+        pos = f.createIfcAxis2Placement3D(
+            self.point(rev.origin), self.direction((x[1], -x[0], 0.0)), self.direction(x)
+        )
+        axis = f.createIfcAxis1Placement(
+            self.point((0.0, 0.0, 0.0)), self.direction((0.0, 1.0, 0.0))
+        )
         return f.createIfcRevolvedAreaSolid(prof, pos, axis, 2 * math.pi)
 
     def prism(self, solid):
@@ -194,8 +205,6 @@ class GeometryWriter:
 
     def solid(self, solid):
         """(item, prism or None) for a Part solid."""
-        from .revolved import revolution_of
-
         prism = self.prism(solid)
         if prism is not None:
             item = self.extrusion(prism)

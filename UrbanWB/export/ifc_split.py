@@ -8,8 +8,20 @@ from typing import List
 
 import FreeCAD
 import Part
+from shapely.geometry import Polygon
+from shapely.geometry.polygon import orient
+from shapely.ops import unary_union
 
-from .faces import MM, outward_normal, planar_loops, prism_from_face, straight
+from ..cad.brep.faces import (
+    MM,
+    Prism,
+    Profile,
+    Segment,
+    outward_normal,
+    planar_loops,
+    prism_from_face,
+    straight,
+)
 from .roof_slabs import roof_slabs
 
 
@@ -48,11 +60,16 @@ def split_solid(solid, flat, slab_thickness_m):
     if z is None or bb.ZMax - z < 1e-6 or flat:
         z = min(z if z is not None else bb.ZMax, bb.ZMax) - slab_thickness_m * MM
     z = max(z, bb.ZMin)
-    volume = solid.Volume / MM ** 3
+    volume = solid.Volume / MM**3
     out = Split(eave=z / MM)
     depth = (z - bb.ZMin) / MM
-    ground = [f for f in solid.Faces if isinstance(f.Surface, Part.Plane)
-              and f.BoundBox.ZMax - bb.ZMin < 1e-6 and outward_normal(f)[2] < -1 + 1e-9]
+    ground = [
+        f
+        for f in solid.Faces
+        if isinstance(f.Surface, Part.Plane)
+        and f.BoundBox.ZMax - bb.ZMin < 1e-6
+        and outward_normal(f)[2] < -1 + 1e-9
+    ]
     ups, curved = [], False
     for f in solid.Faces:
         n = outward_normal(f)
@@ -73,8 +90,12 @@ def split_solid(solid, flat, slab_thickness_m):
         out.roof_solids = [solid]
         return out
     pad = 1000.0
-    below = Part.makeBox(bb.XLength + 2 * pad, bb.YLength + 2 * pad, z - bb.ZMin + pad,
-                         FreeCAD.Vector(bb.XMin - pad, bb.YMin - pad, bb.ZMin - pad))
+    below = Part.makeBox(
+        bb.XLength + 2 * pad,
+        bb.YLength + 2 * pad,
+        z - bb.ZMin + pad,
+        FreeCAD.Vector(bb.XMin - pad, bb.YMin - pad, bb.ZMin - pad),
+    )
     lo = solid.common(below).Solids
     hi = solid.cut(below).Solids
     if abs(sum(s.Volume for s in lo + hi) - solid.Volume) > 1e-6 * solid.Volume:
@@ -94,16 +115,13 @@ def solid_roof_slabs(solid):
             if not isinstance(f.Surface, Part.Plane) or not straight(f):
                 return None
             ups.append((planar_loops(f, n), n))
-    return roof_slabs(ups, solid.BoundBox.ZMin / MM, solid.Volume / MM ** 3)
+    return roof_slabs(ups, solid.BoundBox.ZMin / MM, solid.Volume / MM**3)
 
 
 def wall_rings(solids, rel_tol=1e-6):
     """[(plan polygon, z0, z1)] of level-3 walls that all stand from z0 to z1: the union of
     their ground faces (slabs and mitred corner pieces merge into one ring, so no sliver
     corner survives into the IFC). None where the solids do not rise straight up."""
-    from shapely.geometry import Polygon
-    from shapely.ops import unary_union
-
     if not solids:
         return None
     z0 = min(s.BoundBox.ZMin for s in solids)
@@ -115,7 +133,9 @@ def wall_rings(solids, rel_tol=1e-6):
                 n = outward_normal(f)
                 if n[2] < -1 + 1e-9 and straight(f):
                     loops = planar_loops(f, n)
-                    polys.append(Polygon([q[:2] for q in loops[0]], [[q[:2] for q in h] for h in loops[1:]]))
+                    polys.append(
+                        Polygon([q[:2] for q in loops[0]], [[q[:2] for q in h] for h in loops[1:]])
+                    )
     ring = unary_union(polys).buffer(0)
     geoms = [g for g in getattr(ring, "geoms", [ring]) if g.area > 1e-9]
     return [(g, z0 / MM, z1 / MM) for g in geoms]
@@ -123,15 +143,18 @@ def wall_rings(solids, rel_tol=1e-6):
 
 def polygon_prism(poly, z0, z1):
     """The Prism of a shapely polygon standing from z0 to z1 (metres)."""
-    from shapely.geometry.polygon import orient
-
-    from .faces import Prism, Profile, Segment
-
     poly = orient(poly.simplify(1e-7), 1.0)
 
     def prof(ring):
         c = list(ring.coords)
         return Profile("segments", segments=[Segment([a, b]) for a, b in zip(c[:-1], c[1:])])
 
-    return Prism((0.0, 0.0, z0), (1.0, 0.0, 0.0), (0.0, 0.0, 1.0), z1 - z0, prof(poly.exterior),
-                 [prof(h) for h in poly.interiors], poly.area)
+    return Prism(
+        (0.0, 0.0, z0),
+        (1.0, 0.0, 0.0),
+        (0.0, 0.0, 1.0),
+        z1 - z0,
+        prof(poly.exterior),
+        [prof(h) for h in poly.interiors],
+        poly.area,
+    )

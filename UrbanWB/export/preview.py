@@ -54,8 +54,7 @@ def _faces(objects, tolerance_mm):
     return np.concatenate(tris_all), np.concatenate(cols_all)
 
 
-def render_preview(objects, path, title="", azimuth=-60.0, elevation=35.0, size_px=1600,
-                   labels=()):
+def render_preview(objects, path, title="", azimuth=-60.0, elevation=35.0, size_px=1600, labels=()):
     """PNG of the objects; `labels` [(object, text)] are written above those objects."""
     import matplotlib
 
@@ -82,13 +81,21 @@ def render_preview(objects, path, title="", azimuth=-60.0, elevation=35.0, size_
         order = np.argsort(depth)  # far first, near painted over them
         screen = np.stack([tris @ right, tris @ up], axis=-1)[order]
         colours = colours[order]
-        ax.add_collection(PolyCollection(screen, facecolors=colours, edgecolors=colours,
-                                         linewidths=0.2))
+        ax.add_collection(
+            PolyCollection(screen, facecolors=colours, edgecolors=colours, linewidths=0.2)
+        )
         for obj, text in labels:
             bb = obj.Shape.BoundBox
             top = np.array([(bb.XMin + bb.XMax) / 2, (bb.YMin + bb.YMax) / 2, bb.ZMax]) / 1000.0
-            ax.text(float(top @ right), float(top @ up), text, ha="center", va="bottom",
-                    fontsize=11, fontweight="bold")
+            ax.text(
+                float(top @ right),
+                float(top @ up),
+                text,
+                ha="center",
+                va="bottom",
+                fontsize=11,
+                fontweight="bold",
+            )
         lo, hi = screen.reshape(-1, 2).min(axis=0), screen.reshape(-1, 2).max(axis=0)
         pad = 0.03 * max(hi - lo)
         ax.set_xlim(lo[0] - pad, hi[0] + pad)

@@ -9,10 +9,17 @@ def surface_type(part, normal, zmin, ground_z, eps=1e-6):
     if part in ("Glass", "WindowFrames"):
         return "Window"
     if part == "Slabs":
-        return "FloorSurface" if nz > WALL_LIMIT else "CeilingSurface" if nz < -WALL_LIMIT \
+        return (
+            "FloorSurface"
+            if nz > WALL_LIMIT
+            else "CeilingSurface"
+            if nz < -WALL_LIMIT
             else "InteriorWallSurface"
+        )
     if nz < -WALL_LIMIT:
-        return "GroundSurface" if zmin - ground_z < eps and part != "Roof" else "OuterCeilingSurface"
+        return (
+            "GroundSurface" if zmin - ground_z < eps and part != "Roof" else "OuterCeilingSurface"
+        )
     if nz > WALL_LIMIT and (part != "Walls"):
         return "RoofSurface"
     return "WallSurface" if abs(nz) <= WALL_LIMIT or part == "Walls" else "RoofSurface"

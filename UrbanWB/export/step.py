@@ -6,7 +6,10 @@ writes no colours (fixed upstream only in FreeCAD PR #10895), hence OCP. Millime
 IGES and BREP come from FreeCAD's Part; `nurbs=True` converts every shape with toNurbs()
 first, for tools that want B-spline surfaces only."""
 
+import io
+import os
 import re
+import tempfile
 
 import FreeCAD  # noqa: F401  (before Part)
 import Part
@@ -30,12 +33,10 @@ def _for_step(shape, nurbs):
     return shape.toNurbs() if nurbs or _revolved(shape) else shape
 
 
-def _occ(shape, instances=False):
+def occ_shape(shape, instances=False):
     """The FreeCAD shape as an OCP TopoDS_Shape (through a BREP string: two OCC builds).
     instances=True: a compound keeps its children's shared geometry (the location goes
     down onto each child instead of into a copy)."""
-    import io
-
     from OCP.BRep import BRep_Builder
     from OCP.BRepTools import BRepTools
     from OCP.TopoDS import TopoDS_Shape
@@ -61,18 +62,19 @@ def _occ(shape, instances=False):
     from OCP.BRepBuilderAPI import BRepBuilderAPI_Transform
     from OCP.TopLoc import TopLoc_Location
 
-    return BRepBuilderAPI_Transform(out.Located(TopLoc_Location()), loc.Transformation(),
-                                    True).Shape()
+    return BRepBuilderAPI_Transform(
+        out.Located(TopLoc_Location()), loc.Transformation(), True
+    ).Shape()
 
 
-def _faces(occ_shape):
+def _faces(occ):
     """Faces in FreeCAD's order (TopExp::MapShapes, as TopoShape.Faces: explorer order,
     each face once)."""
     from OCP.TopAbs import TopAbs_FACE
     from OCP.TopExp import TopExp_Explorer
 
     out, seen = [], {}
-    exp = TopExp_Explorer(occ_shape, TopAbs_FACE)
+    exp = TopExp_Explorer(occ, TopAbs_FACE)
     while exp.More():
         f = exp.Current()
         same = seen.setdefault(hash(f), [])
@@ -90,9 +92,8 @@ class StepWriter:
     def __init__(self, name="City"):
         from OCP.TCollection import TCollection_ExtendedString
         from OCP.TDocStd import TDocStd_Document
-        from OCP.XCAFDoc import XCAFDoc_DocumentTool
-
         from OCP.XCAFApp import XCAFApp_Application
+        from OCP.XCAFDoc import XCAFDoc_DocumentTool
 
         self.doc = TDocStd_Document(TCollection_ExtendedString("MDTV-XCAF"))
         XCAFApp_Application.GetApplication_s().InitDocument(self.doc)
@@ -115,15 +116,19 @@ class StepWriter:
         from OCP.Quantity import Quantity_Color, Quantity_TypeOfColor
         from OCP.XCAFDoc import XCAFDoc_ColorType
 
-        c = Quantity_Color(float(rgb[0]), float(rgb[1]), float(rgb[2]),
-                           Quantity_TypeOfColor.Quantity_TOC_sRGB)  # the file keeps our numbers
-        self.colours.SetColor(label, c, XCAFDoc_ColorType.XCAFDoc_ColorSurf if surface
-                              else XCAFDoc_ColorType.XCAFDoc_ColorGen)
+        c = Quantity_Color(
+            float(rgb[0]), float(rgb[1]), float(rgb[2]), Quantity_TypeOfColor.Quantity_TOC_sRGB
+        )  # the file keeps our numbers
+        self.colours.SetColor(
+            label,
+            c,
+            XCAFDoc_ColorType.XCAFDoc_ColorSurf if surface else XCAFDoc_ColorType.XCAFDoc_ColorGen,
+        )
 
     def _simple(self, shape, name, rgbs):
         """A simple shape label, coloured face by face (one colour: the whole shape)."""
         self._note_surfaces(shape)
-        occ = _occ(shape)
+        occ = occ_shape(shape)
         label = self.shapes.AddShape(occ, False)
         self._name(label, name)
         if len(set(rgbs)) <= 1:
@@ -143,11 +148,11 @@ class StepWriter:
         """A compound of placed copies of a few solids (a building's window panes or frames:
         one prototype per window size) as an assembly of instances, so that STEP holds each
         prototype's B-rep once and a placement per window. Colour goes on the prototypes."""
-        from OCP.TDF import TDF_Label
         from OCP.OCP.collections import Sequence_TDF_Label
+        from OCP.TDF import TDF_Label
 
         self._note_surfaces(shape)
-        label = self.shapes.AddShape(_occ(shape, instances=True), True)
+        label = self.shapes.AddShape(occ_shape(shape, instances=True), True)
         self._name(label, name)
         comps = Sequence_TDF_Label()
         self.shapes.GetComponents_s(label, comps)
@@ -179,10 +184,13 @@ class StepWriter:
         for_step = (lambda shape, nurbs: shape) if self.planar else _for_step
         parts = part_colours(obj)
         if parts:
-            kids = [self._instanced(sub, f"{obj.SourceId} {name}", rgb)
-                    if name in INSTANCED and not nurbs and len(sub.Solids) > 1
-                    else self._simple(for_step(sub, nurbs), f"{obj.SourceId} {name}", [rgb])
-                    for name, rgb, sub in parts if sub.Solids]
+            kids = [
+                self._instanced(sub, f"{obj.SourceId} {name}", rgb)
+                if name in INSTANCED and not nurbs and len(sub.Solids) > 1
+                else self._simple(for_step(sub, nurbs), f"{obj.SourceId} {name}", [rgb])
+                for name, rgb, sub in parts
+                if sub.Solids
+            ]
             return self._assembly(obj.SourceId, kids)
         rgbs = [tuple(round(c, 4) for c in rgb) for rgb in face_colours(obj)]
         shape = for_step(obj.Shape, nurbs)
@@ -232,7 +240,7 @@ def _renumber(text, offset):
 
 def _last_id(body):
     """The highest entity number of a chunk: OCC numbers its entities 1..N in file order."""
-    line = body[body.rfind("\n#") + 1:] if "\n#" in body else body
+    line = body[body.rfind("\n#") + 1 :] if "\n#" in body else body
     m = re.match(r"#(\d+)\s*=", line)
     return int(m.group(1)) if m else 0
 
@@ -295,17 +303,21 @@ def export_step(objects, path, nurbs=False, progress=None, chunk=CHUNK, order=No
     order: step_order(objects), when worked out already. share (a ChunkShare made before
     the fork): another process takes chunks from the back (help_step) while this one takes
     them from the front, and this one joins theirs after its own."""
-    import os
-    import tempfile
-
     objs, planar = order or step_order(objects)
     count = -(-len(objs) // chunk)
     mine = iter(share.front, None) if share is not None else range(count)
     with open(path, "w", encoding="utf-8") as out, tempfile.TemporaryDirectory() as tmp:
         joined = _Joined(out)
         for i in mine:
-            joined.append(write_chunk(objs[i * chunk:(i + 1) * chunk], planar, nurbs,
-                                      os.path.join(tmp, "part.step"), progress))
+            joined.append(
+                write_chunk(
+                    objs[i * chunk : (i + 1) * chunk],
+                    planar,
+                    nurbs,
+                    os.path.join(tmp, "part.step"),
+                    progress,
+                )
+            )
         for part in share.helped() if share is not None else ():
             joined.append(part)
         joined.close()
@@ -315,14 +327,12 @@ def export_step(objects, path, nurbs=False, progress=None, chunk=CHUNK, order=No
 def help_step(order, nurbs, share, chunk=CHUNK):
     """The other side of export_step(share=...): chunks from the back, each to the file the
     share names for it, until the two meet. Returns how many it wrote."""
-    import os
-
     objs, planar = order
     done = 0
     while (j := share.back()) is not None:
         path = share.part(j)
         try:
-            write_chunk(objs[j * chunk:(j + 1) * chunk], planar, nurbs, path + ".tmp")
+            write_chunk(objs[j * chunk : (j + 1) * chunk], planar, nurbs, path + ".tmp")
             os.replace(path + ".tmp", path)
         except Exception as e:
             share.fail(j, f"{type(e).__name__}: {e}")

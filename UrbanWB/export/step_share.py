@@ -64,8 +64,9 @@ class ChunkShare:
             while not os.path.exists(path):
                 if os.path.exists(path + ".err"):
                     with open(path + ".err", encoding="utf-8") as fh:
-                        raise RuntimeError(f"STEP chunk {j} failed in the other process: "
-                                           f"{fh.read()}")
+                        raise RuntimeError(
+                            f"STEP chunk {j} failed in the other process: {fh.read()}"
+                        )
                 if os.getppid() != self.parent:
                     raise RuntimeError("the process writing STEP chunks beside this one is gone")
                 time.sleep(poll_s)

@@ -7,15 +7,19 @@ import FreeCADGui
 from .. import formats
 from .view_providers import icon
 
-FILE_FILTER = ("GIS footprints (*.geojson *.json *.gpkg *.shp *.osm *.pbf *.gml *.xml);;"
-               "All files (*)")
+FILE_FILTER = (
+    "GIS footprints (*.geojson *.json *.gpkg *.shp *.osm *.pbf *.gml *.xml);;All files (*)"
+)
 
 
 class ImportFootprints:
     def GetResources(self):
-        return {"Pixmap": icon("UrbanWB_Import"), "MenuText": "Import footprints",
-                "ToolTip": "Read a GIS file of building footprints and build its city "
-                           "(CRS, level, parameter sets, mapping and filter in a task panel)"}
+        return {
+            "Pixmap": icon("UrbanWB_Import"),
+            "MenuText": "Import footprints",
+            "ToolTip": "Read a GIS file of building footprints and build its city "
+            "(CRS, level, parameter sets, mapping and filter in a task panel)",
+        }
 
     def IsActive(self):
         return not FreeCADGui.Control.activeDialog()
@@ -26,7 +30,8 @@ class ImportFootprints:
             from PySide import QtGui
 
             path, _ = QtGui.QFileDialog.getOpenFileName(
-                FreeCADGui.getMainWindow(), "Import footprints", "", FILE_FILTER)
+                FreeCADGui.getMainWindow(), "Import footprints", "", FILE_FILTER
+            )
             if not path:
                 return None
         from .import_panel import ImportPanel, run_import
@@ -45,16 +50,21 @@ class ImportFootprints:
 def _selected_buildings():
     from ..editing import is_building
 
-    return [o for o in FreeCADGui.Selection.getSelection() if is_building(o) and o.Role == "building"]
+    return [
+        o for o in FreeCADGui.Selection.getSelection() if is_building(o) and o.Role == "building"
+    ]
 
 
 class Generate:
     """Build or rebuild the selected buildings, or all of them, at a chosen level."""
 
     def GetResources(self):
-        return {"Pixmap": icon("UrbanWB_Generate"), "MenuText": "Generate / Regenerate",
-                "ToolTip": "Rebuild the selected buildings, or every building of the document, "
-                           "at a chosen level of detail"}
+        return {
+            "Pixmap": icon("UrbanWB_Generate"),
+            "MenuText": "Generate / Regenerate",
+            "ToolTip": "Rebuild the selected buildings, or every building of the document, "
+            "at a chosen level of detail",
+        }
 
     def IsActive(self):
         from ..editing import buildings_of
@@ -70,19 +80,29 @@ class Generate:
 
             items = ["1: blocks", "2: bodies with roofs", "3: walls, glass, windows, slabs"]
             text, ok = QtGui.QInputDialog.getItem(
-                FreeCADGui.getMainWindow(), "Generate",
-                f"Level of detail for {len(sel) or 'all'} buildings:", items, 1, False)
+                FreeCADGui.getMainWindow(),
+                "Generate",
+                f"Level of detail for {len(sel) or 'all'} buildings:",
+                items,
+                1,
+                False,
+            )
             if not ok:
                 return
             lod = items.index(text) + 1
-        which = ("[" + ", ".join(f"_d.getObject({o.Name!r})" for o in sel) + "]" if sel
-                 else "UrbanWB.editing.buildings_of(_d)")
+        which = (
+            "[" + ", ".join(f"_d.getObject({o.Name!r})" for o in sel) + "]"
+            if sel
+            else "UrbanWB.editing.buildings_of(_d)"
+        )
         doc.openTransaction("Generate")
         try:
             FreeCADGui.doCommand("import UrbanWB.editing, UrbanWB.gui.progress")
             FreeCADGui.doCommand(f"_d = App.getDocument({doc.Name!r})")
-            FreeCADGui.doCommand(f"_r = UrbanWB.editing.regenerate({which}, lod={lod}, "
-                                 "progress=UrbanWB.gui.progress.bar('Generating'))")
+            FreeCADGui.doCommand(
+                f"_r = UrbanWB.editing.regenerate({which}, lod={lod}, "
+                "progress=UrbanWB.gui.progress.bar('Generating'))"
+            )
             FreeCADGui.doCommand("App.Console.PrintMessage('UrbanWB: %s\\n' % _r)")
         finally:
             doc.commitTransaction()
@@ -90,9 +110,12 @@ class Generate:
 
 class EditBuilding:
     def GetResources(self):
-        return {"Pixmap": icon("UrbanWB_Edit"), "MenuText": "Edit building",
-                "ToolTip": "Storeys, heights, roof, parameter set and colours of the selected "
-                           "building, previewed live"}
+        return {
+            "Pixmap": icon("UrbanWB_Edit"),
+            "MenuText": "Edit building",
+            "ToolTip": "Storeys, heights, roof, parameter set and colours of the selected "
+            "building, previewed live",
+        }
 
     def IsActive(self):
         return len(_selected_buildings()) == 1 and not FreeCADGui.Control.activeDialog()
@@ -114,16 +137,22 @@ def _cities(doc):
 
 class Report:
     def GetResources(self):
-        return {"Pixmap": icon("UrbanWB_Report"), "MenuText": "Report",
-                "ToolTip": "The last run's report: counts, failures and fallbacks; click a row "
-                           "to select the building"}
+        return {
+            "Pixmap": icon("UrbanWB_Report"),
+            "MenuText": "Report",
+            "ToolTip": "The last run's report: counts, failures and fallbacks; click a row "
+            "to select the building",
+        }
 
     def IsActive(self):
         from ..editing import last_report
 
         doc = FreeCAD.ActiveDocument
-        return (doc is not None and not FreeCADGui.Control.activeDialog()
-                and any(last_report(c) for c in _cities(doc)))
+        return (
+            doc is not None
+            and not FreeCADGui.Control.activeDialog()
+            and any(last_report(c) for c in _cities(doc))
+        )
 
     def Activated(self):
         from ..editing import last_report
@@ -150,9 +179,12 @@ class Variants:
     """The method's variants for the selected building: candidates side by side, pick one."""
 
     def GetResources(self):
-        return {"Pixmap": icon("UrbanWB_Variants"), "MenuText": "Variants",
-                "ToolTip": "Build variants of the selected building from other parameter "
-                           "sets and roofs, side by side, and apply the one picked"}
+        return {
+            "Pixmap": icon("UrbanWB_Variants"),
+            "MenuText": "Variants",
+            "ToolTip": "Build variants of the selected building from other parameter "
+            "sets and roofs, side by side, and apply the one picked",
+        }
 
     def IsActive(self):
         return _selected_building() is not None
@@ -175,14 +207,17 @@ class Variants:
                 from PySide import QtGui
 
                 items = [f"{v.index + 1}: {v.parameter_set}, {v.roof_shape}" for v, _ in proposals]
-                text, ok = QtGui.QInputDialog.getItem(FreeCADGui.getMainWindow(), "Variants",
-                                                      "Apply variant:", items, 0, False)
+                text, ok = QtGui.QInputDialog.getItem(
+                    FreeCADGui.getMainWindow(), "Variants", "Apply variant:", items, 0, False
+                )
                 pick = items.index(text) if ok else -1
             if pick >= 0:
                 FreeCADGui.doCommand(f"UrbanWB.variants.choose(_b, _group, {pick})")
             else:
-                FreeCADGui.doCommand("[App.ActiveDocument.removeObject(o.Name) for o in "
-                                     "list(_group.Group) + [_group]]")
+                FreeCADGui.doCommand(
+                    "[App.ActiveDocument.removeObject(o.Name) for o in "
+                    "list(_group.Group) + [_group]]"
+                )
         finally:
             doc.commitTransaction()
 
@@ -194,8 +229,11 @@ def _export_selection(doc):
     """The selected Cities and Buildings, else every City of the document."""
     from UrbanWB.exporter import buildings_and_city
 
-    sel = [o for o in FreeCADGui.Selection.getSelection()
-           if type(getattr(o, "Proxy", None)).__name__ in ("City", "Building")]
+    sel = [
+        o
+        for o in FreeCADGui.Selection.getSelection()
+        if type(getattr(o, "Proxy", None)).__name__ in ("City", "Building")
+    ]
     if not sel and doc is not None:
         sel = [o for o in doc.Objects if type(getattr(o, "Proxy", None)).__name__ == "City"][:1]
     if not sel:
@@ -212,9 +250,12 @@ class Export:
     the same function as the batch's --format and File > Export."""
 
     def GetResources(self):
-        return {"Pixmap": icon("UrbanWB_Export"), "MenuText": "Export city",
-                "ToolTip": "Export the selected buildings, or the whole city, as IFC4 "
-                           "(georeferenced), STEP with colours, CityJSON, glTF, IGES or BREP"}
+        return {
+            "Pixmap": icon("UrbanWB_Export"),
+            "MenuText": "Export city",
+            "ToolTip": "Export the selected buildings, or the whole city, as IFC4 "
+            "(georeferenced), STEP with colours, CityJSON, glTF, IGES or BREP",
+        }
 
     def IsActive(self):
         return bool(_export_selection(FreeCAD.ActiveDocument))
@@ -227,14 +268,18 @@ class Export:
             from PySide import QtGui
 
             path, _ = QtGui.QFileDialog.getSaveFileName(
-                FreeCADGui.getMainWindow(), "Export city", "", EXPORT_FILTER)
+                FreeCADGui.getMainWindow(), "Export city", "", EXPORT_FILTER
+            )
             if not path:
                 return
             if formats.FORMATS[formats.format_of(path)].surfaces:
-                items = ["exact B-rep (planes, cylinders, cones, revolved domes)",
-                         "NURBS: every face as a B-spline surface (toNurbs)"]
-                text, ok = QtGui.QInputDialog.getItem(FreeCADGui.getMainWindow(), "Export city",
-                                                      "Surfaces:", items, 0, False)
+                items = [
+                    "exact B-rep (planes, cylinders, cones, revolved domes)",
+                    "NURBS: every face as a B-spline surface (toNurbs)",
+                ]
+                text, ok = QtGui.QInputDialog.getItem(
+                    FreeCADGui.getMainWindow(), "Export city", "Surfaces:", items, 0, False
+                )
                 if not ok:
                     return
                 nurbs = items.index(text) == 1
@@ -244,9 +289,14 @@ class Export:
         FreeCADGui.doCommand(f"UrbanWB.exporter.export([{objs}], {path!r}, nurbs={nurbs!r})")
 
 
-COMMANDS = {"UrbanWB_Import": ImportFootprints, "UrbanWB_Generate": Generate,
-            "UrbanWB_EditBuilding": EditBuilding, "UrbanWB_Variants": Variants,
-            "UrbanWB_Export": Export, "UrbanWB_Report": Report}
+COMMANDS = {
+    "UrbanWB_Import": ImportFootprints,
+    "UrbanWB_Generate": Generate,
+    "UrbanWB_EditBuilding": EditBuilding,
+    "UrbanWB_Variants": Variants,
+    "UrbanWB_Export": Export,
+    "UrbanWB_Report": Report,
+}
 
 
 def register():

@@ -6,7 +6,6 @@ import FreeCADGui
 from PySide import QtCore, QtGui
 
 from .. import editing
-
 from ..units import MM_PER_M as MM
 
 
@@ -67,8 +66,14 @@ class EditBuildingPanel(QtCore.QObject):
         self.status = QtGui.QLabel()
         self.status.setWordWrap(True)
         lay.addRow(self.status)
-        for s in (self.storeys, self.storey_height, self.height, self.min_height, self.pitch,
-                  self.roof_height):
+        for s in (
+            self.storeys,
+            self.storey_height,
+            self.height,
+            self.min_height,
+            self.pitch,
+            self.roof_height,
+        ):
             s.valueChanged.connect(self.preview)
         self.roof.currentTextChanged.connect(self.preview)
         self.pset.currentTextChanged.connect(self.preview)
@@ -96,11 +101,17 @@ class EditBuildingPanel(QtCore.QObject):
 
     def values(self):
         """The panel's values that differ from the building's at the start."""
-        v = {"Storeys": self.storeys.value(), "StoreyHeight": self.storey_height.value() * MM,
-             "MinHeight": self.min_height.value() * MM, "RoofShape": self.roof.currentText(),
-             "RoofPitch": self.pitch.value(), "RoofHeight": self.roof_height.value() * MM,
-             "ParameterSet": self.pset.currentText(), "BuildingColour": self.wall_colour.rgb,
-             "RoofColour": self.roof_colour.rgb}
+        v = {
+            "Storeys": self.storeys.value(),
+            "StoreyHeight": self.storey_height.value() * MM,
+            "MinHeight": self.min_height.value() * MM,
+            "RoofShape": self.roof.currentText(),
+            "RoofPitch": self.pitch.value(),
+            "RoofHeight": self.roof_height.value() * MM,
+            "ParameterSet": self.pset.currentText(),
+            "BuildingColour": self.wall_colour.rgb,
+            "RoofColour": self.roof_colour.rgb,
+        }
         changed = {k: x for k, x in v.items() if not _same(x, self.start[k])}
         height = self.height.value() * MM
         if not _same(height, self.start["Height"]):
@@ -111,8 +122,11 @@ class EditBuildingPanel(QtCore.QObject):
         """Apply the panel to the building now (inside the panel's transaction)."""
         if self.sender() in (self.storeys, self.storey_height):  # storeys move the top
             self.height.blockSignals(True)
-            top = (self.min_height.value() + self.storeys.value() * self.storey_height.value()
-                   + self.roof_height.value())
+            top = (
+                self.min_height.value()
+                + self.storeys.value() * self.storey_height.value()
+                + self.roof_height.value()
+            )
             self.height.setValue(top)
             self.height.blockSignals(False)
         changed = self.values()
@@ -122,7 +136,7 @@ class EditBuildingPanel(QtCore.QObject):
 
     def _show_status(self):
         o = self.obj
-        text = f"{o.BuildStatus}: {o.Shape.Volume / MM ** 3:.0f} m³"
+        text = f"{o.BuildStatus}: {o.Shape.Volume / MM**3:.0f} m³"
         if o.BuildNote:
             text += f" — {o.BuildNote}"
         if o.BuildProblems:
@@ -135,8 +149,10 @@ class EditBuildingPanel(QtCore.QObject):
         if changed:
             args = ", ".join(f"{k}={v!r}" for k, v in changed.items())
             FreeCADGui.doCommand("import UrbanWB.editing")
-            FreeCADGui.doCommand(f"UrbanWB.editing.edit_building(App.getDocument({self.doc.Name!r})"
-                                 f".getObject({self.obj.Name!r}), {args})")
+            FreeCADGui.doCommand(
+                f"UrbanWB.editing.edit_building(App.getDocument({self.doc.Name!r})"
+                f".getObject({self.obj.Name!r}), {args})"
+            )
         self.doc.commitTransaction()
         return True
 

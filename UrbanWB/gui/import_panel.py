@@ -31,8 +31,12 @@ class ImportPanel:
         w.setWindowTitle("Import footprints")
         lay = QtGui.QFormLayout(w)
         info = self.info
-        lay.addRow(QtGui.QLabel(f"<b>{os.path.basename(path)}</b>: {info['format']}, "
-                                f"{info['footprints']} footprints of {info['features']} features"))
+        lay.addRow(
+            QtGui.QLabel(
+                f"<b>{os.path.basename(path)}</b>: {info['format']}, "
+                f"{info['footprints']} footprints of {info['features']} features"
+            )
+        )
         self.crs = QtGui.QLineEdit(prefs["CRS"] or info["crs"])
         self.crs.setPlaceholderText("the file states none: EPSG:N")
         self.crs.setToolTip(f"Detected: {info['crs'] or 'none'}. Change it to override the file.")
@@ -76,13 +80,17 @@ class ImportPanel:
         if self.mapping.currentText() != self.info["mapping"]:
             self.info = preview(self.path, mapping=self.mapping.currentText())
         info = self.info
-        self.feeds.setText(", ".join(f"{p} ← {f}" for p, f in info["feeds"].items())
-                           or "no mapped field in the first features: defaults everywhere")
+        self.feeds.setText(
+            ", ".join(f"{p} ← {f}" for p, f in info["feeds"].items())
+            or "no mapped field in the first features: defaults everywhere"
+        )
         fields = info["fields"]
         self.table.setColumnCount(len(fields) + 1)
         self.table.setRowCount(len(info["rows"]))
         used = set(info["feeds"].values())
-        self.table.setHorizontalHeaderLabels(["id"] + [f"{f} *" if f in used else f for f in fields])
+        self.table.setHorizontalHeaderLabels(
+            ["id"] + [f"{f} *" if f in used else f for f in fields]
+        )
         for r, (fid, row) in enumerate(zip(info["ids"], info["rows"])):
             self.table.setItem(r, 0, QtGui.QTableWidgetItem(fid))
             for c, f in enumerate(fields):
@@ -142,7 +150,8 @@ def run_import(path, opts):
         FreeCADGui.doCommand("import UrbanWB.api, UrbanWB.gui.progress")
         FreeCADGui.doCommand(
             f"city, report = UrbanWB.api.import_footprints({path!r}, App.ActiveDocument{args}, "
-            f"progress=UrbanWB.gui.progress.bar('Building the city'))")
+            f"progress=UrbanWB.gui.progress.bar('Building the city'))"
+        )
         FreeCADGui.doCommand("App.Console.PrintMessage('UrbanWB: %s\\n' % report.summary())")
     finally:
         doc.commitTransaction()

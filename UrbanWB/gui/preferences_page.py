@@ -44,6 +44,11 @@ class PreferencesPage:
         self.wall.setValue(p["WallThickness"])
 
     def saveSettings(self):
-        preferences.set(StoreyHeight=self.storey.value(), Template=self.template.currentText(),
-                        Level=self.level.value(), CRS=self.crs.text().strip(),
-                        TargetCRS=self.target.text().strip(), WallThickness=self.wall.value())
+        preferences.set(
+            StoreyHeight=self.storey.value(),
+            Template=self.template.currentText(),
+            Level=self.level.value(),
+            CRS=self.crs.text().strip(),
+            TargetCRS=self.target.text().strip(),
+            WallThickness=self.wall.value(),
+        )

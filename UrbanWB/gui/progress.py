@@ -21,8 +21,10 @@ class ProgressBar:
                 self.bar.next(True)
         except FreeCAD.Base.FreeCADAbort:
             self.stop()
-            FreeCAD.Console.PrintWarning(f"UrbanWB: {self.text} cancelled after {done} of "
-                                         f"{total}; the finished ones are kept\n")
+            FreeCAD.Console.PrintWarning(
+                f"UrbanWB: {self.text} cancelled after {done} of "
+                f"{total}; the finished ones are kept\n"
+            )
             return False
         if done >= total:
             self.stop()

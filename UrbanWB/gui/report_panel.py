@@ -29,9 +29,12 @@ class ReportPanel:
         w.setWindowTitle("UrbanWB report")
         lay = QtGui.QVBoxLayout(w)
         s = data["summary"]
-        counts = ", ".join(f"{k} {s[k]}" for k in ("built", "fallback", "failed", "skipped") if k in s)
-        lay.addWidget(QtGui.QLabel(f"<b>{city.Label}</b>: {s.get('features', 0)} features — "
-                                   f"{counts}"))
+        counts = ", ".join(
+            f"{k} {s[k]}" for k in ("built", "fallback", "failed", "skipped") if k in s
+        )
+        lay.addWidget(
+            QtGui.QLabel(f"<b>{city.Label}</b>: {s.get('features', 0)} features — {counts}")
+        )
         self.table = QtGui.QTableWidget(len(self.rows), 3)
         self.table.setHorizontalHeaderLabels(["id", "status", "reason / warnings"])
         self.table.setSelectionBehavior(QtGui.QAbstractItemView.SelectRows)

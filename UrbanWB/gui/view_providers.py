@@ -4,8 +4,9 @@ import os
 
 import FreeCAD
 
-ICONS = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
-                     "icons")
+ICONS = os.path.join(
+    os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "icons"
+)
 
 
 def icon(name):
@@ -127,8 +128,10 @@ def show_document(name):
         if not is_urban(obj) or obj.ViewObject is None:
             continue
         # Saved headless, the view proxy reads back as None or a placeholder int, not ours.
-        if not isinstance(getattr(obj.ViewObject, "Proxy", None),
-                          (ViewProviderBuilding, ViewProviderCity, ViewProviderRoad)):
+        if not isinstance(
+            getattr(obj.ViewObject, "Proxy", None),
+            (ViewProviderBuilding, ViewProviderCity, ViewProviderRoad),
+        ):
             kind = {"City": "city", "Road": "road"}.get(type(obj.Proxy).__name__, "building")
             attach(obj, kind)
         else:

@@ -10,7 +10,9 @@ from ..units import MM_PER_M
 
 def make_building(doc, spec, detail=1):
     """One Building object from a BuildingSpec (parts become Building objects of their own)."""
-    obj = doc.addObject("Part::FeaturePython", "BuildingPart" if spec.role == ROLE_PART else "Building")
+    obj = doc.addObject(
+        "Part::FeaturePython", "BuildingPart" if spec.role == ROLE_PART else "Building"
+    )
     Building(obj)
     obj.Label = spec.id
     obj.SourceId = spec.id
@@ -25,7 +27,9 @@ def make_building(doc, spec, detail=1):
     obj.MinHeight = h.min_height * MM_PER_M
     obj.RoofHeight = h.roof_height * MM_PER_M
     obj.Storeys = h.storeys
-    obj.Height = h.height * MM_PER_M  # after Storeys: a given height wins over storeys x storey height
+    obj.Height = (
+        h.height * MM_PER_M
+    )  # after Storeys: a given height wins over storeys x storey height
     obj.RoofShape = spec.roof_shape
     if spec.roof_direction is not None:
         obj.RoofDirection = spec.roof_direction
@@ -56,12 +60,16 @@ def _set_gis(obj, spec):
         return
     obj.CleanFootprint = spec.clean_wkt
     obj.TurnString = g["turn_string"] or ""
-    obj.Pieces = [f"{p['name']} L={p['length']:.3f} W={p['width']:.3f} "
-                  f"dir={p['direction_deg']:.2f} joins={','.join(p['neighbours']) or '-'}"
-                  for p in g["pieces"]]
+    obj.Pieces = [
+        f"{p['name']} L={p['length']:.3f} W={p['width']:.3f} "
+        f"dir={p['direction_deg']:.2f} joins={','.join(p['neighbours']) or '-'}"
+        for p in g["pieces"]
+    ]
     e = g["ellipse"]
     if e:
         obj.Ellipse = [e["cx"], e["cy"], e["a"], e["b"], e["angle_deg"], e["residual_m"]]
-    obj.Arcs = [v for a in g.get("arcs", []) for v in (a["start"], a["end"], a["cx"], a["cy"], a["r"])]
+    obj.Arcs = [
+        v for a in g.get("arcs", []) for v in (a["start"], a["end"], a["cx"], a["cy"], a["r"])
+    ]
     obj.RemovedVertices = g["removed_vertices"]
     obj.MaxSnap = g["max_snap_m"] * MM_PER_M

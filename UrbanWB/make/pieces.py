@@ -31,8 +31,9 @@ def make_piece_boxes(building):
         obj.PieceName = p.name
         obj.Length, obj.Width = (x1 - x0) * MM_PER_M, (y1 - y0) * MM_PER_M
         obj.Height = building.Height.Value - building.MinHeight.Value - building.RoofHeight.Value
-        corner = FreeCAD.Vector((x0 * c - y0 * s) * MM_PER_M, (x0 * s + y0 * c) * MM_PER_M,
-                                building.MinHeight.Value)
+        corner = FreeCAD.Vector(
+            (x0 * c - y0 * s) * MM_PER_M, (x0 * s + y0 * c) * MM_PER_M, building.MinHeight.Value
+        )
         obj.Placement = FreeCAD.Placement(corner, FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1), angle))
         obj.recompute()
         if obj.ViewObject is not None:
@@ -49,7 +50,9 @@ def make_pieces(doc, building):
     faces = []
     analysis = analyse(shapely.from_wkt(building.Footprint), GisOptions())
     for p in analysis.pieces:
-        face = polygon_face(shapely.geometry.Polygon(p.corners), building.MinHeight.Value / MM_PER_M)
+        face = polygon_face(
+            shapely.geometry.Polygon(p.corners), building.MinHeight.Value / MM_PER_M
+        )
         faces.append(face)
     if not faces:
         return None

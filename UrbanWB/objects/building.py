@@ -28,90 +28,278 @@ class Building(Proxy):
 
     def set_properties(self, obj):
         g = "Source"
-        ensure(obj, "App::PropertyString", "SourceId", g, "Id of the input feature (way/123, gml:id)")
+        ensure(
+            obj, "App::PropertyString", "SourceId", g, "Id of the input feature (way/123, gml:id)"
+        )
         ensure(obj, "App::PropertyString", "Role", g, "building or building:part", "building")
         ensure(obj, "App::PropertyMap", "SourceAttributes", g, "Attributes of the input feature")
         g = "Footprint"
-        ensure(obj, "App::PropertyString", "Footprint", g,
-               "Footprint rings with holes, as WKT in local metres (see the City's origin)")
-        ensure(obj, "App::PropertyArea", "FootprintArea", g, "Area of the footprint", mode=READ_ONLY)
-        ensure(obj, "App::PropertyString", "FootprintClass", g, "Shape class of the footprint",
-               "polygon", mode=READ_ONLY)
-        ensure(obj, "App::PropertyString", "CleanFootprint", g,
-               "Footprint after the GIS module (flat vertices removed, right angles snapped), "
-               "WKT in local metres; the solid is built from it when set")
-        ensure(obj, "App::PropertyString", "TurnString", g, "L/R turn string (right-angled "
-               "footprints), clockwise from the canonical vertex", mode=READ_ONLY)
-        ensure(obj, "App::PropertyStringList", "Pieces", g, "Rectangles the footprint divides "
-               "into: name, length, width, direction, neighbours", mode=READ_ONLY)
-        ensure(obj, "App::PropertyFloatList", "Ellipse", g, "Fitted ellipse of a round "
-               "footprint: centre x, y, semi-axes a, b (m), rotation (deg), residual (m)")
-        ensure(obj, "App::PropertyFloatList", "Arcs", g, "Arc edges of a partly round "
-               "footprint, 5 numbers each: first and last vertex (outer ring of CleanFootprint), "
-               "centre x, y and radius (m)")
-        ensure(obj, "App::PropertyInteger", "RemovedVertices", g, "Flat vertices removed", 0,
-               mode=READ_ONLY)
-        ensure(obj, "App::PropertyLength", "MaxSnap", g, "Largest vertex movement of the "
-               "right-angle snap", 0.0, mode=READ_ONLY)
+        ensure(
+            obj,
+            "App::PropertyString",
+            "Footprint",
+            g,
+            "Footprint rings with holes, as WKT in local metres (see the City's origin)",
+        )
+        ensure(
+            obj, "App::PropertyArea", "FootprintArea", g, "Area of the footprint", mode=READ_ONLY
+        )
+        ensure(
+            obj,
+            "App::PropertyString",
+            "FootprintClass",
+            g,
+            "Shape class of the footprint",
+            "polygon",
+            mode=READ_ONLY,
+        )
+        ensure(
+            obj,
+            "App::PropertyString",
+            "CleanFootprint",
+            g,
+            "Footprint after the GIS module (flat vertices removed, right angles snapped), "
+            "WKT in local metres; the solid is built from it when set",
+        )
+        ensure(
+            obj,
+            "App::PropertyString",
+            "TurnString",
+            g,
+            "L/R turn string (right-angled footprints), clockwise from the canonical vertex",
+            mode=READ_ONLY,
+        )
+        ensure(
+            obj,
+            "App::PropertyStringList",
+            "Pieces",
+            g,
+            "Rectangles the footprint divides into: name, length, width, direction, neighbours",
+            mode=READ_ONLY,
+        )
+        ensure(
+            obj,
+            "App::PropertyFloatList",
+            "Ellipse",
+            g,
+            "Fitted ellipse of a round "
+            "footprint: centre x, y, semi-axes a, b (m), rotation (deg), residual (m)",
+        )
+        ensure(
+            obj,
+            "App::PropertyFloatList",
+            "Arcs",
+            g,
+            "Arc edges of a partly round "
+            "footprint, 5 numbers each: first and last vertex (outer ring of CleanFootprint), "
+            "centre x, y and radius (m)",
+        )
+        ensure(
+            obj,
+            "App::PropertyInteger",
+            "RemovedVertices",
+            g,
+            "Flat vertices removed",
+            0,
+            mode=READ_ONLY,
+        )
+        ensure(
+            obj,
+            "App::PropertyLength",
+            "MaxSnap",
+            g,
+            "Largest vertex movement of the right-angle snap",
+            0.0,
+            mode=READ_ONLY,
+        )
         g = "Building"
         ensure(obj, "App::PropertyInteger", "Storeys", g, "Storeys above the base", 2)
         ensure(obj, "App::PropertyLength", "StoreyHeight", g, "Height of one storey", 3000.0)
-        ensure(obj, "App::PropertyLength", "Height", g,
-               "Top of the building above ground (ridge for pitched roofs)", 6000.0)
-        ensure(obj, "App::PropertyLength", "MinHeight", g, "Bottom of the building above ground", 0.0)
+        ensure(
+            obj,
+            "App::PropertyLength",
+            "Height",
+            g,
+            "Top of the building above ground (ridge for pitched roofs)",
+            6000.0,
+        )
+        ensure(
+            obj, "App::PropertyLength", "MinHeight", g, "Bottom of the building above ground", 0.0
+        )
         ensure(obj, "App::PropertyEnumeration", "RoofShape", g, "Roof shape (OSM roof:shape)")
         if not obj.getEnumerationsOfProperty("RoofShape"):
             obj.RoofShape = list(roof_types.names())
-        ensure(obj, "App::PropertyLength", "RoofHeight", g, "Height of the roof above the eaves", 0.0)
-        ensure(obj, "App::PropertyAngle", "RoofDirection", g,
-               "Compass direction the roof slope faces (0 = north), used if HasRoofDirection", 0.0)
+        ensure(
+            obj, "App::PropertyLength", "RoofHeight", g, "Height of the roof above the eaves", 0.0
+        )
+        ensure(
+            obj,
+            "App::PropertyAngle",
+            "RoofDirection",
+            g,
+            "Compass direction the roof slope faces (0 = north), used if HasRoofDirection",
+            0.0,
+        )
         ensure(obj, "App::PropertyBool", "HasRoofDirection", g, "RoofDirection is given", False)
-        ensure(obj, "App::PropertyString", "RoofOrientation", g,
-               "'along' (ridge along the longer side, default) or 'across'")
-        ensure(obj, "App::PropertyAngle", "RoofPitch", g,
-               "Roof gradient; 0 takes the shape's default or follows from RoofHeight", 0.0)
-        ensure(obj, "App::PropertyBool", "HeightGiven", g,
-               "Height is the given ridge height (else the roof sits on the storeys)", True)
-        ensure(obj, "App::PropertyString", "BuildingType", g, "Building type (OSM building=*)", "yes")
-        ensure(obj, "App::PropertyInteger", "Detail", g,
-               "Level of detail (1: extruded block, 2: body and roof fused, 3: walls, glass, "
-               "windows, slabs and roof as named parts)", 1)
+        ensure(
+            obj,
+            "App::PropertyString",
+            "RoofOrientation",
+            g,
+            "'along' (ridge along the longer side, default) or 'across'",
+        )
+        ensure(
+            obj,
+            "App::PropertyAngle",
+            "RoofPitch",
+            g,
+            "Roof gradient; 0 takes the shape's default or follows from RoofHeight",
+            0.0,
+        )
+        ensure(
+            obj,
+            "App::PropertyBool",
+            "HeightGiven",
+            g,
+            "Height is the given ridge height (else the roof sits on the storeys)",
+            True,
+        )
+        ensure(
+            obj, "App::PropertyString", "BuildingType", g, "Building type (OSM building=*)", "yes"
+        )
+        ensure(
+            obj,
+            "App::PropertyInteger",
+            "Detail",
+            g,
+            "Level of detail (1: extruded block, 2: body and roof fused, 3: walls, glass, "
+            "windows, slabs and roof as named parts)",
+            1,
+        )
         g = "Parameters"
-        ensure(obj, "App::PropertyString", "ParameterSet", g,
-               "The method's parameter set (windows, gradient, Box3, walls, colours)", "generic")
-        ensure(obj, "App::PropertyString", "ParameterTable", g,
-               "Parameter table: a name in templates/params/ or a JSON file path", "default")
-        ensure(obj, "App::PropertyMap", "ParameterOverrides", g,
-               "Values that override the set for this building, e.g. window_interval_long_m: 4")
-        ensure(obj, "App::PropertyColor", "BuildingColour", "Appearance", "Wall colour",
-               (0.85, 0.82, 0.76))
-        ensure(obj, "App::PropertyColor", "RoofColour", "Appearance", "Roof colour", (0.6, 0.3, 0.25))
-        ensure(obj, "App::PropertyColor", "WindowColour", "Appearance", "Glass colour",
-               (0.56, 0.70, 0.79))
-        ensure(obj, "App::PropertyColor", "FrameColour", "Appearance", "Window frame colour",
-               (0.95, 0.95, 0.95))
-        ensure(obj, "App::PropertyStringList", "PartNames", "Result", "Names of the solids of "
-               "the shape in order (level 3: Walls, Glass, WindowFrames, Roof, Slabs)",
-               mode=READ_ONLY)
-        ensure(obj, "App::PropertyLinkList", "Parts", "Structure", "Building parts of this building")
-        ensure(obj, "App::PropertyLinkList", "PieceBoxes", "Structure", "Editable Box1, Box2, ... "
-               "(api.make_piece_boxes); when set, the footprint is the union of their plans")
+        ensure(
+            obj,
+            "App::PropertyString",
+            "ParameterSet",
+            g,
+            "The method's parameter set (windows, gradient, Box3, walls, colours)",
+            "generic",
+        )
+        ensure(
+            obj,
+            "App::PropertyString",
+            "ParameterTable",
+            g,
+            "Parameter table: a name in templates/params/ or a JSON file path",
+            "default",
+        )
+        ensure(
+            obj,
+            "App::PropertyMap",
+            "ParameterOverrides",
+            g,
+            "Values that override the set for this building, e.g. window_interval_long_m: 4",
+        )
+        ensure(
+            obj,
+            "App::PropertyColor",
+            "BuildingColour",
+            "Appearance",
+            "Wall colour",
+            (0.85, 0.82, 0.76),
+        )
+        ensure(
+            obj, "App::PropertyColor", "RoofColour", "Appearance", "Roof colour", (0.6, 0.3, 0.25)
+        )
+        ensure(
+            obj,
+            "App::PropertyColor",
+            "WindowColour",
+            "Appearance",
+            "Glass colour",
+            (0.56, 0.70, 0.79),
+        )
+        ensure(
+            obj,
+            "App::PropertyColor",
+            "FrameColour",
+            "Appearance",
+            "Window frame colour",
+            (0.95, 0.95, 0.95),
+        )
+        ensure(
+            obj,
+            "App::PropertyStringList",
+            "PartNames",
+            "Result",
+            "Names of the solids of "
+            "the shape in order (level 3: Walls, Glass, WindowFrames, Roof, Slabs)",
+            mode=READ_ONLY,
+        )
+        ensure(
+            obj, "App::PropertyLinkList", "Parts", "Structure", "Building parts of this building"
+        )
+        ensure(
+            obj,
+            "App::PropertyLinkList",
+            "PieceBoxes",
+            "Structure",
+            "Editable Box1, Box2, ... "
+            "(api.make_piece_boxes); when set, the footprint is the union of their plans",
+        )
         g = "Result"
-        ensure(obj, "App::PropertyString", "BuildStatus", g, "built, fallback or failed", "",
-               mode=READ_ONLY)
-        ensure(obj, "App::PropertyString", "BuildNote", g, "Why the roof fell back to flat",
-               mode=READ_ONLY)
-        ensure(obj, "App::PropertyStringList", "BuildProblems", g, "Why the last build failed",
-               mode=READ_ONLY)
-        ensure(obj, "App::PropertyVolume", "SolidVolume", g, "Volume of the built solids, "
-               "measured as they were checked", 0.0, mode=READ_ONLY)
-        ensure(obj, "App::PropertyInteger", "SchemaVersion", g, "UrbanWB object version",
-               SCHEMA_VERSION, mode=READ_ONLY)
+        ensure(
+            obj,
+            "App::PropertyString",
+            "BuildStatus",
+            g,
+            "built, fallback or failed",
+            "",
+            mode=READ_ONLY,
+        )
+        ensure(
+            obj,
+            "App::PropertyString",
+            "BuildNote",
+            g,
+            "Why the roof fell back to flat",
+            mode=READ_ONLY,
+        )
+        ensure(
+            obj,
+            "App::PropertyStringList",
+            "BuildProblems",
+            g,
+            "Why the last build failed",
+            mode=READ_ONLY,
+        )
+        ensure(
+            obj,
+            "App::PropertyVolume",
+            "SolidVolume",
+            g,
+            "Volume of the built solids, measured as they were checked",
+            0.0,
+            mode=READ_ONLY,
+        )
+        ensure(
+            obj,
+            "App::PropertyInteger",
+            "SchemaVersion",
+            g,
+            "UrbanWB object version",
+            SCHEMA_VERSION,
+            mode=READ_ONLY,
+        )
 
     def onChanged(self, obj, prop):
         # Editing the storeys moves the top with them; an edited Height stands as given.
-        if prop in ("Storeys", "StoreyHeight") and "Restore" not in obj.State \
-                and "Height" in obj.PropertiesList and "RoofHeight" in obj.PropertiesList:
+        if (
+            prop in ("Storeys", "StoreyHeight")
+            and "Restore" not in obj.State
+            and "Height" in obj.PropertiesList
+            and "RoofHeight" in obj.PropertiesList
+        ):
             top = obj.MinHeight.Value + obj.Storeys * obj.StoreyHeight.Value + obj.RoofHeight.Value
             if abs(obj.Height.Value - top) > 1e-6:
                 obj.Height = top
@@ -127,8 +315,11 @@ class Building(Proxy):
         # now, while the solids are the builder's own (placing them on the object makes
         # new locations, which solid_volume cannot tell from other solids)
         parts = [p for p in obj.Parts if p is not None and "SolidVolume" in p.PropertiesList]
-        obj.SolidVolume = 0.0 if shape is None else (
-            sum(p.SolidVolume.Value for p in parts) if obj.Parts else shape_volume(shape))
+        obj.SolidVolume = (
+            0.0
+            if shape is None
+            else (sum(p.SolidVolume.Value for p in parts) if obj.Parts else shape_volume(shape))
+        )
         obj.PartNames = part_names(obj.Detail if not obj.Parts else 0, shape)
         if problems:
             FreeCAD.Console.PrintWarning(f"UrbanWB: {obj.SourceId}: {'; '.join(problems)}\n")
@@ -140,19 +331,28 @@ def params_of(obj):
     boxes = [b for b in getattr(obj, "PieceBoxes", []) if b is not None]
     if boxes:  # the user's boxes are the footprint now
         footprint, footprint_class = footprint_from_pieces(boxes)
-    pset, error = build_params.parameter_values(obj.ParameterTable, obj.ParameterSet,
-                                                dict(obj.ParameterOverrides))
+    pset, error = build_params.parameter_values(
+        obj.ParameterTable, obj.ParameterSet, dict(obj.ParameterOverrides)
+    )
     return BuildParams(
-        footprint=footprint, footprint_class=footprint_class,
-        base=obj.MinHeight.Value / MM_PER_M, top=obj.Height.Value / MM_PER_M,
-        roof_height=obj.RoofHeight.Value / MM_PER_M, storeys=obj.Storeys,
-        storey_height=obj.StoreyHeight.Value / MM_PER_M, roof_shape=obj.RoofShape,
+        footprint=footprint,
+        footprint_class=footprint_class,
+        base=obj.MinHeight.Value / MM_PER_M,
+        top=obj.Height.Value / MM_PER_M,
+        roof_height=obj.RoofHeight.Value / MM_PER_M,
+        storeys=obj.Storeys,
+        storey_height=obj.StoreyHeight.Value / MM_PER_M,
+        roof_shape=obj.RoofShape,
         detail=obj.Detail,
         ellipse=None if boxes else build_params.ellipse_of(obj.FootprintClass, obj.Ellipse),
         arcs=None if boxes else build_params.arcs_of(obj.FootprintClass, obj.Arcs),
-        pitch=obj.RoofPitch.Value or None, orientation=obj.RoofOrientation or None,
+        pitch=obj.RoofPitch.Value or None,
+        orientation=obj.RoofOrientation or None,
         direction=obj.RoofDirection.Value if obj.HasRoofDirection else None,
-        height_given=obj.HeightGiven, pset=MappingProxyType(pset), pset_error=error)
+        height_given=obj.HeightGiven,
+        pset=MappingProxyType(pset),
+        pset_error=error,
+    )
 
 
 def build_building_shape(obj):

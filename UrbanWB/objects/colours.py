@@ -2,8 +2,13 @@
 level 3 each named part has its colour (walls and slabs the wall colour, glass the window
 colour, frames the frame colour, the roof the roof colour); below it upward faces are roof."""
 
-PART_COLOUR_PROPS = {"Walls": "BuildingColour", "Glass": "WindowColour",
-                     "WindowFrames": "FrameColour", "Roof": "RoofColour", "Slabs": "BuildingColour"}
+PART_COLOUR_PROPS = {
+    "Walls": "BuildingColour",
+    "Glass": "WindowColour",
+    "WindowFrames": "FrameColour",
+    "Roof": "RoofColour",
+    "Slabs": "BuildingColour",
+}
 
 
 def _rgb(obj, prop, default):
@@ -16,8 +21,10 @@ def part_colours(obj):
     subs = obj.Shape.SubShapes if not obj.Shape.isNull() else []
     if len(names) < 2 or len(names) != len(subs):
         return None
-    return [(n, _rgb(obj, PART_COLOUR_PROPS.get(n, "BuildingColour"), (0.8, 0.8, 0.8)), s)
-            for n, s in zip(names, subs)]
+    return [
+        (n, _rgb(obj, PART_COLOUR_PROPS.get(n, "BuildingColour"), (0.8, 0.8, 0.8)), s)
+        for n, s in zip(names, subs)
+    ]
 
 
 def face_colours(obj, up_threshold=0.3):

@@ -4,7 +4,11 @@ union of their plans: edit one box and recompute, and the building, its crossing
 valleys follow (the roofs are re-planned from the new footprint)."""
 
 import FreeCAD
+import Part
+import shapely
+from shapely.geometry import Polygon
 
+from ..core.gis.classify import analyse
 from .properties import READ_ONLY, Proxy, ensure
 
 
@@ -16,12 +20,17 @@ class Piece(Proxy):
         ensure(obj, "App::PropertyString", "PieceName", g, "The method's name: Box1, Box2, ...")
         ensure(obj, "App::PropertyLength", "Length", g, "Along the box's x axis", 10000.0)
         ensure(obj, "App::PropertyLength", "Width", g, "Along the box's y axis", 10000.0)
-        ensure(obj, "App::PropertyLength", "Height", g, "Body height (base to eave); the "
-               "building's heights set it", 3000.0, mode=READ_ONLY)
+        ensure(
+            obj,
+            "App::PropertyLength",
+            "Height",
+            g,
+            "Body height (base to eave); the building's heights set it",
+            3000.0,
+            mode=READ_ONLY,
+        )
 
     def execute(self, obj):
-        import Part
-
         box = Part.makeBox(obj.Length.Value, obj.Width.Value, max(obj.Height.Value, 1.0))
         box.Placement = obj.Placement
         obj.Shape = box
@@ -29,21 +38,18 @@ class Piece(Proxy):
 
 def piece_plan(obj):
     """The box's plan rectangle as a shapely Polygon in local metres."""
-    from shapely.geometry import Polygon
-
     pl = obj.Placement
-    corners = [FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(obj.Length.Value, 0, 0),
-               FreeCAD.Vector(obj.Length.Value, obj.Width.Value, 0),
-               FreeCAD.Vector(0, obj.Width.Value, 0)]
+    corners = [
+        FreeCAD.Vector(0, 0, 0),
+        FreeCAD.Vector(obj.Length.Value, 0, 0),
+        FreeCAD.Vector(obj.Length.Value, obj.Width.Value, 0),
+        FreeCAD.Vector(0, obj.Width.Value, 0),
+    ]
     return Polygon([((p := pl.multVec(c)).x / 1000.0, p.y / 1000.0) for c in corners])
 
 
 def footprint_from_pieces(objs):
     """(footprint WKT, footprint class) of the union of the boxes' plans."""
-    import shapely
-
-    from ..core.gis.classify import analyse
-
     union = shapely.union_all([piece_plan(o) for o in objs])
     union = shapely.set_precision(union, 1e-6)  # boxes that touch share their edges exactly
     return union.wkt, analyse(union).footprint_class

@@ -13,5 +13,10 @@ def city_buildings(city):
 
 
 def city_roads(city):
-    return [r for g in city.Group if g.TypeId == "App::DocumentObjectGroup"
-            for r in g.Group if is_road(r)]
+    return [
+        r
+        for g in city.Group
+        if g.TypeId == "App::DocumentObjectGroup"
+        for r in g.Group
+        if is_road(r)
+    ]

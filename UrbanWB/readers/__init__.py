@@ -32,8 +32,10 @@ def detect_format(path):
         if "<osm" in head:
             return "osm"
         return "ogr"
-    raise InputError(f"unknown input format: {path} (expected GeoJSON, GeoPackage, Shapefile, "
-                     "OSM XML/PBF, CityGML, FG-GML or CityJSON)")
+    raise InputError(
+        f"unknown input format: {path} (expected GeoJSON, GeoPackage, Shapefile, "
+        "OSM XML/PBF, CityGML, FG-GML or CityJSON)"
+    )
 
 
 def read_features(path, crs=None, layer=None):

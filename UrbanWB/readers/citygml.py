@@ -5,6 +5,8 @@ lod0RoofEdge, and last the 2-D outline of whatever solid or surfaces the buildin
 Each BuildingPart is a feature of its own whose parent is its Building.
 """
 
+import re
+
 from ..core.crs import CRSError, parse_crs
 from ..core.model import ROLE_BUILDING, ROLE_PART, ReadResult, SourceFeature
 from .errors import InputError
@@ -12,9 +14,17 @@ from .geometry import first_axis_is_north, gap_tolerance, union_2d
 from .gml_geometry import polygons_in
 from .xml_safe import children, descendants, gml_id, iter_elements, local, sniff
 
-_SIMPLE_ATTRS = ("measuredHeight", "storeysAboveGround", "storeysBelowGround", "roofType",
-                 "function", "usage", "class", "yearOfConstruction", "name")
-
+_SIMPLE_ATTRS = (
+    "measuredHeight",
+    "storeysAboveGround",
+    "storeysBelowGround",
+    "roofType",
+    "function",
+    "usage",
+    "class",
+    "yearOfConstruction",
+    "name",
+)
 
 
 def _attributes(el):
@@ -49,8 +59,15 @@ def _own(el, name):
 
 # Footprint sources, best first. The solids and surfaces come last: their walls project to
 # lines, so the 2-D union of their polygons is the outline of floors and roofs.
-_FOOTPRINT_SOURCES = ("lod0FootPrint", "GroundSurface", "lod0RoofEdge", "lod1Solid", "lod2Solid",
-                      "lod1MultiSurface", "lod2MultiSurface")
+_FOOTPRINT_SOURCES = (
+    "lod0FootPrint",
+    "GroundSurface",
+    "lod0RoofEdge",
+    "lod1Solid",
+    "lod2Solid",
+    "lod1MultiSurface",
+    "lod2MultiSurface",
+)
 
 
 def _footprint(el, swap, tol):
@@ -74,8 +91,9 @@ def _building_features(el, swap, tol, parent_id=None):
     for holder in _own(el, "consistsOfBuildingPart"):
         for part in children(holder, "BuildingPart"):
             parts += _building_features(part, swap, tol, parent_id=fid)
-    feature = SourceFeature(id=fid, polygons=polygons, attrs=attrs, role=role,
-                            parent_id=parent_id, ground_z=ground_z)
+    feature = SourceFeature(
+        id=fid, polygons=polygons, attrs=attrs, role=role, parent_id=parent_id, ground_z=ground_z
+    )
     if source:
         feature.attrs["_footprint_source"] = source
     if not polygons and not parts:
@@ -85,8 +103,6 @@ def _building_features(el, swap, tol, parent_id=None):
 
 def _file_crs(path):
     head = sniff(path, 20000)
-    import re
-
     m = re.search(r'srsName="([^"]+)"', head)
     return m.group(1) if m else None
 
@@ -111,12 +127,24 @@ def read_citygml(path, crs=None):
                 features += _building_features(obj, swap, tol)
             else:
                 fid = gml_id(obj) or f"{kind}-{len(features)}"
-                features.append(SourceFeature(id=fid, polygons=[], attrs={}, role="other",
-                                              skip_reason=f"CityGML {kind} is not a building"))
+                features.append(
+                    SourceFeature(
+                        id=fid,
+                        polygons=[],
+                        attrs={},
+                        role="other",
+                        skip_reason=f"CityGML {kind} is not a building",
+                    )
+                )
     if not features:
         raise InputError(f"{path}: no city objects")
-    return ReadResult(features=features, crs=srs, format="citygml", mapping=_mapping_for(srs, path),
-                      ignored=ignored)
+    return ReadResult(
+        features=features,
+        crs=srs,
+        format="citygml",
+        mapping=_mapping_for(srs, path),
+        ignored=ignored,
+    )
 
 
 def _mapping_for(srs, path):

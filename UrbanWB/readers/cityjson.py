@@ -63,8 +63,15 @@ def read_cityjson(path, crs=None):
         role = _BUILDING_TYPES.get(kind)
         attrs = dict(obj.get("attributes") or {})
         if role is None:
-            features.append(SourceFeature(id=oid, polygons=[], attrs=attrs, role="other",
-                                          skip_reason=f"CityJSON {kind} is not a building"))
+            features.append(
+                SourceFeature(
+                    id=oid,
+                    polygons=[],
+                    attrs=attrs,
+                    role="other",
+                    skip_reason=f"CityJSON {kind} is not a building",
+                )
+            )
             continue
         parents = obj.get("parents") or []
         geoms = sorted(obj.get("geometry") or [], key=lambda g: str(g.get("lod")), reverse=True)
@@ -82,8 +89,14 @@ def read_cityjson(path, crs=None):
             source = "GroundSurface" if ground else f"lod{geom.get('lod')} outline"
             polygons = union_2d(use, tol)
         children = obj.get("children") or []
-        feature = SourceFeature(id=oid, polygons=polygons, attrs=attrs, role=role,
-                                parent_id=parents[0] if parents else None, ground_z=ground_z)
+        feature = SourceFeature(
+            id=oid,
+            polygons=polygons,
+            attrs=attrs,
+            role=role,
+            parent_id=parents[0] if parents else None,
+            ground_z=ground_z,
+        )
         if source:
             feature.attrs["_footprint_source"] = source
         if not polygons and not children:

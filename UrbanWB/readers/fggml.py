@@ -19,7 +19,6 @@ def _text(el, name):
     return None
 
 
-
 def read_fggml(path, crs=None):
     root = parse_tree(path).getroot()
     features = []
@@ -29,8 +28,15 @@ def read_fggml(path, crs=None):
             continue
         fid = _text(el, "fid") or gml_id(el) or f"{kind}-{i}"
         if kind != "BldA":
-            features.append(SourceFeature(id=fid, polygons=[], attrs={}, role="other",
-                                          skip_reason=f"FG-GML {kind} is not a building outline"))
+            features.append(
+                SourceFeature(
+                    id=fid,
+                    polygons=[],
+                    attrs={},
+                    role="other",
+                    skip_reason=f"FG-GML {kind} is not a building outline",
+                )
+            )
             continue
         surfaces = [s for s in el.iter() if isinstance(s.tag, str) and local(s) == "Surface"]
         srs = crs or (surfaces[0].get("srsName") if surfaces else None) or "fguuid:jgd2011.bl"

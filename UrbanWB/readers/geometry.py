@@ -59,7 +59,9 @@ def union_2d(rings_list, tol):
     merged = shapely.union_all([p.buffer(tol, join_style="mitre") for p in polys])
     merged = merged.buffer(-tol, join_style="mitre")
     merged = shapely.make_valid(merged) if not merged.is_valid else merged
-    parts = [g for g in getattr(merged, "geoms", [merged]) if isinstance(g, (Polygon, MultiPolygon))]
+    parts = [
+        g for g in getattr(merged, "geoms", [merged]) if isinstance(g, (Polygon, MultiPolygon))
+    ]
     result = []
     for g in parts:
         result.extend(polygons_of(g))

@@ -37,7 +37,9 @@ def read_ogr(path, layer=None):
         try:
             meta, fids, geoms, field_data = pyogrio.raw.read(path, layer=name, return_fids=True)
         except (DataSourceError, OSError, ValueError) as e:
-            raise InputError(f"cannot read layer {name!r} of {path}: {str(e).splitlines()[0]}") from None
+            raise InputError(
+                f"cannot read layer {name!r} of {path}: {str(e).splitlines()[0]}"
+            ) from None
         if crs is None and meta.get("crs"):
             crs = meta["crs"]
         fields = list(meta["fields"])
@@ -64,21 +66,26 @@ def read_ogr(path, layer=None):
 def _feature(fid, wkb, attrs):
     role = _feature_role(attrs)
     if wkb is None:
-        return SourceFeature(id=fid, polygons=[], attrs=attrs, role=role,
-                             skip_reason="feature has no geometry")
+        return SourceFeature(
+            id=fid, polygons=[], attrs=attrs, role=role, skip_reason="feature has no geometry"
+        )
     try:
         geom = shapely.from_wkb(wkb)
     except shapely.errors.GEOSException as e:
-        return SourceFeature(id=fid, polygons=[], attrs=attrs, role=role,
-                             fail_reason=f"unreadable geometry: {e}")
+        return SourceFeature(
+            id=fid, polygons=[], attrs=attrs, role=role, fail_reason=f"unreadable geometry: {e}"
+        )
     if geom.geom_type not in ("Polygon", "MultiPolygon"):
-        return SourceFeature(id=fid, polygons=[], attrs=attrs, role=role,
-                             skip_reason=f"{geom.geom_type} geometry is not a footprint")
+        return SourceFeature(
+            id=fid,
+            polygons=[],
+            attrs=attrs,
+            role=role,
+            skip_reason=f"{geom.geom_type} geometry is not a footprint",
+        )
     if attrs.get("building") == "no" and role == ROLE_BUILDING and "building:part" not in attrs:
-        return SourceFeature(id=fid, polygons=[], attrs=attrs, role=role,
-                             skip_reason="building=no")
+        return SourceFeature(id=fid, polygons=[], attrs=attrs, role=role, skip_reason="building=no")
     if shapely.has_z(geom):
         geom = shapely.force_2d(geom)
     # Keep rings as the file has them (even invalid): the repair step reports what it fixes.
     return SourceFeature(id=fid, polygons=polygons_of(geom), attrs=attrs, role=role)
-

@@ -5,6 +5,8 @@ extract must be reported feature by feature: a way whose nodes lie outside the e
 multipolygon with missing members, is `failed` with a reason while the rest of the file builds.
 """
 
+from shapely.geometry import Point, Polygon
+
 from ..core.model import ROLE_BUILDING, ROLE_OTHER, ROLE_PART, ReadResult, SourceFeature
 from ..core.roads import RoadSource, is_road
 from .errors import InputError
@@ -79,8 +81,11 @@ def read_osm(path):
 
     for rid, tags, members in relations:
         if tags.get("type") == "building":
-            outline = [f"way/{ref}" if t == "w" else f"relation/{ref}"
-                       for t, ref, role in members if role == "outline"]
+            outline = [
+                f"way/{ref}" if t == "w" else f"relation/{ref}"
+                for t, ref, role in members
+                if role == "outline"
+            ]
             for t, ref, role in members:
                 if role == "part" and outline:
                     parent_of[(f"way/{ref}" if t == "w" else f"relation/{ref}")] = outline[0]
@@ -91,8 +96,11 @@ def read_osm(path):
         ftags = tags
         if not _is_candidate(tags):
             # Old-style multipolygon: the building tags sit on the outer way.
-            tagged = [ways[w][1] for w in outer_ids if w in ways and ways[w][1]
-                      and _is_candidate(ways[w][1])]
+            tagged = [
+                ways[w][1]
+                for w in outer_ids
+                if w in ways and ways[w][1] and _is_candidate(ways[w][1])
+            ]
             if len(tagged) != 1 or not [m for m in members if m[2] == "inner"]:
                 continue
             ftags = {**tagged[0], **{k: v for k, v in tags.items() if k != "type"}}
@@ -107,8 +115,11 @@ def read_osm(path):
         fid = f"way/{wid}"
         role = _role(tags)
         if wid in skip_ways:
-            features.append(SourceFeature(id=fid, polygons=[], attrs=tags, role=role,
-                                          skip_reason=skip_ways[wid]))
+            features.append(
+                SourceFeature(
+                    id=fid, polygons=[], attrs=tags, role=role, skip_reason=skip_ways[wid]
+                )
+            )
             continue
         features.append(_way_feature(fid, refs, tags, nodes))
 
@@ -119,14 +130,27 @@ def read_osm(path):
     for wid, (refs, tags) in ways.items():
         if tags and is_road(tags) and not _is_candidate(tags):
             coords, missing = _coords(refs, nodes)
-            roads.append(RoadSource(id=f"way/{wid}", coords=coords, attrs=tags, fail_reason=(
-                f"{len(missing)} of its {len(refs)} nodes are not in the extract" if missing
-                else None)))
-    n_ways_other = sum(1 for r, t in ways.values()
-                       if not (t and (_is_candidate(t) or is_road(t))))
-    return ReadResult(features=features, crs="EPSG:4326", format="osm", mapping="osm",
-                      ignored={"osm_nodes": len(nodes), "osm_ways_other": n_ways_other},
-                      roads=roads)
+            roads.append(
+                RoadSource(
+                    id=f"way/{wid}",
+                    coords=coords,
+                    attrs=tags,
+                    fail_reason=(
+                        f"{len(missing)} of its {len(refs)} nodes are not in the extract"
+                        if missing
+                        else None
+                    ),
+                )
+            )
+    n_ways_other = sum(1 for r, t in ways.values() if not (t and (_is_candidate(t) or is_road(t))))
+    return ReadResult(
+        features=features,
+        crs="EPSG:4326",
+        format="osm",
+        mapping="osm",
+        ignored={"osm_nodes": len(nodes), "osm_ways_other": n_ways_other},
+        roads=roads,
+    )
 
 
 def _coords(refs, nodes):
@@ -137,13 +161,23 @@ def _coords(refs, nodes):
 def _way_feature(fid, refs, tags, nodes):
     role = _role(tags)
     if role == ROLE_OTHER:
-        return SourceFeature(id=fid, polygons=[], attrs=tags, role=role,
-                             skip_reason=f"building={tags.get('building', tags.get('building:part'))}")
+        return SourceFeature(
+            id=fid,
+            polygons=[],
+            attrs=tags,
+            role=role,
+            skip_reason=f"building={tags.get('building', tags.get('building:part'))}",
+        )
     coords, missing = _coords(refs, nodes)
     if missing:
-        return SourceFeature(id=fid, polygons=[], attrs=tags, role=role,
-                             fail_reason=f"incomplete: {len(set(missing))} of {len(set(refs))} "
-                                         "nodes are not in the extract")
+        return SourceFeature(
+            id=fid,
+            polygons=[],
+            attrs=tags,
+            role=role,
+            fail_reason=f"incomplete: {len(set(missing))} of {len(set(refs))} "
+            "nodes are not in the extract",
+        )
     warnings = []
     if len(refs) >= 2 and refs[0] != refs[-1]:
         warnings.append("way is not closed (first node is not the last)")
@@ -154,8 +188,13 @@ def _relation_feature(rid, tags, members, ways, nodes):
     fid = f"relation/{rid}"
     role = _role(tags)
     if role == ROLE_OTHER:
-        return SourceFeature(id=fid, polygons=[], attrs=tags, role=role,
-                             skip_reason=f"building={tags.get('building', tags.get('building:part'))}")
+        return SourceFeature(
+            id=fid,
+            polygons=[],
+            attrs=tags,
+            role=role,
+            skip_reason=f"building={tags.get('building', tags.get('building:part'))}",
+        )
     warnings = []
     chains = {"outer": [], "inner": []}
     missing_ways = 0
@@ -178,18 +217,24 @@ def _relation_feature(rid, tags, members, ways, nodes):
         for ring in closed:
             coords, missing = _coords(ring, nodes)
             if missing:
-                warnings.append(f"an {kind} ring has {len(set(missing))} node(s) outside the "
-                                "extract and was left out")
+                warnings.append(
+                    f"an {kind} ring has {len(set(missing))} node(s) outside the "
+                    "extract and was left out"
+                )
             else:
                 good.append(coords)
         rings[kind] = good
     if not rings["outer"]:
-        return SourceFeature(id=fid, polygons=[], attrs=tags, role=role, warnings=warnings,
-                             fail_reason="incomplete multipolygon: no complete outer ring"
-                             + (f" ({'; '.join(warnings)})" if warnings else ""))
+        return SourceFeature(
+            id=fid,
+            polygons=[],
+            attrs=tags,
+            role=role,
+            warnings=warnings,
+            fail_reason="incomplete multipolygon: no complete outer ring"
+            + (f" ({'; '.join(warnings)})" if warnings else ""),
+        )
     # Holes go to the outer ring that contains them; the repair step validates the result.
-    from shapely.geometry import Point, Polygon
-
     outers = [Polygon(r) for r in rings["outer"]]
     polygons = [[r] for r in rings["outer"]]
     for hole in rings["inner"]:

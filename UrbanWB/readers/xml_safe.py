@@ -8,15 +8,22 @@ from .errors import InputError
 def iter_elements(path, local_names):
     """Yield elements whose local name is in `local_names`, streaming, then free them."""
     try:
-        context = etree.iterparse(path, events=("end",), resolve_entities=False, no_network=True,
-                                  load_dtd=False, huge_tree=True, remove_comments=True)
+        context = etree.iterparse(
+            path,
+            events=("end",),
+            resolve_entities=False,
+            no_network=True,
+            load_dtd=False,
+            huge_tree=True,
+            remove_comments=True,
+        )
         for _, el in context:
             if etree.QName(el).localname in local_names:
                 yield el
                 parent = el.getparent()
                 el.clear(keep_tail=False)
                 if parent is not None and el.getprevious() is not None:
-                    del parent[:parent.index(el)]
+                    del parent[: parent.index(el)]
     except etree.XMLSyntaxError as e:
         raise InputError(f"broken XML in {path}: {e}") from None
 
@@ -48,8 +55,13 @@ def descendants(el, name):
 
 def parse_tree(path):
     """Whole-document parse with the same safety settings."""
-    parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False,
-                             huge_tree=True, remove_comments=True)
+    parser = etree.XMLParser(
+        resolve_entities=False,
+        no_network=True,
+        load_dtd=False,
+        huge_tree=True,
+        remove_comments=True,
+    )
     try:
         return etree.parse(path, parser)
     except etree.XMLSyntaxError as e:

@@ -28,8 +28,10 @@ def build_in_workers(specs, lod, jobs, gis_options, timeout, progress, chunk=32,
     """The GIS module and the solids of every building in `jobs` isolated workers.
     `ready(results, failed)` is called as results come in. Returns ({id: result},
     {id: failure reason}, cancelled)."""
-    jobs_list = [(i, {"specs": specs[i:i + chunk], "lod": lod, "gis_options": gis_options})
-                 for i in range(0, len(specs), chunk)]
+    jobs_list = [
+        (i, {"specs": specs[i : i + chunk], "lod": lod, "gis_options": gis_options})
+        for i in range(0, len(specs), chunk)
+    ]
     total = len(specs)
 
     def tick(out):

@@ -15,13 +15,12 @@ Every Dask worker needs this repository and FreeCAD importable, and OUTDIR on a 
 they all share (the parent reads the tiles' report.json files from there).
 """
 
+from .pool import run_jobs
 from .work import TILE_FUNC
 
 
 def run_tile_isolated(key, payload, timeout=None):
     """One tile in a fresh isolated worker: the Dask task. Returns (tile dict, error)."""
-    from .pool import run_jobs
-
     out = run_jobs(TILE_FUNC, [(key, payload)], 1, timeout)
     return out.results.get(key), out.job_errors.get(key)
 
@@ -30,8 +29,12 @@ def run_on_dask(client, jobs, timeout=None):
     """Tiles as Dask tasks. Returns ({key: tile dict}, {key: error}) like tiled.run_local."""
     from dask.distributed import as_completed
 
-    futures = {client.submit(run_tile_isolated, key, payload, timeout, key=f"urbanwb-tile-{key}",
-                             pure=False): key for key, payload in jobs}
+    futures = {
+        client.submit(
+            run_tile_isolated, key, payload, timeout, key=f"urbanwb-tile-{key}", pure=False
+        ): key
+        for key, payload in jobs
+    }
     results, errors = {}, {}
     for future in as_completed(futures):
         key = futures[future]

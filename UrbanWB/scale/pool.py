@@ -36,7 +36,7 @@ def rss_mib(pid):
     """Resident memory of a process in MiB (Linux /proc), 0.0 where it cannot be read."""
     try:
         with open(f"/proc/{pid}/statm") as f:
-            return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2 ** 20
+            return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
     except (OSError, ValueError, IndexError):
         return 0.0
 
@@ -167,8 +167,10 @@ def run_jobs(func_path, jobs, workers, timeout=None, progress=None, recycle_mib=
                     code = w.proc.exitcode
                     w.proc.join(1)
                     code = w.proc.exitcode if code is None else code
-                    replace(w, f"the geometry kernel crashed on this footprint "
-                               f"(worker exit code {code})")
+                    replace(
+                        w,
+                        f"the geometry kernel crashed on this footprint (worker exit code {code})",
+                    )
                     continue
                 key = w.job[0]
                 if kind == "start":
@@ -200,8 +202,9 @@ def run_jobs(func_path, jobs, workers, timeout=None, progress=None, recycle_mib=
                     elif w.current is None and w.phase is not None:
                         limit = timeout * (1 + w.phase / 20)
                         if now - w.started > limit:
-                            replace(w, f"timed out after {limit:g} s writing its files",
-                                    requeue=False)
+                            replace(
+                                w, f"timed out after {limit:g} s writing its files", requeue=False
+                            )
             hand_out()
             if progress is not None and progress(out) is False:
                 out.cancelled = True

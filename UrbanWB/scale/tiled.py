@@ -12,6 +12,8 @@ import os
 import time
 
 from ..build.plan import gis_options_of, plan_file
+from ..core.report import ReportEntry
+from .pool import run_jobs
 from .tiles import assign_roads, assign_tiles, inputs_digest, tile_bbox
 from .work import TILE_FUNC, tile_dir
 
@@ -20,20 +22,41 @@ def tile_jobs(plan, outdir, stem, lod, formats, tile_size, gis_options=None, nur
     """[(key, payload)] for every tile of a planned city (see work.run_tile)."""
     report = plan.report
     roads = assign_roads(plan.roads, tile_size)
-    options = {"lod": lod, "formats": sorted(formats), "tile_size": tile_size, "nurbs": nurbs,
-               "gis": repr(gis_options), "crs": plan.georeference.crs,
-               "origin": [plan.georeference.origin_e, plan.georeference.origin_n]}
+    options = {
+        "lod": lod,
+        "formats": sorted(formats),
+        "tile_size": tile_size,
+        "nurbs": nurbs,
+        "gis": repr(gis_options),
+        "crs": plan.georeference.crs,
+        "origin": [plan.georeference.origin_e, plan.georeference.origin_n],
+    }
     jobs = []
     for key, specs in assign_tiles(plan.buildings, tile_size).items():
         ids = [s.id for spec in specs for s in [spec] + spec.parts]
-        jobs.append((key, {
-            "key": key, "outdir": outdir, "stem": f"{stem}_{key}", "lod": lod,
-            "formats": list(formats), "nurbs": nurbs, "gis_options": gis_options,
-            "specs": specs, "entries": [report.entry(i) for i in ids],
-            "roads": roads.get(key, []), "bbox": tile_bbox(key, tile_size),
-            "georeference": plan.georeference, "source": report.source,
-            "format": report.format, "report_georeference": report.georeference,
-            "inputs": inputs_digest(specs, options)}))
+        jobs.append(
+            (
+                key,
+                {
+                    "key": key,
+                    "outdir": outdir,
+                    "stem": f"{stem}_{key}",
+                    "lod": lod,
+                    "formats": list(formats),
+                    "nurbs": nurbs,
+                    "gis_options": gis_options,
+                    "specs": specs,
+                    "entries": [report.entry(i) for i in ids],
+                    "roads": roads.get(key, []),
+                    "bbox": tile_bbox(key, tile_size),
+                    "georeference": plan.georeference,
+                    "source": report.source,
+                    "format": report.format,
+                    "report_georeference": report.georeference,
+                    "inputs": inputs_digest(specs, options),
+                },
+            )
+        )
     return jobs
 
 
@@ -54,8 +77,6 @@ def finished_tile(outdir, key, inputs):
 
 def run_local(jobs, workers, timeout, progress=None):
     """Tiles on this machine's isolated pool. Returns ({key: tile dict}, {key: error})."""
-    from .pool import run_jobs
-
     sizes = {key: len(p["specs"]) for key, p in jobs}
     total = sum(sizes.values())
 
@@ -71,10 +92,25 @@ def run_local(jobs, workers, timeout, progress=None):
     return out.results, errors
 
 
-def generate_tiled(input_path, outdir, tile_size, crs=None, target_crs=None, lod=1,
-                   formats=("fcstd", "step"), jobs=1, mapping=None, layer=None,
-                   storey_height=None, progress=None, gis_options=None, nurbs=False,
-                   resume=False, timeout=None, dask_client=None):
+def generate_tiled(
+    input_path,
+    outdir,
+    tile_size,
+    crs=None,
+    target_crs=None,
+    lod=1,
+    formats=("fcstd", "step"),
+    jobs=1,
+    mapping=None,
+    layer=None,
+    storey_height=None,
+    progress=None,
+    gis_options=None,
+    nurbs=False,
+    resume=False,
+    timeout=None,
+    dask_client=None,
+):
     """The batch job over spatial tiles of `tile_size` metres; returns the merged Report.
     With `dask_client` (a dask.distributed Client) the tiles run on its cluster instead."""
     t0 = time.perf_counter()
@@ -82,8 +118,9 @@ def generate_tiled(input_path, outdir, tile_size, crs=None, target_crs=None, lod
     os.makedirs(outdir, exist_ok=True)
     stem = os.path.basename(input_path).split(".")[0] or "city"
     gis_options = gis_options_of(gis_options)
-    plan = plan_file(input_path, crs, target_crs, mapping, layer, storey_height,
-                         gis_options, analyse=False)
+    plan = plan_file(
+        input_path, crs, target_crs, mapping, layer, storey_height, gis_options, analyse=False
+    )
     report = plan.report
     all_jobs = tile_jobs(plan, outdir, stem, lod, formats, tile_size, gis_options, nurbs)
     t1 = time.perf_counter()
@@ -110,16 +147,23 @@ def generate_tiled(input_path, outdir, tile_size, crs=None, target_crs=None, lod
             for e in payload["entries"]:
                 if e.status in ("built", "fallback"):
                     e.status, e.reason = "failed", reason
-            tiles.append({"key": key, "status": "failed", "reason": reason,
-                          "bbox": payload["bbox"], "buildings": len(payload["specs"])})
+            tiles.append(
+                {
+                    "key": key,
+                    "status": "failed",
+                    "reason": reason,
+                    "bbox": payload["bbox"],
+                    "buildings": len(payload["specs"]),
+                }
+            )
             continue
         _merge_tile_report(report, index, outdir, data)
         tiles.append({**data, "status": "resumed" if key in done else "built"})
-    report.timings_s.update({"read_and_plan": round(t1 - t0, 3),
-                             "tiles": round(t2 - t1, 3)})
+    report.timings_s.update({"read_and_plan": round(t1 - t0, 3), "tiles": round(t2 - t1, 3)})
     if done:
-        report.notes.append(f"--resume: {len(done)} of {len(all_jobs)} tiles were finished "
-                            "and kept")
+        report.notes.append(
+            f"--resume: {len(done)} of {len(all_jobs)} tiles were finished and kept"
+        )
     index_path = os.path.join(outdir, "index.json")
     _write_index(index_path, plan.georeference, tile_size, lod, tiles)
     report.outputs = {"index": index_path, "tiles": len(tiles)}
@@ -132,28 +176,41 @@ def generate_tiled(input_path, outdir, tile_size, crs=None, target_crs=None, lod
 def _merge_tile_report(report, index, outdir, tile):
     """Replace the planned entries of a tile's buildings by the tile's built ones.
     `index`: {feature id: position in report.entries}."""
-    from ..core.report import ReportEntry
-
     with open(os.path.join(outdir, tile["report"]), encoding="utf-8") as f:
         data = json.load(f)
     for row in data["buildings"]:
         if row["id"] in index:
             report.entries[index[row["id"]]] = ReportEntry(**row)
     report.__dict__.pop("_index", None)
-    report.notes += [f"tile {tile['key']}: {n}" for n in data.get("notes", [])
-                     if n not in report.notes]
+    report.notes += [
+        f"tile {tile['key']}: {n}" for n in data.get("notes", []) if n not in report.notes
+    ]
 
 
 def _write_index(path, geo, tile_size, lod, tiles):
     rows = []
     for t in tiles:
         x0, y0, x1, y1 = t["bbox"]
-        rows.append({**{k: v for k, v in t.items() if k != "inputs"},
-                     "bbox_projected": [x0 + geo.origin_e, y0 + geo.origin_n,
-                                        x1 + geo.origin_e, y1 + geo.origin_n]})
-    index = {"crs": geo.crs, "crs_name": geo.crs_name, "origin_e": geo.origin_e,
-             "origin_n": geo.origin_n, "tile_size_m": tile_size, "lod": lod,
-             "tiles": rows}
+        rows.append(
+            {
+                **{k: v for k, v in t.items() if k != "inputs"},
+                "bbox_projected": [
+                    x0 + geo.origin_e,
+                    y0 + geo.origin_n,
+                    x1 + geo.origin_e,
+                    y1 + geo.origin_n,
+                ],
+            }
+        )
+    index = {
+        "crs": geo.crs,
+        "crs_name": geo.crs_name,
+        "origin_e": geo.origin_e,
+        "origin_n": geo.origin_n,
+        "tile_size_m": tile_size,
+        "lod": lod,
+        "tiles": rows,
+    }
     tmp = path + ".part"
     with open(tmp, "w", encoding="utf-8") as f:
         json.dump(index, f, indent=1)

@@ -30,7 +30,9 @@ def assign_tiles(specs, size):
     for spec in specs:
         p = shapely.from_wkt(spec.footprint_wkt).representative_point()
         groups.setdefault(tile_key(p.x, p.y, size), []).append(spec)
-    return dict(sorted(groups.items(), key=lambda kv: tuple(int(v) for v in kv[0].split("_"))[::-1]))
+    return dict(
+        sorted(groups.items(), key=lambda kv: tuple(int(v) for v in kv[0].split("_"))[::-1])
+    )
 
 
 def assign_roads(roads, size):
@@ -47,6 +49,8 @@ def inputs_digest(specs, options):
     h = hashlib.sha256(json.dumps(options, sort_keys=True, default=str).encode())
     for spec in specs:
         for s in [spec] + spec.parts:
-            h.update(f"{s.id}|{s.footprint_wkt}|{s.heights}|{s.roof_shape}|{s.parameter_set}|"
-                     f"{s.building_colour}|{s.roof_colour}\n".encode())
+            h.update(
+                f"{s.id}|{s.footprint_wkt}|{s.heights}|{s.roof_shape}|{s.parameter_set}|"
+                f"{s.building_colour}|{s.roof_colour}\n".encode()
+            )
     return h.hexdigest()[:16]

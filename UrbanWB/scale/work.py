@@ -6,7 +6,21 @@
   memory stays bounded by the tile and the parent only merges reports.
 """
 
+import json
 import os
+import time
+
+import FreeCAD
+
+from ..build.document import build_into, doc_name, store_report
+from ..cad.build import build_shape
+from ..cad.result import SolidResult
+from ..cad.solids import shape_volume
+from ..core.build_params import from_spec
+from ..core.plan import analyse_building, gis_results
+from ..core.report import Report
+from ..export import write_outputs
+from ..make import make_city, make_roads
 
 # the job functions by dotted path, as workers load them (keep: running pools name them)
 CHUNK_FUNC = "UrbanWB.scale.work:build_chunk"
@@ -17,12 +31,6 @@ def build_chunk(payload, failed, done, emit):
     """payload: {"specs": [top-level BuildingSpec], "lod": 1..3, "gis_options": GisOptions|None}.
     Emits per building {"gis": {id: fields}, "shapes": {leaf id: (brep, problems, note,
     volume of its solids in mm3)}}."""
-    from ..cad.build import build_shape
-    from ..cad.result import SolidResult
-    from ..cad.solids import shape_volume
-    from ..core.build_params import from_spec
-    from ..core.plan import analyse_building, gis_results
-
     for spec in payload["specs"]:
         if spec.id in failed or spec.id in done:
             continue
@@ -33,7 +41,10 @@ def build_chunk(payload, failed, done, emit):
             r = build_shape(from_spec(leaf, payload["lod"]))
             shapes[leaf.id] = SolidResult(
                 r.shape.exportBrepToString() if r.shape is not None else None,
-                r.problems, r.note, shape_volume(r.shape) if r.shape is not None else 0.0)
+                r.problems,
+                r.note,
+                shape_volume(r.shape) if r.shape is not None else 0.0,
+            )
         emit("item", spec.id, {"gis": gis_results(spec), "shapes": shapes})
     return None
 
@@ -47,30 +58,36 @@ def run_tile(payload, failed, done, emit):
 
     payload: a dict made by tiled.tile_jobs (specs, report entries, georeference, options).
     Writes tile.json last (atomically), which is what --resume looks for. Returns its dict."""
-    import json
-    import time
-
-    import FreeCAD
-
-    from ..build.document import build_into, doc_name, store_report
-    from ..core.report import Report
-    from ..export import write_outputs
-    from ..make import make_city, make_roads
-
     t0 = time.perf_counter()
     key = payload["key"]
     out = tile_dir(payload["outdir"], key)
     os.makedirs(out, exist_ok=True)
-    report = Report(source=payload["source"], format=payload["format"],
-                    entries=payload["entries"], georeference=dict(payload["report_georeference"]))
+    report = Report(
+        source=payload["source"],
+        format=payload["format"],
+        entries=payload["entries"],
+        georeference=dict(payload["report_georeference"]),
+    )
     doc = FreeCAD.newDocument(doc_name(f"tile_{key}"))
     try:
-        city = make_city(doc, payload["georeference"], payload["source"], payload["format"],
-                             payload["report_georeference"].get("mapping", ""),
-                             name="City")
+        city = make_city(
+            doc,
+            payload["georeference"],
+            payload["source"],
+            payload["format"],
+            payload["report_georeference"].get("mapping", ""),
+            name="City",
+        )
         city.Label = f"City tile {key}"
-        built = build_into(doc, payload["specs"], report, payload["lod"], failed=failed,
-                               gis_options=payload.get("gis_options"), emit=emit)
+        built = build_into(
+            doc,
+            payload["specs"],
+            report,
+            payload["lod"],
+            failed=failed,
+            gis_options=payload.get("gis_options"),
+            emit=emit,
+        )
         roads = make_roads(doc, payload.get("roads", []))
         city.Group = built + ([roads] if roads is not None else [])
         doc.recompute()
@@ -78,18 +95,24 @@ def run_tile(payload, failed, done, emit):
         emit("start", None, len(payload["specs"]))  # writing files: the tile's own clock
         report.timings_s["solids"] = round(t1 - t0, 3)
         store_report(city, report)  # the Report command reads it from the tile's FCStd
-        outputs = write_outputs(doc, city, out, payload["stem"], payload["formats"], report,
-                                payload.get("nurbs", False))
+        outputs = write_outputs(
+            doc, city, out, payload["stem"], payload["formats"], report, payload.get("nurbs", False)
+        )
     finally:
         FreeCAD.closeDocument(doc.Name)
     report_path = os.path.join(out, "report.json")
     report.outputs = outputs
     report.write(report_path)
-    result = {"key": key, "bbox": payload["bbox"], "inputs": payload["inputs"],
-              "buildings": len(payload["specs"]), "summary": report.summary(),
-              "outputs": {k: os.path.relpath(v, payload["outdir"]) for k, v in outputs.items()},
-              "report": os.path.relpath(report_path, payload["outdir"]),
-              "timings_s": report.timings_s}
+    result = {
+        "key": key,
+        "bbox": payload["bbox"],
+        "inputs": payload["inputs"],
+        "buildings": len(payload["specs"]),
+        "summary": report.summary(),
+        "outputs": {k: os.path.relpath(v, payload["outdir"]) for k, v in outputs.items()},
+        "report": os.path.relpath(report_path, payload["outdir"]),
+        "timings_s": report.timings_s,
+    }
     tmp = os.path.join(out, "tile.json.part")
     with open(tmp, "w", encoding="utf-8") as f:
         json.dump(result, f, indent=1)

@@ -30,10 +30,18 @@ def test_defaults_are_reported():
     assert r.roof_shape == "flat"
 
 
-@pytest.mark.parametrize("attrs", [
-    {"height": "abc"}, {"height": "-5"}, {"building:levels": "abc"}, {"height": "99999"},
-    {"roof:shape": "spaceship"}, {"building:colour": "no idea"}, {"roof:orientation": "diagonal"},
-])
+@pytest.mark.parametrize(
+    "attrs",
+    [
+        {"height": "abc"},
+        {"height": "-5"},
+        {"building:levels": "abc"},
+        {"height": "99999"},
+        {"roof:shape": "spaceship"},
+        {"building:colour": "no idea"},
+        {"roof:orientation": "diagonal"},
+    ],
+)
 def test_bad_values_warn_and_default(attrs):
     r = resolve(dict(attrs, building="yes"), OSM)
     assert r.warnings, attrs
@@ -66,8 +74,10 @@ def test_mapping_validation_names_the_problem(tmp_path):
 def test_generic_template_is_a_valid_mapping(tmp_path):
     m = load_mapping("generic")
     own = tmp_path / "mine.json"
-    data = {"fields": {"height": ["HOEHE"], "roof_shape": ["DACH"]},
-            "codes": {"roof_shape": {"SD": "gabled"}}}
+    data = {
+        "fields": {"height": ["HOEHE"], "roof_shape": ["DACH"]},
+        "codes": {"roof_shape": {"SD": "gabled"}},
+    }
     own.write_text(json.dumps(data))
     r = resolve({"HOEHE": "11", "DACH": "SD"}, load_mapping(str(own)))
     assert r.heights.height == 11 and r.roof_shape == "gabled"

@@ -14,12 +14,15 @@ def test_parses_the_names_files_use():
         parse_crs("EPSG:999999")
 
 
-@pytest.mark.parametrize("src, lonlat, expected", [
-    ("EPSG:4326", (38.13, 56.31), "EPSG:32637"),
-    ("EPSG:6668", (139.7, 35.68), "EPSG:6691"),
-    ("EPSG:4258", (6.5, 51.5), "EPSG:25832"),
-    ("EPSG:4326", (-70.6, -33.4), "EPSG:32719"),
-])
+@pytest.mark.parametrize(
+    "src, lonlat, expected",
+    [
+        ("EPSG:4326", (38.13, 56.31), "EPSG:32637"),
+        ("EPSG:6668", (139.7, 35.68), "EPSG:6691"),
+        ("EPSG:4258", (6.5, 51.5), "EPSG:25832"),
+        ("EPSG:4326", (-70.6, -33.4), "EPSG:32719"),
+    ],
+)
 def test_default_target_is_the_utm_zone_of_the_data(src, lonlat, expected):
     assert crs_label(Frame(src, sample_xy=[lonlat]).target) == expected
 
@@ -39,8 +42,9 @@ def test_local_frame_round_trips_within_a_millimetre():
     frame.set_origin_from(projected)
     local = frame.to_local(projected)
     assert np.abs(local).max() < 2000  # near the origin, not 6e6 m away
-    direct = np.column_stack(Transformer.from_crs(4326, 32637, always_xy=True)
-                             .transform(lonlat[:, 0], lonlat[:, 1]))
+    direct = np.column_stack(
+        Transformer.from_crs(4326, 32637, always_xy=True).transform(lonlat[:, 0], lonlat[:, 1])
+    )
     assert np.abs(frame.to_projected(local) - direct).max() < 1e-3
     # The millimetre coordinates FreeCAD holds come back too.
     mm = local * 1000.0

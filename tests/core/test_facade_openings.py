@@ -32,7 +32,9 @@ def test_openings_pass_exactly_when_inside_and_apart(case):
     s1, z1, holes = case
     inner = box(GAP, GAP, s1 - GAP, z1 - GAP)
     inside = all(inner.covers(box(h0, v0, h1, v1)) for h0, h1, v0, v1 in holes)
-    grown = [box(h0, v0, h1, v1).buffer(GAP / 2 * 0.999, join_style="mitre") for h0, h1, v0, v1 in holes]
+    grown = [
+        box(h0, v0, h1, v1).buffer(GAP / 2 * 0.999, join_style="mitre") for h0, h1, v0, v1 in holes
+    ]
     apart = abs(unary_union(grown).area - sum(g.area for g in grown)) < 1e-12 if grown else True
     problems = opening_problems(0.0, s1, 0.0, z1, holes, GAP)
     if inside and apart:

@@ -9,8 +9,13 @@ from shapely.geometry import Polygon, box
 from shapely.geometry.polygon import orient
 
 from UrbanWB.core.gis.contours import contours, offset_ring
-from UrbanWB.core.gis.turns import (check_identities, count_patterns, enumerate_patterns,
-                                    realise, turn_string)
+from UrbanWB.core.gis.turns import (
+    check_identities,
+    count_patterns,
+    enumerate_patterns,
+    realise,
+    turn_string,
+)
 
 L_SHAPE = orient(Polygon([(0, 0), (10, 0), (10, 4), (4, 4), (4, 8), (0, 8)]), 1.0)
 
@@ -20,11 +25,14 @@ def _line_distance(p, a, b):
     return abs(d[0] * (p[1] - a[1]) - d[1] * (p[0] - a[0])) / np.linalg.norm(d)
 
 
-@pytest.mark.parametrize("poly", [
-    L_SHAPE,
-    orient(Polygon([(0, 0), (12, -1), (15, 6), (7, 11), (-2, 7)]), 1.0),
-    orient(box(0, 0, 20, 20).difference(box(6, 6, 14, 14)), 1.0),
-])
+@pytest.mark.parametrize(
+    "poly",
+    [
+        L_SHAPE,
+        orient(Polygon([(0, 0), (12, -1), (15, 6), (7, 11), (-2, 7)]), 1.0),
+        orient(box(0, 0, 20, 20).difference(box(6, 6, 14, 14)), 1.0),
+    ],
+)
 @pytest.mark.parametrize("d", [0.3, -0.25])
 def test_mitred_offset_keeps_every_edge_at_the_wall_thickness(poly, d):
     for ring in [poly.exterior] + list(poly.interiors):
@@ -82,7 +90,7 @@ def test_pattern_counts_match_the_method_and_extend():
         assert count_patterns(n) == len(enumerate_patterns(n))
     # 20 vertices, 8 L: (C(20,8) + C(10,4) + 2 C(5,2)) / 20, worked by hand
     assert count_patterns(20) == (125970 + 210 + 20) // 20 == 6310
-    assert count_patterns(40) > 10 ** 9
+    assert count_patterns(40) > 10**9
 
 
 @pytest.mark.parametrize("n", [6, 8, 10, 12, 14])

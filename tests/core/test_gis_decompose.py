@@ -1,6 +1,5 @@
 """Division of right-angled footprints into rectangles: properties and a hand-worked gallery."""
 
-
 import numpy as np
 import pytest
 import shapely
@@ -8,9 +7,9 @@ from hypothesis import given, settings
 from shapely import affinity
 from shapely.geometry import Polygon, box
 from shapely.geometry.polygon import orient
+from strategies import orthogonal_footprints, rect_unions
 
 from UrbanWB.core.gis.classify import analyse
-from strategies import orthogonal_footprints, rect_unions
 from UrbanWB.core.gis.decompose import decompose
 
 
@@ -65,23 +64,35 @@ def _names(pieces):
 
 # Hand-worked divisions (frame coordinates): what a person cutting the branches would draw.
 GALLERY = {
-    "L": (Polygon([(0, 0), (10, 0), (10, 4), (4, 4), (4, 8), (0, 8)]),
-          [(0, 0, 10, 4), (0, 4, 4, 8)]),
-    "T": (shapely.union_all([box(0, 0, 12, 4), box(4, 4, 8, 10)]),
-          [(0, 0, 12, 4), (4, 4, 8, 10)]),
-    "U": (shapely.union_all([box(0, 0, 12, 4), box(0, 4, 3, 10), box(9, 4, 12, 10)]),
-          [(0, 0, 12, 4), (0, 4, 3, 10), (9, 4, 12, 10)]),
-    "H": (shapely.union_all([box(0, 0, 3, 12), box(9, 0, 12, 12), box(3, 4, 9, 8)]),
-          [(0, 0, 3, 12), (9, 0, 12, 12), (3, 4, 9, 8)]),
-    "Z": (shapely.union_all([box(0, 6, 6, 9), box(3, 0, 6, 9), box(3, 0, 9, 3)]),
-          [(0, 6, 3, 9), (3, 0, 6, 9), (6, 0, 9, 3)]),  # the stem with a branch each side
-    "comb": (shapely.union_all([box(0, 0, 20, 4)] + [box(x, 4, x + 2, 8) for x in (0, 6, 12, 18)]),
-             [(0, 0, 20, 4), (0, 4, 2, 8), (6, 4, 8, 8), (12, 4, 14, 8), (18, 4, 20, 8)]),
-    "staircase": (shapely.union_all([box(0, 0, 3, 3), box(0, 0, 6, 6 - 3), box(0, 0, 3, 9),
-                                     box(0, 0, 9, 3)]),
-                  None),
-    "courtyard": (box(0, 0, 20, 20).difference(box(5, 5, 15, 15)),
-                  [(0, 0, 5, 20), (15, 0, 20, 20), (5, 0, 15, 5), (5, 15, 15, 20)]),
+    "L": (
+        Polygon([(0, 0), (10, 0), (10, 4), (4, 4), (4, 8), (0, 8)]),
+        [(0, 0, 10, 4), (0, 4, 4, 8)],
+    ),
+    "T": (shapely.union_all([box(0, 0, 12, 4), box(4, 4, 8, 10)]), [(0, 0, 12, 4), (4, 4, 8, 10)]),
+    "U": (
+        shapely.union_all([box(0, 0, 12, 4), box(0, 4, 3, 10), box(9, 4, 12, 10)]),
+        [(0, 0, 12, 4), (0, 4, 3, 10), (9, 4, 12, 10)],
+    ),
+    "H": (
+        shapely.union_all([box(0, 0, 3, 12), box(9, 0, 12, 12), box(3, 4, 9, 8)]),
+        [(0, 0, 3, 12), (9, 0, 12, 12), (3, 4, 9, 8)],
+    ),
+    "Z": (
+        shapely.union_all([box(0, 6, 6, 9), box(3, 0, 6, 9), box(3, 0, 9, 3)]),
+        [(0, 6, 3, 9), (3, 0, 6, 9), (6, 0, 9, 3)],
+    ),  # the stem with a branch each side
+    "comb": (
+        shapely.union_all([box(0, 0, 20, 4)] + [box(x, 4, x + 2, 8) for x in (0, 6, 12, 18)]),
+        [(0, 0, 20, 4), (0, 4, 2, 8), (6, 4, 8, 8), (12, 4, 14, 8), (18, 4, 20, 8)],
+    ),
+    "staircase": (
+        shapely.union_all([box(0, 0, 3, 3), box(0, 0, 6, 6 - 3), box(0, 0, 3, 9), box(0, 0, 9, 3)]),
+        None,
+    ),
+    "courtyard": (
+        box(0, 0, 20, 20).difference(box(5, 5, 15, 15)),
+        [(0, 0, 5, 20), (15, 0, 20, 20), (5, 0, 15, 5), (5, 15, 15, 20)],
+    ),
 }
 
 
@@ -113,7 +124,6 @@ def test_t_shape_branch_has_full_width_rectangle():
     pieces = decompose(shapely.union_all([box(0, 0, 12, 4), box(4, 4, 8, 10)]))
     stem = next(p for p in pieces if p.rect == (4, 4, 8, 10))
     assert stem.full_rect == (4, 0, 8, 10) and stem.neighbours == ["Box1"]
-
 
 
 @settings(max_examples=40, deadline=None)

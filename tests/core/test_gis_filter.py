@@ -33,8 +33,7 @@ def test_isolated_flat_vertex_is_removed_and_runs_are_kept():
     assert f.removed == [(5.0, 0.05)] and len(f.points) == 4
     # A run of flat vertices (an arc of 6 points) stays, and marks a round part.
     t = np.linspace(0, math.pi / 2, 8)[1:-1]
-    arc = np.column_stack([10 + 5 * np.cos(t - math.pi / 2) * 0 + 5 * np.sin(t),
-                           5 - 5 * np.cos(t)])
+    arc = np.column_stack([10 + 5 * np.cos(t - math.pi / 2) * 0 + 5 * np.sin(t), 5 - 5 * np.cos(t)])
     ring = np.vstack([[(0, 0), (10, 0)], arc, [(15, 5), (15, 10), (0, 10)]])
     f = filter_ring(ring, flat_tol_deg=20, round_min_run=4)
     assert f.removed == [] and f.round_runs and f.round_runs[0][1] >= 4
@@ -67,8 +66,12 @@ def test_near_right_angles_snap_about_the_dominant_orientation():
 def _ellipse_ring(n, a, b, angle, cx, cy, noise, rng, phase=0.0):
     t = np.linspace(0, 2 * math.pi, n, endpoint=False) + phase
     x, y = a * np.cos(t), b * np.sin(t)
-    pts = np.column_stack([cx + math.cos(angle) * x - math.sin(angle) * y,
-                           cy + math.sin(angle) * x + math.cos(angle) * y])
+    pts = np.column_stack(
+        [
+            cx + math.cos(angle) * x - math.sin(angle) * y,
+            cy + math.sin(angle) * x + math.cos(angle) * y,
+        ]
+    )
     return pts + rng.normal(0, noise, pts.shape)
 
 

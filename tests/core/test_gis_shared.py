@@ -7,8 +7,8 @@ import sys
 
 import pytest
 import shapely
-
 from conftest import REPO, SHARED_DATASETS, shared
+
 from UrbanWB.core.gis.classify import CLASSES
 from UrbanWB.core.plan import plan_city
 from UrbanWB.readers import read_features
@@ -25,7 +25,9 @@ def test_every_footprint_is_classified_and_right_angled_ones_divide(rel):
         clean = shapely.from_wkt(spec.clean_wkt)
         assert clean.is_valid and clean.area > 0
         if g["footprint_class"] in ("rectangle", "orthogonal"):
-            pieces = shapely.union_all([shapely.geometry.Polygon(p["corners"]) for p in g["pieces"]])
+            pieces = shapely.union_all(
+                [shapely.geometry.Polygon(p["corners"]) for p in g["pieces"]]
+            )
             assert pieces.symmetric_difference(clean).area < 1e-6 * clean.area, spec.id
             for turns in g["turn_string"].split("|"):  # one string per polygon
                 assert turns.count("R") - turns.count("L") == 4
@@ -34,15 +36,32 @@ def test_every_footprint_is_classified_and_right_angled_ones_divide(rel):
             assert g["ellipse"]["residual_m"] <= 0.15
         assert g["contours"]["outside_area_m2"] > clean.area
     entries = {e.id: e for e in plan.report.entries}
-    assert all(entries[s.id].footprint_class == s.gis["footprint_class"] for s in analysed
-               if s.parent_id is None or s.role == "building:part")
+    assert all(
+        entries[s.id].footprint_class == s.gis["footprint_class"]
+        for s in analysed
+        if s.parent_id is None or s.role == "building:part"
+    )
 
 
 def test_plan_command_draws_a_real_building(tmp_path):
     png = tmp_path / "plan.png"
-    r = subprocess.run([sys.executable, "-m", "UrbanWB", "plan",
-                        os.path.join(REPO, "samples", "lavra-sp.osm"), "--id", "way/118694706",
-                        "--png", str(png)], cwd=REPO, capture_output=True, text=True, timeout=120)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "UrbanWB",
+            "plan",
+            os.path.join(REPO, "samples", "lavra-sp.osm"),
+            "--id",
+            "way/118694706",
+            "--png",
+            str(png),
+        ],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
     assert out["footprint_class"] == "orthogonal" and len(out["pieces"]) >= 3
@@ -50,7 +69,20 @@ def test_plan_command_draws_a_real_building(tmp_path):
 
     img = mpimg.imread(str(png))
     assert img.shape[0] > 500 and (img[..., :3].sum(axis=2) < 2.5).mean() > 0.02
-    bad = subprocess.run([sys.executable, "-m", "UrbanWB", "plan",
-                          os.path.join(REPO, "samples", "lavra-sp.osm"), "--id", "way/0",
-                          "--png", str(png)], cwd=REPO, capture_output=True, text=True)
+    bad = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "UrbanWB",
+            "plan",
+            os.path.join(REPO, "samples", "lavra-sp.osm"),
+            "--id",
+            "way/0",
+            "--png",
+            str(png),
+        ],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+    )
     assert bad.returncode == 1 and bad.stderr.startswith("error:") and "Traceback" not in bad.stderr

@@ -22,11 +22,13 @@ def _modules(sub):
 
 def test_core_and_readers_import_with_freecad_blocked():
     mods = list(_modules("core")) + list(_modules("readers"))
-    code = ("import sys\n"
-            "for m in ('FreeCAD', 'FreeCADGui', 'Part', 'Import', 'PySide', 'PySide2'):\n"
-            "    sys.modules[m] = None\n"
-            f"import importlib\nfor m in {mods!r}:\n    importlib.import_module(m)\n"
-            "print('ok', len(sys.modules))\n")
+    code = (
+        "import sys\n"
+        "for m in ('FreeCAD', 'FreeCADGui', 'Part', 'Import', 'PySide', 'PySide2'):\n"
+        "    sys.modules[m] = None\n"
+        f"import importlib\nfor m in {mods!r}:\n    importlib.import_module(m)\n"
+        "print('ok', len(sys.modules))\n"
+    )
     r = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert r.stdout.startswith("ok")
@@ -66,8 +68,14 @@ LAYERS = [
     ("UrbanWB.build",),
     ("UrbanWB.export",),
     ("UrbanWB.scale",),
-    ("UrbanWB.pipeline", "UrbanWB.editing", "UrbanWB.variants", "UrbanWB.import_preview",
-     "UrbanWB.preferences", "UrbanWB.exporter"),
+    (
+        "UrbanWB.pipeline",
+        "UrbanWB.editing",
+        "UrbanWB.variants",
+        "UrbanWB.import_preview",
+        "UrbanWB.preferences",
+        "UrbanWB.exporter",
+    ),
     ("UrbanWB.api",),
     ("UrbanWB.cli", "UrbanWB.__main__", "UrbanWB.gui"),
 ]
@@ -108,7 +116,7 @@ def _imports(mods):
             elif isinstance(node, ast.ImportFrom):
                 if node.level:
                     base = mod.split(".") if is_pkg else mod.split(".")[:-1]
-                    base = base[:len(base) - node.level + 1]
+                    base = base[: len(base) - node.level + 1]
                     name = ".".join(base + ([node.module] if node.module else []))
                 else:
                     name = node.module or ""
@@ -124,8 +132,12 @@ def _imports(mods):
 
 def test_no_module_imports_a_layer_above_its_own_even_inside_functions():
     mods = _all_modules()
-    upward = [f"{mods[m]}:{line}: {m} imports {t}" for m, targets in _imports(mods).items()
-              for t, line in targets if _layer(t) > _layer(m)]
+    upward = [
+        f"{mods[m]}:{line}: {m} imports {t}"
+        for m, targets in _imports(mods).items()
+        for t, line in targets
+        if _layer(t) > _layer(m)
+    ]
     assert upward == []
 
 
@@ -133,8 +145,10 @@ def test_no_import_circles_between_modules_even_inside_functions():
     mods = _all_modules()
     graph = {m: {t for t, _ in targets} for m, targets in _imports(mods).items()}
     # a package's __init__ re-exporting its own submodules is not a circle of modules
-    graph = {m: {t for t in ts if not (t.startswith(m + ".") and mods[m].endswith("__init__.py"))}
-             for m, ts in graph.items()}
+    graph = {
+        m: {t for t in ts if not (t.startswith(m + ".") and mods[m].endswith("__init__.py"))}
+        for m, ts in graph.items()
+    }
     assert _circles(graph) == []
 
 

@@ -6,9 +6,9 @@ import json
 import pytest
 
 from UrbanWB.core.mapping import MappingError, load_mapping, mapping_from_dict
+from UrbanWB.core.model import ReadResult, SourceFeature
 from UrbanWB.core.params import KEYS, NUMBERS, ParameterError, load_table, table_from_dict
 from UrbanWB.core.plan import plan_city
-from UrbanWB.core.model import ReadResult, SourceFeature
 
 
 def test_bundled_table_has_every_parameter_in_every_set():
@@ -20,11 +20,17 @@ def test_bundled_table_has_every_parameter_in_every_set():
     assert t.values("house")["roof_pitch_deg"] != t.values("generic")["roof_pitch_deg"]
 
 
-@pytest.mark.parametrize("btype, shape, expected", [
-    ("house", "gabled", "house"), ("apartments", "flat", "apartments"),
-    ("church", "onion", "religious"), ("garage", "flat", "industrial"),
-    ("yes", "flat", "generic"), ("something_else", "dome", "generic"),
-])
+@pytest.mark.parametrize(
+    "btype, shape, expected",
+    [
+        ("house", "gabled", "house"),
+        ("apartments", "flat", "apartments"),
+        ("church", "onion", "religious"),
+        ("garage", "flat", "industrial"),
+        ("yes", "flat", "generic"),
+        ("something_else", "dome", "generic"),
+    ],
+)
 def test_table_picks_the_set_by_building_type(btype, shape, expected):
     assert load_table().select(btype, shape) == expected
 
@@ -34,13 +40,23 @@ def test_mapping_rules_come_first():
     t = load_table(adv.parameter_table)
     assert t.select("31001_1010", "gabled", adv.set_rules) == "house"
     assert t.select("31001_2463", "flat", adv.set_rules) == "industrial"
-    custom = mapping_from_dict({"fields": {"building_type": "t"}, "parameter_sets": {
-        "rules": [{"building_type": "house", "roof_shape": ["flat"], "set": "office"}]}})
+    custom = mapping_from_dict(
+        {
+            "fields": {"building_type": "t"},
+            "parameter_sets": {
+                "rules": [{"building_type": "house", "roof_shape": ["flat"], "set": "office"}]
+            },
+        }
+    )
     assert t.select("house", "flat", custom.set_rules) == "office"  # both conditions hold
     assert t.select("house", "gabled", custom.set_rules) == "house"
     with pytest.raises(MappingError, match="needs a 'set'"):
-        mapping_from_dict({"fields": {"building_type": "t"},
-                           "parameter_sets": {"rules": [{"building_type": "x"}]}})
+        mapping_from_dict(
+            {
+                "fields": {"building_type": "t"},
+                "parameter_sets": {"rules": [{"building_type": "x"}]},
+            }
+        )
 
 
 def _table(sets, **extra):
@@ -75,9 +91,20 @@ def test_validation_names_the_set_and_the_key():
 
 def test_a_users_table_extends_the_bundled_one(tmp_path):
     path = tmp_path / "mine.json"
-    path.write_text(json.dumps({"base": "default", "sets": {
-        "villa": {"extends": "house", "match": {"building_type": ["villa"]},
-                  "window_interval_long_m": 4.5}}}))
+    path.write_text(
+        json.dumps(
+            {
+                "base": "default",
+                "sets": {
+                    "villa": {
+                        "extends": "house",
+                        "match": {"building_type": ["villa"]},
+                        "window_interval_long_m": 4.5,
+                    }
+                },
+            }
+        )
+    )
     t = load_table(str(path))
     assert t.select("villa", "hipped") == "villa"
     assert t.select("house", "gabled") == "house"  # the bundled rules still apply
@@ -90,14 +117,23 @@ def test_a_users_table_extends_the_bundled_one(tmp_path):
 
 
 def _read(attrs_list):
-    feats = [SourceFeature(id=f"f{i}", polygons=[[[(0, 0), (10, 0), (10, 8), (0, 8), (0, 0)]]],
-                           attrs=a) for i, a in enumerate(attrs_list)]
+    feats = [
+        SourceFeature(id=f"f{i}", polygons=[[[(0, 0), (10, 0), (10, 8), (0, 8), (0, 0)]]], attrs=a)
+        for i, a in enumerate(attrs_list)
+    ]
     return ReadResult(features=feats, crs="EPSG:32633", format="geojson", mapping="osm")
 
 
 def test_plan_uses_the_sets_storey_and_box_heights():
-    plan = plan_city(_read([{"building": "house", "building:levels": "2"},
-                            {"building": "industrial"}, {"building": "yes", "height": "9"}]))
+    plan = plan_city(
+        _read(
+            [
+                {"building": "house", "building:levels": "2"},
+                {"building": "industrial"},
+                {"building": "yes", "height": "9"},
+            ]
+        )
+    )
     house, shed, given = (plan.specs_by_id[f"f{i}"] for i in range(3))
     t = load_table()
     assert house.parameter_set == "house"

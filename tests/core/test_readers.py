@@ -23,19 +23,30 @@ def _geojson(tmp_path, features, name="b.geojson"):
 
 
 def _feature(fid, coords, **props):
-    return {"type": "Feature", "id": fid, "properties": props,
-            "geometry": {"type": "Polygon", "coordinates": coords}}
+    return {
+        "type": "Feature",
+        "id": fid,
+        "properties": props,
+        "geometry": {"type": "Polygon", "coordinates": coords},
+    }
 
 
 def test_geojson_every_feature_is_accounted_for(tmp_path):
     feats = [
         _feature("ok", [_square(LON, LAT)], building="yes", height="9"),
-        _feature("bowtie", [[[LON, LAT], [LON + D, LAT + D], [LON + D, LAT], [LON, LAT + D],
-                             [LON, LAT]]], building="yes"),
+        _feature(
+            "bowtie",
+            [[[LON, LAT], [LON + D, LAT + D], [LON + D, LAT], [LON, LAT + D], [LON, LAT]]],
+            building="yes",
+        ),
         _feature("tiny", [_square(LON, LAT + 0.01, 0.000001)], building="yes"),
         _feature("no", [_square(LON + 0.01, LAT)], building="no"),
-        {"type": "Feature", "id": "road", "properties": {"highway": "residential"},
-         "geometry": {"type": "LineString", "coordinates": [[LON, LAT], [LON + D, LAT]]}},
+        {
+            "type": "Feature",
+            "id": "road",
+            "properties": {"highway": "residential"},
+            "geometry": {"type": "LineString", "coordinates": [[LON, LAT], [LON + D, LAT]]},
+        },
         _feature("junk", [_square(LON + 0.02, LAT)], building="yes", height="abc"),
     ]
     plan = plan_city(read_features(_geojson(tmp_path, feats)))
@@ -54,13 +65,25 @@ def test_geopackage_and_shapefile(tmp_path):
     import shapely
     from shapely.geometry import Polygon
 
-    geoms = np.array([shapely.to_wkb(Polygon(_square(LON, LAT))),
-                      shapely.to_wkb(Polygon(_square(LON + 0.001, LAT)))], dtype=object)
+    geoms = np.array(
+        [
+            shapely.to_wkb(Polygon(_square(LON, LAT))),
+            shapely.to_wkb(Polygon(_square(LON + 0.001, LAT))),
+        ],
+        dtype=object,
+    )
     fields = [np.array(["a", "b"], dtype=object), np.array(["3", "5"], dtype=object)]
     for ext, driver in (("gpkg", "GPKG"), ("shp", "ESRI Shapefile")):
         path = str(tmp_path / f"b.{ext}")
-        pyogrio.raw.write(path, geoms, fields, ["id", "levels"], driver=driver,
-                          geometry_type="Polygon", crs="EPSG:4326")
+        pyogrio.raw.write(
+            path,
+            geoms,
+            fields,
+            ["id", "levels"],
+            driver=driver,
+            geometry_type="Polygon",
+            crs="EPSG:4326",
+        )
         plan = plan_city(read_features(path), mapping="generic")
         assert [e.id for e in plan.report.entries] == ["a", "b"]
         assert [e.storeys for e in plan.report.entries] == [3, 5]
@@ -122,14 +145,19 @@ def test_osm_pbf(tmp_path):
     assert len(plan.report.entries) == 4
 
 
-@pytest.mark.parametrize("content, message", [
-    ("{\"type\": \"FeatureCollection\", \"features\": [", "cannot read"),
-    ("<osm><node id='1'", "cannot read OSM"),
-    ("<?xml version='1.0'?><core:CityModel xmlns:core='http://www.opengis.net/citygml/2.0'>",
-     "CRS"),
-    ("just some text", "unknown input format"),
-    ("", "is empty"),
-])
+@pytest.mark.parametrize(
+    "content, message",
+    [
+        ('{"type": "FeatureCollection", "features": [', "cannot read"),
+        ("<osm><node id='1'", "cannot read OSM"),
+        (
+            "<?xml version='1.0'?><core:CityModel xmlns:core='http://www.opengis.net/citygml/2.0'>",
+            "CRS",
+        ),
+        ("just some text", "unknown input format"),
+        ("", "is empty"),
+    ],
+)
 def test_whole_file_problems_raise_one_clear_error(tmp_path, content, message):
     suffix = {"{": ".geojson", "<o": ".osm", "<?": ".gml"}.get(content[:2], content[:1] and ".txt")
     path = tmp_path / ("bad" + (suffix or ".geojson"))

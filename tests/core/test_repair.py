@@ -1,9 +1,8 @@
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-
 from strategies import rect_unions
+
 from UrbanWB.core.repair import repair_footprint
 
 SQUARE = [(0, 0), (10, 0), (10, 10), (0, 10), (0, 0)]
@@ -51,8 +50,6 @@ def test_ten_thousand_vertices():
     ring = np.column_stack([20 * np.cos(t), 20 * np.sin(t)])
     r = repair_footprint([[ring]])
     assert r.geometry is not None and len(r.geometry.exterior.coords) == 10_001
-
-
 
 
 @settings(max_examples=80, deadline=None)

@@ -4,20 +4,23 @@ line for every road."""
 import os
 
 import pytest
-
 from conftest import REPO
+
 from UrbanWB.core.plan import plan_city
 from UrbanWB.core.roads import DEFAULT_WIDTH_M, LANE_WIDTH_M, RoadSource, is_road, road_width
 from UrbanWB.readers import read_features
 
 
-@pytest.mark.parametrize("tags, width, origin", [
-    ({"highway": "primary", "width": "12 m"}, 12.0, "width"),
-    ({"highway": "primary", "lanes": "4"}, 4 * LANE_WIDTH_M, "lanes"),
-    ({"highway": "residential"}, DEFAULT_WIDTH_M["residential"], "default"),
-    ({"highway": "residential", "width": "wide", "lanes": "2"}, 2 * LANE_WIDTH_M, "lanes"),
-    ({"highway": "bogus_class"}, 4.0, "default"),
-])
+@pytest.mark.parametrize(
+    "tags, width, origin",
+    [
+        ({"highway": "primary", "width": "12 m"}, 12.0, "width"),
+        ({"highway": "primary", "lanes": "4"}, 4 * LANE_WIDTH_M, "lanes"),
+        ({"highway": "residential"}, DEFAULT_WIDTH_M["residential"], "default"),
+        ({"highway": "residential", "width": "wide", "lanes": "2"}, 2 * LANE_WIDTH_M, "lanes"),
+        ({"highway": "bogus_class"}, 4.0, "default"),
+    ],
+)
 def test_width_from_width_then_lanes_then_class(tags, width, origin):
     assert road_width(tags) == (pytest.approx(width), origin)
 
@@ -49,13 +52,24 @@ def test_sample_roads_are_read_planned_and_reported():
 def test_unbuildable_roads_are_failed_with_a_reason():
     from UrbanWB.core.model import ReadResult, SourceFeature
 
-    read = ReadResult(features=[SourceFeature(id="b", polygons=[[[(0, 0), (10, 0), (10, 10),
-                                                                   (0, 0)]]], attrs={})],
-                      crs="EPSG:32633", format="osm", mapping="osm",
-                      roads=[RoadSource("way/1", [(0, 0)], {"highway": "path"}),
-                             RoadSource("way/2", [(0, 0), (5, 5)], {"highway": "path"},
-                                        fail_reason="2 of its 3 nodes are not in the extract"),
-                             RoadSource("way/3", [(0, 0), (50, 0)], {"highway": "path"})])
+    read = ReadResult(
+        features=[
+            SourceFeature(id="b", polygons=[[[(0, 0), (10, 0), (10, 10), (0, 0)]]], attrs={})
+        ],
+        crs="EPSG:32633",
+        format="osm",
+        mapping="osm",
+        roads=[
+            RoadSource("way/1", [(0, 0)], {"highway": "path"}),
+            RoadSource(
+                "way/2",
+                [(0, 0), (5, 5)],
+                {"highway": "path"},
+                fail_reason="2 of its 3 nodes are not in the extract",
+            ),
+            RoadSource("way/3", [(0, 0), (50, 0)], {"highway": "path"}),
+        ],
+    )
     report = plan_city(read).report
     status = {r["id"]: (r["status"], r.get("reason")) for r in report.roads}
     assert status["way/1"] == ("failed", "fewer than two nodes")

@@ -1,7 +1,8 @@
 """Roof slabs for IFC: one slab per roof plane, volumes exact without booleans."""
 
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from UrbanWB.export.roof_slabs import roof_slabs, slab_faces, slab_volume
 
@@ -51,6 +52,9 @@ def test_slab_faces_are_closed_and_outward():
         for loop in f:
             o = loop[0]
             for a, b in zip(loop[1:], loop[2:]):
-                vol += (o[0] * (a[1] * b[2] - a[2] * b[1]) - o[1] * (a[0] * b[2] - a[2] * b[0])
-                        + o[2] * (a[0] * b[1] - a[1] * b[0])) / 6
+                vol += (
+                    o[0] * (a[1] * b[2] - a[2] * b[1])
+                    - o[1] * (a[0] * b[2] - a[2] * b[0])
+                    + o[2] * (a[0] * b[1] - a[1] * b[0])
+                ) / 6
     assert vol == pytest.approx(slab_volume(loops, normal, 0.0)) == pytest.approx(24.0)

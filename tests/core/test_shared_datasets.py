@@ -4,8 +4,8 @@ for everything not built, and footprints come back to their projected coordinate
 import numpy as np
 import pytest
 import shapely
-
 from conftest import SHARED_DATASETS, shared
+
 from UrbanWB.core.plan import plan_city
 from UrbanWB.core.report import STATUSES
 from UrbanWB.readers import read_features
@@ -47,8 +47,9 @@ def test_footprints_round_trip_to_projected_coordinates():
             continue
         checked += 1
         geom = shapely.from_wkt(spec.footprint_wkt)
-        local = np.array(geom.exterior.coords if geom.geom_type == "Polygon"
-                         else geom.geoms[0].exterior.coords)
+        local = np.array(
+            geom.exterior.coords if geom.geom_type == "Polygon" else geom.geoms[0].exterior.coords
+        )
         back = local + (geo.origin_e, geo.origin_n)
         src = np.vstack([np.asarray(r) for poly in source[spec.id].polygons for r in poly])
         # each vertex we keep is within 1 mm of a vertex of the source footprint

@@ -9,10 +9,9 @@ import shapely
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Point, Polygon, box
+from strategies import orthogonal_footprints
 
 from UrbanWB.core.roofs.skeleton import straight_skeleton
-
-from strategies import orthogonal_footprints
 
 EXAMPLES = int(os.environ.get("URBANWB_EXAMPLES", "300"))
 
@@ -61,8 +60,9 @@ def test_hipped_rectangle_volume(length, width):
 
 @pytest.mark.parametrize("n", [3, 5, 8, 13])
 def test_regular_polygon_is_a_pyramid_to_its_incircle(n):
-    poly = Polygon([(10 * math.cos(2 * math.pi * i / n), 10 * math.sin(2 * math.pi * i / n))
-                    for i in range(n)])
+    poly = Polygon(
+        [(10 * math.cos(2 * math.pi * i / n), 10 * math.sin(2 * math.pi * i / n)) for i in range(n)]
+    )
     sk = check_roof(poly)
     r = 10 * math.cos(math.pi / n)
     assert sk.max_height == pytest.approx(r)
@@ -76,13 +76,16 @@ def test_courtyard_ring_has_a_ridge_all_round():
     assert roof_volume(sk) == pytest.approx(300 * 2.5 / 2)
 
 
-@pytest.mark.parametrize("coords", [
-    [(0, 0), (10, 0), (10, 4), (4, 4), (4, 10), (0, 10)],
-    [(0, 0), (12, 0), (14, 5), (6, 9), (-1, 6)],
-    [(0, 0), (10, 0), (10, 10), (7, 10), (7, 3), (3, 3), (3, 10), (0, 10)],
-    [(0, 0), (30, 0), (30, 10), (20, 10), (20, 3), (18, 3), (18, 10), (0, 10)],
-    [(0, 0), (20, 0), (20, 1), (1, 1), (1, 20), (0, 20)],  # thin L: split at the notch
-])
+@pytest.mark.parametrize(
+    "coords",
+    [
+        [(0, 0), (10, 0), (10, 4), (4, 4), (4, 10), (0, 10)],
+        [(0, 0), (12, 0), (14, 5), (6, 9), (-1, 6)],
+        [(0, 0), (10, 0), (10, 10), (7, 10), (7, 3), (3, 3), (3, 10), (0, 10)],
+        [(0, 0), (30, 0), (30, 10), (20, 10), (20, 3), (18, 3), (18, 10), (0, 10)],
+        [(0, 0), (20, 0), (20, 1), (1, 1), (1, 20), (0, 20)],  # thin L: split at the notch
+    ],
+)
 def test_gallery(coords):
     check_roof(Polygon(coords))
 
@@ -101,8 +104,13 @@ def test_orthogonal_footprints(case):
 @st.composite
 def star_polygons(draw):
     n = draw(st.integers(3, 24))
-    angles = sorted(draw(st.lists(st.floats(0, 2 * math.pi, exclude_max=True), min_size=n,
-                                  max_size=n, unique=True)))
+    angles = sorted(
+        draw(
+            st.lists(
+                st.floats(0, 2 * math.pi, exclude_max=True), min_size=n, max_size=n, unique=True
+            )
+        )
+    )
     radii = draw(st.lists(st.floats(2, 20), min_size=n, max_size=n))
     poly = Polygon([(r * math.cos(a), r * math.sin(a)) for a, r in zip(angles, radii)])
     assume(poly.is_valid and poly.area > 1.0)
@@ -127,6 +135,7 @@ def test_general_polygons(poly):
 @pytest.mark.parametrize("rel", sorted(__import__("conftest").SHARED_DATASETS))
 def test_every_general_footprint_in_the_shared_data(rel):
     from conftest import SHARED_DATASETS, shared
+
     from UrbanWB.core.plan import plan_city
     from UrbanWB.readers import read_features
 

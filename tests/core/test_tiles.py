@@ -1,7 +1,8 @@
 """Spatial tiles: every building in exactly one tile, stable keys, resume fingerprints."""
 
 import shapely
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from UrbanWB.core.model import BuildingSpec, Heights
 from UrbanWB.scale.tiles import assign_tiles, inputs_digest, tile_bbox, tile_key
@@ -9,15 +10,22 @@ from UrbanWB.scale.tiles import assign_tiles, inputs_digest, tile_bbox, tile_key
 
 def _spec(i, x, y, w=10.0, d=8.0, h=6.0):
     poly = shapely.box(x, y, x + w, y + d)
-    return BuildingSpec(id=f"b{i}", role="building", footprint_wkt=poly.wkt, area_m2=poly.area,
-                        heights=Heights(height=h, min_height=0.0, roof_height=0.0, storeys=2,
-                                        storey_height=3.0),
-                        roof_shape="flat", building_type="house")
+    return BuildingSpec(
+        id=f"b{i}",
+        role="building",
+        footprint_wkt=poly.wkt,
+        area_m2=poly.area,
+        heights=Heights(height=h, min_height=0.0, roof_height=0.0, storeys=2, storey_height=3.0),
+        roof_shape="flat",
+        building_type="house",
+    )
 
 
 @settings(max_examples=200, deadline=None)
-@given(st.lists(st.tuples(st.floats(-5000, 5000), st.floats(-5000, 5000)), min_size=1,
-                max_size=60), st.sampled_from([50.0, 125.0, 500.0, 1000.0]))
+@given(
+    st.lists(st.tuples(st.floats(-5000, 5000), st.floats(-5000, 5000)), min_size=1, max_size=60),
+    st.sampled_from([50.0, 125.0, 500.0, 1000.0]),
+)
 def test_every_building_is_in_exactly_one_tile_that_holds_its_point(corners, size):
     specs = [_spec(i, x, y) for i, (x, y) in enumerate(corners)]
     tiles = assign_tiles(specs, size)

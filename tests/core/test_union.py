@@ -6,7 +6,8 @@ from collections import Counter
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from UrbanWB.core.roofs.union import UnionError, boundary_volume, union_boundary
 
@@ -45,8 +46,9 @@ def grid_volume(boxes):
     """Exact volume of a union of axis-aligned boxes, by cells of the compressed grid."""
     xs, ys, zs = (sorted({b[k] for b in boxes} | {b[k + 3] for b in boxes}) for k in range(3))
     total = 0.0
-    for (xa, xb), (ya, yb), (za, zb) in itertools.product(zip(xs, xs[1:]), zip(ys, ys[1:]),
-                                                          zip(zs, zs[1:])):
+    for (xa, xb), (ya, yb), (za, zb) in itertools.product(
+        zip(xs, xs[1:]), zip(ys, ys[1:]), zip(zs, zs[1:])
+    ):
         c = ((xa + xb) / 2, (ya + yb) / 2, (za + zb) / 2)
         if any(b[0] < c[0] < b[3] and b[1] < c[1] < b[4] and b[2] < c[2] < b[5] for b in boxes):
             total += (xb - xa) * (yb - ya) * (zb - za)
@@ -71,8 +73,10 @@ def test_gable_on_its_box_merges_the_gable_ends_into_the_walls():
 def test_crossing_gables_meet_in_valleys():
     # a T: the cross wing's roof runs from its own box into the main roof's slope
     main = [box_faces(0, 0, 0, 12, 6, 3), gable_faces(0, 0, 12, 6, 3, 2)]
-    wing = [box_faces(4, 6, 0, 8, 12, 3),
-            [[(y, x, z) for x, y, z in f] for f in gable_faces(3, 4, 12, 8, 3, 2)]]
+    wing = [
+        box_faces(4, 6, 0, 8, 12, 3),
+        [[(y, x, z) for x, y, z in f] for f in gable_faces(3, 4, 12, 8, 3, 2)],
+    ]
     pts, faces = union_boundary(main + wing)
     assert_closed_manifold(faces)
     # the overlap of the two roofs by quadrature: heights above the eave over y in [3, 6]
@@ -91,23 +95,36 @@ def test_crossing_gables_meet_in_valleys():
 def test_not_convex_is_refused():
     l_prism = [[(0, 0, 0), (2, 0, 0), (2, 1, 0), (1, 1, 0), (1, 2, 0), (0, 2, 0)]]
     top = [[(x, y, 1) for x, y, _ in l_prism[0]]]
-    sides = [[(x0, y0, 0), (x1, y1, 0), (x1, y1, 1), (x0, y0, 1)]
-             for (x0, y0, _), (x1, y1, _) in zip(l_prism[0], l_prism[0][1:] + l_prism[0][:1])]
+    sides = [
+        [(x0, y0, 0), (x1, y1, 0), (x1, y1, 1), (x0, y0, 1)]
+        for (x0, y0, _), (x1, y1, _) in zip(l_prism[0], l_prism[0][1:] + l_prism[0][:1])
+    ]
     with pytest.raises(UnionError):
         union_boundary([l_prism + top + sides])
 
 
-boxes = st.lists(st.tuples(st.integers(0, 8), st.integers(0, 8), st.integers(0, 3),
-                           st.integers(1, 5), st.integers(1, 5), st.integers(1, 4)),
-                 min_size=1, max_size=6)
+boxes = st.lists(
+    st.tuples(
+        st.integers(0, 8),
+        st.integers(0, 8),
+        st.integers(0, 3),
+        st.integers(1, 5),
+        st.integers(1, 5),
+        st.integers(1, 4),
+    ),
+    min_size=1,
+    max_size=6,
+)
 
 
 @settings(max_examples=150, deadline=None)
 @given(boxes, st.floats(0, 1))
 def test_union_of_boxes_is_closed_and_has_their_volume(spec, frac):
     # boxes on a half-metre grid (many shared and coplanar faces), shifted off the grid
-    bs = [(x / 2 + frac, y / 2, z / 2, x / 2 + frac + w / 2, y / 2 + h / 2, z / 2 + t / 2)
-          for x, y, z, w, h, t in spec]
+    bs = [
+        (x / 2 + frac, y / 2, z / 2, x / 2 + frac + w / 2, y / 2 + h / 2, z / 2 + t / 2)
+        for x, y, z, w, h, t in spec
+    ]
     pts, faces = union_boundary([box_faces(*b) for b in bs])
     assert boundary_volume(pts, faces) == pytest.approx(grid_volume(bs), rel=1e-9)
     # a union of boxes may touch itself along an edge (two boxes meeting at a corner

@@ -5,10 +5,18 @@ import pytest
 from UrbanWB.core import values
 
 
-@pytest.mark.parametrize("raw, expected", [
-    ("12", 12.0), ("12.5 m", 12.5), ("3,5", 3.5), (7, 7.0), ("40 ft", 40 * 0.3048),
-    ("12'6\"", (12 * 12 + 6) * 0.0254), (" 9 ", 9.0),
-])
+@pytest.mark.parametrize(
+    "raw, expected",
+    [
+        ("12", 12.0),
+        ("12.5 m", 12.5),
+        ("3,5", 3.5),
+        (7, 7.0),
+        ("40 ft", 40 * 0.3048),
+        ("12'6\"", (12 * 12 + 6) * 0.0254),
+        (" 9 ", 9.0),
+    ],
+)
 def test_lengths(raw, expected):
     value, warning = values.parse_length(raw)
     assert warning is None

@@ -22,6 +22,7 @@ def _faulty(emit, faults):
                 os.kill(os.getpid(), signal.SIGSEGV)
             while True:  # hang
                 time.sleep(60)
+
     return wrapped
 
 
@@ -43,5 +44,5 @@ _KEPT = []  # what hog() holds on to, as a leak would
 def hog(payload, failed, done, emit):
     """Keep payload["mib"] MiB alive in this worker (touched, so it is resident) and say
     which process ran the job."""
-    _KEPT.append(bytearray(b"x" * (payload["mib"] * 2 ** 20)))
+    _KEPT.append(bytearray(b"x" * (payload["mib"] * 2**20)))
     return os.getpid()

@@ -9,8 +9,8 @@ import pytest
 
 FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
 import Part  # noqa: E402
-
 from conftest import REPO, SHARED_DATASETS, shared
+
 from UrbanWB import api
 from UrbanWB.cad.solids import solid_problems
 
@@ -25,8 +25,12 @@ def _geojson(tmp_path, features):
 
 
 def _feature(fid, coords, **props):
-    return {"type": "Feature", "id": fid, "properties": props,
-            "geometry": {"type": "Polygon", "coordinates": coords}}
+    return {
+        "type": "Feature",
+        "id": fid,
+        "properties": props,
+        "geometry": {"type": "Polygon", "coordinates": coords},
+    }
 
 
 def _square(x0, y0, d=D):
@@ -48,10 +52,21 @@ def doc():
 
 
 def test_building_is_a_parametric_extrusion(tmp_path, doc):
-    hole = [[LON + D / 4, LAT + D / 4], [LON + D / 2, LAT + D / 4], [LON + D / 2, LAT + D / 2],
-            [LON + D / 4, LAT + D / 2], [LON + D / 4, LAT + D / 4]]
-    path = _geojson(tmp_path, [_feature("court", [_square(LON, LAT), hole],
-                                        **{"building": "yes", "building:levels": "3"})])
+    hole = [
+        [LON + D / 4, LAT + D / 4],
+        [LON + D / 2, LAT + D / 4],
+        [LON + D / 2, LAT + D / 2],
+        [LON + D / 4, LAT + D / 2],
+        [LON + D / 4, LAT + D / 4],
+    ]
+    path = _geojson(
+        tmp_path,
+        [
+            _feature(
+                "court", [_square(LON, LAT), hole], **{"building": "yes", "building:levels": "3"}
+            )
+        ],
+    )
     city, report = api.import_footprints(path, doc)
     (b,) = city.Group
     _assert_valid_solids([b])
@@ -78,8 +93,11 @@ def test_georeference_on_the_city_brings_vertices_back(tmp_path, doc):
     b = city.Group[0]
     t = Transformer.from_crs("EPSG:4326", city.CRS, always_xy=True)
     expected = sorted(t.transform(x, y) for x, y in _square(LON, LAT)[:4])
-    got = sorted((v.X / 1000 + city.OriginEasting, v.Y / 1000 + city.OriginNorthing)
-                 for v in b.Shape.Vertexes if abs(v.Z) < 1e-6)
+    got = sorted(
+        (v.X / 1000 + city.OriginEasting, v.Y / 1000 + city.OriginNorthing)
+        for v in b.Shape.Vertexes
+        if abs(v.Z) < 1e-6
+    )
     assert len(got) == 4
     for (ex, ey), (gx, gy) in zip(expected, got):
         assert abs(ex - gx) < 1e-3 and abs(ey - gy) < 1e-3
@@ -156,24 +174,54 @@ json.dump({{"n": len(bs), "before": before, "after": after,
 def test_cli_errors_are_one_line_without_traceback(tmp_path):
     broken = tmp_path / "broken.geojson"
     broken.write_text('{"type": "FeatureCollection", "features": [')
-    cases = [[str(tmp_path / "missing.osm")], [str(broken)],
-             [str(broken), "--format", "dwg"]]
+    cases = [[str(tmp_path / "missing.osm")], [str(broken)], [str(broken), "--format", "dwg"]]
     for args in cases:
-        r = subprocess.run([sys.executable, "-m", "UrbanWB", "generate", *args, "-o",
-                            str(tmp_path / "o"), "--quiet"], cwd=REPO, capture_output=True,
-                           text=True, timeout=120)
+        r = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "UrbanWB",
+                "generate",
+                *args,
+                "-o",
+                str(tmp_path / "o"),
+                "--quiet",
+            ],
+            cwd=REPO,
+            capture_output=True,
+            text=True,
+            timeout=120,
+        )
         assert r.returncode != 0
         assert "Traceback" not in r.stderr
         assert r.stderr.strip().startswith("error:") and len(r.stderr.strip().splitlines()) == 1
 
 
 def test_cli_builds_and_reports(tmp_path):
-    path = _geojson(tmp_path, [_feature("a", [_square(LON, LAT)], building="yes"),
-                               _feature("b", [_square(LON + 0.001, LAT)], height="abc",
-                                        building="yes")])
-    r = subprocess.run([sys.executable, "-m", "UrbanWB", "generate", path, "-o",
-                        str(tmp_path / "o"), "--format", "fcstd,step"], cwd=REPO,
-                       capture_output=True, text=True, timeout=300)
+    path = _geojson(
+        tmp_path,
+        [
+            _feature("a", [_square(LON, LAT)], building="yes"),
+            _feature("b", [_square(LON + 0.001, LAT)], height="abc", building="yes"),
+        ],
+    )
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "UrbanWB",
+            "generate",
+            path,
+            "-o",
+            str(tmp_path / "o"),
+            "--format",
+            "fcstd,step",
+        ],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 0, r.stderr
     assert "bldg/s" in r.stderr  # the progress bar
     summary = json.loads(r.stdout)["summary"]
@@ -187,13 +235,13 @@ def test_freecadcmd_script_calls_the_same_function(tmp_path):
 import sys
 sys.path.insert(0, {REPO!r})
 import UrbanWB.api as urban
-report = urban.generate({path!r}, {str(tmp_path / 'o')!r})
+report = urban.generate({path!r}, {str(tmp_path / "o")!r})
 try:
-    urban.generate({path!r}, {str(tmp_path / 't')!r}, tile_size=100)
+    urban.generate({path!r}, {str(tmp_path / "t")!r}, tile_size=100)
     tiled = "no error"
 except urban.UrbanError as e:
     tiled = str(e)
-open({str(tmp_path / 'done.txt')!r}, 'w').write(
+open({str(tmp_path / "done.txt")!r}, 'w').write(
     str(report.summary()['built']) + "|" + ";".join(report.notes) + "|" + tiled)
 """)
     r = subprocess.run(["freecadcmd", str(script)], capture_output=True, text=True, timeout=300)
@@ -207,8 +255,9 @@ def test_worker_processes_build_the_same_city(tmp_path):
     path = shared("nrw-lod2/LoD2_32_326_5727_1_NW.gml")
     one = api.generate(path, str(tmp_path / "j1"), formats=["fcstd"], jobs=1)
     two = api.generate(path, str(tmp_path / "j2"), formats=["fcstd"], jobs=2)
-    assert [(e.id, e.status, e.volume_m3) for e in one.entries] == \
-        [(e.id, e.status, e.volume_m3) for e in two.entries]
+    assert [(e.id, e.status, e.volume_m3) for e in one.entries] == [
+        (e.id, e.status, e.volume_m3) for e in two.entries
+    ]
     # The objects are made as the workers' results come in, in the same order.
     labels = []
     for run in ("j1", "j2"):
@@ -253,10 +302,15 @@ def _local_geojson(tmp_path, ring_m, **props):
     x0, y0 = 500000.0, 6240000.0
     coords = [[x0 + x, y0 + y] for x, y in ring_m] + [[x0 + ring_m[0][0], y0 + ring_m[0][1]]]
     path = tmp_path / "m.geojson"
-    path.write_text(json.dumps({
-        "type": "FeatureCollection",
-        "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32637"}},
-        "features": [_feature("f", [coords], **props)]}))
+    path.write_text(
+        json.dumps(
+            {
+                "type": "FeatureCollection",
+                "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32637"}},
+                "features": [_feature("f", [coords], **props)],
+            }
+        )
+    )
     return str(path)
 
 
@@ -267,8 +321,9 @@ def test_round_footprint_is_an_elliptic_cylinder(tmp_path, doc):
 
     t = np.linspace(0, 2 * math.pi, 60, endpoint=False)
     ring = [(14 * math.cos(a), 9 * math.sin(a)) for a in t]
-    city, report = api.import_footprints(_local_geojson(tmp_path, ring, building="yes",
-                                                        height="10"), doc)
+    city, report = api.import_footprints(
+        _local_geojson(tmp_path, ring, building="yes", height="10"), doc
+    )
     (b,) = city.Group
     assert b.FootprintClass == "round" and len(b.Ellipse) == 6
     _assert_valid_solids([b])
@@ -288,8 +343,11 @@ def test_apse_keeps_straight_edges_and_gets_an_arc_edge(tmp_path, doc):
     (b,) = city.Group
     assert b.FootprintClass == "partly_round" and len(b.Arcs) == 5
     _assert_valid_solids([b])
-    curved = [f for f in b.Shape.Faces if "Cylinder" in type(f.Surface).__name__
-              or "Extrusion" in type(f.Surface).__name__]
+    curved = [
+        f
+        for f in b.Shape.Faces
+        if "Cylinder" in type(f.Surface).__name__ or "Extrusion" in type(f.Surface).__name__
+    ]
     assert curved
     assert b.Shape.Volume / 1e9 == pytest.approx((20 * 12 + math.pi * 36 / 2) * 8, rel=3e-3)
 
@@ -298,17 +356,24 @@ def test_building_carries_the_gis_results_and_shows_its_pieces(tmp_path, doc):
     import shapely
 
     ring = [(0, 0), (10, 0), (10, 4), (4, 4), (4, 8), (0, 8)]
-    city, report = api.import_footprints(_local_geojson(tmp_path, ring, building="yes"), doc,
-                                         pieces=True)
+    city, report = api.import_footprints(
+        _local_geojson(tmp_path, ring, building="yes"), doc, pieces=True
+    )
     (b,) = city.Group
     assert b.FootprintClass == "orthogonal" and b.TurnString == "LRRRRR"
     assert [p.split()[0] for p in b.Pieces] == ["Box1", "Box2"]
     e = report.entry("f")
-    assert (e.footprint_class, e.turn_string, e.pieces, e.max_snap_m) == ("orthogonal", "LRRRRR", 2, 0)
+    assert (e.footprint_class, e.turn_string, e.pieces, e.max_snap_m) == (
+        "orthogonal",
+        "LRRRRR",
+        2,
+        0,
+    )
     (pieces,) = doc.getObject("Pieces").Group
     assert len(pieces.Shape.Faces) == 2
     assert sum(f.Area for f in pieces.Shape.Faces) / 1e6 == pytest.approx(
-        shapely.from_wkt(b.Footprint).area)
+        shapely.from_wkt(b.Footprint).area
+    )
 
 
 def test_a_volume_is_integrated_once_per_solid_and_never_lent_to_another():
@@ -324,7 +389,9 @@ def test_a_volume_is_integrated_once_per_solid_and_never_lent_to_another():
     assert S.solid_volume(Part.Compound([box]).Solids[0]) == 1.0  # the same solid, in a compound
     flipped = box.reversed()
     assert flipped.isSame(box) and S.solid_volume(flipped) == pytest.approx(-24e9)
-    moved = box.transformed(FreeCAD.Placement(FreeCAD.Vector(5000, 0, 0), FreeCAD.Rotation()).toMatrix(), False)
+    moved = box.transformed(
+        FreeCAD.Placement(FreeCAD.Vector(5000, 0, 0), FreeCAD.Rotation()).toMatrix(), False
+    )
     assert moved.isPartner(box) and S.solid_volume(moved) == pytest.approx(24e9)
     assert S.shape_volume(Part.Compound([box, moved])) == pytest.approx(1.0 + 24e9)
     # the memos keep the state they saw: a solid reversed or moved in place is new to them
@@ -368,7 +435,9 @@ def test_level3_report_volumes_are_the_solids_volumes(tmp_path):
         for b in built:
             e = report.entry(b.SourceId)
             assert e.volume_m3 == pytest.approx(b.Shape.Volume / 1e9, abs=2e-3), b.SourceId
-            assert e.height_m == pytest.approx(b.Shape.optimalBoundingBox(False).ZMax / 1000, abs=2e-3)
+            assert e.height_m == pytest.approx(
+                b.Shape.optimalBoundingBox(False).ZMax / 1000, abs=2e-3
+            )
     finally:
         FreeCAD.closeDocument(doc.Name)
 

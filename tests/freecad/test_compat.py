@@ -25,8 +25,10 @@ def test_a_document_saved_by_an_earlier_version_opens_and_recomputes_the_same(tm
         roads = [o for o in doc.Objects if "Highway" in o.PropertiesList]
         assert len(buildings) == 12 and len(roads) == 6
         assert {type(o.Proxy).__module__ for o in buildings} == {"UrbanWB.objects.building"}
-        saved = {o.SourceId: (o.BuildStatus, o.Shape.Volume, len(o.Shape.Faces), o.Detail)
-                 for o in buildings}
+        saved = {
+            o.SourceId: (o.BuildStatus, o.Shape.Volume, len(o.Shape.Faces), o.Detail)
+            for o in buildings
+        }
         saved.update({r.SourceId: (None, r.Shape.Volume, len(r.Shape.Faces), None) for r in roads})
         assert [d for _, _, _, d in saved.values()].count(3) == 1
         for o in buildings + roads:
@@ -35,7 +37,9 @@ def test_a_document_saved_by_an_earlier_version_opens_and_recomputes_the_same(tm
         for o in buildings:
             status, volume, faces, _ = saved[o.SourceId]
             assert o.BuildStatus == status, o.SourceId
-            assert o.Shape.isValid() and o.Shape.Volume == pytest.approx(volume, rel=1e-6), o.SourceId
+            assert o.Shape.isValid() and o.Shape.Volume == pytest.approx(volume, rel=1e-6), (
+                o.SourceId
+            )
             assert len(o.Shape.Faces) == faces, o.SourceId
         for r in roads:
             assert r.Shape.Volume == pytest.approx(saved[r.SourceId][1], rel=1e-6)

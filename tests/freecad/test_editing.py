@@ -7,6 +7,7 @@ import pytest
 FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
 
 from conftest import REPO  # noqa: E402
+
 from UrbanWB import api, editing  # noqa: E402
 
 SAMPLE = f"{REPO}/samples/lavra-sp.osm"
@@ -39,9 +40,9 @@ def test_import_filter_reports_every_feature_left_out(doc):
     built = [e for e in report.entries if e.status in ("built", "fallback")]
     assert {e.id for e in built if e.parent is None} <= {"way/118694706", "way/118694707"}
     skipped = [e for e in report.entries if e.reason == "not among the ids the import asked for"]
-    assert len(skipped) + len(built) + sum(1 for e in report.entries
-                                           if e.status in ("failed", "skipped")
-                                           and e not in skipped) == len(report.entries)
+    assert len(skipped) + len(built) + sum(
+        1 for e in report.entries if e.status in ("failed", "skipped") and e not in skipped
+    ) == len(report.entries)
     assert len(skipped) > 500
 
 
@@ -84,8 +85,9 @@ def test_run_report_is_kept_on_the_city_with_failures_and_fallbacks(doc):
 
 
 def test_overrides_reach_every_building_and_bad_ones_are_refused(doc):
-    city, report = api.import_footprints(SAMPLE, doc, lod=1, ids=["way/118694706"],
-                                         overrides={"wall_thickness_m": 0.45})
+    city, report = api.import_footprints(
+        SAMPLE, doc, lod=1, ids=["way/118694706"], overrides={"wall_thickness_m": 0.45}
+    )
     b = editing.find_building(doc, "way/118694706")
     assert dict(b.ParameterOverrides) == {"wall_thickness_m": "0.45"}
     with pytest.raises(api.UrbanError, match="unknown key"):

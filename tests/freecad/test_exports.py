@@ -12,8 +12,8 @@ import pytest
 
 FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
 import Part  # noqa: E402
-
 from conftest import REPO  # noqa: E402
+
 from UrbanWB import api  # noqa: E402
 from UrbanWB.export import export_file  # noqa: E402
 
@@ -21,38 +21,83 @@ E0, N0 = 362000.0, 5621000.0  # EPSG:25832, far from the origin on purpose
 
 
 def _rect(x, y, w, h):
-    return [[[E0 + x, N0 + y], [E0 + x + w, N0 + y], [E0 + x + w, N0 + y + h],
-             [E0 + x, N0 + y + h], [E0 + x, N0 + y]]]
+    return [
+        [
+            [E0 + x, N0 + y],
+            [E0 + x + w, N0 + y],
+            [E0 + x + w, N0 + y + h],
+            [E0 + x, N0 + y + h],
+            [E0 + x, N0 + y],
+        ]
+    ]
 
 
 def _circle(x, y, r, n=64):
-    ring = [[E0 + x + r * math.cos(2 * math.pi * k / n), N0 + y + r * math.sin(2 * math.pi * k / n)]
-            for k in range(n)]
+    ring = [
+        [E0 + x + r * math.cos(2 * math.pi * k / n), N0 + y + r * math.sin(2 * math.pi * k / n)]
+        for k in range(n)
+    ]
     return [ring + ring[:1]]
 
 
 def _feature(fid, coords, **props):
-    return {"type": "Feature", "id": fid, "properties": dict(props, id=fid),
-            "geometry": {"type": "Polygon", "coordinates": coords}}
+    return {
+        "type": "Feature",
+        "id": fid,
+        "properties": dict(props, id=fid),
+        "geometry": {"type": "Polygon", "coordinates": coords},
+    }
 
 
 CITY = [
-    _feature("house", _rect(0, 0, 12, 8), building="house", **{"roof:shape": "gabled",
-                                                                "building:levels": 2}),
-    _feature("ell", [[[E0 + 30, N0], [E0 + 50, N0], [E0 + 50, N0 + 8], [E0 + 38, N0 + 8],
-                      [E0 + 38, N0 + 20], [E0 + 30, N0 + 20], [E0 + 30, N0]]],
-             building="apartments", **{"roof:shape": "hipped", "building:levels": 3}),
-    _feature("tower", _circle(70, 10, 6), building="yes", **{"roof:shape": "dome",
-                                                              "building:levels": 2}),
-    _feature("court", [_rect(0, 40, 30, 30)[0], _rect(8, 48, 14, 14)[0][::-1]],
-             building="apartments", **{"roof:shape": "flat", "building:levels": 4}),
-    _feature("shed", _rect(40, 40, 10, 6), building="industrial", **{"roof:shape": "skillion",
-                                                                     "building:levels": 1}),
+    _feature(
+        "house",
+        _rect(0, 0, 12, 8),
+        building="house",
+        **{"roof:shape": "gabled", "building:levels": 2},
+    ),
+    _feature(
+        "ell",
+        [
+            [
+                [E0 + 30, N0],
+                [E0 + 50, N0],
+                [E0 + 50, N0 + 8],
+                [E0 + 38, N0 + 8],
+                [E0 + 38, N0 + 20],
+                [E0 + 30, N0 + 20],
+                [E0 + 30, N0],
+            ]
+        ],
+        building="apartments",
+        **{"roof:shape": "hipped", "building:levels": 3},
+    ),
+    _feature(
+        "tower", _circle(70, 10, 6), building="yes", **{"roof:shape": "dome", "building:levels": 2}
+    ),
+    _feature(
+        "court",
+        [_rect(0, 40, 30, 30)[0], _rect(8, 48, 14, 14)[0][::-1]],
+        building="apartments",
+        **{"roof:shape": "flat", "building:levels": 4},
+    ),
+    _feature(
+        "shed",
+        _rect(40, 40, 10, 6),
+        building="industrial",
+        **{"roof:shape": "skillion", "building:levels": 1},
+    ),
     _feature("main", _rect(60, 40, 20, 10), building="yes", **{"building:levels": 2}),
-    _feature("main-west", _rect(60, 40, 10, 10), **{"building:part": "yes", "roof:shape": "gabled",
-                                                    "building:levels": 2}),
-    _feature("main-east", _rect(70, 40, 10, 10), **{"building:part": "yes", "roof:shape": "flat",
-                                                    "building:levels": 4}),
+    _feature(
+        "main-west",
+        _rect(60, 40, 10, 10),
+        **{"building:part": "yes", "roof:shape": "gabled", "building:levels": 2},
+    ),
+    _feature(
+        "main-east",
+        _rect(70, 40, 10, 10),
+        **{"building:part": "yes", "roof:shape": "flat", "building:levels": 4},
+    ),
 ]
 
 
@@ -66,12 +111,25 @@ def city(request, tmp_path_factory):
     city, report = api.import_footprints(str(src), doc, crs="EPSG:25832", lod=request.param)
     buildings = api.city_buildings(city)
     files = {}
-    for fmt, suffix in (("ifc", ".ifc"), ("step", ".step"), ("iges", ".iges"), ("brep", ".brep"),
-                        ("cityjson", ".city.json"), ("glb", ".glb")):
+    for fmt, suffix in (
+        ("ifc", ".ifc"),
+        ("step", ".step"),
+        ("iges", ".iges"),
+        ("brep", ".brep"),
+        ("cityjson", ".city.json"),
+        ("glb", ".glb"),
+    ):
         files[fmt] = str(tmp / ("city" + suffix))
         export_file(fmt, buildings, city, files[fmt])
-    yield {"doc": doc, "city": city, "report": report, "buildings": buildings, "files": files,
-           "lod": request.param, "tmp": tmp}
+    yield {
+        "doc": doc,
+        "city": city,
+        "report": report,
+        "buildings": buildings,
+        "files": files,
+        "lod": request.param,
+        "tmp": tmp,
+    }
     FreeCAD.closeDocument(doc.Name)
 
 
@@ -86,8 +144,9 @@ def test_every_building_was_built(city):
 
 # ---- IFC ------------------------------------------------------------------------------
 
+
 def test_ifc_is_valid_reopens_and_keeps_every_volume(city):
-    from UrbanWB.export.ifc_check import check_ifc
+    from checks.ifc_check import check_ifc
 
     r = check_ifc(city["files"]["ifc"])
     assert r["errors"] == []
@@ -121,7 +180,8 @@ def test_ifc_structure_and_counts_match_the_report(city):
     h = next(b for b in city["buildings"] if b.SourceId == "house").StoreyHeight.Value / 1000
     assert sorted(s.Elevation for s in storeys) == pytest.approx([0.0, h])
     assert ue.get_psets(house)["Qto_BuildingBaseQuantities"]["GrossVolume"] == pytest.approx(
-        report.entry("house").volume_m3, rel=1e-3)
+        report.entry("house").volume_m3, rel=1e-3
+    )
     windows = sum(e.windows or 0 for e in report.entries)
     assert len(f.by_type("IfcWindow")) == windows
     if city["lod"] == 3:
@@ -147,15 +207,20 @@ def test_ifc_round_building_is_a_true_cylinder(city):
     f = ifcopenshell.open(city["files"]["ifc"])
     profiles = f.by_type("IfcCircleProfileDef") + f.by_type("IfcEllipseProfileDef")
     if city["lod"] == 2:
-        assert any(p.is_a("IfcCircleProfileDef") and p.Radius == pytest.approx(6.0, rel=1e-3)
-                   for p in profiles)
+        assert any(
+            p.is_a("IfcCircleProfileDef") and p.Radius == pytest.approx(6.0, rel=1e-3)
+            for p in profiles
+        )
         # and its dome a true hemisphere: a quarter disc (two lines and an arc) revolved
         roof = next(r for r in f.by_type("IfcRoof") if r.Name == "tower roof")
         dome = roof.Representation.Representations[0].Items[0]
         assert dome.is_a("IfcRevolvedAreaSolid")
         assert dome.Angle == pytest.approx(2 * math.pi)
         assert sorted(s.is_a() for s in dome.SweptArea.OuterCurve.Segments) == [
-            "IfcArcIndex", "IfcLineIndex", "IfcLineIndex"]
+            "IfcArcIndex",
+            "IfcLineIndex",
+            "IfcLineIndex",
+        ]
     else:  # level 3: its walls are a ring of arcs
         assert f.by_type("IfcArcIndex") or profiles or f.by_type("IfcIndexedPolyCurve")
 
@@ -171,8 +236,11 @@ def test_ifc_georeference_lands_on_the_source_coordinates(city):
     assert mc.TargetCRS.MapUnit.Name == "METRE"
     # the house's footprint corners: its body's profile (level 2), or its walls' inner
     # boundary (level 3), back through the map conversion (scale 1, no rotation here)
-    house = [e for e in f.by_type("IfcBuildingElement") if e.Name.startswith("house ")
-             and e.is_a() in ("IfcBuildingElementProxy", "IfcWall")][0]
+    house = [
+        e
+        for e in f.by_type("IfcBuildingElement")
+        if e.Name.startswith("house ") and e.is_a() in ("IfcBuildingElementProxy", "IfcWall")
+    ][0]
     solid = house.Representation.Representations[0].Items[0]
     assert solid.is_a("IfcExtrudedAreaSolid")
     area = solid.SweptArea
@@ -197,7 +265,9 @@ def test_ifc_colours_are_surface_styles(city):
     import ifcopenshell
 
     f = ifcopenshell.open(city["files"]["ifc"])
-    colours = {(round(c.Red, 3), round(c.Green, 3), round(c.Blue, 3)) for c in f.by_type("IfcColourRgb")}
+    colours = {
+        (round(c.Red, 3), round(c.Green, 3), round(c.Blue, 3)) for c in f.by_type("IfcColourRgb")
+    }
     house = next(b for b in city["buildings"] if b.SourceId == "house")
     assert tuple(round(c, 3) for c in house.RoofColour[:3]) in colours
     assert tuple(round(c, 3) for c in house.BuildingColour[:3]) in colours
@@ -205,6 +275,7 @@ def test_ifc_colours_are_surface_styles(city):
 
 
 # ---- STEP, IGES, BREP ----------------------------------------------------------------
+
 
 def _solids(buildings):
     return [s for b in buildings for s in b.Shape.Solids]
@@ -218,7 +289,7 @@ def test_cad_files_round_trip_solids_validity_and_volumes(city, fmt):
         assert len(back.Faces) == sum(len(s.Faces) for s in ours)
         assert back.Area == pytest.approx(sum(s.Area for s in ours), rel=1e-3)
         return
-    from UrbanWB.export.step_check import exact_volume
+    from checks.step_check import exact_volume
 
     assert len(back.Solids) == len(ours)
     assert all(s.isValid() for s in back.Solids)
@@ -229,13 +300,15 @@ def test_cad_files_round_trip_solids_validity_and_volumes(city, fmt):
 
 
 def test_step_has_one_named_coloured_product_per_building(city):
-    from UrbanWB.export.step_check import step_products
+    from checks.step_check import step_products
 
     products = dict(step_products(city["files"]["step"]))
     assert set(products) == {b.SourceId for b in city["buildings"]}
     house = next(b for b in city["buildings"] if b.SourceId == "house")
-    want = {tuple(round(c, 2) for c in house.RoofColour[:3]),
-            tuple(round(c, 2) for c in house.BuildingColour[:3])}
+    want = {
+        tuple(round(c, 2) for c in house.RoofColour[:3]),
+        tuple(round(c, 2) for c in house.BuildingColour[:3]),
+    }
     assert want <= products["house"]
     if city["lod"] == 3:
         assert tuple(round(c, 2) for c in house.WindowColour[:3]) in products["house"]
@@ -251,8 +324,13 @@ def test_level3_step_writes_each_window_prototype_once_and_places_every_window(c
     text = open(city["files"]["step"]).read()
     breps = len(re.findall(r"= MANIFOLD_SOLID_BREP\(", text))
     ours = _solids(city["buildings"])
-    windows = sum(len(b.Shape.SubShapes[b.PartNames.index(n)].Solids) for b in city["buildings"]
-                  if b.PartNames for n in ("Glass", "WindowFrames") if n in b.PartNames)
+    windows = sum(
+        len(b.Shape.SubShapes[b.PartNames.index(n)].Solids)
+        for b in city["buildings"]
+        if b.PartNames
+        for n in ("Glass", "WindowFrames")
+        if n in b.PartNames
+    )
     assert windows > 50
     assert breps < len(ours) - windows // 2  # the panes and frames are instances
     back = Part.read(city["files"]["step"]).Solids
@@ -284,6 +362,7 @@ def test_nurbs_option_writes_bspline_surfaces_only(city, tmp_path):
 
 # ---- CityJSON ------------------------------------------------------------------------
 
+
 def _cjval():
     exe = os.path.join(REPO, ".tools", "bin", "cjval")
     return exe if os.path.exists(exe) else shutil.which("cjval")
@@ -306,21 +385,28 @@ def test_cityjson_content(city):
     verts = [tuple(v) for v in cj["vertices"]]
     assert len(verts) == len(set(verts))  # deduplicated
     objs = cj["CityObjects"]
-    assert objs["main"]["children"] == ["main-west", "main-east"] or \
-        sorted(objs["main"]["children"]) == ["main-east", "main-west"]
+    assert objs["main"]["children"] == ["main-west", "main-east"] or sorted(
+        objs["main"]["children"]
+    ) == ["main-east", "main-west"]
     assert objs["main-west"]["type"] == "BuildingPart" and objs["main-west"]["parents"] == ["main"]
-    types = {s["type"] for o in objs.values() for g in o["geometry"]
-             for s in g["semantics"]["surfaces"]}
+    types = {
+        s["type"] for o in objs.values() for g in o["geometry"] for s in g["semantics"]["surfaces"]
+    }
     assert {"GroundSurface", "WallSurface", "RoofSurface"} <= types
     if city["lod"] == 3:
         assert "Window" in types
     # real coordinates: the house's lowest vertices are its footprint corners
     house = objs["house"]["geometry"][0]
-    shells = house["boundaries"] if house["type"] == "Solid" else \
-        [sh for solid in house["boundaries"] for sh in solid]
+    shells = (
+        house["boundaries"]
+        if house["type"] == "Solid"
+        else [sh for solid in house["boundaries"] for sh in solid]
+    )
     ids = {i for sh in shells for surf in sh for ring in surf for i in ring}
-    real = [(verts[i][0] * 0.001 + t["translate"][0], verts[i][1] * 0.001 + t["translate"][1])
-            for i in ids]
+    real = [
+        (verts[i][0] * 0.001 + t["translate"][0], verts[i][1] * 0.001 + t["translate"][1])
+        for i in ids
+    ]
     for e, n in [tuple(c) for c in CITY[0]["geometry"]["coordinates"][0][:4]]:
         assert min(math.hypot(e - x, n - y) for x, y in real) < 1.5e-3 or city["lod"] == 3
 
@@ -337,22 +423,25 @@ def test_cityjson_surfaces_face_outward(city):
             continue
         vol = 0.0
         for surf in o["geometry"][0]["boundaries"][0]:
-            from UrbanWB.export.faces import _newell, triangulate  # planar rings only
+            from UrbanWB.cad.brep.faces import _newell, triangulate  # planar rings only
 
             rings = [[tuple(v[i]) for i in r] for r in surf]
             n = _newell(rings[0])
             for a, b, c in triangulate(rings, n):
-                vol += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
-                        + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6
+                vol += (
+                    a[0] * (b[1] * c[2] - b[2] * c[1])
+                    - a[1] * (b[0] * c[2] - b[2] * c[0])
+                    + a[2] * (b[0] * c[1] - b[1] * c[0])
+                ) / 6
         assert vol == pytest.approx(by_id[oid].Shape.Volume / 1e9, rel=5e-3), oid
 
 
 # ---- glTF ----------------------------------------------------------------------------
 
+
 def test_glb_meshes_are_closed_with_the_solids_volumes_and_colours(city):
     import trimesh
-
-    from UrbanWB.export.glb_check import check_glb
+    from checks.glb_check import check_glb
 
     r = check_glb(city["files"]["glb"])
     ours = _solids(city["buildings"])
@@ -361,15 +450,19 @@ def test_glb_meshes_are_closed_with_the_solids_volumes_and_colours(city):
     for a, b in zip(sorted(s.Volume / 1e9 for s in ours), sorted(v for _, v in r.values())):
         assert b == pytest.approx(a, rel=5e-3)
     scene = trimesh.load(city["files"]["glb"])
-    mats = {tuple(round(c) for c in g.visual.material.baseColorFactor[:3])
-            for g in scene.geometry.values()}
+    mats = {
+        tuple(round(c) for c in g.visual.material.baseColorFactor[:3])
+        for g in scene.geometry.values()
+    }
     house = next(b for b in city["buildings"] if b.SourceId == "house")
-    assert tuple(round(c * 255) for c in house.RoofColour[:3]) in mats or \
-        any(max(abs(a - b) for a, b in zip(m, [c * 255 for c in house.RoofColour[:3]])) <= 1
-            for m in mats)
+    assert tuple(round(c * 255) for c in house.RoofColour[:3]) in mats or any(
+        max(abs(a - b) for a, b in zip(m, [c * 255 for c in house.RoofColour[:3]])) <= 1
+        for m in mats
+    )
 
 
 # ---- entry points --------------------------------------------------------------------
+
 
 def test_file_export_entry_takes_a_city_selection(city, tmp_path):
     from UrbanWB import exporter
@@ -378,8 +471,13 @@ def test_file_export_entry_takes_a_city_selection(city, tmp_path):
     exporter.export([city["city"]], path)
     import ifcopenshell
 
-    assert len([b for b in ifcopenshell.open(path).by_type("IfcBuilding")
-                if b.CompositionType == "ELEMENT"]) == len(city["buildings"])
+    assert len(
+        [
+            b
+            for b in ifcopenshell.open(path).by_type("IfcBuilding")
+            if b.CompositionType == "ELEMENT"
+        ]
+    ) == len(city["buildings"])
     with pytest.raises(ValueError):
         exporter.format_of("x.dwg")
 
@@ -388,9 +486,10 @@ def test_step_round_trips_the_lavra_domes_and_onions_on_drums(tmp_path):
     """Domes on drums: hemispheres go as spherical faces, other revolved faces trimmed by
     drum walls as exact B-splines. Both come back valid, with their volumes (by OCC's
     adaptive integration: FreeCAD's Volume is coarse on B-splines)."""
+    from checks.step_check import exact_volume
     from conftest import REPO as repo
+
     from UrbanWB.export.step import _revolved, export_step
-    from UrbanWB.export.step_check import exact_volume
 
     def spherical(shape):
         return any(isinstance(f.Surface, Part.Sphere) for f in shape.Faces)
@@ -409,7 +508,9 @@ def test_step_round_trips_the_lavra_domes_and_onions_on_drums(tmp_path):
         ours = [s for b in domed for s in b.Shape.Solids]
         assert len(back.Solids) == len(ours)
         assert all(s.isValid() for s in back.Solids)
-        for a, b in zip(sorted(s.Volume for s in ours), sorted(exact_volume(s) for s in back.Solids)):
+        for a, b in zip(
+            sorted(s.Volume for s in ours), sorted(exact_volume(s) for s in back.Solids)
+        ):
             assert b == pytest.approx(a, rel=1e-3)
     finally:
         FreeCAD.closeDocument(doc.Name)
@@ -425,20 +526,44 @@ def test_batch_writes_every_format_and_times_them(tmp_path):
     import sys
 
     out = tmp_path / "o"
-    r = subprocess.run([sys.executable, "-m", "UrbanWB", "generate", _small_city(tmp_path),
-                        "-o", str(out), "--crs", "EPSG:25832", "--lod", "2", "--quiet",
-                        "--format", "fcstd,step,iges,brep,ifc,cityjson,glb"],
-                       capture_output=True, text=True, timeout=600, cwd=REPO)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "UrbanWB",
+            "generate",
+            _small_city(tmp_path),
+            "-o",
+            str(out),
+            "--crs",
+            "EPSG:25832",
+            "--lod",
+            "2",
+            "--quiet",
+            "--format",
+            "fcstd,step,iges,brep,ifc,cityjson,glb",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        cwd=REPO,
+    )
     assert r.returncode == 0, r.stderr[-3000:]
     report = json.loads((out / "report.json").read_text())
-    for fmt, suffix in (("step", ".step"), ("iges", ".iges"), ("brep", ".brep"), ("ifc", ".ifc"),
-                        ("cityjson", ".city.json"), ("glb", ".glb")):
+    for fmt, suffix in (
+        ("step", ".step"),
+        ("iges", ".iges"),
+        ("brep", ".brep"),
+        ("ifc", ".ifc"),
+        ("cityjson", ".city.json"),
+        ("glb", ".glb"),
+    ):
         assert (out / ("small" + suffix)).stat().st_size > 0
         assert report["outputs"][fmt].endswith(suffix)
         assert report["timings_s"][f"write_{fmt}"] >= 0
     assert any(n.startswith("IFC elements: IfcBuilding 3") for n in report["notes"])
     # with two workers, STEP was written from the saved FCStd by a second process
-    from UrbanWB.export.step_check import step_products
+    from checks.step_check import step_products
 
     if api.default_jobs() > 1:
         assert "STEP was written by a second process, beside the other formats" in report["notes"]
@@ -458,8 +583,9 @@ def test_parallel_writers_give_the_files_one_process_gives(tmp_path, monkeypatch
     """parallel=True: a forked copy saves the FCStd and writes STEP from memory (or, where
     processes do not fork, a fresh one reads the saved FCStd); the same files as in one
     process."""
+    from checks.step_check import step_products
+
     import UrbanWB.export as ex
-    from UrbanWB.export.step_check import step_products
 
     monkeypatch.setattr(ex, "_can_fork", lambda: fork)
     doc = FreeCAD.newDocument("Par")
@@ -469,8 +595,9 @@ def test_parallel_writers_give_the_files_one_process_gives(tmp_path, monkeypatch
         for mode in ("one", "two"):
             d = tmp_path / mode
             d.mkdir()
-            out[mode] = ex.write_outputs(doc, city, str(d), "small", ["fcstd", "step", "ifc"],
-                                         report, parallel=mode == "two")
+            out[mode] = ex.write_outputs(
+                doc, city, str(d), "small", ["fcstd", "step", "ifc"], report, parallel=mode == "two"
+            )
         assert set(out["one"]) == set(out["two"]) == {"fcstd", "step", "ifc"}
         assert dict(step_products(out["one"]["step"])) == dict(step_products(out["two"]["step"]))
         notes = [n for n in report.notes if "second process" in n]
@@ -517,7 +644,7 @@ def test_step_chunks_taken_from_both_ends_join_into_the_same_file(city, tmp_path
     import re
     from collections import Counter
 
-    from UrbanWB.export.step_check import step_products
+    from checks.step_check import step_products
 
     def kinds(path):
         text = open(path, encoding="utf-8").read().split("\nDATA;\n", 1)[1]
@@ -547,8 +674,9 @@ def test_a_failed_chunk_of_the_other_process_is_an_error():
 def test_freecadcmd_script_exports_a_saved_city(tmp_path):
     """FreeCADCmd: open a document the batch saved and export it through File > Export's
     module, as a user's script would."""
-    api.generate(_small_city(tmp_path), str(tmp_path / "o"), crs="EPSG:25832", lod=2,
-                 formats=["fcstd"])
+    api.generate(
+        _small_city(tmp_path), str(tmp_path / "o"), crs="EPSG:25832", lod=2, formats=["fcstd"]
+    )
     fcstd = tmp_path / "o" / "small.FCStd"
     target = tmp_path / "from_cmd.city.json"
     script = tmp_path / "export.py"
@@ -561,7 +689,7 @@ doc = FreeCAD.openDocument({str(fcstd)!r})
 doc.recompute()
 city = [o for o in doc.Objects if type(getattr(o, "Proxy", None)).__name__ == "City"][0]
 n = UrbanWB.exporter.export([city], {str(target)!r})[1]
-open({str(tmp_path / 'done.txt')!r}, 'w').write(str(n))
+open({str(tmp_path / "done.txt")!r}, 'w').write(str(n))
 """)
     r = subprocess.run(["freecadcmd", str(script)], capture_output=True, text=True, timeout=300)
     assert (tmp_path / "done.txt").read_text() == "3", r.stdout + r.stderr
@@ -570,15 +698,16 @@ open({str(tmp_path / 'done.txt')!r}, 'w').write(str(n))
 
 
 def test_step_written_in_chunks_is_one_file_with_every_product(city, tmp_path):
+    from checks.step_check import step_products
+
     from UrbanWB.export.step import export_step
-    from UrbanWB.export.step_check import step_products
 
     path = str(tmp_path / "chunked.step")
     export_step(city["buildings"], path, chunk=2)  # 6 buildings: three models joined
     back = Part.read(path)
     ours = _solids(city["buildings"])
     assert len(back.Solids) == len(ours) and all(s.isValid() for s in back.Solids)
-    from UrbanWB.export.step_check import exact_volume
+    from checks.step_check import exact_volume
 
     assert exact_volume(back) == pytest.approx(sum(s.Volume for s in ours), rel=1e-3)
     products = dict(step_products(path))
@@ -619,5 +748,7 @@ def test_step_renumbering_shifts_references_outside_strings_only():
     from UrbanWB.export.step import _renumber
 
     text = "#1=PRODUCT('a #5 ''q'' #7','',#2,(#3));\n#2=X(#10,'#11');\n#99=Y(#1,#9,#99);"
-    assert _renumber(text, 300) == ("#301=PRODUCT('a #5 ''q'' #7','',#302,(#303));\n"
-                                    "#302=X(#310,'#11');\n#399=Y(#301,#309,#399);")
+    assert _renumber(text, 300) == (
+        "#301=PRODUCT('a #5 ''q'' #7','',#302,(#303));\n"
+        "#302=X(#310,'#11');\n#399=Y(#301,#309,#399);"
+    )

@@ -27,7 +27,8 @@ for m in pkgutil.walk_packages(UrbanWB.__path__, "UrbanWB."):
         names.append(m.name)
     except Exception as e:
         errors[m.name] = repr(e)
-gui = sorted(k for k in sys.modules if k.split(".")[0] in ("FreeCADGui", "PySide", "PySide2", "pivy"))
+gui_names = ("FreeCADGui", "PySide", "PySide2", "pivy")
+gui = sorted(k for k in sys.modules if k.split(".")[0] in gui_names)
 json.dump({{"names": names, "errors": errors, "gui": gui, "guiup": FreeCAD.GuiUp}},
           open({str(result)!r}, "w"))
 """)
@@ -38,7 +39,14 @@ json.dump({{"names": names, "errors": errors, "gui": gui, "guiup": FreeCAD.GuiUp
     assert not data["gui"], data["gui"]
     assert not data["guiup"]
     assert len(data["names"]) > 60
-    for must in ("UrbanWB.api", "UrbanWB.objects.building", "UrbanWB.objects.city",
-                 "UrbanWB.editing", "UrbanWB.preferences", "UrbanWB.scale.pool",
-                 "UrbanWB.export.ifc", "UrbanWB.exporter"):
+    for must in (
+        "UrbanWB.api",
+        "UrbanWB.objects.building",
+        "UrbanWB.objects.city",
+        "UrbanWB.editing",
+        "UrbanWB.preferences",
+        "UrbanWB.scale.pool",
+        "UrbanWB.export.ifc",
+        "UrbanWB.exporter",
+    ):
         assert must in data["names"]

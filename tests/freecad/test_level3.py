@@ -11,9 +11,9 @@ from shapely.geometry import Polygon, box  # noqa: E402
 
 from UrbanWB import api  # noqa: E402
 from UrbanWB.cad.build import build_shape  # noqa: E402
+from UrbanWB.cad.solids import solid_problems  # noqa: E402
 from UrbanWB.core.build_params import BuildParams  # noqa: E402
 from UrbanWB.core.build_params import parameter_values as _pv  # noqa: E402
-from UrbanWB.cad.solids import solid_problems  # noqa: E402
 from UrbanWB.core.detail import PART_NAMES  # noqa: E402
 from UrbanWB.core.gis.contours import contours  # noqa: E402
 
@@ -29,12 +29,27 @@ def _built(p):
     return r.shape, list(r.problems), r.note
 
 
-def _params(poly, shape="flat", top=6.25, rh=0.0, storeys=2, cls="rectangle", given=True,
-            pset=None):
-    return BuildParams(footprint=poly.wkt, footprint_class=cls, base=0.0, top=top,
-            roof_height=rh, storeys=storeys, storey_height=3.0, ellipse=None,
-            arcs=None, detail=3, roof_shape=shape, pitch=None, orientation=None,
-            direction=None, height_given=given, pset=pset or parameter_values())
+def _params(
+    poly, shape="flat", top=6.25, rh=0.0, storeys=2, cls="rectangle", given=True, pset=None
+):
+    return BuildParams(
+        footprint=poly.wkt,
+        footprint_class=cls,
+        base=0.0,
+        top=top,
+        roof_height=rh,
+        storeys=storeys,
+        storey_height=3.0,
+        ellipse=None,
+        arcs=None,
+        detail=3,
+        roof_shape=shape,
+        pitch=None,
+        orientation=None,
+        direction=None,
+        height_given=given,
+        pset=pset or parameter_values(),
+    )
 
 
 def _parts(shape):
@@ -88,8 +103,9 @@ def test_short_facades_get_no_windows_and_all_roof_parts_no_walls():
     for pane in parts["Glass"].Solids:
         n = pane.BoundBox
         assert n.XMax < 0.1 * 1000 or n.XMin > 2.4 * 1000
-    spire, problems, _ = _built(_params(box(0, 0, 4, 4), "pyramidal", top=20, rh=20,
-                                             cls="rectangle"))
+    spire, problems, _ = _built(
+        _params(box(0, 0, 4, 4), "pyramidal", top=20, rh=20, cls="rectangle")
+    )
     parts = _parts(spire)
     assert problems == [] and not parts["Walls"].Solids and parts["Roof"].Solids
 
@@ -98,8 +114,9 @@ def test_short_facades_get_no_windows_and_all_roof_parts_no_walls():
 def test_pitched_roof_overhangs_the_walls_at_the_same_slope(shape):
     ps = parameter_values("default", "house")
     poly = Polygon([(0, 0), (14, 0), (14, 6), (6, 6), (6, 12), (0, 12)])
-    result, problems, note = _built(_params(poly, shape, top=9.0, rh=3.0, cls="orthogonal",
-                                                 pset=ps))
+    result, problems, note = _built(
+        _params(poly, shape, top=9.0, rh=3.0, cls="orthogonal", pset=ps)
+    )
     assert problems == [] and note is None
     parts = _parts(result)
     roof = parts["Roof"]
@@ -117,11 +134,26 @@ def test_detail_three_in_a_document_and_back(tmp_path):
     try:
         path = tmp_path / "c.geojson"
         ring = [[500000 + x, 6240000 + y] for x, y in [(0, 0), (14, 0), (14, 8), (0, 8), (0, 0)]]
-        path.write_text(json.dumps({"type": "FeatureCollection", "crs": {
-            "type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32637"}},
-            "features": [{"type": "Feature", "id": "h", "properties": {
-                "building": "house", "building:levels": "2", "roof:shape": "gabled"},
-                "geometry": {"type": "Polygon", "coordinates": [ring]}}]}))
+        path.write_text(
+            json.dumps(
+                {
+                    "type": "FeatureCollection",
+                    "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32637"}},
+                    "features": [
+                        {
+                            "type": "Feature",
+                            "id": "h",
+                            "properties": {
+                                "building": "house",
+                                "building:levels": "2",
+                                "roof:shape": "gabled",
+                            },
+                            "geometry": {"type": "Polygon", "coordinates": [ring]},
+                        }
+                    ],
+                }
+            )
+        )
         city, report = api.import_footprints(str(path), doc, lod=3)
         (b,) = city.Group
         assert b.BuildStatus == "built" and b.PartNames == list(PART_NAMES)
@@ -141,8 +173,9 @@ def test_level_three_on_the_nrw_tile(tmp_path):
     from conftest import shared
 
     out = tmp_path / "out"
-    api.generate(shared("nrw-lod2/LoD2_32_326_5727_1_NW.gml"), str(out), lod=3,
-                 formats=("fcstd",), jobs=2)
+    api.generate(
+        shared("nrw-lod2/LoD2_32_326_5727_1_NW.gml"), str(out), lod=3, formats=("fcstd",), jobs=2
+    )
     data = json.loads((out / "report.json").read_text())
     built = [e for e in data["buildings"] if e["status"] == "built"]
     assert len(built) >= 0.9 * len(data["buildings"])
@@ -163,7 +196,9 @@ def test_flat_roof_parapet_at_level_three():
     outline = poly.buffer(t, join_style="mitre")
     ring = outline.area - outline.buffer(-t, join_style="mitre").area
     assert parapet.Volume / 1e9 == pytest.approx(ring * ph, rel=1e-9)
-    assert _parts(shape)["Walls"].BoundBox.ZMax / 1000 == pytest.approx(10.5 - ph - ps["slab_thickness_m"])
+    assert _parts(shape)["Walls"].BoundBox.ZMax / 1000 == pytest.approx(
+        10.5 - ph - ps["slab_thickness_m"]
+    )
 
 
 @pytest.mark.parametrize("n", [(0.0, -1.0), (0.6, 0.8), (-1.0, 0.0)])
@@ -187,8 +222,9 @@ def test_pierced_wall_checked_as_planned_is_what_brepcheck_says(n):
     assert any("overlap" in p for p in problems) and not wrong.isValid()
 
 
-@pytest.mark.parametrize("ring", [[(0, 0), (0.4, 0), (0.4, 0.3), (0, 0.5)],
-                                  [(0, 0), (0, 0.5), (0.4, 0.3), (0.4, 0)]])
+@pytest.mark.parametrize(
+    "ring", [[(0, 0), (0.4, 0), (0.4, 0.3), (0, 0.5)], [(0, 0), (0, 0.5), (0.4, 0.3), (0.4, 0)]]
+)
 def test_corner_joint_volume_and_checks_whichever_way_its_ring_runs(ring):
     from UrbanWB.cad import level3 as detail
     from UrbanWB.cad.solids import solid_volume

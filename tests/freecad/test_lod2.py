@@ -18,13 +18,24 @@ def _city(tmp_path, features):
     feats = []
     for fid, ring, props in features:
         coords = [[X0 + x, Y0 + y] for x, y in ring] + [[X0 + ring[0][0], Y0 + ring[0][1]]]
-        feats.append({"type": "Feature", "id": fid, "properties": props,
-                      "geometry": {"type": "Polygon", "coordinates": [coords]}})
+        feats.append(
+            {
+                "type": "Feature",
+                "id": fid,
+                "properties": props,
+                "geometry": {"type": "Polygon", "coordinates": [coords]},
+            }
+        )
     path = tmp_path / "c.geojson"
-    path.write_text(json.dumps({
-        "type": "FeatureCollection",
-        "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32637"}},
-        "features": feats}))
+    path.write_text(
+        json.dumps(
+            {
+                "type": "FeatureCollection",
+                "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32637"}},
+                "features": feats,
+            }
+        )
+    )
     return str(path)
 
 
@@ -46,15 +57,31 @@ L, W, H, RH = 14.0, 8.0, 10.0, 3.0
 @pytest.mark.parametrize("deg", [0.0, 23.0, 90.0, 127.0])
 def test_gable_and_hipped_volumes_are_exact(tmp_path, doc, deg):
     props = {"building": "house", "height": str(H), "roof:height": str(RH)}
-    city, report = api.import_footprints(_city(tmp_path, [
-        ("gable", _rotated_rect(L, W, deg), dict(props, **{"roof:shape": "gabled"})),
-        ("hip", [(x + 40, y) for x, y in _rotated_rect(L, W, deg)],
-         dict(props, **{"roof:shape": "hipped"})),
-        ("shed", [(x + 80, y) for x, y in _rotated_rect(L, W, deg)],
-         dict(props, **{"roof:shape": "skillion"})),
-        ("pyramid", [(x, y + 40) for x, y in _rotated_rect(L, W, deg)],
-         dict(props, **{"roof:shape": "pyramidal"})),
-    ]), doc, lod=2)
+    city, report = api.import_footprints(
+        _city(
+            tmp_path,
+            [
+                ("gable", _rotated_rect(L, W, deg), dict(props, **{"roof:shape": "gabled"})),
+                (
+                    "hip",
+                    [(x + 40, y) for x, y in _rotated_rect(L, W, deg)],
+                    dict(props, **{"roof:shape": "hipped"}),
+                ),
+                (
+                    "shed",
+                    [(x + 80, y) for x, y in _rotated_rect(L, W, deg)],
+                    dict(props, **{"roof:shape": "skillion"}),
+                ),
+                (
+                    "pyramid",
+                    [(x, y + 40) for x, y in _rotated_rect(L, W, deg)],
+                    dict(props, **{"roof:shape": "pyramidal"}),
+                ),
+            ],
+        ),
+        doc,
+        lod=2,
+    )
     by = {o.SourceId: o for o in city.Group}
     eave = H - RH
     ridge_len = L - W  # hips of W/2 at both ends
@@ -100,9 +127,25 @@ def _height_field_volume(shape, step=0.1):
 
 def test_l_shaped_gable_has_crossing_ridges_and_a_valley(tmp_path, doc):
     ring = [(0, 0), (16, 0), (16, 6), (6, 6), (6, 14), (0, 14)]  # arms 6 m wide
-    city, _ = api.import_footprints(_city(tmp_path, [
-        ("L", ring, {"building": "house", "height": "9", "roof:shape": "gabled",
-                     "roof:height": "3"})]), doc, lod=2)
+    city, _ = api.import_footprints(
+        _city(
+            tmp_path,
+            [
+                (
+                    "L",
+                    ring,
+                    {
+                        "building": "house",
+                        "height": "9",
+                        "roof:shape": "gabled",
+                        "roof:height": "3",
+                    },
+                )
+            ],
+        ),
+        doc,
+        lod=2,
+    )
     (b,) = city.Group
     assert b.BuildStatus == "built" and len(b.Shape.Solids) == 1
     assert solid_problems(b.Shape) == []
@@ -120,17 +163,33 @@ def test_l_shaped_gable_has_crossing_ridges_and_a_valley(tmp_path, doc):
 
 def test_unbuildable_roofs_fall_back_with_a_reason(tmp_path, doc):
     tri = [(0, 0), (20, 0), (5, 12)]
-    city, report = api.import_footprints(_city(tmp_path, [
-        ("tri", tri, {"building": "yes", "height": "8", "roof:shape": "gabled"}),
-        ("sawtooth", [(x, y + 40) for x, y in _rotated_rect(10, 10, 0)],
-         {"building": "yes", "height": "8", "roof:shape": "sawtooth"}),
-        ("flat", [(x + 40, y) for x, y in _rotated_rect(10, 10, 0)], {"building": "yes"}),
-        ("star", [(x + 80, y) for x, y in [(0, 0), (10, 0), (10, 10), (5, 1), (0, 10)]],
-         {"building": "yes", "height": "8", "roof:shape": "pyramidal"}),
-    ]), doc, lod=2)
+    city, report = api.import_footprints(
+        _city(
+            tmp_path,
+            [
+                ("tri", tri, {"building": "yes", "height": "8", "roof:shape": "gabled"}),
+                (
+                    "sawtooth",
+                    [(x, y + 40) for x, y in _rotated_rect(10, 10, 0)],
+                    {"building": "yes", "height": "8", "roof:shape": "sawtooth"},
+                ),
+                ("flat", [(x + 40, y) for x, y in _rotated_rect(10, 10, 0)], {"building": "yes"}),
+                (
+                    "star",
+                    [(x + 80, y) for x, y in [(0, 0), (10, 0), (10, 10), (5, 1), (0, 10)]],
+                    {"building": "yes", "height": "8", "roof:shape": "pyramidal"},
+                ),
+            ],
+        ),
+        doc,
+        lod=2,
+    )
     # a triangle has no gable end: hipped (a pyramid) is nearer the truth than flat
     assert report.entry("tri").status == "fallback" and "hipped" in report.entry("tri").reason
-    assert report.entry("sawtooth").status == "fallback" and "sawtooth" in report.entry("sawtooth").reason
+    assert (
+        report.entry("sawtooth").status == "fallback"
+        and "sawtooth" in report.entry("sawtooth").reason
+    )
     assert report.entry("star").status == "fallback" and "hipped" in report.entry("star").reason
     assert report.entry("flat").status == "built"
     assert all(solid_problems(o.Shape) == [] for o in city.Group)
@@ -138,10 +197,25 @@ def test_unbuildable_roofs_fall_back_with_a_reason(tmp_path, doc):
 
 
 def test_changing_the_roof_shape_rebuilds(tmp_path, doc):
-    city, _ = api.import_footprints(_city(tmp_path, [
-        ("h", _rotated_rect(L, W, 10), {"building": "house", "height": str(H),
-                                       "roof:height": str(RH), "roof:shape": "gabled"})]),
-        doc, lod=2)
+    city, _ = api.import_footprints(
+        _city(
+            tmp_path,
+            [
+                (
+                    "h",
+                    _rotated_rect(L, W, 10),
+                    {
+                        "building": "house",
+                        "height": str(H),
+                        "roof:height": str(RH),
+                        "roof:shape": "gabled",
+                    },
+                )
+            ],
+        ),
+        doc,
+        lod=2,
+    )
     (b,) = city.Group
     gable = b.Shape.Volume
     b.RoofShape = "hipped"
@@ -153,9 +227,20 @@ def test_changing_the_roof_shape_rebuilds(tmp_path, doc):
 
 
 def test_roof_pitch_without_a_roof_height(tmp_path, doc):
-    city, _ = api.import_footprints(_city(tmp_path, [
-        ("p", _rotated_rect(L, W, 0), {"building": "house", "building:levels": "2",
-                                      "roof:shape": "gabled"})]), doc, lod=2)
+    city, _ = api.import_footprints(
+        _city(
+            tmp_path,
+            [
+                (
+                    "p",
+                    _rotated_rect(L, W, 0),
+                    {"building": "house", "building:levels": "2", "roof:shape": "gabled"},
+                )
+            ],
+        ),
+        doc,
+        lod=2,
+    )
     (b,) = city.Group
     # No height given: the roof sits on the storeys' eave at the house set's gradient, and
     # the storeys have the house set's height.
@@ -182,10 +267,21 @@ def _ellipse_ring(a, b, n=72):
 @pytest.mark.parametrize("a, b", [(6.0, 6.0), (9.0, 5.0)])
 def test_round_buildings_get_domes_and_cones(tmp_path, doc, a, b):
     props = {"building": "yes", "height": "12", "roof:height": "4"}
-    city, report = api.import_footprints(_city(tmp_path, [
-        ("dome", _ellipse_ring(a, b), dict(props, **{"roof:shape": "dome"})),
-        ("cone", [(x + 40, y) for x, y in _ellipse_ring(a, b)], dict(props, **{"roof:shape": "cone"})),
-    ]), doc, lod=2)
+    city, report = api.import_footprints(
+        _city(
+            tmp_path,
+            [
+                ("dome", _ellipse_ring(a, b), dict(props, **{"roof:shape": "dome"})),
+                (
+                    "cone",
+                    [(x + 40, y) for x, y in _ellipse_ring(a, b)],
+                    dict(props, **{"roof:shape": "cone"}),
+                ),
+            ],
+        ),
+        doc,
+        lod=2,
+    )
     by = {o.SourceId: o for o in city.Group}
     for fid, share in (("dome", 2 / 3), ("cone", 1 / 3)):
         o = by[fid]
@@ -202,19 +298,38 @@ def test_round_buildings_get_domes_and_cones(tmp_path, doc, a, b):
 def test_parameter_set_hip_ratio_and_box3(tmp_path, doc):
     from UrbanWB.core.params import load_table
 
-    city, report = api.import_footprints(_city(tmp_path, [
-        ("hip", _rotated_rect(L, W, 20), {"building": "yes", "height": str(H),
-                                         "roof:height": str(RH), "roof:shape": "hipped"}),
-        ("flats", [(x + 40, y) for x, y in _rotated_rect(L, W, 20)],
-         {"building": "apartments", "building:levels": "4"}),
-    ]), doc, lod=2)
+    city, report = api.import_footprints(
+        _city(
+            tmp_path,
+            [
+                (
+                    "hip",
+                    _rotated_rect(L, W, 20),
+                    {
+                        "building": "yes",
+                        "height": str(H),
+                        "roof:height": str(RH),
+                        "roof:shape": "hipped",
+                    },
+                ),
+                (
+                    "flats",
+                    [(x + 40, y) for x, y in _rotated_rect(L, W, 20)],
+                    {"building": "apartments", "building:levels": "4"},
+                ),
+            ],
+        ),
+        doc,
+        lod=2,
+    )
     by = {o.SourceId: o for o in city.Group}
     hip = by["hip"]
     hip.ParameterOverrides = {"hip_top_ratio": "0.5"}  # the method's top-edge ratio
     doc.recompute()
     assert hip.BuildStatus == "built"
-    assert hip.Shape.Volume / 1e9 == pytest.approx(L * W * (H - RH) + RH * W * (2 * L + L / 2) / 6,
-                                                   rel=1e-9)
+    assert hip.Shape.Volume / 1e9 == pytest.approx(
+        L * W * (H - RH) + RH * W * (2 * L + L / 2) / 6, rel=1e-9
+    )
     flats = by["flats"]
     flats.ParameterOverrides = {"parapet_height_m": "0.6"}  # the bundled sets invent none
     doc.recompute()
@@ -226,8 +341,7 @@ def test_parameter_set_hip_ratio_and_box3(tmp_path, doc):
     assert ph > 0  # the parapet stands within the height; Box3 on the roof
     parapet = (L * W - (L - 2 * t) * (W - 2 * t)) * ph
     top = 4 * sh
-    assert flats.Shape.Volume / 1e9 == pytest.approx(L * W * (top - ph) + parapet + box3,
-                                                     rel=1e-9)
+    assert flats.Shape.Volume / 1e9 == pytest.approx(L * W * (top - ph) + parapet + box3, rel=1e-9)
     assert report.entry("flats").height_m == pytest.approx(top + sh)  # as imported: no parapet
     assert flats.Shape.BoundBox.ZMax / 1000 == pytest.approx(top - ph + sh)
     # a bad override is a reported build problem, not a crash
@@ -241,23 +355,38 @@ def test_gambrel_saltbox_barrel_and_mansard_roofs(tmp_path, doc, deg):
     from UrbanWB.core.roofs.plan import GAMBREL_BREAK, MANSARD_BREAK, SALTBOX_RIDGE
 
     shapes = ("gambrel", "saltbox", "round", "mansard", "hipped")
-    city, report = api.import_footprints(_city(tmp_path, [
-        (s, [(x + 40 * i, y) for x, y in _rotated_rect(L, W, deg)],
-         {"building": "yes", "height": str(H), "roof:height": str(RH), "roof:shape": s})
-        for i, s in enumerate(shapes)]), doc, lod=2)
+    city, report = api.import_footprints(
+        _city(
+            tmp_path,
+            [
+                (
+                    s,
+                    [(x + 40 * i, y) for x, y in _rotated_rect(L, W, deg)],
+                    {"building": "yes", "height": str(H), "roof:height": str(RH), "roof:shape": s},
+                )
+                for i, s in enumerate(shapes)
+            ],
+        ),
+        doc,
+        lod=2,
+    )
     by = {o.SourceId: o for o in city.Group}
     eave = H - RH
     run, up = GAMBREL_BREAK
     r1, h1 = run * W / 2, up * RH
     # the gambrel's cross-section: two steep triangles, the middle rectangle, two shallow ones
     gambrel_section = r1 * h1 + (W - 2 * r1) * h1 + (W / 2 - r1) * (RH - h1)
-    expected = {"gambrel": L * W * eave + L * gambrel_section,
-                "saltbox": L * W * (eave + RH / 2),
-                "round": L * W * eave + L * math.pi * (W / 2) * RH / 2}
+    expected = {
+        "gambrel": L * W * eave + L * gambrel_section,
+        "saltbox": L * W * (eave + RH / 2),
+        "round": L * W * eave + L * math.pi * (W / 2) * RH / 2,
+    }
     assert SALTBOX_RIDGE != 0.5  # asymmetric, yet the same volume as a gable
     for s in shapes:
         o = by[s]
-        assert o.BuildStatus == "built" and solid_problems(o.Shape) == [] and len(o.Shape.Solids) == 1
+        assert (
+            o.BuildStatus == "built" and solid_problems(o.Shape) == [] and len(o.Shape.Solids) == 1
+        )
         assert o.Shape.optimalBoundingBox(False).ZMax / 1000 == pytest.approx(H, abs=1e-6)
         if s in expected:
             assert o.Shape.Volume / 1e9 == pytest.approx(expected[s], rel=1e-7), s
@@ -271,11 +400,21 @@ def test_gambrel_saltbox_barrel_and_mansard_roofs(tmp_path, doc, deg):
 
 def test_editing_one_piece_box_rebuilds_the_building(tmp_path, doc):
     ring = [(0, 0), (20, 0), (20, 8), (8, 8), (8, 18), (0, 18)]
-    city, _ = api.import_footprints(_city(tmp_path, [
-        ("flat", ring, {"building": "yes", "height": "9"}),
-        ("gable", [(x + 40, y) for x, y in ring], {"building": "yes", "height": "9",
-                                                  "roof:height": "3", "roof:shape": "gabled"}),
-    ]), doc, lod=2)
+    city, _ = api.import_footprints(
+        _city(
+            tmp_path,
+            [
+                ("flat", ring, {"building": "yes", "height": "9"}),
+                (
+                    "gable",
+                    [(x + 40, y) for x, y in ring],
+                    {"building": "yes", "height": "9", "roof:height": "3", "roof:shape": "gabled"},
+                ),
+            ],
+        ),
+        doc,
+        lod=2,
+    )
     by = {o.SourceId: o for o in city.Group}
     flat = by["flat"]
     volume = flat.Shape.Volume

@@ -40,6 +40,9 @@ def test_roads_become_slabs_under_the_city(tmp_path):
         doc.recompute()
         assert road.Shape.Volume / 1e9 == pytest.approx(length * 10.0 * 0.2, rel=1e-6)
         lines = {r["id"]: r for r in report.roads}
-        assert lines["way/21"]["status"] == "failed" and "not in the extract" in lines["way/21"]["reason"]
+        assert (
+            lines["way/21"]["status"] == "failed"
+            and "not in the extract" in lines["way/21"]["reason"]
+        )
     finally:
         FreeCAD.closeDocument(doc.Name)

@@ -9,6 +9,7 @@ import pytest
 
 FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
 
+import shapely  # noqa: E402
 from shapely.geometry import box  # noqa: E402
 
 from UrbanWB import api  # noqa: E402
@@ -19,8 +20,6 @@ from UrbanWB.cad.solids import prism, solid_problems  # noqa: E402
 from UrbanWB.core.attributes import normalise_roof_shape  # noqa: E402
 from UrbanWB.core.build_params import BuildParams, parameter_values  # noqa: E402
 from UrbanWB.core.roofs import types as roof_types  # noqa: E402
-
-import shapely  # noqa: E402
 
 
 def _stepped(p):
@@ -33,8 +32,9 @@ def _stepped(p):
 
 @pytest.fixture
 def stepped():
-    rt = roof_types.register(roof_types.RoofType("stepped", "none", synonyms=("set_back",),
-                                                 solid=_stepped))
+    rt = roof_types.register(
+        roof_types.RoofType("stepped", "none", synonyms=("set_back",), solid=_stepped)
+    )
     yield rt
     roof_types.unregister("stepped")
 
@@ -42,9 +42,18 @@ def stepped():
 def _params(shape, detail=2):
     pset, error = parameter_values()
     assert error is None
-    return BuildParams(footprint=box(0, 0, 12, 8).wkt, footprint_class="rectangle", base=0.0,
-                       top=7.0, roof_height=0.0, storeys=2, storey_height=3.0,
-                       roof_shape=shape, detail=detail, pset=pset)
+    return BuildParams(
+        footprint=box(0, 0, 12, 8).wkt,
+        footprint_class="rectangle",
+        base=0.0,
+        top=7.0,
+        roof_height=0.0,
+        storeys=2,
+        storey_height=3.0,
+        roof_shape=shape,
+        detail=detail,
+        pset=pset,
+    )
 
 
 def test_a_registered_roof_type_builds_without_editing_the_builder(stepped):
@@ -60,12 +69,22 @@ def test_a_registered_roof_type_in_a_document_and_after_recompute(stepped, tmp_p
     x0, y0 = 500000.0, 6240000.0
     ring = [[x0, y0], [x0 + 12, y0], [x0 + 12, y0 + 8], [x0, y0 + 8], [x0, y0]]
     path = tmp_path / "m.geojson"
-    path.write_text(json.dumps({
-        "type": "FeatureCollection",
-        "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32637"}},
-        "features": [{"type": "Feature", "id": "s", "geometry": {"type": "Polygon",
-                                                                 "coordinates": [ring]},
-                      "properties": {"building": "yes", "height": 7, "roof:shape": "stepped"}}]}))
+    path.write_text(
+        json.dumps(
+            {
+                "type": "FeatureCollection",
+                "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32637"}},
+                "features": [
+                    {
+                        "type": "Feature",
+                        "id": "s",
+                        "geometry": {"type": "Polygon", "coordinates": [ring]},
+                        "properties": {"building": "yes", "height": 7, "roof:shape": "stepped"},
+                    }
+                ],
+            }
+        )
+    )
     doc = FreeCAD.newDocument("Registry")
     try:
         city, report = api.import_footprints(str(path), doc, lod=2, jobs=1)
@@ -89,8 +108,13 @@ def test_types_known_but_not_built_give_a_flat_roof_with_the_reason():
 def test_the_built_in_table_is_what_the_builders_use():
     assert set(roof_types.with_pieces("wedge")) == {"gabled", "hipped", "skillion", "pyramidal"}
     assert set(roof_types.with_pieces("profile")) == {"gambrel", "mansard", "saltbox", "round"}
-    assert set(roof_types.from_skeleton()) == {"gabled", "hipped", "half-hipped", "skillion",
-                                               "pyramidal"}
+    assert set(roof_types.from_skeleton()) == {
+        "gabled",
+        "hipped",
+        "half-hipped",
+        "skillion",
+        "pyramidal",
+    }
     for name in roof_types.names():
         rt = roof_types.get(name)
         assert (rt.default_pitch_deg is not None) == (rt.family == "pitched"), name

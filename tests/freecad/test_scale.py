@@ -12,8 +12,9 @@ import pytest
 
 FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
 
-from bench.synthetic_city import city as synthetic_city  # noqa: E402
 from conftest import REPO  # noqa: E402
+
+from bench.synthetic_city import city as synthetic_city  # noqa: E402
 from UrbanWB import api  # noqa: E402
 from UrbanWB.core.report import Report  # noqa: E402
 from UrbanWB.scale.pool import run_jobs  # noqa: E402
@@ -55,8 +56,10 @@ def test_a_hang_and_a_crash_cost_only_their_buildings(city_file, one_document):
     plan = api.plan_file(city_file, crs=CRS, analyse=False)
     specs = plan.buildings
     faults = {specs[3].id: "hang", specs[40].id: "crash"}
-    jobs = [(i, {"specs": specs[i:i + 30], "lod": 2, "gis_options": None, "faults": faults})
-            for i in range(0, len(specs), 30)]
+    jobs = [
+        (i, {"specs": specs[i : i + 30], "lod": 2, "gis_options": None, "faults": faults})
+        for i in range(0, len(specs), 30)
+    ]
     out = run_jobs("faulty_jobs:build_chunk", jobs, 2, timeout=5)
     assert "timed out after 5 s" in out.failed[specs[3].id]
     assert "crashed" in out.failed[specs[40].id]  # FreeCAD turns SIGSEGV into exit code 1
@@ -78,8 +81,10 @@ def test_a_hang_and_a_crash_cost_only_their_buildings(city_file, one_document):
 
 def test_a_python_error_fails_its_job_and_the_worker_carries_on():
     out = run_jobs("faulty_jobs:python_error", [(1, {}), (2, {})], 1)
-    assert out.job_errors == {1: "RuntimeError: not a kernel problem",
-                              2: "RuntimeError: not a kernel problem"}
+    assert out.job_errors == {
+        1: "RuntimeError: not a kernel problem",
+        2: "RuntimeError: not a kernel problem",
+    }
     assert out.restarts == 0
 
 
@@ -116,7 +121,8 @@ def test_a_hanging_building_in_a_tile_is_failed_and_the_tile_still_writes(city_f
 
 
 def test_a_tile_that_hangs_writing_its_files_fails_as_a_whole_after_its_own_clock(
-        city_file, tmp_path):
+    city_file, tmp_path
+):
     """Writing has no building to blame: past timeout x (1 + buildings / 20) the tile fails
     as one, with the reason, and is not handed out again (it would hang again)."""
     plan = api.plan_file(city_file, crs=CRS, analyse=False)
@@ -144,20 +150,28 @@ def _check_tiled(report, outdir, one_document, tile_size):
     assert sum(t["buildings"] for t in index["tiles"]) == len(one_document)
     for t in index["tiles"]:
         x0, y0, x1, y1 = t["bbox"]
-        assert t["bbox_projected"] == [x0 + geo["origin_e"], y0 + geo["origin_n"],
-                                       x1 + geo["origin_e"], y1 + geo["origin_n"]]
+        assert t["bbox_projected"] == [
+            x0 + geo["origin_e"],
+            y0 + geo["origin_n"],
+            x1 + geo["origin_e"],
+            y1 + geo["origin_n"],
+        ]
         for path in t["outputs"].values():
             assert os.path.getsize(os.path.join(outdir, path)) > 0
     # the merged report is the tiles' reports together
-    rows = [r for t in index["tiles"]
-            for r in json.load(open(os.path.join(outdir, t["report"])))["buildings"]]
+    rows = [
+        r
+        for t in index["tiles"]
+        for r in json.load(open(os.path.join(outdir, t["report"])))["buildings"]
+    ]
     assert sorted(r["id"] for r in rows) == sorted(one_document)
     return index
 
 
 def test_tiled_run_matches_the_one_document_run(city_file, one_document, tmp_path):
-    report = api.generate(city_file, str(tmp_path), crs=CRS, lod=2, formats=["fcstd", "step"],
-                          jobs=2, tile_size=150)
+    report = api.generate(
+        city_file, str(tmp_path), crs=CRS, lod=2, formats=["fcstd", "step"], jobs=2, tile_size=150
+    )
     index = _check_tiled(report, str(tmp_path), one_document, 150)
     assert len(index["tiles"]) >= 4
     saved = json.load(open(tmp_path / "report.json"))
@@ -165,11 +179,29 @@ def test_tiled_run_matches_the_one_document_run(city_file, one_document, tmp_pat
 
 
 def test_resume_continues_a_killed_run(city_file, one_document, tmp_path):
-    cmd = [sys.executable, "-m", "UrbanWB", "generate", city_file, "-o", str(tmp_path),
-           "--crs", CRS, "--lod", "2", "--format", "fcstd,step", "--tile-size", "100",
-           "--jobs", "1", "--quiet"]
-    proc = subprocess.Popen(cmd, cwd=REPO, start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    cmd = [
+        sys.executable,
+        "-m",
+        "UrbanWB",
+        "generate",
+        city_file,
+        "-o",
+        str(tmp_path),
+        "--crs",
+        CRS,
+        "--lod",
+        "2",
+        "--format",
+        "fcstd,step",
+        "--tile-size",
+        "100",
+        "--jobs",
+        "1",
+        "--quiet",
+    ]
+    proc = subprocess.Popen(
+        cmd, cwd=REPO, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
     tiles = tmp_path / "tiles"
     deadline = time.monotonic() + 300
     while not (tiles.exists() and len(list(tiles.glob("*/tile.json"))) >= 2):
@@ -179,8 +211,7 @@ def test_resume_continues_a_killed_run(city_file, one_document, tmp_path):
     proc.wait()
     finished = {p.parent.name: p.stat().st_mtime_ns for p in tiles.glob("*/tile.json")}
     assert not (tmp_path / "report.json").exists()
-    r = subprocess.run(cmd + ["--resume"], cwd=REPO, capture_output=True, text=True,
-                       timeout=600)
+    r = subprocess.run(cmd + ["--resume"], cwd=REPO, capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr
     data = json.load(open(tmp_path / "report.json"))
     index = json.load(open(tmp_path / "index.json"))
@@ -196,16 +227,22 @@ def test_resume_continues_a_killed_run(city_file, one_document, tmp_path):
     assert f"{len(kept)} of {len(index['tiles'])} tiles were finished" in " ".join(data["notes"])
 
 
-def test_tiles_on_a_local_dask_cluster_match_the_single_machine_run(city_file, one_document,
-                                                                     tmp_path):
+def test_tiles_on_a_local_dask_cluster_match_the_single_machine_run(
+    city_file, one_document, tmp_path
+):
     dask = pytest.importorskip("dask")
     from dask.distributed import Client, LocalCluster
 
     with dask.config.set({"distributed.worker.daemon": False}):
-        with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                          dashboard_address=None) as cluster, Client(cluster) as client:
-            report = generate_tiled(city_file, str(tmp_path), 150, crs=CRS, lod=2,
-                                    formats=["fcstd"], dask_client=client)
+        with (
+            LocalCluster(
+                n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+            ) as cluster,
+            Client(cluster) as client,
+        ):
+            report = generate_tiled(
+                city_file, str(tmp_path), 150, crs=CRS, lod=2, formats=["fcstd"], dask_client=client
+            )
             workers = {w["id"] for w in client.scheduler_info()["workers"].values()}
     assert len(workers) == 2
     _check_tiled(report, str(tmp_path), one_document, 150)

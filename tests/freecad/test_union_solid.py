@@ -5,7 +5,8 @@ import os
 import sys
 
 import pytest
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
 import Part  # noqa: E402
@@ -26,10 +27,14 @@ def _both(poly, shape, storeys=2):
     a = analyse(poly)
     if not a.pieces:
         return None
-    h = Heights(height=3.0 * storeys + 3.0, min_height=0.0, roof_height=3.0, storeys=storeys,
-                storey_height=3.0)
-    plan = plan_roofs(a.pieces, h, shape, a.frame_angle_deg, 35.0, None, None, False,
-                      hip_ratio=0.5)
+    h = Heights(
+        height=3.0 * storeys + 3.0,
+        min_height=0.0,
+        roof_height=3.0,
+        storeys=storeys,
+        storey_height=3.0,
+    )
+    plan = plan_roofs(a.pieces, h, shape, a.frame_angle_deg, 35.0, None, None, False, hip_ratio=0.5)
     solids = [s for p in plan.pieces for s in roofs.piece_solids(p, 0.0) if s is not None]
     return roofs._union_solid(solids), roofs._occ_fused(solids)
 
@@ -52,7 +57,9 @@ def test_union_is_the_fused_solid(footprint, shape):
     for e in solid.Edges:
         a, b = solid.ancestorsOfType(e, Part.Face)
         na, nb = a.normalAt(0, 0), b.normalAt(0, 0)
-        coplanar = na.getAngle(nb) < 1e-9 and abs(na.dot(a.Vertexes[0].Point - b.Vertexes[0].Point)) < 1e-6
+        coplanar = (
+            na.getAngle(nb) < 1e-9 and abs(na.dot(a.Vertexes[0].Point - b.Vertexes[0].Point)) < 1e-6
+        )
         assert not coplanar
 
 
@@ -66,8 +73,7 @@ def test_fused_building_takes_the_union_and_turns_it(shape):
     assert union is not None
     a = analyse(poly)
     h = Heights(height=9.0, min_height=0.0, roof_height=3.0, storeys=2, storey_height=3.0)
-    plan = plan_roofs(a.pieces, h, shape, a.frame_angle_deg, 35.0, None, None, False,
-                      hip_ratio=0.5)
+    plan = plan_roofs(a.pieces, h, shape, a.frame_angle_deg, 35.0, None, None, False, hip_ratio=0.5)
     built = roofs.fused_building(plan, a.frame_angle_deg)
     assert len(built.Faces) == len(union.Faces)
     assert built.Placement.isIdentity()  # turned point by point: no placement to carry
@@ -76,12 +82,14 @@ def test_fused_building_takes_the_union_and_turns_it(shape):
     bb = built.BoundBox
     minx, miny, maxx, maxy = poly.bounds
     assert (bb.XMin, bb.YMin, bb.XMax, bb.YMax) == pytest.approx(
-        (minx * 1000, miny * 1000, maxx * 1000, maxy * 1000), abs=1e-3)
+        (minx * 1000, miny * 1000, maxx * 1000, maxy * 1000), abs=1e-3
+    )
 
 
 def test_barrel_roofs_fall_back_to_the_boolean():
     import shapely
 
-    union, occ = _both(shapely.Polygon([(0, 0), (20, 0), (20, 8), (8, 8), (8, 18), (0, 18)]),
-                       "round")
+    union, occ = _both(
+        shapely.Polygon([(0, 0), (20, 0), (20, 8), (8, 8), (8, 18), (0, 18)]), "round"
+    )
     assert union is None and not solid_problems(occ)

@@ -15,9 +15,25 @@ SAMPLE = os.path.join(REPO, "samples", "lavra-sp.osm")
 
 
 def test_variants_command_writes_candidates_picture_and_document(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "UrbanWB", "variants", SAMPLE, "--id",
-                        "way/118694706", "-n", "4", "-o", str(tmp_path)], cwd=REPO,
-                       capture_output=True, text=True, timeout=300)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "UrbanWB",
+            "variants",
+            SAMPLE,
+            "--id",
+            "way/118694706",
+            "-n",
+            "4",
+            "-o",
+            str(tmp_path),
+        ],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 0, r.stderr
     rows = json.loads(r.stdout)
     assert [row["variant"] for row in rows] == [1, 2, 3, 4]
@@ -39,8 +55,12 @@ def test_variants_command_writes_candidates_picture_and_document(tmp_path):
         assert all(b - a >= max(widths) * 0.9 for a, b in zip(xs, xs[1:]))  # side by side
     finally:
         FreeCAD.closeDocument(doc.Name)
-    bad = subprocess.run([sys.executable, "-m", "UrbanWB", "variants", SAMPLE, "--id", "way/0",
-                          "-o", str(tmp_path)], cwd=REPO, capture_output=True, text=True)
+    bad = subprocess.run(
+        [sys.executable, "-m", "UrbanWB", "variants", SAMPLE, "--id", "way/0", "-o", str(tmp_path)],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+    )
     assert bad.returncode == 1 and "no footprint with id" in bad.stderr
 
 
@@ -48,10 +68,22 @@ def _one_building(tmp_path, props):
     """A GeoJSON file with one 30 x 12 m building with these tags."""
     ring = [[500000 + x, 6240000 + y] for x, y in [(0, 0), (30, 0), (30, 12), (0, 12), (0, 0)]]
     path = tmp_path / "one.geojson"
-    path.write_text(json.dumps({"type": "FeatureCollection", "crs": {
-        "type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32637"}},
-        "features": [{"type": "Feature", "id": "b", "properties": props,
-                      "geometry": {"type": "Polygon", "coordinates": [ring]}}]}))
+    path.write_text(
+        json.dumps(
+            {
+                "type": "FeatureCollection",
+                "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32637"}},
+                "features": [
+                    {
+                        "type": "Feature",
+                        "id": "b",
+                        "properties": props,
+                        "geometry": {"type": "Polygon", "coordinates": [ring]},
+                    }
+                ],
+            }
+        )
+    )
     return str(path)
 
 

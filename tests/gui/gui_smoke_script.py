@@ -1,7 +1,6 @@
 # Run inside real FreeCAD (under Xvfb) by test_gui_smoke.py; writes its findings as JSON.
 import json
 import os
-import sys
 import traceback
 
 import FreeCAD
@@ -15,12 +14,19 @@ result = {"ok": False}
 
 def gui_editing(doc, objs):
     """Edit (Cancel, then OK and undo), Generate and undo, Report clicks, preferences."""
-    from UrbanWB import editing, preferences
+    from UrbanWB import preferences
     from UrbanWB.gui.commands import EditBuilding, Generate, Report
     from UrbanWB.gui.preferences_page import PreferencesPage
+
     r = {}
-    b = next(o for o in objs if o.Role == "building" and not o.Parts and o.BuildStatus == "built"
-             and o.RoofShape == "flat")
+    b = next(
+        o
+        for o in objs
+        if o.Role == "building"
+        and not o.Parts
+        and o.BuildStatus == "built"
+        and o.RoofShape == "flat"
+    )
     FreeCADGui.Selection.clearSelection()
     FreeCADGui.Selection.addSelection(b)
     r["edit_active"] = EditBuilding().IsActive()
@@ -37,11 +43,17 @@ def gui_editing(doc, objs):
     p.pick(p.roof_colour, (0.2, 0.3, 0.6))
     p.accept()
     r["edit_state"] = [b.Storeys, s0, b.RoofShape, list(b.RoofColour), b.BuildStatus]
-    r["edit_applied"] = (b.Storeys == s0 + 2 and b.RoofShape == "hipped" and b.Shape.isValid()
-                         and all(abs(x - y) < 1e-3 for x, y in zip(b.RoofColour, (0.2, 0.3, 0.6))))
+    r["edit_applied"] = (
+        b.Storeys == s0 + 2
+        and b.RoofShape == "hipped"
+        and b.Shape.isValid()
+        and all(abs(x - y) < 1e-3 for x, y in zip(b.RoofColour, (0.2, 0.3, 0.6)))
+    )
     doc.undo()
     b.recompute()
-    r["edit_undone"] = b.Storeys == s0 and b.RoofShape == "flat" and abs(b.Shape.Volume - v0) < 1e-6 * v0
+    r["edit_undone"] = (
+        b.Storeys == s0 and b.RoofShape == "flat" and abs(b.Shape.Volume - v0) < 1e-6 * v0
+    )
     # Generate the selection at level 3, then undo
     picked = [o for o in objs if o.Role == "building" and not o.Parts][:3]
     FreeCADGui.Selection.clearSelection()
@@ -82,16 +94,22 @@ try:
     FreeCADGui.activateWorkbench("UrbanWorkbench")
     result["workbench"] = FreeCADGui.activeWorkbench().MenuText
     result["commands"] = [c for c in FreeCADGui.listCommands() if c.startswith("UrbanWB_")]
-    import shapely, pyproj, ifcopenshell  # noqa: F401  the workbench's deps load in FreeCAD
+    import ifcopenshell  # noqa: F401  the workbench's deps load in FreeCAD
+
     result["deps"] = True
     doc = FreeCAD.newDocument("GuiSmoke")
     FreeCADGui.Command.get("UrbanWB_Import")  # registered
     from UrbanWB.gui.commands import ImportFootprints
+
     # Import through its task panel, driven as a user would: level 2, preview checked
     panel = ImportFootprints().Activated(sample)
     result["import_panel"] = {
-        "crs": panel.crs.text(), "rows": panel.table.rowCount(), "feeds": panel.feeds.text(),
-        "mapping": panel.mapping.currentText(), "dialog": bool(FreeCADGui.Control.activeDialog())}
+        "crs": panel.crs.text(),
+        "rows": panel.table.rowCount(),
+        "feeds": panel.feeds.text(),
+        "mapping": panel.mapping.currentText(),
+        "dialog": bool(FreeCADGui.Control.activeDialog()),
+    }
     panel.lod.setCurrentIndex(1)
     result["import_options"] = {k: repr(v) for k, v in panel.options().items()}
     panel.accept()
@@ -101,8 +119,12 @@ try:
     roads = [o for o in doc.Objects if "Highway" in o.PropertiesList]
     result["buildings"] = len(objs)
     import UrbanWB.api
-    result["top_buildings"] = sum(len(UrbanWB.api.city_buildings(c)) for c in doc.Objects
-                                  if type(getattr(c, "Proxy", None)).__name__ == "City")
+
+    result["top_buildings"] = sum(
+        len(UrbanWB.api.city_buildings(c))
+        for c in doc.Objects
+        if type(getattr(c, "Proxy", None)).__name__ == "City"
+    )
     result["roads"] = len(roads)
     result["roads_visible"] = all(o.ViewObject.Visibility and o.Shape.isValid() for o in roads)
     result["valid"] = all(o.Shape.isValid() and o.Shape.Volume > 0 for o in objs)
@@ -110,6 +132,7 @@ try:
     result["view_proxies"] = all(o.ViewObject.Proxy is not None for o in objs)
     # Variants on the selected building, picking the second proposal (no dialog).
     from UrbanWB.gui.commands import Variants
+
     target = next(o for o in objs if o.SourceId == "way/118694706")
     FreeCADGui.Selection.clearSelection()
     FreeCADGui.Selection.addSelection(target)
@@ -119,37 +142,43 @@ try:
     FreeCADGui.updateGui()
     result["variant_applied"] = target.ParameterSet != before and target.BuildStatus == "built"
     result["variants_removed"] = not [o for o in doc.Objects if o.Name.startswith("Variants")]
-    result["icons"] = all(os.path.exists(FreeCADGui.Command.get(c).getInfo()["pixmap"])
-                          for c in result["commands"])
+    result["icons"] = all(
+        os.path.exists(FreeCADGui.Command.get(c).getInfo()["pixmap"]) for c in result["commands"]
+    )
     FreeCADGui.Selection.clearSelection()
     result["variants_inactive_without_selection"] = not Variants().IsActive()
     # Export from the toolbar command: the whole city, as IFC and glb
     from UrbanWB.gui.commands import Export
+
     result["export_active"] = Export().IsActive()
     exports = {}
     for suffix in (".ifc", ".glb", ".step"):
         path = os.path.join(os.path.dirname(out), "gui_export" + suffix)
         Export().Activated(path)
         exports[suffix] = os.path.exists(path) and os.path.getsize(path) > 0
-    import ifcopenshell
     f = ifcopenshell.open(os.path.join(os.path.dirname(out), "gui_export.ifc"))
-    exports["ifc_buildings"] = len([b for b in f.by_type("IfcBuilding")
-                                    if b.CompositionType == "ELEMENT"])
+    exports["ifc_buildings"] = len(
+        [b for b in f.by_type("IfcBuilding") if b.CompositionType == "ELEMENT"]
+    )
     result["exports"] = exports
     # File > Export knows our formats
-    result["export_types"] = sorted(k for k, v in FreeCAD.getExportType().items()
-                                    if "UrbanWB.exporter" in (v if isinstance(v, list) else [v]))
+    result["export_types"] = sorted(
+        k
+        for k, v in FreeCAD.getExportType().items()
+        if "UrbanWB.exporter" in (v if isinstance(v, list) else [v])
+    )
     result.update(gui_editing(doc, objs))
     view = FreeCADGui.ActiveDocument.ActiveView
     view.viewIsometric()
     # the centre of the city, close enough to see the roofs' and walls' colours
     import statistics
+
     cx = statistics.median(o.Shape.BoundBox.Center.x for o in objs)
     cy = statistics.median(o.Shape.BoundBox.Center.y for o in objs)
     FreeCADGui.Selection.clearSelection()
     for o in objs:
         c = o.Shape.BoundBox.Center
-        if (c.x - cx) ** 2 + (c.y - cy) ** 2 < 220_000 ** 2:
+        if (c.x - cx) ** 2 + (c.y - cy) ** 2 < 220_000**2:
             FreeCADGui.Selection.addSelection(o)
     FreeCADGui.SendMsgToActiveView("ViewSelection")
     FreeCADGui.Selection.clearSelection()
@@ -157,6 +186,7 @@ try:
     view.saveImage(shot, 800, 600, "White")
     # the whole workbench as the X server shows it (a widget grab would miss the GL view)
     from PySide import QtGui
+
     mw = FreeCADGui.getMainWindow()
     mw.showMaximized()
     FreeCADGui.updateGui()
@@ -168,8 +198,11 @@ try:
     result["batch_buildings"] = len(bs)
     result["batch_visible"] = all(o.ViewObject.Visibility for o in bs)
     result["batch_view_proxies"] = all(o.ViewObject.Proxy is not None for o in bs)
-    result["batch_coloured"] = all(len(o.ViewObject.DiffuseColor) == len(o.Shape.Faces)
-                                   for o in bs if o.Role == "building" and not o.Parts)
+    result["batch_coloured"] = all(
+        len(o.ViewObject.DiffuseColor) == len(o.Shape.Faces)
+        for o in bs
+        if o.Role == "building" and not o.Parts
+    )
     result["ok"] = True
 except Exception:
     result["error"] = traceback.format_exc()

@@ -6,45 +6,72 @@ import shutil
 import subprocess
 
 import pytest
-
 from conftest import REPO
 
 SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "gui_smoke_script.py")
 
 
-@pytest.mark.skipif(not shutil.which("freecad") or not shutil.which("xvfb-run"),
-                    reason="needs the freecad GUI and xvfb-run")
+@pytest.mark.skipif(
+    not shutil.which("freecad") or not shutil.which("xvfb-run"),
+    reason="needs the freecad GUI and xvfb-run",
+)
 def test_import_command_in_a_real_window(tmp_path, artifacts):
     from UrbanWB import api
 
-    api.generate(os.path.join(REPO, "samples", "lavra-sp.osm"), str(tmp_path / "batch"),
-                 formats=["fcstd"])
+    api.generate(
+        os.path.join(REPO, "samples", "lavra-sp.osm"), str(tmp_path / "batch"), formats=["fcstd"]
+    )
     shot = os.path.join(artifacts, "gui_import.png")
     if os.path.exists(shot):
         os.remove(shot)
-    env = dict(os.environ, QTWEBENGINE_CHROMIUM_FLAGS="--no-sandbox",
-               URBANWB_GUI_RESULT=str(tmp_path / "gui.json"),
-               URBANWB_GUI_SAMPLE=os.path.join(REPO, "samples", "lavra-sp.osm"),
-               URBANWB_GUI_SHOT=shot,
-               URBANWB_GUI_BATCH_FCSTD=str(tmp_path / "batch" / "lavra-sp.FCStd"), HOME=os.environ.get("HOME", "/root"))
-    r = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24", "freecad", SCRIPT],
-                       env=env, capture_output=True, text=True, timeout=600)
+    env = dict(
+        os.environ,
+        QTWEBENGINE_CHROMIUM_FLAGS="--no-sandbox",
+        URBANWB_GUI_RESULT=str(tmp_path / "gui.json"),
+        URBANWB_GUI_SAMPLE=os.path.join(REPO, "samples", "lavra-sp.osm"),
+        URBANWB_GUI_SHOT=shot,
+        URBANWB_GUI_BATCH_FCSTD=str(tmp_path / "batch" / "lavra-sp.FCStd"),
+        HOME=os.environ.get("HOME", "/root"),
+    )
+    r = subprocess.run(
+        ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24", "freecad", SCRIPT],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     result_file = tmp_path / "gui.json"
     assert result_file.exists(), r.stdout[-3000:] + r.stderr[-3000:]
     result = json.loads(result_file.read_text())
     assert result["ok"], result.get("error")
     assert result["workbench"] == "Urban"
-    assert {"UrbanWB_Import", "UrbanWB_Generate", "UrbanWB_EditBuilding", "UrbanWB_Variants",
-            "UrbanWB_Export", "UrbanWB_Report"} <= set(result["commands"])
+    assert {
+        "UrbanWB_Import",
+        "UrbanWB_Generate",
+        "UrbanWB_EditBuilding",
+        "UrbanWB_Variants",
+        "UrbanWB_Export",
+        "UrbanWB_Report",
+    } <= set(result["commands"])
     # the Import task panel: detected CRS, a preview of the first features and the fields used
     ip = result["import_panel"]
     assert ip["dialog"] and ip["crs"] == "EPSG:4326" and ip["rows"] == 5 and ip["mapping"] == "osm"
     assert "roof_shape ← roof:shape" in ip["feeds"] and "height ← height" in ip["feeds"]
     assert result["import_options"]["lod"] == "2" and result["import_undoable"]
     # Edit building: live preview, Cancel restores, OK applies, undo restores
-    for key in ("edit_active", "edit_preview_grew", "edit_cancel_restored", "edit_applied",
-                "edit_undone", "generated_l3", "generate_undone", "report_active",
-                "report_click_selects", "prefs_saved", "prefs_feed_import"):
+    for key in (
+        "edit_active",
+        "edit_preview_grew",
+        "edit_cancel_restored",
+        "edit_applied",
+        "edit_undone",
+        "generated_l3",
+        "generate_undone",
+        "report_active",
+        "report_click_selects",
+        "prefs_saved",
+        "prefs_feed_import",
+    ):
         assert result[key], (key, result.get("edit_state"))
     assert result["report_rows"] > 0
     assert result["icons"]
@@ -65,7 +92,7 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
 
     img = mpimg.imread(shot)[..., :3]
     h, w = img.shape[:2]
-    centre = img[h // 4: 3 * h // 4, w // 4: 3 * w // 4]
+    centre = img[h // 4 : 3 * h // 4, w // 4 : 3 * w // 4]
     drawn = (centre.sum(axis=2) < 2.8).mean()
     assert drawn > 0.05, f"only {drawn:.1%} of the view's centre is drawn"
     # The whole window as the X server shows it: the 3-D view (right of the tree) holds the
@@ -74,7 +101,7 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
 
     win = mpimg.imread(shot.replace(".png", "_window.png"))[..., :3]
     h, w = win.shape[:2]
-    view = win[h // 6: 5 * h // 6, int(w * 0.3): int(w * 0.95)]
+    view = win[h // 6 : 5 * h // 6, int(w * 0.3) : int(w * 0.95)]
     background = np.median(view, axis=1, keepdims=True)
     differs = (np.abs(view - background).sum(axis=2) > 0.15).mean()
     assert differs > 0.05, f"only {differs:.1%} of the window's 3-D view shows the city"

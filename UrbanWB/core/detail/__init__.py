@@ -6,7 +6,11 @@ PART_NAMES = ("Walls", "Glass", "WindowFrames", "Roof", "Slabs")
 
 def part_names(detail, shape):
     """PartNames for a built shape: the level-3 names when the shape is their compound."""
-    if detail >= 3 and shape is not None and not shape.isNull() \
-            and len(shape.SubShapes) == len(PART_NAMES):
+    if (
+        detail >= 3
+        and shape is not None
+        and not shape.isNull()
+        and len(shape.SubShapes) == len(PART_NAMES)
+    ):
         return list(PART_NAMES)
     return []

@@ -75,8 +75,10 @@ def wall_pieces(footprint, t, limit=4.0):
                 n = (d[1], -d[0])
                 length = math.dist(a, b)
                 lo, hi, corners = 0.0, length, []
-                for end, c, mt, other in ((0, a, mitres[i], dirs[i - 1]),
-                                          (1, b, mitres[(i + 1) % m], dirs[(i + 1) % m])):
+                for end, c, mt, other in (
+                    (0, a, mitres[i], dirs[i - 1]),
+                    (1, b, mitres[(i + 1) % m], dirs[(i + 1) % m]),
+                ):
                     out = (c[0] + n[0] * t, c[1] + n[1] * t)
                     if mt is None:  # bevel: the cut-off corner, owned by the edge it starts
                         if end == 0:
@@ -148,8 +150,18 @@ def edge_windows(a, b, storey_bottoms, storey_height, wall_top, ps, long_edge, m
             continue  # the window would not fit in its storey under the roof
         for k in range(count):
             c = margin + (k + 0.5) * bay
-            out.append(Window(a=a, d=d, n=n_out, s0=c - width / 2, s1=c + width / 2,
-                              z0=z0, z1=z1, long_edge=long_edge))
+            out.append(
+                Window(
+                    a=a,
+                    d=d,
+                    n=n_out,
+                    s0=c - width / 2,
+                    s1=c + width / 2,
+                    z0=z0,
+                    z1=z1,
+                    long_edge=long_edge,
+                )
+            )
     return out
 
 
@@ -165,7 +177,7 @@ def opening_problems(s0, s1, z0, z1, holes, gap=1e-4):
             problems.append(f"opening [{h0:g}, {h1:g}] x [{v0:g}, {v1:g}] is not inside its wall")
     ordered = sorted(holes)
     for i, (h0, h1, v0, v1) in enumerate(ordered):
-        for g0, g1, w0, w1 in ordered[i + 1:]:
+        for g0, g1, w0, w1 in ordered[i + 1 :]:
             if g0 >= h1 + gap:
                 break  # sorted by h0: no later hole reaches back to this one
             if w0 < v1 + gap and v0 < w1 + gap:
@@ -187,8 +199,11 @@ def plan_facade(footprint, base, wall_top, storeys, storey_height, ps):
     glass = footprint.difference(inner.inside)
     slab_t = ps["slab_thickness_m"]
     storeys = max(1, int(storeys))
-    bottoms = [base + i * storey_height for i in range(storeys)
-               if base + i * storey_height + slab_t < wall_top - 1e-6]
+    bottoms = [
+        base + i * storey_height
+        for i in range(storeys)
+        if base + i * storey_height + slab_t < wall_top - 1e-6
+    ]
     axis = main_axis(footprint)
     windows = []
     margin = t + ps["frame_width_m"]  # keep openings off the corners' walls
@@ -201,8 +216,9 @@ def plan_facade(footprint, base, wall_top, storeys, storey_height, ps):
                 if length <= 0:
                     continue
                 cos = abs((b[0] - a[0]) * axis[0] + (b[1] - a[1]) * axis[1]) / length
-                windows += edge_windows(a, b, bottoms, storey_height, wall_top, ps,
-                                        cos >= math.sqrt(0.5), margin)
+                windows += edge_windows(
+                    a, b, bottoms, storey_height, wall_top, ps, cos >= math.sqrt(0.5), margin
+                )
     try:
         pieces = wall_pieces(footprint, t)
     except ValueError as e:
@@ -211,6 +227,14 @@ def plan_facade(footprint, base, wall_top, storeys, storey_height, ps):
     slab_of = {p.a: p for p in pieces}  # openings keep to the straight slab of their wall
     if pieces:
         windows = [w for w in windows if slab_of[w.a].s_lo <= w.s0 and w.s1 <= slab_of[w.a].s_hi]
-    return FacadePlan(walls=walls, pieces=pieces, glass=glass, slab_region=inner.inside,
-                      slab_levels=bottoms,
-                      windows=windows, wall_thickness=t, glass_thickness=g, notes=notes)
+    return FacadePlan(
+        walls=walls,
+        pieces=pieces,
+        glass=glass,
+        slab_region=inner.inside,
+        slab_levels=bottoms,
+        windows=windows,
+        wall_thickness=t,
+        glass_thickness=g,
+        notes=notes,
+    )

@@ -1,6 +1,7 @@
 """The GIS module's pipeline for one footprint: filter, fit round parts, snap, classify,
 write the turn string and divide into pieces. Pure; the planner calls `analyse`."""
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import List, Optional
@@ -35,8 +36,6 @@ class GisOptions:
 
 def parse_gis_options(pairs):
     """GisOptions from 'name=value' strings (the CLI's --gis); unknown names raise."""
-    import dataclasses
-
     fields = {f.name: f.type for f in dataclasses.fields(GisOptions)}
     values = {}
     for pair in pairs or ():
@@ -119,28 +118,43 @@ def _fit_ok(residual, radius, opts):
 def _pieces_out(pieces, angle):
     out = []
     for p in pieces:
+
         def corners(r):
             x0, y0, x1, y1 = r
-            return [tuple(c) for c in rotate(np.array([(x0, y0), (x1, y0), (x1, y1), (x0, y1)]), angle)]
+            return [
+                tuple(c) for c in rotate(np.array([(x0, y0), (x1, y0), (x1, y1), (x0, y1)]), angle)
+            ]
+
         c = rotate(np.array([[(p.rect[0] + p.rect[2]) / 2, (p.rect[1] + p.rect[3]) / 2]]), angle)[0]
         direction = math.degrees(angle) + (0.0 if p.along_x else 90.0)
         roof = p.roof_rect
-        out.append(PieceOut(
-            name=p.name, corners=corners(p.rect), length=p.length, width=p.width,
-            direction_deg=direction % 180.0, centre=tuple(c), neighbours=list(p.neighbours),
-            full_corners=corners(p.full_rect) if p.full_rect else None,
-            frame_rect=tuple(p.rect), roof_frame_rect=tuple(roof) if roof else None,
-            roof_corners=corners(roof) if roof else None,
-            roof_length=max(roof[2] - roof[0], roof[3] - roof[1]) if roof else None,
-            roof_control=tuple(rotate(np.array([p.roof_control]), angle)[0]) if roof else None))
+        out.append(
+            PieceOut(
+                name=p.name,
+                corners=corners(p.rect),
+                length=p.length,
+                width=p.width,
+                direction_deg=direction % 180.0,
+                centre=tuple(c),
+                neighbours=list(p.neighbours),
+                full_corners=corners(p.full_rect) if p.full_rect else None,
+                frame_rect=tuple(p.rect),
+                roof_frame_rect=tuple(roof) if roof else None,
+                roof_corners=corners(roof) if roof else None,
+                roof_length=max(roof[2] - roof[0], roof[3] - roof[1]) if roof else None,
+                roof_control=tuple(rotate(np.array([p.roof_control]), angle)[0]) if roof else None,
+            )
+        )
     return out
 
 
 def _analyse_polygon(poly, opts):
     res = Analysis(footprint_class="general", geometry=poly)
     rings = [open_ring(poly.exterior.coords)] + [open_ring(r.coords) for r in poly.interiors]
-    filtered = [filter_ring(r, opts.flat_tol_deg, opts.round_min_run, opts.spike_deg,
-                            opts.duplicate_tol_m) for r in rings]
+    filtered = [
+        filter_ring(r, opts.flat_tol_deg, opts.round_min_run, opts.spike_deg, opts.duplicate_tol_m)
+        for r in rings
+    ]
     for f in filtered:
         res.removed_vertices += f.removed
         res.spikes_removed += len(f.spikes)
@@ -179,8 +193,9 @@ def _analyse_polygon(poly, opts):
     holes_snapped = []
     if snapped is not None:
         for f in filtered[1:]:
-            h = snap_orthogonal(f.points, opts.snap_dev_deg, angle=snapped.angle,
-                                min_jog=opts.min_jog_m)
+            h = snap_orthogonal(
+                f.points, opts.snap_dev_deg, angle=snapped.angle, min_jog=opts.min_jog_m
+            )
             if h is None:
                 snapped = None
                 break
@@ -206,8 +221,9 @@ def _analyse_polygon(poly, opts):
         if not frame.is_valid:
             res.notes.append("snapped outline is not a valid polygon; not snapped")
         else:
-            res.notes.append(f"right-angle snap would move a vertex {max(moves):.2f} m; "
-                             "not snapped")
+            res.notes.append(
+                f"right-angle snap would move a vertex {max(moves):.2f} m; not snapped"
+            )
 
     # Partly round: arcs on the runs of flat vertices where a circle fits.
     for start, length in outer.round_runs:
@@ -238,7 +254,9 @@ def analyse(geom, opts=GisOptions()):
     classes = {p.footprint_class for p in parts}
     merged = Analysis(
         footprint_class="orthogonal" if classes <= {"rectangle", "orthogonal"} else "general",
-        geometry=MultiPolygon([g for p in parts for g in getattr(p.geometry, "geoms", [p.geometry])]),
+        geometry=MultiPolygon(
+            [g for p in parts for g in getattr(p.geometry, "geoms", [p.geometry])]
+        ),
     )
     for k, p in enumerate(parts):
         for piece in p.pieces:

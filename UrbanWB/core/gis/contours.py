@@ -16,6 +16,7 @@ from typing import List
 import numpy as np
 import shapely
 from shapely.geometry import Polygon
+from shapely.geometry.polygon import orient
 
 from .angles import open_ring
 
@@ -55,7 +56,7 @@ def offset_ring(ring, d, method="mitre", mitre_limit=4.0):
             out.append(p + d * b)
             continue
         denom = 1.0 + float(n1[i] @ n2[i])
-        if denom < 2.0 / mitre_limit ** 2:  # mitre longer than mitre_limit * d: bevel
+        if denom < 2.0 / mitre_limit**2:  # mitre longer than mitre_limit * d: bevel
             out += [p + d * n1[i], p + d * n2[i]]
             bevelled += 1
         else:
@@ -74,8 +75,6 @@ def _offset_polygon(poly, d, method, mitre_limit):
 
 def contours(geom, thickness, method="mitre", mitre_limit=4.0):
     """Outside and inside contours of an oriented (outer CCW, holes CW) footprint."""
-    from shapely.geometry.polygon import orient
-
     res = Contours(outside=None, inside=None, thickness=thickness, method=method)
     polys = [orient(p, sign=1.0) for p in getattr(geom, "geoms", [geom])]
     for sign, attr in ((1.0, "outside"), (-1.0, "inside")):
@@ -85,8 +84,10 @@ def contours(geom, thickness, method="mitre", mitre_limit=4.0):
             res.bevelled += b
             if not off.is_valid or (sign < 0 and not off.within(poly.buffer(1e-9))):
                 clamped = poly.buffer(sign * thickness, join_style="mitre", mitre_limit=mitre_limit)
-                res.notes.append(f"{attr} contour self-intersects (narrow part or courtyard "
-                                 "too close); clamped with a GEOS offset")
+                res.notes.append(
+                    f"{attr} contour self-intersects (narrow part or courtyard "
+                    "too close); clamped with a GEOS offset"
+                )
                 parts += [g for g in getattr(clamped, "geoms", [clamped]) if not g.is_empty]
             else:
                 parts.append(off)

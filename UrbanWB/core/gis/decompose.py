@@ -9,8 +9,8 @@ edge Lmax, Box2 from its longer neighbour, shortened by Box1's width). Courtyard
 opened with a dividing line through a hole's corner.
 """
 
-from collections import OrderedDict
 import copy
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from typing import List, Optional, Tuple
 
@@ -65,7 +65,9 @@ def _clean(poly):
 
 
 def _is_rect(poly):
-    return len(poly.interiors) == 0 and abs(poly.area - box(*poly.bounds).area) <= EPS * max(poly.area, 1)
+    return len(poly.interiors) == 0 and abs(poly.area - box(*poly.bounds).area) <= EPS * max(
+        poly.area, 1
+    )
 
 
 def _ring_pts(ring):
@@ -180,8 +182,11 @@ def _open_holes(poly):
         parts = []
         for h in halves:
             g = poly.intersection(h)
-            parts += [_clean(q) for q in getattr(g, "geoms", [g])
-                      if isinstance(q, Polygon) and q.area > EPS]
+            parts += [
+                _clean(q)
+                for q in getattr(g, "geoms", [g])
+                if isinstance(q, Polygon) and q.area > EPS
+            ]
         if len(parts) >= 2 and abs(sum(q.area for q in parts) - poly.area) <= 1e-9 * poly.area:
             return parts
     raise DecompositionError("could not open a courtyard")

@@ -56,8 +56,8 @@ def ellipse_distance(e, pts):
     c, s = math.cos(e.angle), math.sin(e.angle)
     d = np.asarray(pts, dtype=float) - (e.cx, e.cy)
     u, v = c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]
-    f = u * u / e.a ** 2 + v * v / e.b ** 2 - 1.0
-    g = np.hypot(2 * u / e.a ** 2, 2 * v / e.b ** 2)
+    f = u * u / e.a**2 + v * v / e.b**2 - 1.0
+    g = np.hypot(2 * u / e.a**2, 2 * v / e.b**2)
     return np.abs(f) / np.maximum(g, 1e-12)
 
 

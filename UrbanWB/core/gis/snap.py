@@ -5,6 +5,7 @@ from dataclasses import dataclass
 from typing import Optional
 
 import numpy as np
+from shapely.geometry import LinearRing, Point
 
 
 def dominant_orientation(pts):
@@ -13,7 +14,9 @@ def dominant_orientation(pts):
     e = np.roll(pts, -1, axis=0) - pts
     length = np.linalg.norm(e, axis=1)
     theta = np.arctan2(e[:, 1], e[:, 0])
-    a = math.atan2(float(np.sum(length * np.sin(4 * theta))), float(np.sum(length * np.cos(4 * theta))))
+    a = math.atan2(
+        float(np.sum(length * np.sin(4 * theta))), float(np.sum(length * np.cos(4 * theta)))
+    )
     return (a / 4.0) % (math.pi / 2)
 
 
@@ -30,7 +33,9 @@ def _merge_close(lines, tol=LINE_TOL_M):
     line are exactly on it (the decomposition compares coordinates exactly)."""
     out = list(lines)
     for horizontal in (True, False):
-        idx = sorted((i for i, l in enumerate(lines) if l[0] == horizontal), key=lambda i: lines[i][1])
+        idx = sorted(
+            (i for i, l in enumerate(lines) if l[0] == horizontal), key=lambda i: lines[i][1]
+        )
         group = []
         for i in idx + [None]:
             if i is not None and (not group or lines[i][1] - lines[group[-1]][1] <= tol):
@@ -126,8 +131,6 @@ def snap_orthogonal(pts, max_dev_deg=5.0, angle=None, min_jog=0.1) -> Optional[S
     out = _corners(lines)
     back = rotate(out, ang)
     # Movement: how far each original vertex lies from the snapped outline.
-    from shapely.geometry import LinearRing, Point
-
     outline = LinearRing(back)
     moves = [outline.distance(Point(p)) for p in pts]
     return Snapped(frame_points=out, points=back, angle=ang, max_move=float(max(moves)))

@@ -2,7 +2,9 @@
 
 import math
 
-from .classify import analyse
+import shapely
+
+from .classify import GisOptions, analyse
 from .contours import contours
 
 
@@ -16,19 +18,42 @@ def gis_summary(analysis):
         "footprint_class": analysis.footprint_class,
         "turn_string": analysis.turn_string,
         "pieces": [
-            {"name": p.name, "corners": _pts(p.corners), "length": float(p.length),
-             "width": float(p.width), "direction_deg": float(p.direction_deg),
-             "centre": [float(v) for v in p.centre], "neighbours": p.neighbours,
-             "full_corners": _pts(p.full_corners) if p.full_corners else None,
-             "roof_length": float(p.roof_length) if p.roof_length else None,
-             "roof_control": [float(v) for v in p.roof_control] if p.roof_control else None}
-            for p in analysis.pieces],
-        "ellipse": None if e is None else {
-            "cx": float(e.cx), "cy": float(e.cy), "a": float(e.a), "b": float(e.b),
-            "angle_deg": math.degrees(e.angle), "residual_m": float(e.residual),
-            "circle": bool(e.is_circle)},
-        "arcs": [{"start": int(a.start), "end": int(a.end), "cx": float(a.cx), "cy": float(a.cy),
-                  "r": float(a.r), "residual_m": float(a.residual)} for a in analysis.arcs],
+            {
+                "name": p.name,
+                "corners": _pts(p.corners),
+                "length": float(p.length),
+                "width": float(p.width),
+                "direction_deg": float(p.direction_deg),
+                "centre": [float(v) for v in p.centre],
+                "neighbours": p.neighbours,
+                "full_corners": _pts(p.full_corners) if p.full_corners else None,
+                "roof_length": float(p.roof_length) if p.roof_length else None,
+                "roof_control": [float(v) for v in p.roof_control] if p.roof_control else None,
+            }
+            for p in analysis.pieces
+        ],
+        "ellipse": None
+        if e is None
+        else {
+            "cx": float(e.cx),
+            "cy": float(e.cy),
+            "a": float(e.a),
+            "b": float(e.b),
+            "angle_deg": math.degrees(e.angle),
+            "residual_m": float(e.residual),
+            "circle": bool(e.is_circle),
+        },
+        "arcs": [
+            {
+                "start": int(a.start),
+                "end": int(a.end),
+                "cx": float(a.cx),
+                "cy": float(a.cy),
+                "r": float(a.r),
+                "residual_m": float(a.residual),
+            }
+            for a in analysis.arcs
+        ],
         "removed_vertices": len(analysis.removed_vertices),
         "spikes_removed": analysis.spikes_removed,
         "duplicates_removed": analysis.duplicates_removed,
@@ -43,18 +68,18 @@ WALL_THICKNESS_M = 0.3  # default until the parameter sets (CG module) give one
 
 def contour_summary(analysis, thickness=WALL_THICKNESS_M):
     c = contours(analysis.geometry, thickness)
-    return {"thickness_m": thickness, "method": c.method, "bevelled": c.bevelled,
-            "outside_area_m2": float(c.outside.area) if c.outside is not None else 0.0,
-            "inside_area_m2": float(c.inside.area) if c.inside is not None else 0.0,
-            "notes": c.notes}
+    return {
+        "thickness_m": thickness,
+        "method": c.method,
+        "bevelled": c.bevelled,
+        "outside_area_m2": float(c.outside.area) if c.outside is not None else 0.0,
+        "inside_area_m2": float(c.inside.area) if c.inside is not None else 0.0,
+        "notes": c.notes,
+    }
 
 
 def analyse_spec(spec, opts=None):
     """Run the GIS module on a spec's footprint and store the results on it."""
-    import shapely
-
-    from .classify import GisOptions
-
     analysis = analyse(shapely.from_wkt(spec.footprint_wkt), opts or GisOptions())
     spec.gis = gis_summary(analysis)
     spec.gis["contours"] = contour_summary(analysis)

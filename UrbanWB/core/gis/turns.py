@@ -81,7 +81,7 @@ def realise(s):
     if n == 4:
         return [(0, 0), (0, 1), (1, 1), (1, 0)]
     i = next(k for k in range(n - 1) if s[k] != s[k + 1])
-    shorter = realise(s[:i] + s[i + 2:])
+    shorter = realise(s[:i] + s[i + 2 :])
     pts = [(4 * x, 4 * y) for x, y in shorter]
     a, b = pts[i - 1], pts[i % len(pts)]
     ux, uy = (b[0] - a[0]), (b[1] - a[1])
@@ -92,4 +92,4 @@ def realise(s):
     m2 = (m1[0] + step[0], m1[1] + step[1])
     b2 = (b[0] + step[0], b[1] + step[1])
     j = i % len(pts)
-    return pts[:j] + [m1, m2, b2] + pts[j + 1:] if j else [m1, m2, b2] + pts[1:]
+    return pts[:j] + [m1, m2, b2] + pts[j + 1 :] if j else [m1, m2, b2] + pts[1:]

@@ -27,8 +27,10 @@ def box3_rect(poly, ps):
     origin = mrr[0]  # both edges start at this corner
     cx = origin[0] + u[0] * c + v[0] * width / 2
     cy = origin[1] + u[1] * c + v[1] * width / 2
-    pts = [(cx + su * u[0] * lb / 2 + sv * v[0] * wb / 2, cy + su * u[1] * lb / 2 + sv * v[1] * wb / 2)
-           for su, sv in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+    pts = [
+        (cx + su * u[0] * lb / 2 + sv * v[0] * wb / 2, cy + su * u[1] * lb / 2 + sv * v[1] * wb / 2)
+        for su, sv in ((-1, -1), (1, -1), (1, 1), (-1, 1))
+    ]
     rect = Polygon(pts)
     return rect if poly.buffer(1e-6).contains(rect) else None
 

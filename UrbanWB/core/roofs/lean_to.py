@@ -26,8 +26,11 @@ def lean_to_bearings(specs):
             continue
         band = shapely.union_all([geoms[j] for j in near]).buffer(TOUCH_M)
         best = None
-        for ring in [getattr(poly, "exterior", None)] if poly.geom_type == "Polygon" else \
-                [g.exterior for g in poly.geoms]:
+        for ring in (
+            [getattr(poly, "exterior", None)]
+            if poly.geom_type == "Polygon"
+            else [g.exterior for g in poly.geoms]
+        ):
             pts = list(shapely.geometry.polygon.orient(shapely.Polygon(ring), 1.0).exterior.coords)
             for a, b in zip(pts[:-1], pts[1:]):
                 seg = shapely.LineString([a, b])

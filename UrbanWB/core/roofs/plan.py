@@ -11,7 +11,6 @@ from typing import List, Optional, Tuple
 
 from . import types as roof_types
 
-
 # Cross-sections as (run share of the half span, rise share) break points from the eave:
 # a gambrel's steep lower slope, a mansard's steeper one, the ridge of an asymmetric saltbox
 # (share of the whole span) and the barrel's semi-ellipse.
@@ -54,8 +53,17 @@ def _compass_to_frame(direction_deg, frame_angle_deg):
     return east_ccw - math.radians(frame_angle_deg)
 
 
-def plan_roofs(pieces, heights, shape, frame_angle_deg=0.0, pitch_deg=None, orientation=None,
-               direction=None, given_height=True, hip_ratio=0.0):
+def plan_roofs(
+    pieces,
+    heights,
+    shape,
+    frame_angle_deg=0.0,
+    pitch_deg=None,
+    orientation=None,
+    direction=None,
+    given_height=True,
+    hip_ratio=0.0,
+):
     """RoofPlan for pieces with .name, .frame_rect and .roof_frame_rect.
 
     Heights: with a roof height (given or from roof:levels) the eave is height - roof height;
@@ -64,7 +72,10 @@ def plan_roofs(pieces, heights, shape, frame_angle_deg=0.0, pitch_deg=None, orie
     """
     if shape not in roof_types.with_pieces():
         raise ValueError(f"no piece roof for {shape!r}")
-    main = max(pieces, key=lambda p: (p.frame_rect[2] - p.frame_rect[0]) * (p.frame_rect[3] - p.frame_rect[1]))
+    main = max(
+        pieces,
+        key=lambda p: (p.frame_rect[2] - p.frame_rect[0]) * (p.frame_rect[3] - p.frame_rect[1]),
+    )
 
     def along_x(rect):
         w, h = rect[2] - rect[0], rect[3] - rect[1]
@@ -80,12 +91,15 @@ def plan_roofs(pieces, heights, shape, frame_angle_deg=0.0, pitch_deg=None, orie
     main_ax = along_x(main.frame_rect)
     main_span = span(main.frame_rect, main_ax)
     if shape == "pyramidal":
-        main_span = min(main.frame_rect[2] - main.frame_rect[0], main.frame_rect[3] - main.frame_rect[1])
+        main_span = min(
+            main.frame_rect[2] - main.frame_rect[0], main.frame_rect[3] - main.frame_rect[1]
+        )
     top, base = heights.height, heights.min_height
     if heights.roof_height > 0:
         eave = top - heights.roof_height
-        pitch = math.degrees(math.atan2(heights.roof_height,
-                                        main_span if shape == "skillion" else main_span / 2))
+        pitch = math.degrees(
+            math.atan2(heights.roof_height, main_span if shape == "skillion" else main_span / 2)
+        )
     else:
         pitch = pitch_deg if pitch_deg is not None else roof_types.default_pitch(shape)
         r = rise(shape, main_span, pitch)
@@ -103,13 +117,27 @@ def plan_roofs(pieces, heights, shape, frame_angle_deg=0.0, pitch_deg=None, orie
         high_max = (math.cos(a) < 0) if main_ax is False else (math.sin(a) < 0)
     for p in pieces:
         rect = p.roof_frame_rect or p.frame_rect
-        ax = along_x(p.frame_rect) if p is main or p.roof_frame_rect is None else \
-            ((rect[2] - rect[0]) >= (rect[3] - rect[1]))
+        ax = (
+            along_x(p.frame_rect)
+            if p is main or p.roof_frame_rect is None
+            else ((rect[2] - rect[0]) >= (rect[3] - rect[1]))
+        )
         sp = span(p.frame_rect, ax)
         if shape == "pyramidal":
             sp = min(p.frame_rect[2] - p.frame_rect[0], p.frame_rect[3] - p.frame_rect[1])
         ridge = eave + rise(shape, sp, pitch)
-        out.append(PieceRoof(name=p.name, body=tuple(p.frame_rect), roof=tuple(rect),
-                             ridge_along_x=ax, base=base, eave=eave, ridge=ridge, shape=shape,
-                             high_side_max=high_max, hip_ratio=hip_ratio))
+        out.append(
+            PieceRoof(
+                name=p.name,
+                body=tuple(p.frame_rect),
+                roof=tuple(rect),
+                ridge_along_x=ax,
+                base=base,
+                eave=eave,
+                ridge=ridge,
+                shape=shape,
+                high_side_max=high_max,
+                hip_ratio=hip_ratio,
+            )
+        )
     return RoofPlan(pieces=out, eave=eave, pitch_deg=pitch)

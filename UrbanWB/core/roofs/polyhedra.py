@@ -110,9 +110,16 @@ def skeleton_building(poly, shape, base, eave, rise=None, pitch_deg=None):
     walls = _walls(poly, base, top_of)
     roof = [pts for key, pts in faces.items() if key[0] not in gables]
     ridge = max(p[2] for pts in roof for p in pts)
-    return Polyhedron(bottom=orient(poly, 1.0), base=base, faces=walls + roof, eave=eave,
-                      ridge=ridge, roof_faces=len(roof), gables=sorted(gables),
-                      pitch_deg=math.degrees(math.atan(k)))
+    return Polyhedron(
+        bottom=orient(poly, 1.0),
+        base=base,
+        faces=walls + roof,
+        eave=eave,
+        ridge=ridge,
+        roof_faces=len(roof),
+        gables=sorted(gables),
+        pitch_deg=math.degrees(math.atan(k)),
+    )
 
 
 def _key(p, nd=9):
@@ -196,7 +203,7 @@ def _half_hip(faces, around, e, g, m, eave, half, slope, same):
         at_a = same(prev, e.a) or same(ring[(i + 1) % len(ring)], e.a)
         q = qa if at_a else qb
         pair = [q, r] if same(prev, e.a) or same(prev, e.b) else [r, q]
-        faces[f] = ring[:i] + pair + ring[i + 1:]
+        faces[f] = ring[:i] + pair + ring[i + 1 :]
     tri = [qa, qb, r]
     area = (qb[0] - qa[0]) * (r[1] - qa[1]) - (r[0] - qa[0]) * (qb[1] - qa[1])
     faces[("hip", e.a)] = tri if area > 0 else tri[::-1]
@@ -229,8 +236,15 @@ def skillion_building(poly, base, eave, rise=None, pitch_deg=None, downhill=None
     if len(rings) > 1:
         raise RoofError("skillion roof over a courtyard is not built yet")
     roof = [[(x, y, z((x, y))) for x, y in rings[0]]]
-    return Polyhedron(bottom=orient(poly, 1.0), base=base, faces=walls + roof, eave=eave,
-                      ridge=eave + rise, roof_faces=1, pitch_deg=math.degrees(math.atan2(rise, span)))
+    return Polyhedron(
+        bottom=orient(poly, 1.0),
+        base=base,
+        faces=walls + roof,
+        eave=eave,
+        ridge=eave + rise,
+        roof_faces=1,
+        pitch_deg=math.degrees(math.atan2(rise, span)),
+    )
 
 
 def pyramid_building(poly, base, eave, rise=None, pitch_deg=None):
@@ -257,10 +271,18 @@ def pyramid_building(poly, base, eave, rise=None, pitch_deg=None):
         return [(b[0], b[1], eave), (a[0], a[1], eave)]
 
     walls = _walls(poly, base, top_of)
-    roof = [[(a[0], a[1], eave), (b[0], b[1], eave), apex]
-            for a, b in ((ring[i], ring[(i + 1) % n]) for i in range(n))]
-    return Polyhedron(bottom=orient(poly, 1.0), base=base, faces=walls + roof, eave=eave,
-                      ridge=apex[2], roof_faces=n)
+    roof = [
+        [(a[0], a[1], eave), (b[0], b[1], eave), apex]
+        for a, b in ((ring[i], ring[(i + 1) % n]) for i in range(n))
+    ]
+    return Polyhedron(
+        bottom=orient(poly, 1.0),
+        base=base,
+        faces=walls + roof,
+        eave=eave,
+        ridge=apex[2],
+        roof_faces=n,
+    )
 
 
 def compass_to_vector(direction_deg):
@@ -269,8 +291,9 @@ def compass_to_vector(direction_deg):
     return (math.sin(a), math.cos(a))
 
 
-def general_building(poly, shape, base, top, roof_height=0.0, pitch_deg=None, given_height=True,
-                     direction=None):
+def general_building(
+    poly, shape, base, top, roof_height=0.0, pitch_deg=None, given_height=True, direction=None
+):
     """Polyhedron of a building on a general footprint, heights by the method's rule:
     given heights win (eave = top - roof height, the slope follows); else the roof rises at
     the pitch, under a given top (kept to at most half the wall) or on top of the storeys."""

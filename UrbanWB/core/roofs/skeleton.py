@@ -17,6 +17,7 @@ import math
 from dataclasses import dataclass
 from typing import Dict, List, Tuple
 
+import numpy as np
 import shapely
 from shapely.geometry import MultiPolygon, Polygon
 
@@ -70,8 +71,6 @@ class SkeletonRoof:
 
     def _on_planes(self):
         """{point: corrected point} for the points shared by two or more faces."""
-        import numpy as np
-
         owners = {}
         for eid, rings in self.faces.items():
             for ring in rings:
@@ -204,8 +203,11 @@ def _events(rings, edges, t, scale):
                     if length <= tol or u < -slack or u > length + slack:
                         continue
                     # Landing on an end of the edge: a vertex event, the two vertices pair up
-                    at_end = [end for end, q in ((j, a), ((j + 1) % m, b))
-                              if math.dist(q, x) <= 1e-7 * scale and not (rj == ri and end == k)]
+                    at_end = [
+                        end
+                        for end, q in ((j, a), ((j + 1) % m, b))
+                        if math.dist(q, x) <= 1e-7 * scale and not (rj == ri and end == k)
+                    ]
                     if not at_end:
                         best = (dt, "split", (ri, k, rj, j, x))
                     elif r.born == 0 or other[at_end[0]].born != r.born:
@@ -234,7 +236,9 @@ def straight_skeleton(polygon, max_events=None):
         for i in range(len(pts)):
             edges.append(_make_edge(pts[i], pts[(i + 1) % len(pts)]))
         m = len(pts)
-        rings.append([_Vertex(edges, first + (i - 1) % m, first + i, pts[i], 0.0) for i in range(m)])
+        rings.append(
+            [_Vertex(edges, first + (i - 1) % m, first + i, pts[i], 0.0) for i in range(m)]
+        )
     minx, miny, maxx, maxy = polygon.bounds
     scale = max(maxx - minx, maxy - miny, 1e-9)
     pieces: Dict[int, list] = {i: [] for i in range(len(edges))}
@@ -247,12 +251,20 @@ def straight_skeleton(polygon, max_events=None):
     snap_tol = 1e-7 * scale
 
     def snap(p, when):
-        key = (math.floor(when / snap_tol), math.floor(p[0] / snap_tol), math.floor(p[1] / snap_tol))
+        key = (
+            math.floor(when / snap_tol),
+            math.floor(p[0] / snap_tol),
+            math.floor(p[1] / snap_tol),
+        )
         best = None
         for dk in _NEIGHBOURS:
             for order, tn, q in cells.get((key[0] + dk[0], key[1] + dk[1], key[2] + dk[2]), ()):
-                if abs(tn - when) <= snap_tol and abs(q[0] - p[0]) <= snap_tol and \
-                        abs(q[1] - p[1]) <= snap_tol and (best is None or order < best[0]):
+                if (
+                    abs(tn - when) <= snap_tol
+                    and abs(q[0] - p[0]) <= snap_tol
+                    and abs(q[1] - p[1]) <= snap_tol
+                    and (best is None or order < best[0])
+                ):
                     best = (order, q)
         if best is not None:
             return best[1]
@@ -290,12 +302,13 @@ def straight_skeleton(polygon, max_events=None):
             n = len(ring)
             v, w = ring[k], ring[(k + 1) % n]
             pv, pw = v.at(t1), w.at(t1)
-            merged = _Vertex(edges, v.e_in, w.e_out,
-                             snap(((pv[0] + pw[0]) / 2, (pv[1] + pw[1]) / 2), t1), t1)
+            merged = _Vertex(
+                edges, v.e_in, w.e_out, snap(((pv[0] + pw[0]) / 2, (pv[1] + pw[1]) / 2), t1), t1
+            )
             if (k + 1) % n == 0:
-                new = [merged] + ring[1:n - 1]
+                new = [merged] + ring[1 : n - 1]
             else:
-                new = ring[:k] + [merged] + ring[k + 2:]
+                new = ring[:k] + [merged] + ring[k + 2 :]
             rings[ri] = new
         elif kind == "vertex":
             ri, k, rj, w, x = data
@@ -308,10 +321,14 @@ def straight_skeleton(polygon, max_events=None):
             if ri == rj:
                 one = [va] + [a_ring[(w + 1 + i) % n] for i in range((k - w - 1) % n)]
                 two = [vb] + [a_ring[(k + 1 + i) % n] for i in range((w - k - 1) % n)]
-                rings[ri:ri + 1] = [one, two]
+                rings[ri : ri + 1] = [one, two]
             else:
-                merged = ([va] + [b_ring[(w + 1 + i) % m] for i in range(m - 1)] + [vb]
-                          + [a_ring[(k + 1 + i) % n] for i in range(n - 1)])
+                merged = (
+                    [va]
+                    + [b_ring[(w + 1 + i) % m] for i in range(m - 1)]
+                    + [vb]
+                    + [a_ring[(k + 1 + i) % n] for i in range(n - 1)]
+                )
                 rings = [rg for idx, rg in enumerate(rings) if idx not in (ri, rj)] + [merged]
         else:
             ri, k, rj, j, x = data
@@ -325,11 +342,15 @@ def straight_skeleton(polygon, max_events=None):
                 n = len(a_ring)
                 one = [v1] + [a_ring[(j + 1 + i) % n] for i in range((k - j - 1) % n)]
                 two = [v2] + [a_ring[(k + 1 + i) % n] for i in range((j - k) % n)]
-                rings[ri:ri + 1] = [one, two]
+                rings[ri : ri + 1] = [one, two]
             else:
                 n, m = len(a_ring), len(b_ring)
-                merged = ([v1] + [b_ring[(j + 1 + i) % m] for i in range(m)] + [v2]
-                          + [a_ring[(k + 1 + i) % n] for i in range(n - 1)])
+                merged = (
+                    [v1]
+                    + [b_ring[(j + 1 + i) % m] for i in range(m)]
+                    + [v2]
+                    + [a_ring[(k + 1 + i) % n] for i in range(n - 1)]
+                )
                 rings = [rg for idx, rg in enumerate(rings) if idx not in (ri, rj)] + [merged]
         rings = [rg for rg in rings if _alive(rg, edges, t1, scale)]
         t = t1
@@ -372,8 +393,13 @@ def _boundary_rings(quads, scale):
                 b = nxt[0]
             else:  # pinch point: keep to this lobe, the leftmost turn
                 din = (cur[0] - prev[0], cur[1] - prev[1])
-                b = max(nxt, key=lambda q: math.atan2(_cross(din, (q[0] - cur[0], q[1] - cur[1])),
-                                                      din[0] * (q[0] - cur[0]) + din[1] * (q[1] - cur[1])))
+                b = max(
+                    nxt,
+                    key=lambda q: math.atan2(
+                        _cross(din, (q[0] - cur[0], q[1] - cur[1])),
+                        din[0] * (q[0] - cur[0]) + din[1] * (q[1] - cur[1]),
+                    ),
+                )
             nxt.remove(b)
             if not nxt:
                 del out[cur]

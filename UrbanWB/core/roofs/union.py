@@ -85,8 +85,11 @@ class _Convex:
     def __init__(self, faces):
         every = [tuple(map(float, p)) for f in faces for p in f]
         m = len(every)
-        centre = (sum(p[0] for p in every) / m, sum(p[1] for p in every) / m,
-                  sum(p[2] for p in every) / m)
+        centre = (
+            sum(p[0] for p in every) / m,
+            sum(p[1] for p in every) / m,
+            sum(p[2] for p in every) / m,
+        )
         self.faces = []
         for f in faces:
             pts = [tuple(map(float, p)) for p in f]
@@ -107,8 +110,10 @@ class _Convex:
         self.hi = tuple(max(p[k] for p in every) + TOL for k in range(3))
 
     def reaches(self, pts):
-        return all(min(p[k] for p in pts) <= self.hi[k] and max(p[k] for p in pts) >= self.lo[k]
-                   for k in range(3))
+        return all(
+            min(p[k] for p in pts) <= self.hi[k] and max(p[k] for p in pts) >= self.lo[k]
+            for k in range(3)
+        )
 
 
 def _clip(poly, a, b, c):
@@ -205,9 +210,11 @@ def _plane_polygons(plane, members, convexes):
     if not kept:
         return []
     merged = _tidy(shapely.union_all(kept) if len(kept) > 1 else kept[0])
-    return [(list(g.exterior.coords)[:-1], [list(r.coords)[:-1] for r in g.interiors])
-            for g in getattr(merged, "geoms", [merged])
-            if isinstance(g, Polygon) and g.area > AREA_TOL]
+    return [
+        (list(g.exterior.coords)[:-1], [list(r.coords)[:-1] for r in g.interiors])
+        for g in getattr(merged, "geoms", [merged])
+        if isinstance(g, Polygon) and g.area > AREA_TOL
+    ]
 
 
 class _Vertices:
@@ -221,11 +228,20 @@ class _Vertices:
         key = (round(p[0] / NOISE), round(p[1] / NOISE), round(p[2] / NOISE))
         near = self.cells.get(key)
         if near is None:  # the neighbouring cells, for points either side of a cell's edge
-            near = [k for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)
-                    for k in self.cells.get((key[0] + dx, key[1] + dy, key[2] + dz), ())]
+            near = [
+                k
+                for dx in (-1, 0, 1)
+                for dy in (-1, 0, 1)
+                for dz in (-1, 0, 1)
+                for k in self.cells.get((key[0] + dx, key[1] + dy, key[2] + dz), ())
+            ]
         for k in near:
             q = self.points[k]
-            if abs(q[0] - p[0]) <= NOISE and abs(q[1] - p[1]) <= NOISE and abs(q[2] - p[2]) <= NOISE:
+            if (
+                abs(q[0] - p[0]) <= NOISE
+                and abs(q[1] - p[1]) <= NOISE
+                and abs(q[2] - p[2]) <= NOISE
+            ):
                 return k
         self.points.append(p)
         self.cells.setdefault(key, []).append(len(self.points) - 1)
@@ -247,7 +263,7 @@ def _split_edges(loop, pts):
     rel = pts[None, :, :] - pts[a][:, None, :]  # (E, V, 3)
     t = np.einsum("evk,ek->ev", rel, ab) / np.einsum("ek,ek->e", ab, ab)[:, None]
     off = rel - t[:, :, None] * ab[:, None, :]
-    on = (t > 1e-9) & (t < 1 - 1e-9) & (np.einsum("evk,evk->ev", off, off) <= NOISE ** 2)
+    on = (t > 1e-9) & (t < 1 - 1e-9) & (np.einsum("evk,evk->ev", off, off) <= NOISE**2)
     if not on.any():
         return list(loop)
     out = []
@@ -303,8 +319,7 @@ def union_boundary(polyhedra):
     for plane, members in _groups(convexes):
         for ring, interiors in _plane_polygons(plane, members, convexes):
             outer = _ring(plane, ring, verts, True)
-            holes = [h for h in (_ring(plane, r, verts, False) for r in interiors)
-                     if len(h) >= 3]
+            holes = [h for h in (_ring(plane, r, verts, False) for r in interiors) if len(h) >= 3]
             if len(outer) >= 3:
                 faces.append((plane.n, plane.d, outer, holes))
     if not faces:

@@ -2,8 +2,8 @@
 section is made of lines and circular arcs) recognised from their B-rep, so that IFC can
 write them exactly as an IfcRevolvedAreaSolid of their section instead of a mesh."""
 
-from dataclasses import dataclass
 import math
+from dataclasses import dataclass
 from typing import Optional
 
 import FreeCAD
@@ -63,13 +63,23 @@ def revolution_of(solid, tol=1e-6) -> Optional[Revolution]:
     if centre is None or not curved:  # planar or a plain drum: prisms cover those
         return None
     bb = solid.BoundBox
-    reach = 2 * max(bb.XMax - centre[0], centre[0] - bb.XMin, bb.YMax - centre[1],
-                    centre[1] - bb.YMin) + 1.0
+    reach = (
+        2 * max(bb.XMax - centre[0], centre[0] - bb.XMin, bb.YMax - centre[1], centre[1] - bb.YMin)
+        + 1.0
+    )
     z0, z1 = bb.ZMin - 1.0, bb.ZMax + 1.0
     cx, cy = centre
-    half = Part.Face(Part.makePolygon([FreeCAD.Vector(cx, cy, z0), FreeCAD.Vector(cx + reach, cy, z0),
-                                       FreeCAD.Vector(cx + reach, cy, z1), FreeCAD.Vector(cx, cy, z1),
-                                       FreeCAD.Vector(cx, cy, z0)]))
+    half = Part.Face(
+        Part.makePolygon(
+            [
+                FreeCAD.Vector(cx, cy, z0),
+                FreeCAD.Vector(cx + reach, cy, z0),
+                FreeCAD.Vector(cx + reach, cy, z1),
+                FreeCAD.Vector(cx, cy, z1),
+                FreeCAD.Vector(cx, cy, z0),
+            ]
+        )
+    )
     section = solid.common(half).Faces
     if len(section) != 1:
         return None

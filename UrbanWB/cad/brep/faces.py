@@ -12,8 +12,11 @@ from typing import List, Optional, Tuple
 
 import FreeCAD  # noqa: F401  (before Part)
 import Part
+import shapely
+from shapely.geometry import Polygon
 
-from ..units import MM_PER_M as MM
+from ...units import MM_PER_M as MM
+
 DEFLECTION_MM = 5.0  # mesh deflection of curved faces (stated in the README)
 ANGULAR_DEFLECTION = 0.1  # radians
 
@@ -138,9 +141,6 @@ def triangulate(poly, normal):
     points), oriented with `normal`: shapely's constrained Delaunay triangulation."""
     if len(poly) == 1 and len(poly[0]) == 3:
         return [poly[0]]
-    import shapely
-    from shapely.geometry import Polygon
-
     o = poly[0][0]
     ez = _unit(normal)
     ex = _unit(_sub(_farthest(poly[0], o), o))
@@ -184,6 +184,7 @@ def _farthest(pts, o):
 
 
 # ---- prisms ---------------------------------------------------------------------------
+
 
 @dataclass
 class Segment:
@@ -267,7 +268,7 @@ def prism_from_face(base, z, depth):
     if profile is None:
         return None
     origin, x_axis, outer, holes = profile
-    return Prism(origin, x_axis, z, depth, outer, holes, base.Area / MM ** 2)
+    return Prism(origin, x_axis, z, depth, outer, holes, base.Area / MM**2)
 
 
 def _lateral_ok(faces, normals, caps, z):
@@ -319,16 +320,25 @@ def _profile(wire, to2, x, y):
     edges = wire.OrderedEdges
     if len(edges) in (1, 2) and all(isinstance(e.Curve, Part.Circle) for e in edges):
         c = edges[0].Curve
-        if all(e.Curve.Center.isEqual(c.Center, 1e-6) and abs(e.Curve.Radius - c.Radius) < 1e-6
-               for e in edges) and abs(sum(e.Length for e in edges) - 2 * math.pi * c.Radius) < 1e-6:
+        if (
+            all(
+                e.Curve.Center.isEqual(c.Center, 1e-6) and abs(e.Curve.Radius - c.Radius) < 1e-6
+                for e in edges
+            )
+            and abs(sum(e.Length for e in edges) - 2 * math.pi * c.Radius) < 1e-6
+        ):
             return Profile("circle", centre=to2(c.Center), radius=c.Radius / MM)
     if len(edges) in (1, 2) and all(isinstance(e.Curve, Part.Ellipse) for e in edges):
         c = edges[0].Curve
         if all(e.Curve.Center.isEqual(c.Center, 1e-6) for e in edges):
             ax = c.XAxis
             angle = math.atan2(_dot((ax.x, ax.y, ax.z), y), _dot((ax.x, ax.y, ax.z), x))
-            return Profile("ellipse", centre=to2(c.Center),
-                           semi_axes=(c.MajorRadius / MM, c.MinorRadius / MM), angle=angle)
+            return Profile(
+                "ellipse",
+                centre=to2(c.Center),
+                semi_axes=(c.MajorRadius / MM, c.MinorRadius / MM),
+                angle=angle,
+            )
     verts = [v.Point for v in wire.OrderedVertexes]
     if len(verts) != len(edges):
         return None
@@ -352,5 +362,7 @@ def orient_profile(prof, ccw):
     pts = [q for s in prof.segments for q in s.points[:-1]]
     area = sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, pts[1:] + pts[:1]))
     if (area > 0) != ccw:
-        prof = Profile("segments", segments=[Segment(s.points[::-1]) for s in reversed(prof.segments)])
+        prof = Profile(
+            "segments", segments=[Segment(s.points[::-1]) for s in reversed(prof.segments)]
+        )
     return prof

@@ -24,8 +24,9 @@ def building_of(product):
     while obj is not None:
         if obj.is_a("IfcBuilding") and obj.CompositionType != "PARTIAL":
             return obj
-        parent = ifcopenshell.util.element.get_container(obj) or \
-            ifcopenshell.util.element.get_aggregate(obj)
+        parent = ifcopenshell.util.element.get_container(
+            obj
+        ) or ifcopenshell.util.element.get_aggregate(obj)
         if parent is None and obj.is_a("IfcElement") and getattr(obj, "FillsVoids", None):
             parent = obj.FillsVoids[0].RelatingOpeningElement
         if parent is None and obj.is_a("IfcOpeningElement") and obj.VoidsElements:
@@ -44,11 +45,15 @@ def geometry_volumes(f):
     settings.set("iterator-output", ifcopenshell.ifcopenshell_wrapper.SERIALIZED)
     settings.set("use-world-coords", True)
     volumes = defaultdict(float)
-    products = [p for p in f.by_type("IfcProduct") if p.Representation is not None
-                and not p.is_a("IfcOpeningElement")]
+    products = [
+        p
+        for p in f.by_type("IfcProduct")
+        if p.Representation is not None and not p.is_a("IfcOpeningElement")
+    ]
     seen, failed = set(), []
-    it = ifcopenshell.geom.iterator(settings, f, max(1, multiprocessing.cpu_count()),
-                                    include=products)
+    it = ifcopenshell.geom.iterator(
+        settings, f, max(1, multiprocessing.cpu_count()), include=products
+    )
     if it.initialize():
         while True:
             shape = it.get()
@@ -74,9 +79,12 @@ def check_ifc(path):
     """Everything the tests and `--check` look at, as plain values."""
     f = ifcopenshell.open(path)
     volumes, failed = geometry_volumes(f)
-    return {"errors": validation_errors(f), "volumes": volumes,
-            "failed": [(p.GlobalId, p.is_a(), why) for p, why in failed],
-            "counts": dict(element_counts(f))}
+    return {
+        "errors": validation_errors(f),
+        "volumes": volumes,
+        "failed": [(p.GlobalId, p.is_a(), why) for p, why in failed],
+        "counts": dict(element_counts(f)),
+    }
 
 
 logging.getLogger("ifcopenshell").setLevel(logging.ERROR)

@@ -5,15 +5,14 @@ top-level products and the colours set on shapes and faces."""
 def step_products(path):
     """[(name, {rgb, ...})] of the file's top-level products; colours as rounded rgb."""
     from OCP.IFSelect import IFSelect_ReturnStatus
+    from OCP.OCP.collections import Sequence_TDF_Label as TDF_LabelSequence
     from OCP.Quantity import Quantity_Color
     from OCP.STEPCAFControl import STEPCAFControl_Reader
     from OCP.TCollection import TCollection_ExtendedString
     from OCP.TDataStd import TDataStd_Name
-    from OCP.OCP.collections import Sequence_TDF_Label as TDF_LabelSequence
     from OCP.TDocStd import TDocStd_Document
-    from OCP.XCAFDoc import XCAFDoc_ColorType, XCAFDoc_DocumentTool
-
     from OCP.XCAFApp import XCAFApp_Application
+    from OCP.XCAFDoc import XCAFDoc_ColorType, XCAFDoc_DocumentTool
 
     doc = TDocStd_Document(TCollection_ExtendedString("MDTV-XCAF"))
     XCAFApp_Application.GetApplication_s().InitDocument(doc)
@@ -27,7 +26,9 @@ def step_products(path):
 
     def name(label):
         attr = TDataStd_Name()
-        return attr.Get().ToExtString() if label.FindAttribute(TDataStd_Name.GetID_s(), attr) else ""
+        return (
+            attr.Get().ToExtString() if label.FindAttribute(TDataStd_Name.GetID_s(), attr) else ""
+        )
 
     def rgb(c):
         f = Quantity_Color.Convert_LinearRGB_To_sRGB_s  # OCC keeps linear RGB in memory
@@ -106,8 +107,8 @@ def exact_volume(shape, eps=1e-7):
     from OCP.BRepGProp import BRepGProp
     from OCP.GProp import GProp_GProps
 
-    from .step import _occ
+    from UrbanWB.export.step import occ_shape
 
     props = GProp_GProps()
-    BRepGProp.VolumeProperties_s(_occ(shape), props, eps)
+    BRepGProp.VolumeProperties_s(occ_shape(shape), props, eps)
     return props.Mass()
