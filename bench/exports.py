@@ -77,8 +77,8 @@ def main(argv=None):
     import FreeCAD
 
     import UrbanWB.api as urban
-    from UrbanWB.export import FORMATS as SUFFIX
     from UrbanWB.export import export_file
+    from UrbanWB.formats import FORMATS as TABLE
 
     out = args.out or tempfile.mkdtemp(prefix="urbanwb-bench-")
     os.makedirs(out, exist_ok=True)
@@ -99,7 +99,7 @@ def main(argv=None):
     print("| format | time s | buildings/s | file MiB | peak above city MiB | overhead / city |")
     print("|---|---|---|---|---|---|")
     for fmt in formats:
-        path = os.path.join(out, "bench" + SUFFIX[fmt][0])
+        path = os.path.join(out, "bench" + TABLE[fmt].suffix)
         before = _status("VmRSS")
         _reset_peak()
         t = time.perf_counter()

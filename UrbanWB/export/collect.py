@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 from typing import List, Optional, Tuple
 
 from ..core.build_params import parameter_values
-from ..objects.colours import PART_COLOUR_PROPS, _rgb
+from ..objects.colours import PART_COLOUR_PROPS, ROOF, WALL, _rgb
 from ..units import MM_PER_M as MM
 
 
@@ -39,8 +39,8 @@ class BuildingRecord:
     parts: List[PartRecord] = field(default_factory=list)
     children: List["BuildingRecord"] = field(default_factory=list)
     windows: int = 0
-    wall_colour: Tuple[float, float, float] = (0.85, 0.82, 0.76)
-    roof_colour: Tuple[float, float, float] = (0.6, 0.3, 0.25)
+    wall_colour: Tuple[float, float, float] = WALL
+    roof_colour: Tuple[float, float, float] = ROOF
     slab_thickness: float = 0.3
 
 
@@ -76,8 +76,8 @@ def building_record(obj, entry=None):
         volume=(_volume(obj) / MM**3 if ok else 0.0),
         detail=obj.Detail,
         parameter_set=obj.ParameterSet,
-        wall_colour=_rgb(obj, "BuildingColour", (0.85, 0.82, 0.76)),
-        roof_colour=_rgb(obj, "RoofColour", (0.6, 0.3, 0.25)),
+        wall_colour=_rgb(obj, "BuildingColour", WALL),
+        roof_colour=_rgb(obj, "RoofColour", ROOF),
     )
     if obj.Parts:
         rec.children = [building_record(p) for p in obj.Parts]

@@ -8,11 +8,9 @@ import math
 
 import numpy as np
 
-from ..objects.colours import part_colours
+from ..objects.colours import ROOF, WALL, part_colours
 
 LIGHT = np.array([0.4, -0.5, 0.77])
-WALL = (0.85, 0.82, 0.76)
-ROOF = (0.62, 0.32, 0.27)
 
 
 HIDDEN_PARTS = ("Slabs", "WindowFrames")  # inside the walls, or too small to see here

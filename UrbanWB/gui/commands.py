@@ -200,13 +200,19 @@ class Variants:
             FreeCADGui.doCommand(f"_b = App.getDocument({doc.Name!r}).getObject({b.Name!r})")
             FreeCADGui.doCommand("_group, _proposals = UrbanWB.variants.propose(_b)")
             FreeCADGui.SendMsgToActiveView("ViewFit")
-            import __main__
-
-            proposals = __main__.__dict__["_proposals"]
+            # the candidates from the document itself (the console's names are its own)
+            label = f"Variants of {b.SourceId}"
+            group = next(
+                o
+                for o in reversed(doc.Objects)
+                if o.TypeId == "App::DocumentObjectGroup" and o.Label.startswith(label)
+            )
             if pick is None:
                 from PySide import QtGui
 
-                items = [f"{v.index + 1}: {v.parameter_set}, {v.roof_shape}" for v, _ in proposals]
+                items = [
+                    f"{i + 1}: {o.ParameterSet}, {o.RoofShape}" for i, o in enumerate(group.Group)
+                ]
                 text, ok = QtGui.QInputDialog.getItem(
                     FreeCADGui.getMainWindow(), "Variants", "Apply variant:", items, 0, False
                 )

@@ -17,6 +17,7 @@ from ..core.build_params import BuildParams
 from ..core.detail import part_names
 from ..core.roofs import types as roof_types
 from ..units import MM_PER_M
+from . import colours
 from .piece import footprint_from_pieces
 from .properties import READ_ONLY, Proxy, ensure
 
@@ -206,18 +207,16 @@ class Building(Proxy):
             "BuildingColour",
             "Appearance",
             "Wall colour",
-            (0.85, 0.82, 0.76),
+            colours.WALL,
         )
-        ensure(
-            obj, "App::PropertyColor", "RoofColour", "Appearance", "Roof colour", (0.6, 0.3, 0.25)
-        )
+        ensure(obj, "App::PropertyColor", "RoofColour", "Appearance", "Roof colour", colours.ROOF)
         ensure(
             obj,
             "App::PropertyColor",
             "WindowColour",
             "Appearance",
             "Glass colour",
-            (0.56, 0.70, 0.79),
+            colours.WINDOW,
         )
         ensure(
             obj,
@@ -225,7 +224,7 @@ class Building(Proxy):
             "FrameColour",
             "Appearance",
             "Window frame colour",
-            (0.95, 0.95, 0.95),
+            colours.FRAME,
         )
         ensure(
             obj,

@@ -2,6 +2,14 @@
 level 3 each named part has its colour (walls and slabs the wall colour, glass the window
 colour, frames the frame colour, the roof the roof colour); below it upward faces are roof."""
 
+# The colours a Building has where neither its attributes nor its parameter set give one
+# (the Building's properties, the records the exporters read and the preview).
+WALL = (0.85, 0.82, 0.76)
+ROOF = (0.6, 0.3, 0.25)
+WINDOW = (0.56, 0.70, 0.79)
+FRAME = (0.95, 0.95, 0.95)
+UNKNOWN = (0.8, 0.8, 0.8)  # a level-3 part without a colour property of its own
+
 PART_COLOUR_PROPS = {
     "Walls": "BuildingColour",
     "Glass": "WindowColour",
@@ -22,7 +30,7 @@ def part_colours(obj):
     if len(names) < 2 or len(names) != len(subs):
         return None
     return [
-        (n, _rgb(obj, PART_COLOUR_PROPS.get(n, "BuildingColour"), (0.8, 0.8, 0.8)), s)
+        (n, _rgb(obj, PART_COLOUR_PROPS.get(n, "BuildingColour"), UNKNOWN), s)
         for n, s in zip(names, subs)
     ]
 
@@ -32,8 +40,8 @@ def face_colours(obj, up_threshold=0.3):
     parts = part_colours(obj)
     if parts is not None:
         return [rgb for _, rgb, sub in parts for _ in sub.Faces]
-    wall = _rgb(obj, "BuildingColour", (0.85, 0.82, 0.76))
-    roof = _rgb(obj, "RoofColour", (0.6, 0.3, 0.25))
+    wall = _rgb(obj, "BuildingColour", WALL)
+    roof = _rgb(obj, "RoofColour", ROOF)
     out = []
     for face in obj.Shape.Faces:
         try:

@@ -37,6 +37,7 @@ def _check_cover(analysis, footprint):
         assert abs(Polygon(p.corners).area - p.length * p.width) < 1e-9 * area
 
 
+@pytest.mark.slow
 @settings(max_examples=int(__import__("os").environ.get("URBANWB_EXAMPLES", "300")), deadline=None)
 @given(orthogonal_footprints())
 def test_pieces_cover_the_footprint_exactly(case):
@@ -126,6 +127,7 @@ def test_t_shape_branch_has_full_width_rectangle():
     assert stem.full_rect == (4, 0, 8, 10) and stem.neighbours == ["Box1"]
 
 
+@pytest.mark.slow
 @settings(max_examples=40, deadline=None)
 @given(rect_unions())
 def test_remembered_division_equals_a_fresh_one_and_is_a_copy(geom):
@@ -148,6 +150,7 @@ def test_remembered_division_equals_a_fresh_one_and_is_a_copy(geom):
     assert again[0].name == "Box1"
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None)
 @given(rect_unions())
 def test_the_lower_bound_shortcut_changes_no_division(geom):

@@ -14,6 +14,7 @@ from UrbanWB.core.plan import plan_city
 from UrbanWB.readers import read_features
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("rel", sorted(SHARED_DATASETS))
 def test_every_footprint_is_classified_and_right_angled_ones_divide(rel):
     plan = plan_city(read_features(shared(rel), crs=SHARED_DATASETS[rel]))
@@ -43,6 +44,7 @@ def test_every_footprint_is_classified_and_right_angled_ones_divide(rel):
     )
 
 
+@pytest.mark.slow
 def test_plan_command_draws_a_real_building(tmp_path):
     png = tmp_path / "plan.png"
     r = subprocess.run(

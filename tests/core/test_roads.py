@@ -32,6 +32,7 @@ def test_what_counts_as_a_road():
     assert not is_road({"building": "yes"})
 
 
+@pytest.mark.slow
 def test_sample_roads_are_read_planned_and_reported():
     read = read_features(os.path.join(REPO, "samples", "lavra-sp.osm"))
     assert len(read.roads) > 100

@@ -11,6 +11,7 @@ from UrbanWB.core.report import STATUSES
 from UrbanWB.readers import read_features
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("rel", sorted(SHARED_DATASETS))
 def test_report_accounts_for_every_feature(rel):
     path = shared(rel)

@@ -94,6 +94,7 @@ def test_skewed_courtyard_merges_the_rings():
     check_roof(Polygon(box(0, 0, 20, 20).exterior, [[(3, 4), (5, 15), (16, 13), (15, 5)]]))
 
 
+@pytest.mark.slow
 @settings(max_examples=EXAMPLES, deadline=None)
 @given(orthogonal_footprints())
 def test_orthogonal_footprints(case):
@@ -126,12 +127,14 @@ def star_polygons(draw):
     return poly
 
 
+@pytest.mark.slow
 @settings(max_examples=EXAMPLES, deadline=None)
 @given(star_polygons())
 def test_general_polygons(poly):
     check_roof(poly)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("rel", sorted(__import__("conftest").SHARED_DATASETS))
 def test_every_general_footprint_in_the_shared_data(rel):
     from conftest import SHARED_DATASETS, shared

@@ -103,6 +103,7 @@ def test_georeference_on_the_city_brings_vertices_back(tmp_path, doc):
         assert abs(ex - gx) < 1e-3 and abs(ey - gy) < 1e-3
 
 
+@pytest.mark.slow
 def test_parts_make_a_compound_of_valid_solids(doc):
     city, report = api.import_footprints(shared("nrw-lod2/LoD2_32_326_5727_1_NW.gml"), doc)
     with_parts = [b for b in city.Group if b.Parts]
@@ -114,6 +115,7 @@ def test_parts_make_a_compound_of_valid_solids(doc):
     assert s["built"] == s["features"]  # the official tile is clean
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("rel", sorted(SHARED_DATASETS))
 def test_generate_on_every_shared_dataset(rel, tmp_path):
     path = shared(rel)
@@ -197,6 +199,7 @@ def test_cli_errors_are_one_line_without_traceback(tmp_path):
         assert r.stderr.strip().startswith("error:") and len(r.stderr.strip().splitlines()) == 1
 
 
+@pytest.mark.slow
 def test_cli_builds_and_reports(tmp_path):
     path = _geojson(
         tmp_path,
@@ -228,6 +231,7 @@ def test_cli_builds_and_reports(tmp_path):
     assert summary["built"] == 2 and summary["with_warnings"] == 1
 
 
+@pytest.mark.slow
 def test_freecadcmd_script_calls_the_same_function(tmp_path):
     path = _geojson(tmp_path, [_feature("a", [_square(LON, LAT)], building="yes")])
     script = tmp_path / "batch.py"
@@ -251,6 +255,7 @@ open({str(tmp_path / "done.txt")!r}, 'w').write(
     assert "python -m UrbanWB" in tiled
 
 
+@pytest.mark.slow
 def test_worker_processes_build_the_same_city(tmp_path):
     path = shared("nrw-lod2/LoD2_32_326_5727_1_NW.gml")
     one = api.generate(path, str(tmp_path / "j1"), formats=["fcstd"], jobs=1)
@@ -420,6 +425,7 @@ def test_top_z_is_the_highest_point():
     assert top_z(barrel) == pytest.approx(3000, abs=1e-3)
 
 
+@pytest.mark.slow
 def test_level3_report_volumes_are_the_solids_volumes(tmp_path):
     """The report's volumes come from the volumes the builder measured as it checked each
     part: they must be what integrating the finished building gives."""

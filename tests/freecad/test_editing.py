@@ -46,6 +46,7 @@ def test_import_filter_reports_every_feature_left_out(doc):
     assert len(skipped) > 500
 
 
+@pytest.mark.slow
 def test_bbox_filter_uses_the_files_coordinates(doc):
     # Lavra is in lon/lat: a box around the western half of its footprints
     import numpy as np
@@ -64,6 +65,7 @@ def test_bbox_filter_uses_the_files_coordinates(doc):
         assert b.Shape.BoundBox.Center.x < 50_000  # west of the middle (local origin at centre)
 
 
+@pytest.mark.slow
 def test_regenerate_at_another_level_and_cancel_keeps_what_is_done(doc):
     city, report = api.import_footprints(SAMPLE, doc, lod=1)
     bs = api.city_buildings(city)[:12]
@@ -74,6 +76,7 @@ def test_regenerate_at_another_level_and_cancel_keeps_what_is_done(doc):
     assert all(b.Shape.isValid() for b in bs)
 
 
+@pytest.mark.slow
 def test_run_report_is_kept_on_the_city_with_failures_and_fallbacks(doc):
     city, report = api.import_footprints(SAMPLE, doc, lod=2)
     data = editing.last_report(city)

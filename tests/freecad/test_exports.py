@@ -101,7 +101,9 @@ CITY = [
 ]
 
 
-@pytest.fixture(scope="module", params=[2, 3], ids=["lod2", "lod3"])
+@pytest.fixture(
+    scope="module", params=[2, pytest.param(3, marks=pytest.mark.slow)], ids=["lod2", "lod3"]
+)
 def city(request, tmp_path_factory):
     """A small city at one level, exported to every format."""
     tmp = tmp_path_factory.mktemp(f"exports{request.param}")
@@ -482,6 +484,7 @@ def test_file_export_entry_takes_a_city_selection(city, tmp_path):
         exporter.format_of("x.dwg")
 
 
+@pytest.mark.slow
 def test_step_round_trips_the_lavra_domes_and_onions_on_drums(tmp_path):
     """Domes on drums: hemispheres go as spherical faces, other revolved faces trimmed by
     drum walls as exact B-splines. Both come back valid, with their volumes (by OCC's
@@ -522,6 +525,7 @@ def _small_city(tmp_path):
     return str(src)
 
 
+@pytest.mark.slow
 def test_batch_writes_every_format_and_times_them(tmp_path):
     import sys
 

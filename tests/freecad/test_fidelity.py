@@ -13,6 +13,7 @@ from conftest import REPO, shared  # noqa: E402
 sys.path.insert(0, os.path.join(REPO, "tools"))
 
 
+@pytest.mark.slow
 def test_pitched_units_match_the_official_solids():
     import fidelity
 

@@ -153,6 +153,7 @@ def test_all_roof_part_has_no_walls():
         "osm/MID_building.osm",
     ],
 )
+@pytest.mark.slow
 def test_level_two_on_shared_data_every_building_valid_or_explained(rel, tmp_path):
     from conftest import SHARED_DATASETS, shared
 

@@ -169,6 +169,7 @@ def test_detail_three_in_a_document_and_back(tmp_path):
         FreeCAD.closeDocument(doc.Name)
 
 
+@pytest.mark.slow
 def test_level_three_on_the_nrw_tile(tmp_path):
     from conftest import shared
 

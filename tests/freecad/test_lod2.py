@@ -125,6 +125,7 @@ def _height_field_volume(shape, step=0.1):
     return total
 
 
+@pytest.mark.slow
 def test_l_shaped_gable_has_crossing_ridges_and_a_valley(tmp_path, doc):
     ring = [(0, 0), (16, 0), (16, 6), (6, 6), (6, 14), (0, 14)]  # arms 6 m wide
     city, _ = api.import_footprints(

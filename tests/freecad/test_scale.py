@@ -10,6 +10,8 @@ import time
 
 import pytest
 
+pytestmark = pytest.mark.slow  # worker processes, kills and resumes
+
 FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
 
 from conftest import REPO  # noqa: E402

@@ -39,6 +39,7 @@ def _both(poly, shape, storeys=2):
     return roofs._union_solid(solids), roofs._occ_fused(solids)
 
 
+@pytest.mark.slow
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(orthogonal_footprints(), st.sampled_from(SHAPES))
 def test_union_is_the_fused_solid(footprint, shape):
@@ -86,6 +87,7 @@ def test_fused_building_takes_the_union_and_turns_it(shape):
     )
 
 
+@pytest.mark.slow
 def test_barrel_roofs_fall_back_to_the_boolean():
     import shapely
 

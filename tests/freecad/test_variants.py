@@ -14,6 +14,7 @@ from conftest import REPO  # noqa: E402
 SAMPLE = os.path.join(REPO, "samples", "lavra-sp.osm")
 
 
+@pytest.mark.slow
 def test_variants_command_writes_candidates_picture_and_document(tmp_path):
     r = subprocess.run(
         [
