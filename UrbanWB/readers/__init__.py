@@ -6,17 +6,23 @@
 import os
 
 from .errors import InputError
+from .xml_prolog import refuse_entities
 
 FORMATS = ("geojson", "gpkg", "shp", "osm", "pbf", "citygml", "fggml", "cityjson")
 
 
 def detect_format(path):
+    """The reader for a file, by its name, then its first bytes or its XML root element.
+    Every XML file's DOCTYPE is checked first: one that declares entities is refused."""
     low = path.lower()
     if low.endswith((".osm", ".osm.bz2", ".osm.gz", ".osc")):
+        refuse_entities(path)
         return "osm"
     if low.endswith((".pbf", ".osm.pbf")):
         return "pbf"
     if low.endswith((".gpkg", ".shp", ".fgb", ".gdb", ".kml", ".sqlite", ".zip")):
+        if low.endswith(".kml"):
+            refuse_entities(path)
         return "ogr"
     with open(path, "rb") as f:
         head = f.read(8192).decode("utf-8", errors="replace").lstrip("\ufeff \t\r\n")
@@ -25,11 +31,13 @@ def detect_format(path):
             return "cityjson"
         return "ogr"
     if head.startswith("<") or low.endswith((".gml", ".xml")):
-        if "fgd.gsi.go.jp" in head:
+        prolog = refuse_entities(path)
+        root = prolog.root_tag or head
+        if "fgd.gsi.go.jp" in root:
             return "fggml"
-        if "citygml" in head.lower():
+        if "citygml" in root.lower():
             return "citygml"
-        if "<osm" in head:
+        if (prolog.root or "").split(":")[-1] == "osm" or "<osm" in head:
             return "osm"
         return "ogr"
     raise InputError(

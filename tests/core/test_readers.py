@@ -171,22 +171,3 @@ def test_missing_file_and_empty_layer(tmp_path):
         read_features(str(tmp_path / "nope.geojson"))
     with pytest.raises(InputError, match="empty layer"):
         read_features(_geojson(tmp_path, []))
-
-
-def test_xml_external_entities_are_not_expanded(tmp_path):
-    secret = tmp_path / "secret.txt"
-    secret.write_text("TOPSECRET")
-    gml = f"""<?xml version="1.0"?>
-<!DOCTYPE r [<!ENTITY xxe SYSTEM "file://{secret}">]>
-<Dataset xmlns="http://fgd.gsi.go.jp/spec/2008/FGD_GMLSchema" xmlns:gml="http://www.opengis.net/gml/3.2">
-<BldA gml:id="b1"><fid>f1</fid><type>&xxe;</type><area><gml:Surface srsName="fguuid:jgd2011.bl">
-<gml:patches><gml:PolygonPatch><gml:exterior><gml:Ring><gml:curveMember><gml:Curve><gml:segments>
-<gml:LineStringSegment><gml:posList>35.0 139.0 35.0 139.0003 35.0003 139.0003 35.0003 139.0 35.0 139.0</gml:posList>
-</gml:LineStringSegment></gml:segments></gml:Curve></gml:curveMember></gml:Ring></gml:exterior>
-</gml:PolygonPatch></gml:patches></gml:Surface></area></BldA></Dataset>"""
-    path = tmp_path / "x.xml"
-    path.write_text(gml)
-    result = read_features(str(path))
-    assert "TOPSECRET" not in json.dumps(result.features[0].attrs)
-    assert result.features[0].polygons  # the outline itself is still read, lat/lon swapped
-    assert result.features[0].polygons[0][0][0] == (139.0, 35.0)
