@@ -38,7 +38,10 @@ def snapshot(datasets, lod, jobs):
 
     for name in [m for m in sys.modules if m == "UrbanWB" or m.startswith("UrbanWB.")]:
         del sys.modules[name]  # FreeCAD's start-up may have imported the Mod/ link's copy
+    sys.path.insert(0, REPO)  # and put its Mod folders first
     import UrbanWB.api as urban
+
+    assert urban.__file__.startswith(REPO), urban.__file__
 
     out = {}
     for rel in datasets:

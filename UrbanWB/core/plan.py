@@ -138,14 +138,8 @@ def plan_city(
         "mapping": mp.name,
     }
     specs, entries = {}, {}
-    seen = {}
-    for f in read_result.features:
-        fid = f.id
-        if fid in seen:  # ids must be unique: they name objects and report lines
-            seen[fid] += 1
-            fid = f"{f.id}#{seen[f.id]}"
-        else:
-            seen[fid] = 1
+    unique = _unique_ids([f.id for f in read_result.features])
+    for f, fid in zip(read_result.features, unique):
         entry = ReportEntry(
             id=fid, status="built", role=f.role, parent=f.parent_id, warnings=list(f.warnings)
         )
@@ -308,35 +302,99 @@ def _fill_entry(entry, spec):
     entry.storeys = spec.heights.storeys
 
 
+def _unique_ids(ids):
+    """The ids made unique (they name objects and report lines): a repeated id gets `#n`,
+    with the first n that no feature of the file has already (`dup`, `dup`, `dup#2` gives
+    `dup`, `dup#3`, `dup#2`)."""
+    taken, out, count = set(ids), [], {}
+    seen = set()
+    for i in ids:
+        if i not in seen:
+            seen.add(i)
+            out.append(i)
+            continue
+        n = count.get(i, 1)
+        while f"{i}#{n + 1}" in taken:
+            n += 1
+        count[i] = n + 1
+        taken.add(f"{i}#{n + 1}")
+        out.append(f"{i}#{n + 1}")
+    return out
+
+
 def _attach_parts(specs, entries):
-    """Hang each part below its building: the parent the file names, else the building whose
-    footprint holds most of the part (OSM links parts to buildings only by position)."""
-    buildings = [s for s in specs.values() if s.role == ROLE_BUILDING and s.footprint_wkt]
-    tree = STRtree([shapely.from_wkt(b.footprint_wkt) for b in buildings]) if buildings else None
+    """Hang each part below its top-level building: the parent the file names (followed up
+    through parts of parts, which CityGML nests), else the building whose footprint holds
+    most of the part (OSM links parts to buildings only by position). A feature of any role
+    that names a parent (an OSM building=* way that is a relation's part, a CityJSON Building
+    with `parents`) is that building's part. A named parent that was not built, or parents
+    that loop, leave the feature standing on its own, with the reason."""
+    buildings = [
+        s
+        for s in specs.values()
+        if s.role == ROLE_BUILDING and s.footprint_wkt and s.parent_id is None
+    ]
     geoms = [shapely.from_wkt(b.footprint_wkt) for b in buildings]
-    for spec in list(specs.values()):
-        if spec.role != ROLE_PART:
-            continue
-        parent = specs.get(spec.parent_id) if spec.parent_id else None
-        if parent is None and spec.parent_id:
-            entries[spec.id].warnings.append(
-                f"parent {spec.parent_id} was not built; part stands alone"
-            )
-        if parent is None and tree is not None and spec.footprint_wkt:
-            g = shapely.from_wkt(spec.footprint_wkt)
-            best, best_share = None, 0.5
-            for i in tree.query(g):
-                share = geoms[i].intersection(g).area / g.area if g.area else 0.0
-                if share > best_share:
-                    best, best_share = buildings[i], share
-            parent = best
-        if parent is None:
+    tree = STRtree(geoms) if buildings else None
+    by_position = {}
+
+    def positional(spec):
+        """The top-level building holding most of a parentless part's footprint, or None."""
+        if spec.id not in by_position:
+            best = None
+            if tree is not None and spec.footprint_wkt:
+                g = shapely.from_wkt(spec.footprint_wkt)
+                best_share = 0.5
+                for i in tree.query(g):
+                    share = geoms[i].intersection(g).area / g.area if g.area else 0.0
+                    if share > best_share:
+                        best, best_share = buildings[i], share
+            by_position[spec.id] = best
+        return by_position[spec.id]
+
+    between = set()  # parts with parts of their own (CityGML nests them)
+
+    def top_of(spec):
+        """(top-level building above `spec`, or None; why not, or None)."""
+        chain, node = [spec.id], spec
+        while node.parent_id is not None:
+            parent = specs.get(node.parent_id)
+            if parent is None:
+                return None, f"parent {node.parent_id} was not built"
+            if parent.id in chain:
+                loop = " -> ".join(chain[chain.index(parent.id) :] + [parent.id])
+                return None, f"its parents loop ({loop})"
+            chain.append(parent.id)
+            node = parent
+        between.update(chain[1:-1])
+        if node is spec:
+            return (positional(spec) if spec.role == ROLE_PART else None), None
+        if node.role == ROLE_PART:  # a chain that ends in a parentless part
+            return positional(node), None
+        return node, None
+
+    attach = {}
+    for spec in specs.values():
+        if spec.role == ROLE_PART or spec.parent_id is not None:
+            attach[spec.id] = top_of(spec)
+    for fid, (top, why) in attach.items():
+        spec = specs[fid]
+        if why:
+            entries[fid].warnings.append(f"{why}; built on its own")
+        if top is None or top is spec:
             spec.parent_id = None
-            entries[spec.id].parent = None
-            if not spec.footprint_wkt:
-                continue
-            entries[spec.id].warnings.append("building:part inside no building; built on its own")
+            entries[fid].parent = None
+            if spec.role == ROLE_PART and spec.footprint_wkt and not why:
+                entries[fid].warnings.append("building:part inside no building; built on its own")
             continue
-        spec.parent_id = parent.id
-        entries[spec.id].parent = parent.id
-        parent.parts.append(spec)
+        spec.parent_id = top.id
+        spec.role = ROLE_PART
+        entries[fid].parent = top.id
+        entries[fid].role = ROLE_PART
+        top.parts.append(spec)
+    for fid in between:  # a part that is only the sum of its parts is built as them
+        spec = specs[fid]
+        if not spec.footprint_wkt and spec.parent_id is not None:
+            specs[spec.parent_id].parts.remove(spec)
+            entries[fid].status = "skipped"
+            entries[fid].reason = "a BuildingPart made only of its own parts, which are built"

@@ -24,8 +24,12 @@ def _check_cover(analysis, footprint):
     pieces = _piece_polys(analysis)
     area = footprint.area
     assert abs(sum(p.area for p in pieces) - area) < 1e-9 * area
+    # inside: within the footprint grown by a nanometre-scale margin (an exact GEOS overlay
+    # of a rotated piece that shares edges with the outline can come back empty: hypothesis
+    # found one whose intersection was two points, though the piece lies inside)
+    grown = footprint.buffer(1e-9 * area**0.5 + 1e-12, join_style="mitre")
     for p in pieces:
-        assert p.area - p.intersection(footprint).area < 1e-9 * area
+        assert grown.contains(p)
     for i in range(len(pieces)):
         for j in range(i + 1, len(pieces)):
             assert pieces[i].intersection(pieces[j]).area < 1e-9 * area
