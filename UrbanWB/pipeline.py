@@ -207,6 +207,7 @@ def generate(
         )
         report_path = os.path.join(outdir, "report.json")
         city.ReportFile = os.path.abspath(report_path)
+        nothing_built(report, input_path, report_path)
         report.outputs = write_outputs(
             doc, city, outdir, stem, formats, report, nurbs, parallel=jobs > 1 and can_spawn()
         )
@@ -215,3 +216,17 @@ def generate(
         return report
     finally:
         FreeCAD.closeDocument(doc.Name)
+
+
+def nothing_built(report, input_path, report_path):
+    """Where no building was built, write the report alone (no empty STEP, PNG or FCStd)
+    and end with an UrbanError that says why, counting what happened to the features."""
+    s = report.summary()
+    if s["built"] + s["fallback"]:
+        return
+    counts = ", ".join(f"{s[k]} {k}" for k in ("skipped", "failed") if s[k]) or "no features"
+    reasons = sorted({e.reason for e in report.entries if e.reason})[:3]
+    why = f" ({'; '.join(reasons)})" if reasons else ""
+    report.notes.append(f"nothing was built: {counts}{why}; no other files written")
+    report.write(report_path)
+    raise UrbanError(f"nothing was built from {input_path}: {counts}{why}; see {report_path}")

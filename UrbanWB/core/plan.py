@@ -140,64 +140,19 @@ def plan_city(
     specs, entries = {}, {}
     unique = _unique_ids([f.id for f in read_result.features])
     for f, fid in zip(read_result.features, unique):
-        entry = ReportEntry(
-            id=fid, status="built", role=f.role, parent=f.parent_id, warnings=list(f.warnings)
-        )
-        entries[fid] = entry
-        report.entries.append(entry)
-        if f.skip_reason:
-            entry.status, entry.reason = "skipped", f.skip_reason
-            continue
-        why = select.reason(f) if select is not None else None
-        if why:
-            entry.status, entry.reason = "skipped", why
-            continue
-        if f.fail_reason:
-            entry.status, entry.reason = "failed", f.fail_reason
-            continue
-        resolved = attributes.resolve(f.attrs, mp, storey_height)
-        set_name = table.select(resolved.building_type, resolved.roof_shape, mp.set_rules)
-        if storey_height is None:  # the set's storey height and box height stand in
-            pset = table.values(set_name)
-            sh = pset["storey_height_m"]
-            resolved = attributes.resolve(f.attrs, mp, sh, max(1, round(pset["box_height_m"] / sh)))
-        entry.parameter_set = set_name
-        entry.warnings += resolved.warnings
-        entry.defaulted = resolved.defaulted
-        geom = None
-        if f.polygons:
-            min_area = MIN_PART_AREA_M2 if f.role == ROLE_PART else MIN_AREA_M2
-            fixed = repair_footprint(_project_polygons(frame, f.polygons), min_area)
-            entry.repairs = fixed.repairs
-            entry.warnings += fixed.warnings
-            if fixed.skip_reason or fixed.fail_reason:
-                entry.status = "skipped" if fixed.skip_reason else "failed"
-                entry.reason = fixed.skip_reason or fixed.fail_reason
-                continue
-            geom = fixed.geometry
-        specs[fid] = BuildingSpec(
-            id=fid,
-            role=f.role,
-            footprint_wkt=geom.wkt if geom is not None else "",
-            area_m2=geom.area if geom is not None else 0.0,
-            heights=resolved.heights,
-            roof_shape=resolved.roof_shape,
-            building_type=resolved.building_type,
-            roof_direction=resolved.roof_direction,
-            roof_orientation=resolved.roof_orientation,
-            building_colour=resolved.building_colour,
-            roof_colour=resolved.roof_colour,
-            attrs={k: str(v) for k, v in f.attrs.items() if not k.startswith("_")},
-            parent_id=f.parent_id,
-            ground_z=f.ground_z,
-            warnings=entry.warnings,
-            repairs=entry.repairs,
-            defaulted=entry.defaulted,
-            parameter_set=set_name,
-            parameter_table=params or mp.parameter_table,
-        )
-        if resolved.name:
-            specs[fid].attrs.setdefault("name", resolved.name)
+        try:
+            _plan_feature(
+                f, fid, frame, mp, table, params, storey_height, select, specs, entries, report
+            )
+        except Exception as e:  # one malformed feature costs its own line, not the file
+            entry = entries.get(fid)
+            if entry is None:
+                entry = ReportEntry(id=fid, status="failed", role=f.role)
+                entries[fid] = entry
+                report.entries.append(entry)
+            entry.status = "failed"
+            entry.reason = f"could not be planned ({type(e).__name__}: {e})"
+            specs.pop(fid, None)
 
     _attach_parts(specs, entries)
     top = []
@@ -300,6 +255,68 @@ def _fill_entry(entry, spec):
     entry.roof_shape = spec.roof_shape
     entry.footprint_class = spec.footprint_class
     entry.storeys = spec.heights.storeys
+
+
+def _plan_feature(f, fid, frame, mp, table, params, storey_height, select, specs, entries, report):
+    """One feature's report entry and (where it can be built) its BuildingSpec."""
+    entry = ReportEntry(
+        id=fid, status="built", role=f.role, parent=f.parent_id, warnings=list(f.warnings)
+    )
+    entries[fid] = entry
+    report.entries.append(entry)
+    if f.skip_reason:
+        entry.status, entry.reason = "skipped", f.skip_reason
+        return
+    why = select.reason(f) if select is not None else None
+    if why:
+        entry.status, entry.reason = "skipped", why
+        return
+    if f.fail_reason:
+        entry.status, entry.reason = "failed", f.fail_reason
+        return
+    resolved = attributes.resolve(f.attrs, mp, storey_height)
+    set_name = table.select(resolved.building_type, resolved.roof_shape, mp.set_rules)
+    if storey_height is None:  # the set's storey height and box height stand in
+        pset = table.values(set_name)
+        sh = pset["storey_height_m"]
+        resolved = attributes.resolve(f.attrs, mp, sh, max(1, round(pset["box_height_m"] / sh)))
+    entry.parameter_set = set_name
+    entry.warnings += resolved.warnings
+    entry.defaulted = resolved.defaulted
+    geom = None
+    if f.polygons:
+        min_area = MIN_PART_AREA_M2 if f.role == ROLE_PART else MIN_AREA_M2
+        fixed = repair_footprint(_project_polygons(frame, f.polygons), min_area)
+        entry.repairs = fixed.repairs
+        entry.warnings += fixed.warnings
+        if fixed.skip_reason or fixed.fail_reason:
+            entry.status = "skipped" if fixed.skip_reason else "failed"
+            entry.reason = fixed.skip_reason or fixed.fail_reason
+            return
+        geom = fixed.geometry
+    specs[fid] = BuildingSpec(
+        id=fid,
+        role=f.role,
+        footprint_wkt=geom.wkt if geom is not None else "",
+        area_m2=geom.area if geom is not None else 0.0,
+        heights=resolved.heights,
+        roof_shape=resolved.roof_shape,
+        building_type=resolved.building_type,
+        roof_direction=resolved.roof_direction,
+        roof_orientation=resolved.roof_orientation,
+        building_colour=resolved.building_colour,
+        roof_colour=resolved.roof_colour,
+        attrs={k: str(v) for k, v in f.attrs.items() if not k.startswith("_")},
+        parent_id=f.parent_id,
+        ground_z=f.ground_z,
+        warnings=entry.warnings,
+        repairs=entry.repairs,
+        defaulted=entry.defaulted,
+        parameter_set=set_name,
+        parameter_table=params or mp.parameter_table,
+    )
+    if resolved.name:
+        specs[fid].attrs.setdefault("name", resolved.name)
 
 
 def _unique_ids(ids):

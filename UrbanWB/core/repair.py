@@ -32,6 +32,8 @@ class RepairResult:
 def _clean_ring(ring, what, repairs):
     """Ring as an (n, 2) closed array with repeated and collinear points removed, or None."""
     pts = np.asarray(ring, dtype=float).reshape(-1, 2)
+    if len(pts) < 3:  # a one- or two-node way: no ring at all
+        return None
     if len(pts) >= 2 and np.linalg.norm(pts[0] - pts[-1]) > DUPLICATE_TOL_M:
         repairs.append(f"{what}: unclosed ring closed")
         pts = np.vstack([pts, pts[:1]])
@@ -86,6 +88,9 @@ def repair_footprint(polygons, min_area=MIN_AREA_M2):
         result.skip_reason = "empty geometry"
         return result
 
+    if all(len(poly[0]) < 3 for poly in polygons if poly):
+        result.fail_reason = "fewer than 3 points: not a ring (a malformed way or ring)"
+        return result
     parts = []
     for k, poly in enumerate(polygons):
         label = f"polygon {k + 1}" if len(polygons) > 1 else "outer ring"

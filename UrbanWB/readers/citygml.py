@@ -82,15 +82,19 @@ def _footprint(el, swap, tol):
     return [], None, None
 
 
-def _building_features(el, swap, tol, parent_id=None):
-    fid = gml_id(el) or f"building-{id(el)}"
+def _building_features(el, swap, tol, parent_id=None, position="building-1"):
+    """The Building (or BuildingPart) and its parts as features. Without a gml:id a feature
+    is named by its place in the file (`building-3`, `building-3-part-2`), the same every run."""
+    fid = gml_id(el) or position
     role = ROLE_PART if local(el) == "BuildingPart" else ROLE_BUILDING
     attrs = _attributes(el)
     polygons, source, ground_z = _footprint(el, swap, tol)
     parts = []
+    k = 0
     for holder in _own(el, "consistsOfBuildingPart"):
         for part in children(holder, "BuildingPart"):
-            parts += _building_features(part, swap, tol, parent_id=fid)
+            k += 1
+            parts += _building_features(part, swap, tol, fid, f"{fid}-part-{k}")
     feature = SourceFeature(
         id=fid, polygons=polygons, attrs=attrs, role=role, parent_id=parent_id, ground_z=ground_z
     )
@@ -99,6 +103,24 @@ def _building_features(el, swap, tol, parent_id=None):
     if not polygons and not parts:
         feature.fail_reason = "no footprint, ground surface or solid geometry"
     return [feature] + parts
+
+
+def _guarded(el, swap, tol, position):
+    """_building_features, where a malformed building (a bad posList, srsDimension="0")
+    fails on its own with its id and the reason, and the rest of the file is read."""
+    try:
+        return _building_features(el, swap, tol, position=position)
+    except (ValueError, TypeError, IndexError, ArithmeticError) as e:
+        fid = gml_id(el) or position
+        return [
+            SourceFeature(
+                id=fid,
+                polygons=[],
+                attrs={},
+                role=ROLE_BUILDING,
+                fail_reason=f"malformed geometry: {e}",
+            )
+        ]
 
 
 def _file_crs(path):
@@ -117,14 +139,15 @@ def read_citygml(path, crs=None):
         raise InputError(f"{path}: {e}") from None
     swap = first_axis_is_north(crs_obj)
     tol = gap_tolerance(crs_obj)
-    features, ignored = [], {}
+    features, ignored, n_buildings = [], {}, 0
     for member in iter_elements(path, {"cityObjectMember"}):
         for obj in member:
             if not isinstance(obj.tag, str):
                 continue
             kind = local(obj)
             if kind == "Building":
-                features += _building_features(obj, swap, tol)
+                n_buildings += 1
+                features += _guarded(obj, swap, tol, f"building-{n_buildings}")
             else:
                 fid = gml_id(obj) or f"{kind}-{len(features)}"
                 features.append(

@@ -44,6 +44,10 @@ def read_cityjson(path, crs=None):
             data = json.load(f)
     except json.JSONDecodeError as e:
         raise InputError(f"broken JSON in {path}: {e}") from None
+    except RecursionError:
+        raise InputError(f"{path}: JSON nested too deeply to read") from None
+    if not isinstance(data, dict):
+        raise InputError(f"{path} is not CityJSON")
     if data.get("type") != "CityJSON":
         raise InputError(f"{path} is not CityJSON")
     srs = crs or (data.get("metadata") or {}).get("referenceSystem")
@@ -53,55 +57,79 @@ def read_cityjson(path, crs=None):
         tol = gap_tolerance(parse_crs(srs))
     except CRSError as e:
         raise InputError(f"{path}: {e}") from None
-    verts = np.asarray(data.get("vertices", []), dtype=float)
-    tr = data.get("transform")
-    if tr and len(verts):
-        verts = verts * np.asarray(tr["scale"]) + np.asarray(tr["translate"])
+    try:
+        verts = np.asarray(data.get("vertices", []), dtype=float).reshape(-1, 3)
+        tr = data.get("transform")
+        if tr and len(verts):
+            verts = verts * np.asarray(tr["scale"]) + np.asarray(tr["translate"])
+    except (ValueError, TypeError, KeyError) as e:
+        raise InputError(f"{path}: vertices or transform are not numbers ({e})") from None
+    objects = data.get("CityObjects") or {}
+    if not isinstance(objects, dict):
+        raise InputError(f"{path}: CityObjects is not an object")
     features = []
-    for oid, obj in (data.get("CityObjects") or {}).items():
-        kind = obj.get("type")
-        role = _BUILDING_TYPES.get(kind)
-        attrs = dict(obj.get("attributes") or {})
-        if role is None:
+    for oid, obj in objects.items():
+        try:
+            features.append(_feature(str(oid), obj, verts, tol))
+        except (ValueError, TypeError, KeyError, IndexError, AttributeError) as e:
             features.append(
                 SourceFeature(
-                    id=oid,
+                    id=str(oid),
                     polygons=[],
-                    attrs=attrs,
-                    role="other",
-                    skip_reason=f"CityJSON {kind} is not a building",
+                    attrs={},
+                    role=ROLE_BUILDING,
+                    fail_reason=f"malformed CityJSON object ({e})",
                 )
             )
-            continue
-        parents = obj.get("parents") or []
-        geoms = sorted(obj.get("geometry") or [], key=lambda g: str(g.get("lod")), reverse=True)
-        polygons, ground_z, source = [], None, None
-        for geom in geoms[:1]:
-            ground, other = [], []
-            for surface, sk in _surfaces(geom):
-                rings = [verts[r][:, :2].tolist() for r in surface if len(r) >= 3]
-                if rings:
-                    (ground if sk == "GroundSurface" else other).append(rings)
-                    if sk == "GroundSurface":
-                        z = float(min(verts[r][:, 2].min() for r in surface if len(r)))
-                        ground_z = z if ground_z is None else min(ground_z, z)
-            use = ground or other
-            source = "GroundSurface" if ground else f"lod{geom.get('lod')} outline"
-            polygons = union_2d(use, tol)
-        children = obj.get("children") or []
-        feature = SourceFeature(
-            id=oid,
-            polygons=polygons,
-            attrs=attrs,
-            role=role,
-            parent_id=parents[0] if parents else None,
-            ground_z=ground_z,
-        )
-        if source:
-            feature.attrs["_footprint_source"] = source
-        if not polygons and not children:
-            feature.fail_reason = "no geometry"
-        features.append(feature)
     if not features:
         raise InputError(f"{path}: no city objects")
     return ReadResult(features=features, crs=srs, format="cityjson", mapping="cityjson")
+
+
+def _feature(oid, obj, verts, tol):
+    """One CityObject as a SourceFeature; raises on a malformed one (the caller fails it)."""
+    if not isinstance(obj, dict):
+        raise TypeError("not an object")
+    kind = obj.get("type")
+    role = _BUILDING_TYPES.get(kind)
+    attrs = dict(obj.get("attributes") or {})
+    if role is None:
+        return SourceFeature(
+            id=oid,
+            polygons=[],
+            attrs=attrs,
+            role="other",
+            skip_reason=f"CityJSON {kind} is not a building",
+        )
+    parents = obj.get("parents") or []
+    geoms = sorted(obj.get("geometry") or [], key=lambda g: str(g.get("lod")), reverse=True)
+    polygons, ground_z, source = [], None, None
+    for geom in geoms[:1]:
+        ground, other = [], []
+        for surface, sk in _surfaces(geom):
+            for r in surface:  # numpy would wrap a negative index round to the end
+                if any(not isinstance(i, int) or i < 0 or i >= len(verts) for i in r):
+                    raise IndexError(f"vertex index out of range 0..{len(verts) - 1}")
+            rings = [verts[r][:, :2].tolist() for r in surface if len(r) >= 3]
+            if rings:
+                (ground if sk == "GroundSurface" else other).append(rings)
+                if sk == "GroundSurface":
+                    z = float(min(verts[r][:, 2].min() for r in surface if len(r)))
+                    ground_z = z if ground_z is None else min(ground_z, z)
+        use = ground or other
+        source = "GroundSurface" if ground else f"lod{geom.get('lod')} outline"
+        polygons = union_2d(use, tol)
+    children = obj.get("children") or []
+    feature = SourceFeature(
+        id=oid,
+        polygons=polygons,
+        attrs=attrs,
+        role=role,
+        parent_id=parents[0] if parents else None,
+        ground_z=ground_z,
+    )
+    if source:
+        feature.attrs["_footprint_source"] = source
+    if not polygons and not children:
+        feature.fail_reason = "no geometry"
+    return feature

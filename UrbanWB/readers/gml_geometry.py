@@ -11,6 +11,8 @@ def _dim(el, default):
     while node is not None:
         d = node.get("srsDimension")
         if d:
+            if d.strip() not in ("2", "3"):
+                raise ValueError(f'srsDimension="{d}" is not 2 or 3')
             return int(d)
         node = node.getparent()
     return default

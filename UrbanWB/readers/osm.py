@@ -5,11 +5,16 @@ extract must be reported feature by feature: a way whose nodes lie outside the e
 multipolygon with missing members, is `failed` with a reason while the rest of the file builds.
 """
 
+import math
+import os
+import tempfile
+
 from shapely.geometry import Point, Polygon
 
 from ..core.model import ROLE_BUILDING, ROLE_OTHER, ROLE_PART, ReadResult, SourceFeature
 from ..core.roads import RoadSource, is_road
 from .errors import InputError
+from .xml_safe import parse_tree
 
 
 def _role(tags):
@@ -52,9 +57,48 @@ def _join_chains(chains):
     return closed, open_
 
 
+def _valid_coordinate(text, limit):
+    try:
+        v = float(text)
+    except (TypeError, ValueError):
+        return False
+    return math.isfinite(v) and -limit <= v <= limit
+
+
+def _without_bad_nodes(path, out):
+    """Copy an OSM XML file to `out` without the nodes whose lat or lon is not a number in
+    range (libosmium refuses the whole file for one lat="nan"). Returns {node id: why}."""
+    tree = parse_tree(path)
+    bad = {}
+    for node in tree.getroot().iter("node"):
+        lat, lon = node.get("lat"), node.get("lon")
+        if not (_valid_coordinate(lat, 90.0) and _valid_coordinate(lon, 180.0)):
+            bad[int(node.get("id", "0"))] = f"lat={lat!r} lon={lon!r}"
+            node.getparent().remove(node)
+    tree.write(out, xml_declaration=True, encoding="UTF-8")
+    return bad
+
+
 def read_osm(path):
+    """Read an OSM file. Where libosmium refuses it for a node's coordinates, it is read
+    again without those nodes; the ways that used them fail with the reason."""
     import osmium
 
+    try:
+        return _read_osm(path, osmium, {})
+    except osmium.InvalidLocationError as e:
+        if path.lower().endswith((".pbf", ".bz2", ".gz")):
+            raise InputError(f"cannot read OSM file {path}: {e}") from None
+    with tempfile.TemporaryDirectory(prefix="urbanwb-osm-") as tmp:
+        clean = os.path.join(tmp, "clean.osm")
+        bad = _without_bad_nodes(path, clean)
+        result = _read_osm(clean, osmium, bad)
+    shown = ", ".join(f"{k} ({v})" for k, v in list(bad.items())[:5])
+    result.notes.append(f"{len(bad)} node(s) with invalid coordinates left out: {shown}")
+    return result
+
+
+def _read_osm(path, osmium, bad_nodes):
     nodes, ways, relations = {}, {}, []
     try:
         for obj in osmium.FileProcessor(path):
@@ -121,7 +165,7 @@ def read_osm(path):
                 )
             )
             continue
-        features.append(_way_feature(fid, refs, tags, nodes))
+        features.append(_way_feature(fid, refs, tags, nodes, bad_nodes))
 
     for f in features:
         if f.id in parent_of:
@@ -158,7 +202,7 @@ def _coords(refs, nodes):
     return [nodes[r] for r in refs if r in nodes], missing
 
 
-def _way_feature(fid, refs, tags, nodes):
+def _way_feature(fid, refs, tags, nodes, bad_nodes=None):
     role = _role(tags)
     if role == ROLE_OTHER:
         return SourceFeature(
@@ -169,6 +213,15 @@ def _way_feature(fid, refs, tags, nodes):
             skip_reason=f"building={tags.get('building', tags.get('building:part'))}",
         )
     coords, missing = _coords(refs, nodes)
+    invalid = sorted({r for r in missing if r in (bad_nodes or {})})
+    if invalid:
+        return SourceFeature(
+            id=fid,
+            polygons=[],
+            attrs=tags,
+            role=role,
+            fail_reason=f"node {invalid[0]} has invalid coordinates ({bad_nodes[invalid[0]]})",
+        )
     if missing:
         return SourceFeature(
             id=fid,

@@ -1,0 +1,276 @@
+"""The hostile corpus: small files and command lines made here (not stored), each with the
+outcome it must have. `error`: exit status 1 with one `error:` line that contains `says`;
+`report`: exit status 0 and a report.json whose entries account for every feature, with
+the statuses `statuses` asks for (id -> status, or id -> (status, text in the reason))."""
+
+import json
+from dataclasses import dataclass, field
+from typing import Callable, Dict, Optional, Tuple
+
+X0, Y0 = 500000.0, 6240000.0  # EPSG:32637 metres
+CRS = {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32637"}}
+
+
+@dataclass
+class Case:
+    name: str
+    files: Dict[str, str]  # file name -> content (the first one is the input)
+    outcome: str  # "error" or "report"
+    says: str = ""  # error: text of the error line; report: text in report notes
+    statuses: Dict[str, object] = field(default_factory=dict)
+    args: Tuple[str, ...] = ()  # more command-line arguments
+    command: str = "generate"
+    setup: Optional[Callable] = None  # setup(tmp_path, outdir) before the run
+    check: Optional[Callable] = None  # check(report, outdir) after a `report` run
+
+
+def square(x, y, d=10.0):
+    return [
+        [X0 + x, Y0 + y],
+        [X0 + x + d, Y0 + y],
+        [X0 + x + d, Y0 + y + d],
+        [X0 + x, Y0 + y + d],
+        [X0 + x, Y0 + y],
+    ]
+
+
+def geojson(features):
+    return json.dumps({"type": "FeatureCollection", "crs": CRS, "features": features})
+
+
+def feature(fid, rings, **props):
+    return {
+        "type": "Feature",
+        "id": fid,
+        "properties": {"building": "yes", **props},
+        "geometry": {"type": "Polygon", "coordinates": rings},
+    }
+
+
+def osm(body):
+    return f"<?xml version='1.0'?><osm version='0.6'>{body}</osm>"
+
+
+def osm_square(
+    way_id, first_node, lat=56.31, lon=38.13, d=0.0002, tags='<tag k="building" v="yes"/>'
+):
+    nodes, refs = [], []
+    for k, (a, b) in enumerate([(0, 0), (d, 0), (d, d), (0, d)]):
+        nid = first_node + k
+        nodes.append(f'<node id="{nid}" lat="{lat + b}" lon="{lon + a}"/>')
+        refs.append(nid)
+    nds = "".join(f'<nd ref="{r}"/>' for r in refs + refs[:1])
+    return "".join(nodes) + f'<way id="{way_id}">{nds}{tags}</way>'
+
+
+def cityjson(objects, vertices):
+    return json.dumps(
+        {
+            "type": "CityJSON",
+            "version": "2.0",
+            "transform": {"scale": [1, 1, 1], "translate": [X0, Y0, 0]},
+            "metadata": {"referenceSystem": "https://www.opengis.net/def/crs/EPSG/0/32637"},
+            "CityObjects": objects,
+            "vertices": vertices,
+        }
+    )
+
+
+CJ_VERTS = [[0, 0, 0], [10, 0, 0], [10, 10, 0], [0, 10, 0]]
+
+
+def cj_building(boundaries, **extra):
+    return {
+        "type": "Building",
+        "geometry": [{"type": "MultiSurface", "lod": "0", "boundaries": boundaries}],
+        **extra,
+    }
+
+
+def citygml(buildings, dim=""):
+    def member(bid, pos):
+        return (
+            f'<core:cityObjectMember><bldg:Building gml:id="{bid}"><bldg:lod0FootPrint>'
+            f"<gml:MultiSurface><gml:surfaceMember><gml:Polygon><gml:exterior>"
+            f"<gml:LinearRing><gml:posList{dim}>{pos}</gml:posList></gml:LinearRing>"
+            f"</gml:exterior></gml:Polygon></gml:surfaceMember></gml:MultiSurface>"
+            f"</bldg:lod0FootPrint></bldg:Building></core:cityObjectMember>"
+        )
+
+    return (
+        '<?xml version="1.0" encoding="UTF-8"?>'
+        '<core:CityModel xmlns:core="http://www.opengis.net/citygml/2.0" '
+        'xmlns:bldg="http://www.opengis.net/citygml/building/2.0" '
+        'xmlns:gml="http://www.opengis.net/gml">'
+        '<gml:boundedBy><gml:Envelope srsName="EPSG:32637"/></gml:boundedBy>'
+        + "".join(member(b, p) for b, p in buildings)
+        + "</core:CityModel>"
+    )
+
+
+def pos(x, y, d=10):
+    pts = [(x, y), (x + d, y), (x + d, y + d), (x, y + d), (x, y)]
+    return " ".join(f"{X0 + a} {Y0 + b} 0" for a, b in pts)
+
+
+GOOD = feature("good", [square(0, 0)])
+
+CASES = [
+    # one malformed feature: it fails with its id and reason, the rest builds
+    Case(
+        "osm one-node way",
+        {
+            "a.osm": osm(
+                osm_square(1, 10) + '<node id="99" lat="56.311" lon="38.131"/>'
+                '<way id="2"><nd ref="99"/><tag k="building" v="yes"/></way>'
+            )
+        },
+        "report",
+        statuses={"way/1": "built", "way/2": "failed"},
+    ),
+    Case(
+        "osm node with lat nan",
+        {
+            "a.osm": osm(
+                osm_square(1, 10)
+                + osm_square(2, 20, lon=38.14).replace('lat="56.31"', 'lat="nan"', 1)
+            )
+        },
+        "report",
+        statuses={"way/1": "built", "way/2": "failed"},
+    ),
+    Case(
+        "cityjson vertex index out of range",
+        {
+            "a.city.json": cityjson(
+                {"A": cj_building([[[0, 1, 2, 3]]]), "B": cj_building([[[0, 1, 2, 99]]])}, CJ_VERTS
+            )
+        },
+        "report",
+        statuses={"A": "built", "B": "failed"},
+    ),
+    Case(
+        "cityjson negative vertex index",
+        {
+            "a.city.json": cityjson(
+                {"A": cj_building([[[0, 1, 2, 3]]]), "B": cj_building([[[0, 1, 2, -1]]])}, CJ_VERTS
+            )
+        },
+        "report",
+        statuses={"A": "built", "B": ("failed", "vertex index")},
+    ),
+    Case(
+        "cityjson wrong types",
+        {
+            "a.city.json": cityjson(
+                {
+                    "A": cj_building([[[0, 1, 2, 3]]]),
+                    "B": cj_building("nonsense"),
+                    "C": {"type": "Building", "geometry": [7]},
+                    "D": {"type": "Building", "geometry": "x", "attributes": [1]},
+                },
+                CJ_VERTS,
+            )
+        },
+        "report",
+        statuses={"A": "built", "B": "failed", "C": "failed", "D": "failed"},
+    ),
+    Case(
+        "cityjson deep nesting",
+        {
+            "a.city.json": cityjson(
+                {
+                    "A": cj_building([[[0, 1, 2, 3]]]),
+                    "B": cj_building([[[0, 1, 2, 3]]], attributes={"x": "DEEP"}),
+                },
+                CJ_VERTS,
+            ).replace('"DEEP"', "[" * 100000 + "]" * 100000)
+        },
+        "error",
+        says="nested",
+    ),
+    Case(
+        "cityjson missing keys",
+        {
+            "a.city.json": json.dumps(
+                {
+                    "type": "CityJSON",
+                    "metadata": {"referenceSystem": "EPSG:32637"},
+                    "CityObjects": {"A": {"type": "Building"}},
+                }
+            )
+        },
+        "error",
+        says="nothing was built",
+        statuses={"A": "failed"},
+    ),
+    Case(
+        "citygml one bad posList",
+        {"a.gml": citygml([("A", pos(0, 0)), ("B", "1 2 x 4 five"), ("C", pos(40, 0))])},
+        "report",
+        statuses={"A": "built", "B": "failed", "C": "built"},
+    ),
+    Case(
+        "citygml srsDimension 0",
+        {"a.gml": citygml([("A", pos(0, 0))], ' srsDimension="0"')},
+        "error",
+        says="nothing was built",
+        statuses={"A": ("failed", "srsDimension")},
+    ),
+]
+
+
+def _no_empty_outputs(report, out):
+    """Nothing was built: the report is there, and no empty STEP, PNG or FCStd beside it."""
+    assert report["summary"]["built"] == 0
+    assert sorted(p.name for p in out.iterdir()) == ["report.json"]
+    assert any("nothing was built" in n for n in report["notes"]), report["notes"]
+
+
+def _lat_lon_as_metres():
+    feats = [
+        {
+            "type": "Feature",
+            "id": "ll",
+            "properties": {"building": "yes"},
+            "geometry": {
+                "type": "Polygon",
+                "coordinates": [
+                    [
+                        [38.13, 56.31],
+                        [38.1302, 56.31],
+                        [38.1302, 56.3102],
+                        [38.13, 56.3102],
+                        [38.13, 56.31],
+                    ]
+                ],
+            },
+        }
+    ]
+    return json.dumps({"type": "FeatureCollection", "crs": CRS, "features": feats})
+
+
+CASES += [
+    # nothing buildable: the report, no empty files, a clear error line
+    Case(
+        "only slivers",
+        {"a.geojson": geojson([feature("s", [square(0, 0, 0.1)])])},
+        "error",
+        says="nothing was built",
+        args=("--default-formats",),
+    ),
+    Case(
+        "lat/lon declared as metres",
+        {"a.geojson": _lat_lon_as_metres()},
+        "error",
+        says="nothing was built",
+        args=("--default-formats",),
+    ),
+    Case(
+        "no buildings",
+        {"a.geojson": geojson([feature("n", [square(0, 0)], building="no")])},
+        "error",
+        says="nothing was built",
+        args=("--default-formats",),
+    ),
+]

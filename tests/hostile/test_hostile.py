@@ -1,0 +1,103 @@
+"""The hostile corpus (cases.py) through the command line, as a user runs it: each case ends
+in its outcome, with no traceback, under 1 GiB of memory and 60 s."""
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
+
+from cases import CASES  # noqa: E402
+from conftest import REPO  # noqa: E402
+
+pytestmark = pytest.mark.slow  # a FreeCAD process per case
+
+MAX_RSS_KIB = 2**20  # 1 GiB
+TIMEOUT_S = 60
+
+
+# the command in a child Python that reports its own peak resident memory on exit
+CHILD = """
+import resource, runpy, sys
+sys.argv = ["UrbanWB"] + sys.argv[1:]
+code = 0
+try:
+    runpy.run_module("UrbanWB", run_name="__main__")
+except SystemExit as e:
+    code = e.code
+sys.stderr.write("\\nPEAK_RSS_KIB %d\\n" % resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+sys.exit(code)
+"""
+
+
+def run_cli(args, cwd):
+    """(exit status, stdout, stderr without the memory line, peak resident KiB)."""
+    r = subprocess.run(
+        [sys.executable, "-c", CHILD, *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=TIMEOUT_S,
+        env=dict(os.environ, PYTHONPATH=REPO),
+    )
+    lines = r.stderr.splitlines()
+    peak = [int(x.split()[1]) for x in lines if x.startswith("PEAK_RSS_KIB")]
+    stderr = "\n".join(x for x in lines if not x.startswith("PEAK_RSS_KIB"))
+    return r.returncode, r.stdout, stderr, peak[0] if peak else 0
+
+
+def _check_statuses(report, statuses):
+    entries = {e["id"]: e for e in report["buildings"]}
+    for fid, want in statuses.items():
+        assert fid in entries, (fid, sorted(entries))
+        status, text = (want, None) if isinstance(want, str) else want
+        e = entries[fid]
+        assert e["status"] == status, (fid, e["status"], e.get("reason"))
+        if text:
+            assert text in (e.get("reason") or ""), (fid, e.get("reason"))
+        if status == "failed":
+            assert e.get("reason"), fid
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
+def test_hostile_case(case, tmp_path):
+    for name, content in case.files.items():
+        (tmp_path / name).write_text(content)
+    first = str(tmp_path / next(iter(case.files)))
+    out = tmp_path / "out"
+    if case.setup is not None:
+        case.setup(tmp_path, out)
+    args = [case.command, first, *case.args]
+    if case.command == "generate":
+        args += ["-o", str(out), "--quiet"]
+        args += [] if "--jobs" in case.args else ["--jobs", "1"]
+        args += (
+            []
+            if "--format" in case.args or "--default-formats" in case.args
+            else ["--format", "fcstd"]
+        )
+        args = [a for a in args if a != "--default-formats"]
+    status, stdout, stderr, rss = run_cli(args, tmp_path)
+    assert "Traceback" not in stderr + stdout, stderr[-3000:]
+    assert 0 < rss < MAX_RSS_KIB, f"peak memory {rss / 1024:.0f} MiB"
+    if case.outcome == "error":
+        errors = [line for line in stderr.splitlines() if line.startswith("error:")]
+        assert status == 1 and len(errors) == 1, (status, stderr[-2000:])
+        assert case.says in errors[0], errors[0]
+        if case.statuses:  # the report is written all the same
+            _check_statuses(json.loads((out / "report.json").read_text()), case.statuses)
+        return
+    assert status == 0, stderr[-2000:]
+    report = json.loads((out / "report.json").read_text())
+    total = report["summary"]["features"]
+    assert total == len(report["buildings"])
+    counted = sum(report["summary"][k] for k in ("built", "fallback", "failed", "skipped"))
+    assert counted == total
+    _check_statuses(report, case.statuses)
+    if case.says:
+        assert any(case.says in n for n in report.get("notes", [])), report.get("notes")
+    if case.check is not None:
+        case.check(report, out)
