@@ -2,13 +2,40 @@
 
 import argparse
 import json
+import math
+import os
 import sys
 
 from .formats import DEFAULT_FORMATS, names_help
 
 
+def _positive(name):
+    """An argparse type: a finite number above 0 (float('nan') and 'inf' parse, and slip
+    through every comparison)."""
+
+    def parse(text):
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, not {text!r}") from None
+        if not math.isfinite(v) or v <= 0:
+            raise argparse.ArgumentTypeError(f"{name} must be a positive number, not {text}")
+        return v
+
+    return parse
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a bad command line ends in one `error:` line and status 1 (not 2)."""
+
+    def error(self, message):
+        self.print_usage(sys.stderr)
+        print(f"error: {message}", file=sys.stderr)
+        sys.exit(1)
+
+
 def _parser():
-    p = argparse.ArgumentParser(
+    p = _Parser(
         prog="python -m UrbanWB", description="3-D city models of CAD solids from GIS footprints."
     )
     sub = p.add_subparsers(dest="command", required=True)
@@ -48,14 +75,14 @@ def _parser():
     )
     g.add_argument(
         "--timeout",
-        type=float,
+        type=_positive("--timeout"),
         default=120.0,
         help="seconds one building may take in a worker before it is reported "
         "failed and its worker restarted (default 120)",
     )
     g.add_argument(
         "--tile-size",
-        type=float,
+        type=_positive("--tile-size"),
         metavar="METRES",
         help="build and write the city in square tiles of this size: "
         "OUTDIR/tiles/COL_ROW/ and OUTDIR/index.json, in bounded memory",
@@ -75,7 +102,9 @@ def _parser():
         "--mapping", help="attribute mapping: a name in templates/mapping or a JSON file"
     )
     g.add_argument("--layer", help="layer of a multi-layer file (GeoPackage)")
-    g.add_argument("--storey-height", type=float, help="default storey height in metres")
+    g.add_argument(
+        "--storey-height", type=_positive("--storey-height"), help="default storey height in metres"
+    )
     g.add_argument(
         "--gis",
         action="append",
@@ -180,6 +209,29 @@ def _dask_client(address):
 
 
 def main(argv=None):
+    """The command line; every way it can end other than success is one `error:` line and
+    status 1 (URBANWB_DEBUG=1 shows the traceback of an unexpected one)."""
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        print("\nerror: interrupted", file=sys.stderr)
+        return 1
+    except OSError as e:  # a file or folder that cannot be read or written, a full disk
+        where = f" ({e.filename})" if getattr(e, "filename", None) else ""
+        print(f"\nerror: {e.strerror or e}{where}", file=sys.stderr)
+        return 1
+    except Exception as e:
+        if os.environ.get("URBANWB_DEBUG") == "1":
+            raise
+        print(
+            f"\nerror: internal error, {type(e).__name__}: {e} (URBANWB_DEBUG=1 shows where; "
+            "please report it)",
+            file=sys.stderr,
+        )
+        return 1
+
+
+def _main(argv=None):
     args = _parser().parse_args(argv)
     if args.command == "plan":
         return plan_command(args)

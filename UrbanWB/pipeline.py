@@ -3,6 +3,7 @@ batch: a file into OUTDIR). The toolbar, `python -m UrbanWB` and FreeCADCmd scri
 call these (through api.py)."""
 
 import os
+import shutil
 import time
 
 import FreeCAD
@@ -10,6 +11,7 @@ import FreeCAD
 from .build.document import Stream, build_into, doc_name, store_report
 from .build.plan import check_overrides, gis_options_of, plan_file
 from .errors import UrbanError
+from .export import outdir as outdir_
 from .export import write_outputs
 from .formats import DEFAULT_FORMATS, check_formats
 from .make import make_city, make_pieces, make_roads
@@ -186,36 +188,47 @@ def generate(
             timeout,
             dask_client,
         )
-    os.makedirs(outdir, exist_ok=True)
+    outdir = outdir_.prepare(outdir)
     stem = os.path.basename(input_path).split(".")[0] or "city"
-    doc = FreeCAD.newDocument(doc_name(stem))
+    imports = dict(
+        crs=crs,
+        target_crs=target_crs,
+        lod=lod,
+        mapping=mapping,
+        layer=layer,
+        storey_height=storey_height,
+        progress=progress,
+        jobs=jobs,
+        pieces=pieces,
+        gis_options=gis_options,
+        timeout=timeout,
+    )
+    with outdir_.Lock(outdir):
+        doc = FreeCAD.newDocument(doc_name(stem))
+        try:
+            return _write_city(doc, input_path, outdir, stem, formats, nurbs, imports)
+        finally:
+            FreeCAD.closeDocument(doc.Name)
+
+
+def _write_city(doc, input_path, outdir, stem, formats, nurbs, imports):
+    """The city built into `doc` and its files written into OUTDIR; returns the Report."""
+    city, report = import_footprints(input_path, doc, **imports)
+    report_path = os.path.join(outdir, "report.json")
+    city.ReportFile = report_path
+    nothing_built(report, input_path, report_path)
+    parallel = imports["jobs"] > 1 and can_spawn()
     try:
-        city, report = import_footprints(
-            input_path,
-            doc,
-            crs,
-            target_crs,
-            lod,
-            mapping,
-            layer,
-            storey_height,
-            progress,
-            jobs,
-            pieces,
-            gis_options,
-            timeout,
-        )
-        report_path = os.path.join(outdir, "report.json")
-        city.ReportFile = os.path.abspath(report_path)
-        nothing_built(report, input_path, report_path)
-        report.outputs = write_outputs(
-            doc, city, outdir, stem, formats, report, nurbs, parallel=jobs > 1 and can_spawn()
-        )
+        with outdir_.Staging(outdir) as stage:  # complete files only, under final names
+            staged = write_outputs(doc, city, stage.dir, stem, formats, report, nurbs, parallel)
+            report.outputs = {f: stage.publish(p) for f, p in staged.items()}
         report.write(report_path)
-        report.outputs["report"] = report_path
-        return report
-    finally:
-        FreeCAD.closeDocument(doc.Name)
+    except (OSError, RuntimeError) as e:  # ifcopenshell reports a full disk as RuntimeError
+        free = shutil.disk_usage(outdir).free
+        full = f"; the disk has {free // 1024} KiB free" if free < 64 * 2**20 else ""
+        raise UrbanError(f"cannot write the outputs into {outdir}: {e}{full}") from None
+    report.outputs["report"] = report_path
+    return report
 
 
 def nothing_built(report, input_path, report_path):

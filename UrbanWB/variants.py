@@ -15,6 +15,7 @@ from .build.plan import plan_file
 from .core.model import BuildingSpec, Heights
 from .core.params import load_table
 from .errors import UrbanError
+from .export import outdir as outdir_
 from .make import make_building, make_city
 
 # Roof shapes tried after the footprint's own, in this order.
@@ -71,8 +72,8 @@ def make_variants(path, fid, n, outdir, crs=None, target_crs=None, lod=3, mappin
     width = wkt.loads(spec.clean_wkt or spec.footprint_wkt).bounds
     step = (width[2] - width[0]) + GAP_M
     table = load_table(spec.parameter_table)
-    os.makedirs(outdir, exist_ok=True)
-    stem = "".join(c if c.isalnum() else "_" for c in fid) + "-variants"
+    outdir = outdir_.prepare(outdir)
+    stem = outdir_.file_stem(fid) + "-variants"
     doc = FreeCAD.newDocument(doc_name(stem))
     try:
         city = make_city(doc, plan.georeference, path, plan.report.format, name="Variants")

@@ -56,6 +56,10 @@ def check_overrides(overrides):
 
 
 def gis_options_of(gis_options):
+    """GisOptions from 'name=value' strings (or as given); UrbanError for a bad one."""
     if gis_options is not None and not isinstance(gis_options, GisOptions):
-        return parse_gis_options(gis_options)
+        try:
+            return parse_gis_options(gis_options)
+        except ValueError as e:
+            raise UrbanError(str(e)) from None
     return gis_options

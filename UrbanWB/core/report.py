@@ -1,6 +1,7 @@
 """The run report: one entry per input feature, so nothing is ever silently dropped."""
 
 import json
+import os
 from collections import Counter
 from dataclasses import asdict, dataclass, field
 from typing import List, Optional
@@ -87,5 +88,8 @@ class Report:
         }
 
     def write(self, path):
-        with open(path, "w", encoding="utf-8") as f:
+        """The report as JSON, through a temporary name (a reader never sees half of it)."""
+        tmp = f"{path}.part"
+        with open(tmp, "w", encoding="utf-8") as f:
             json.dump(self.to_dict(), f, indent=1, ensure_ascii=False)
+        os.replace(tmp, path)

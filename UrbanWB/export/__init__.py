@@ -1,9 +1,11 @@
 """Output files of a run. One module per format; `write_outputs` runs the requested ones.
 `export_file` is the one entry for File > Export, the toolbar's Export command and scripts."""
 
+import errno
 import os
 import sys
 import time
+import zipfile
 
 from ..core.model import Georeference
 from ..formats import FORMATS, SIDE_FORMATS
@@ -119,7 +121,7 @@ def _help_side(doc, jobs, order, nurbs, share, report):
 
     t0 = time.perf_counter()
     if "fcstd" in jobs and share.take_fcstd():
-        doc.saveAs(jobs["fcstd"])
+        save_fcstd(doc, jobs["fcstd"])
         report.timings_s["write_fcstd"] = round(time.perf_counter() - t0, 3)
         t0 = time.perf_counter()
     helped = help_step(order, nurbs, share)
@@ -154,7 +156,7 @@ def _side(doc_name, fcstd, city_name, jobs, nurbs, conn, order=None, share=None)
             if fmt == "fcstd":
                 if share is not None and not share.take_fcstd():
                     continue
-                doc.saveAs(jobs[fmt])
+                save_fcstd(doc, jobs[fmt])
             else:
                 export_step(
                     city_buildings(doc.getObject(city_name)),
@@ -195,9 +197,20 @@ def _start_side_step(fcstd, city_name, path, nurbs):
     return _start_side("spawn", None, fcstd, city_name, {"step": path}, nurbs)
 
 
+def save_fcstd(doc, path):
+    """Save the document, and check that the file is a whole FCStd: FreeCAD reports no error
+    when the disk fills, and leaves a zip without its directory."""
+    doc.saveAs(path)
+    try:
+        with zipfile.ZipFile(path) as z:
+            z.getinfo("Document.xml")
+    except (zipfile.BadZipFile, KeyError, OSError) as e:
+        raise OSError(errno.EIO, f"FreeCAD wrote an incomplete FCStd {path} (disk full?): {e}")
+
+
 def _write_one(fmt, doc, city, buildings, roads, path, stem, report, nurbs):
     if fmt == "fcstd":
-        doc.saveAs(path)
+        save_fcstd(doc, path)
     elif fmt == "png":
         from .preview import render_preview
 

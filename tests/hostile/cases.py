@@ -274,3 +274,110 @@ CASES += [
         args=("--default-formats",),
     ),
 ]
+
+
+def _outdir_is_a_file(tmp_path, out):
+    out.write_text("not a folder")
+
+
+def _outdir_under_a_file(tmp_path, out):
+    (tmp_path / "f").write_text("a file")
+
+
+_HELD = []
+
+
+def _outdir_locked(tmp_path, out):
+    """A second run while a first holds the folder's lock (this test process holds it)."""
+    import fcntl
+    import os
+
+    out.mkdir()
+    fd = os.open(out / ".urbanwb.lock", os.O_CREAT | os.O_RDWR)
+    fcntl.flock(fd, fcntl.LOCK_EX)
+    _HELD.append(fd)
+
+
+ONE = {"a.geojson": geojson([GOOD])}
+LONG_ID = "x" * 300
+
+CASES += [
+    # the environment and the command line: one error line each
+    Case("outdir is a file", ONE, "error", says="is a file", setup=_outdir_is_a_file),
+    Case(
+        "outdir under a file",
+        ONE,
+        "error",
+        says="lies under a file",
+        args=("-o", "f/out"),
+        setup=_outdir_under_a_file,
+    ),
+    Case(
+        "outdir cannot be made",
+        ONE,
+        "error",
+        says="cannot make the output folder",
+        args=("-o", "/proc/urbanwb-out"),
+    ),
+    Case(
+        "outdir locked by another run",
+        ONE,
+        "error",
+        says="another run is writing",
+        setup=_outdir_locked,
+    ),
+    Case("input missing", {"missing.geojson": None}, "error", says="not found"),
+    Case(
+        "tile-size nan",
+        ONE,
+        "error",
+        says="--tile-size must be a positive number",
+        args=("--tile-size", "nan"),
+    ),
+    Case(
+        "tile-size inf",
+        ONE,
+        "error",
+        says="--tile-size must be a positive number",
+        args=("--tile-size", "inf"),
+    ),
+    Case(
+        "timeout nan",
+        ONE,
+        "error",
+        says="--timeout must be a positive number",
+        args=("--timeout", "nan"),
+    ),
+    Case(
+        "storey-height negative",
+        ONE,
+        "error",
+        says="--storey-height must be a positive",
+        args=("--storey-height", "-3"),
+    ),
+    Case(
+        "storey-height nan",
+        ONE,
+        "error",
+        says="--storey-height must be a positive",
+        args=("--storey-height", "nan"),
+    ),
+    Case("gis unknown name", ONE, "error", says="unknown GIS option", args=("--gis", "bogus=1")),
+    Case("gis without =", ONE, "error", says="unknown GIS option", args=("--gis", "flat_tol_deg")),
+    Case("gis nan", ONE, "error", says="needs a finite number", args=("--gis", "flat_tol_deg=nan")),
+    Case(
+        "plan png into a missing folder",
+        ONE,
+        "error",
+        says="No such file or directory",
+        command="plan",
+        args=("--id", "good", "--png", "missing/dir/p.png"),
+    ),
+    Case(
+        "variants of a 300-character id",
+        {"a.geojson": geojson([feature(LONG_ID, [square(0, 0)])])},
+        "variants",
+        command="variants",
+        args=("--id", LONG_ID, "-n", "2", "-o", "v", "--lod", "2"),
+    ),
+]

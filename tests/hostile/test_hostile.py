@@ -65,14 +65,16 @@ def _check_statuses(report, statuses):
 @pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
 def test_hostile_case(case, tmp_path):
     for name, content in case.files.items():
-        (tmp_path / name).write_text(content)
+        if content is not None:  # None: a file that is not there
+            (tmp_path / name).write_text(content)
     first = str(tmp_path / next(iter(case.files)))
     out = tmp_path / "out"
     if case.setup is not None:
         case.setup(tmp_path, out)
     args = [case.command, first, *case.args]
     if case.command == "generate":
-        args += ["-o", str(out), "--quiet"]
+        args += [] if "-o" in case.args else ["-o", str(out)]
+        args += ["--quiet"]
         args += [] if "--jobs" in case.args else ["--jobs", "1"]
         args += (
             []
@@ -83,6 +85,11 @@ def test_hostile_case(case, tmp_path):
     status, stdout, stderr, rss = run_cli(args, tmp_path)
     assert "Traceback" not in stderr + stdout, stderr[-3000:]
     assert 0 < rss < MAX_RSS_KIB, f"peak memory {rss / 1024:.0f} MiB"
+    if case.outcome == "variants":  # files named after a shortened, hashed id
+        assert status == 0, stderr[-2000:]
+        names = sorted(p.name for p in (tmp_path / "v").iterdir())
+        assert len(names) == 3 and all(len(n) < 100 for n in names), names
+        return
     if case.outcome == "error":
         errors = [line for line in stderr.splitlines() if line.startswith("error:")]
         assert status == 1 and len(errors) == 1, (status, stderr[-2000:])

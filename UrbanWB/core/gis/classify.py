@@ -47,6 +47,8 @@ def parse_gis_options(pairs):
             values[name] = int(raw) if fields[name] in (int, "int") else float(raw)
         except ValueError:
             raise ValueError(f"GIS option {name} needs a number, not {raw!r}") from None
+        if not math.isfinite(values[name]) or values[name] < 0:
+            raise ValueError(f"GIS option {name} needs a finite number of at least 0, not {raw}")
     return GisOptions(**values)
 
 
