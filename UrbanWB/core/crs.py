@@ -141,6 +141,7 @@ class Frame:
         if not self.source.equals(self.target):
             self._to_target = Transformer.from_crs(self.source, self.target, always_xy=True)
         self.origin = (0.0, 0.0)
+        self.far = {}  # id -> why: features too far from the rest to build (core.plan)
 
     def project(self, xy):
         """(n, 2) source coordinates -> (n, 2) target coordinates (metres)."""

@@ -62,8 +62,48 @@ def make_frame(read_result, target_crs=None):
         frame = Frame(src, target_crs, sample_xy=finite)
     except CRSError as e:
         raise PlanError(str(e)) from None
-    frame.set_origin_from(frame.project(finite) if len(finite) else finite)
+    far = _far_features(frame, read_result.features)
+    near = _all_xy([f for f in read_result.features if f.id not in far])
+    near = near[np.all(np.isfinite(near), axis=1)] if len(near) else near
+    frame.set_origin_from(frame.project(near) if len(near) else near)
+    frame.far = far
     return frame
+
+
+FAR_M = 500_000.0  # a footprint further than this from the middle of the data is refused
+
+
+def _far_features(frame, features):
+    """{id: reason} of the features that lie far from the rest (a coordinate typed wrong, a
+    stray 1e17): the local origin leaves them out, since the precision of every solid
+    hangs on how near the origin it is, and they are refused with the distance."""
+    firsts = [
+        (f.id, f.polygons[0][0][0])
+        for f in features
+        if f.polygons and f.polygons[0] and len(f.polygons[0][0])
+    ]
+    if len(firsts) < 2:
+        return {}
+    with np.errstate(all="ignore"):
+        pts = frame.project(np.array([p for _, p in firsts], dtype=float))
+    ok = np.all(np.isfinite(pts) & (np.abs(pts) < 1e12), axis=1)  # 1e12 m: off the earth
+    if not ok.any():
+        return {}
+    # the middle: of the features in the busiest FAR_M-sized cell and the cells around it
+    # (a median of two features would put the middle halfway to an outlier)
+    cells = np.floor(pts[ok] / FAR_M).astype(np.int64)
+    keys, first, counts = np.unique(cells, axis=0, return_index=True, return_counts=True)
+    busiest = keys[np.lexsort((first, -counts))[0]]
+    around = np.all(np.abs(cells - busiest) <= 1, axis=1)
+    middle = np.median(pts[ok][around], axis=0)
+    with np.errstate(all="ignore"):
+        dist = np.hypot(*(pts - middle).T)
+    return {
+        fid: f"lies {d / 1000:.3g} km from the middle of the data (more than "
+        f"{FAR_M / 1000:.0f} km); refused: check its coordinates"
+        for (fid, _), d in zip(firsts, dist)
+        if d > FAR_M
+    }
 
 
 def _project_polygons(frame, polygons):
@@ -273,6 +313,9 @@ def _plan_feature(f, fid, frame, mp, table, params, storey_height, select, specs
         return
     if f.fail_reason:
         entry.status, entry.reason = "failed", f.fail_reason
+        return
+    if f.id in frame.far:
+        entry.status, entry.reason = "failed", frame.far[f.id]
         return
     resolved = attributes.resolve(f.attrs, mp, storey_height)
     set_name = table.select(resolved.building_type, resolved.roof_shape, mp.set_rules)

@@ -11,6 +11,8 @@ from ..core.model import Georeference
 from ..formats import FORMATS, SIDE_FORMATS
 from ..objects.queries import city_buildings, city_roads
 
+ROADS_FORMATS = ("fcstd", "png")  # the formats that hold roads as well as buildings
+
 
 def georeference_of(city):
     return Georeference(
@@ -59,6 +61,11 @@ def write_outputs(doc, city, outdir, stem, formats, report, nurbs=False, paralle
     Elsewhere it is a fresh process that reads the FCStd this one saved first."""
 
     buildings, roads = city_buildings(city), city_roads(city)
+    if not buildings:  # roads alone (a tile of streets): the formats of buildings wait
+        left = [f for f in formats if f not in ROADS_FORMATS]
+        if left:
+            report.notes.append(f"no buildings here: {', '.join(left)} not written")
+        formats = [f for f in formats if f in ROADS_FORMATS]
     written = {}
     side = share = None  # the writer beside this one: (process, pipe, {format: path})
     forked = parallel and "step" in formats and _can_fork() and bool(buildings)

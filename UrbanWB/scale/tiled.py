@@ -12,9 +12,10 @@ import os
 import time
 
 from ..build.plan import gis_options_of, plan_file
+from ..export import outdir as outdir_
 from ..core.report import ReportEntry
 from .pool import run_jobs
-from .tiles import assign_roads, assign_tiles, inputs_digest, tile_bbox
+from .tiles import assign_roads, assign_tiles, file_digest, inputs_digest, tile_bbox
 from .work import TILE_FUNC, tile_dir
 
 
@@ -32,7 +33,10 @@ def tile_jobs(plan, outdir, stem, lod, formats, tile_size, gis_options=None, nur
         "origin": [plan.georeference.origin_e, plan.georeference.origin_n],
     }
     jobs = []
-    for key, specs in assign_tiles(plan.buildings, tile_size).items():
+    groups = assign_tiles(plan.buildings, tile_size)
+    # every tile with a building or a road (a tile of roads alone is written too)
+    for key in sorted(set(groups) | set(roads)):
+        specs = groups.get(key, [])
         ids = [s.id for spec in specs for s in [spec] + spec.parts]
         jobs.append(
             (
@@ -53,7 +57,7 @@ def tile_jobs(plan, outdir, stem, lod, formats, tile_size, gis_options=None, nur
                     "source": report.source,
                     "format": report.format,
                     "report_georeference": report.georeference,
-                    "inputs": inputs_digest(specs, options),
+                    "inputs": inputs_digest(specs, options, roads.get(key, [])),
                 },
             )
         )
@@ -70,8 +74,16 @@ def finished_tile(outdir, key, inputs):
         return None
     if data.get("inputs") != inputs:
         return None
-    if not all(os.path.exists(os.path.join(outdir, p)) for p in data["outputs"].values()):
-        return None
+    files = data.get("files")
+    if not files or set(files) != set(data["outputs"].values()):
+        return None  # an older tile.json, or one that does not list its files
+    for rel, want in files.items():  # whole and unchanged since the tile wrote them
+        path = os.path.join(outdir, rel)
+        try:
+            if os.path.getsize(path) != want["size"] or file_digest(path) != want["sha256"]:
+                return None
+        except OSError:
+            return None
     return data
 
 
@@ -113,9 +125,49 @@ def generate_tiled(
 ):
     """The batch job over spatial tiles of `tile_size` metres; returns the merged Report.
     With `dask_client` (a dask.distributed Client) the tiles run on its cluster instead."""
+    outdir = outdir_.prepare(outdir)
+    with outdir_.Lock(outdir):
+        return _tiled(
+            input_path,
+            outdir,
+            tile_size,
+            crs,
+            target_crs,
+            lod,
+            formats,
+            jobs,
+            mapping,
+            layer,
+            storey_height,
+            progress,
+            gis_options,
+            nurbs,
+            resume,
+            timeout,
+            dask_client,
+        )
+
+
+def _tiled(
+    input_path,
+    outdir,
+    tile_size,
+    crs,
+    target_crs,
+    lod,
+    formats,
+    jobs,
+    mapping,
+    layer,
+    storey_height,
+    progress,
+    gis_options,
+    nurbs,
+    resume,
+    timeout,
+    dask_client,
+):
     t0 = time.perf_counter()
-    outdir = os.path.abspath(outdir)
-    os.makedirs(outdir, exist_ok=True)
     stem = os.path.basename(input_path).split(".")[0] or "city"
     gis_options = gis_options_of(gis_options)
     plan = plan_file(

@@ -43,10 +43,22 @@ def assign_roads(roads, size):
     return groups
 
 
-def inputs_digest(specs, options):
+def file_digest(path):
+    """SHA-256 of a file, read in 1 MiB blocks."""
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(2**20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def inputs_digest(specs, options, roads=()):
     """A fingerprint of what a tile is built from: its buildings' ids, footprints, heights and
-    roofs and the run's options. --resume reuses a tile only when this is unchanged."""
+    roofs, its roads and the run's options. --resume reuses a tile only when this is
+    unchanged."""
     h = hashlib.sha256(json.dumps(options, sort_keys=True, default=str).encode())
+    for road in roads:
+        h.update(f"road|{road.id}|{road.centreline_wkt}|{road.width_m}\n".encode())
     for spec in specs:
         for s in [spec] + spec.parts:
             h.update(

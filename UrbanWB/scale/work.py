@@ -19,8 +19,10 @@ from ..cad.solids import shape_volume
 from ..core.build_params import from_spec
 from ..core.plan import analyse_building, gis_results
 from ..core.report import Report
+from ..export import outdir as outdir_
 from ..export import write_outputs
 from ..make import make_city, make_roads
+from .tiles import file_digest
 
 # the job functions by dotted path, as workers load them (keep: running pools name them)
 CHUNK_FUNC = "UrbanWB.scale.work:build_chunk"
@@ -62,6 +64,10 @@ def run_tile(payload, failed, done, emit):
     key = payload["key"]
     out = tile_dir(payload["outdir"], key)
     os.makedirs(out, exist_ok=True)
+    try:  # a tile being written again is not finished until its new tile.json says so
+        os.remove(os.path.join(out, "tile.json"))
+    except FileNotFoundError:
+        pass
     report = Report(
         source=payload["source"],
         format=payload["format"],
@@ -95,9 +101,17 @@ def run_tile(payload, failed, done, emit):
         emit("start", None, len(payload["specs"]))  # writing files: the tile's own clock
         report.timings_s["solids"] = round(t1 - t0, 3)
         store_report(city, report)  # the Report command reads it from the tile's FCStd
-        outputs = write_outputs(
-            doc, city, out, payload["stem"], payload["formats"], report, payload.get("nurbs", False)
-        )
+        with outdir_.Staging(out) as stage:  # complete files only, under final names
+            staged = write_outputs(
+                doc,
+                city,
+                stage.dir,
+                payload["stem"],
+                payload["formats"],
+                report,
+                payload.get("nurbs", False),
+            )
+            outputs = {f: stage.publish(p) for f, p in staged.items()}
     finally:
         FreeCAD.closeDocument(doc.Name)
     report_path = os.path.join(out, "report.json")
@@ -110,6 +124,14 @@ def run_tile(payload, failed, done, emit):
         "buildings": len(payload["specs"]),
         "summary": report.summary(),
         "outputs": {k: os.path.relpath(v, payload["outdir"]) for k, v in outputs.items()},
+        # what --resume checks before it keeps the tile
+        "files": {
+            os.path.relpath(v, payload["outdir"]): {
+                "size": os.path.getsize(v),
+                "sha256": file_digest(v),
+            }
+            for v in outputs.values()
+        },
         "report": os.path.relpath(report_path, payload["outdir"]),
         "timings_s": report.timings_s,
     }

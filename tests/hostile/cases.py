@@ -381,3 +381,63 @@ CASES += [
         args=("--id", LONG_ID, "-n", "2", "-o", "v", "--lod", "2"),
     ),
 ]
+
+
+def _control_volume(report, out):
+    """The 10 x 10 m control beside the outlier keeps its exact volume (10 x 10 x 6 m)."""
+    control = next(e for e in report["buildings"] if e["id"] == "control")
+    assert control["volume_m3"] == 600.0, control
+
+
+CASES += [
+    # one far outlier does not spoil the others' precision; it is refused with the distance
+    Case(
+        "outlier at 1e17 m",
+        {
+            "a.geojson": geojson(
+                [
+                    feature("control", [square(0, 0)], height=6),
+                    {
+                        "type": "Feature",
+                        "id": "far",
+                        "properties": {"building": "yes", "height": 6},
+                        "geometry": {
+                            "type": "Polygon",
+                            "coordinates": [
+                                [
+                                    [1e17, 1e17],
+                                    [1e17 + 10, 1e17],
+                                    [1e17 + 10, 1e17 + 10],
+                                    [1e17, 1e17],
+                                ]
+                            ],
+                        },
+                    },
+                ]
+            )
+        },
+        "report",
+        statuses={"control": "built", "far": ("failed", "from the middle of the data")},
+        check=_control_volume,
+    ),
+    Case(
+        "coordinates of 1e300 only",
+        {
+            "a.geojson": geojson(
+                [
+                    {
+                        "type": "Feature",
+                        "id": "huge",
+                        "properties": {"building": "yes"},
+                        "geometry": {
+                            "type": "Polygon",
+                            "coordinates": [[[1e300, 0], [1e300, 1e300], [0, 1e300], [1e300, 0]]],
+                        },
+                    }
+                ]
+            )
+        },
+        "error",
+        says="nothing was built",
+    ),
+]
