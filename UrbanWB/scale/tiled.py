@@ -12,8 +12,8 @@ import os
 import time
 
 from ..build.plan import gis_options_of, plan_file
-from ..export import outdir as outdir_
 from ..core.report import ReportEntry
+from ..export import outdir as outdir_
 from .pool import run_jobs
 from .tiles import assign_roads, assign_tiles, file_digest, inputs_digest, tile_bbox
 from .work import TILE_FUNC, tile_dir
