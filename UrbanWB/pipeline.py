@@ -102,6 +102,7 @@ def import_footprints(
         None if pooled else progress,
         gis_options,
         cancelled=cancelled,
+        clock_s=None if pooled else timeout,  # the workers' pool keeps its own clock
     )
     roads = make_roads(doc, plan.roads)
     city.Group = built + ([roads] if roads is not None else [])

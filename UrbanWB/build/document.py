@@ -4,14 +4,12 @@ worker's solid, and every spec accounted for in the report."""
 import json
 from dataclasses import asdict
 
-import FreeCAD  # noqa: F401  (before Part: Part.read fails silently otherwise)
-import Part
-
 from ..cad.solids import shape_volume, top_z
 from ..core.detail import part_names
 from ..core.plan import analyse_building, fill_entries, set_gis_results
 from ..make import make_building
 from ..units import MM3_PER_M3, MM_PER_M
+from .solids import BuildTimeout, Clock, live_shape, solids_of
 
 
 def store_report(city, report):
@@ -50,20 +48,29 @@ def build_into(
     gis_options=None,
     emit=None,
     cancelled=False,
+    clock_s=None,
 ):
     """Make a Building object per top-level spec in `doc`; returns those that built.
 
     `results`: {id: worker result (see scale/work.build_chunk)} whose GIS fields and solids are
     used as they are; other buildings are analysed and built here. `failed`: {id: reason}
     for buildings that must not be tried again (a worker timed out or crashed on them).
-    `emit("start", id)` announces each building (the tile worker's clock). Every spec ends
-    in the report: built, fallback, or failed with a reason."""
+    `emit("start", id)` announces each building (the tile worker's clock). `clock_s`: the
+    buildings without a worker result are built here apart from their objects
+    (build/solids.py), each on a clock of that many seconds (the timeout of a one-process
+    run). Every spec ends in the report: built, fallback, or failed with a reason."""
     results, failed = results or {}, failed or {}
     built = []
     total = len(specs)
     for i, spec in enumerate(specs):
         item = results.get(spec.id)
         reason = failed.get(spec.id) or (CANCELLED if cancelled and item is None else None)
+        if not reason and item is None and clock_s:
+            try:
+                with Clock(clock_s):
+                    item = solids_of(spec, lod, gis_options)
+            except BuildTimeout as e:
+                reason = str(e)
         if reason:
             fill_entries(report, spec)
             for s in [spec] + spec.parts:
@@ -130,19 +137,17 @@ class Stream:
 
 
 def set_shape(obj, result):
-    """Put a worker's SolidResult on its object, as its own execute() would have."""
-    if result.brep is not None:
-        shape = Part.Shape()
-        shape.importBrepFromString(result.brep)
+    """Put a BuildResult, or a worker's SolidResult, on its object, as its own execute()
+    would have."""
+    shape, volume = live_shape(result)
+    if shape is not None:
         obj.Shape = shape
         obj.PartNames = part_names(obj.Detail, shape)
-        obj.SolidVolume = result.volume
+        obj.SolidVolume = volume
     obj.BuildProblems = list(result.problems)
     obj.BuildNote = result.note or ""
     obj.BuildStatus = (
-        "failed"
-        if result.problems or result.brep is None
-        else ("fallback" if result.note else "built")
+        "failed" if result.problems or shape is None else ("fallback" if result.note else "built")
     )
     obj.purgeTouched()
 

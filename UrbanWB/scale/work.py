@@ -13,11 +13,7 @@ import time
 import FreeCAD
 
 from ..build.document import build_into, doc_name, store_report
-from ..cad.build import build_shape
-from ..cad.result import SolidResult
-from ..cad.solids import shape_volume
-from ..core.build_params import from_spec
-from ..core.plan import analyse_building, gis_results
+from ..build.solids import solids_of
 from ..core.report import Report
 from ..export import outdir as outdir_
 from ..export import write_outputs
@@ -37,17 +33,8 @@ def build_chunk(payload, failed, done, emit):
         if spec.id in failed or spec.id in done:
             continue
         emit("start", spec.id)
-        analyse_building(spec, payload.get("gis_options"))
-        shapes = {}
-        for leaf in spec.parts or [spec]:
-            r = build_shape(from_spec(leaf, payload["lod"]))
-            shapes[leaf.id] = SolidResult(
-                r.shape.exportBrepToString() if r.shape is not None else None,
-                r.problems,
-                r.note,
-                shape_volume(r.shape) if r.shape is not None else 0.0,
-            )
-        emit("item", spec.id, {"gis": gis_results(spec), "shapes": shapes})
+        item = solids_of(spec, payload["lod"], payload.get("gis_options"), as_brep=True)
+        emit("item", spec.id, item)
     return None
 
 

@@ -441,3 +441,50 @@ CASES += [
         says="nothing was built",
     ),
 ]
+
+
+def _wavy(n, r=30.0, amp=3.0, waves=7):
+    """A closed ring of n vertices, a circle with waves on it: no round fit, no right angles."""
+    import math
+
+    pts = [
+        [
+            X0 + (r + amp * math.sin(waves * 2 * math.pi * k / n)) * math.cos(2 * math.pi * k / n),
+            Y0 + (r + amp * math.sin(waves * 2 * math.pi * k / n)) * math.sin(2 * math.pi * k / n),
+        ]
+        for k in range(n)
+    ]
+    return pts + pts[:1]
+
+
+CASES += [
+    # runaway geometry in one process: capped, or stopped by the clock, at --jobs 1
+    Case(
+        "2000-vertex hipped footprint at --jobs 1",
+        {
+            "a.geojson": geojson(
+                [
+                    feature("wavy", [_wavy(2000)], **{"roof:shape": "hipped", "height": 12}),
+                    feature("small", [square(100, 0)]),
+                ]
+            )
+        },
+        "report",
+        statuses={"wavy": ("fallback", "straight skeleton"), "small": "built"},
+        args=("--lod", "2"),
+    ),
+    Case(
+        "a building past the timeout at --jobs 1",
+        {
+            "a.geojson": geojson(
+                [
+                    feature("slow", [_wavy(240)], **{"roof:shape": "hipped", "height": 12}),
+                    feature("small", [square(100, 0)]),
+                ]
+            )
+        },
+        "report",
+        statuses={"slow": ("failed", "longer than the timeout"), "small": "built"},
+        args=("--lod", "2", "--timeout", "0.3"),
+    ),
+]

@@ -227,9 +227,16 @@ def _alive(ring, edges, t, scale):
 _NEIGHBOURS = [(a, b, c) for a in (-1, 0, 1) for b in (-1, 0, 1) for c in (-1, 0, 1)]
 
 
+MAX_VERTICES = 250  # the event search grows about as n^2.5 (0.2 s at 50, 25 s at 400)
+
+
 def straight_skeleton(polygon, max_events=None):
-    """SkeletonRoof of a shapely Polygon (holes allowed); raises SkeletonError."""
+    """SkeletonRoof of a shapely Polygon (holes allowed); raises SkeletonError, also for an
+    outline of more than MAX_VERTICES vertices (its roof falls back, with the reason)."""
     rings_in = _input_rings(polygon)
+    n = sum(len(r) for r in rings_in)
+    if n > MAX_VERTICES:
+        raise SkeletonError(f"{n} vertices, more than the {MAX_VERTICES} it is run on")
     edges, rings = [], []
     for pts in rings_in:
         first = len(edges)

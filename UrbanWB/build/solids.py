@@ -1,0 +1,85 @@
+"""A building's GIS analysis and solids, apart from its document objects: the workers send
+them back as BREP (scale/work.build_chunk), a one-process batch puts them on its objects
+as they are (build/document.build_into). One path, so the two give the same solids."""
+
+import signal
+import threading
+
+import FreeCAD
+
+from ..cad.build import build_shape
+from ..cad.result import BuildResult, SolidResult
+from ..cad.solids import shape_volume
+from ..core.build_params import from_spec
+from ..core.plan import analyse_building, gis_results
+
+
+def solids_of(spec, lod, gis_options=None, as_brep=False):
+    """{"gis": the GIS fields, "shapes": {leaf id: BuildResult, or SolidResult as_brep}} of
+    a top-level spec (its parts are its leaves)."""
+    analyse_building(spec, gis_options)
+    shapes = {}
+    for leaf in spec.parts or [spec]:
+        r = build_shape(from_spec(leaf, lod))
+        shapes[leaf.id] = as_solid_result(r) if as_brep else r
+    return {"gis": gis_results(spec), "shapes": shapes}
+
+
+def as_solid_result(r):
+    """A BuildResult as a worker sends it: BREP text and the volume measured here."""
+    return SolidResult(
+        r.shape.exportBrepToString() if r.shape is not None else None,
+        r.problems,
+        r.note,
+        shape_volume(r.shape) if r.shape is not None else 0.0,
+    )
+
+
+def live_shape(result):
+    """(shape or None, its volume in mm3) of a BuildResult or a SolidResult."""
+    if isinstance(result, BuildResult):
+        return result.shape, (shape_volume(result.shape) if result.shape is not None else 0.0)
+    if result.brep is None:
+        return None, 0.0
+    import Part
+
+    shape = Part.Shape()
+    shape.importBrepFromString(result.brep)
+    return shape, result.volume
+
+
+class BuildTimeout(Exception):
+    """A building ran past its clock in this process."""
+
+
+class Clock:
+    """A per-building clock in this process (SIGALRM): the timeout of --jobs 1, which has no
+    worker to kill. Python code (the straight skeleton) stops at once; a call into OCC stops
+    when it returns. Off where it cannot be had: outside the main thread, in the GUI (whose
+    event loop the signal would interrupt), or without a timeout."""
+
+    def __init__(self, seconds):
+        self.seconds = seconds if seconds and can_time() else None
+
+    def __enter__(self):
+        if self.seconds:
+            self.old = signal.signal(signal.SIGALRM, self._ring)
+            signal.setitimer(signal.ITIMER_REAL, self.seconds)
+        return self
+
+    def _ring(self, signum, frame):
+        raise BuildTimeout(f"took longer than the timeout of {self.seconds:g} s")
+
+    def __exit__(self, *exc):
+        if self.seconds:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            signal.signal(signal.SIGALRM, self.old)
+        return False
+
+
+def can_time():
+    return (
+        hasattr(signal, "setitimer")
+        and threading.current_thread() is threading.main_thread()
+        and not FreeCAD.GuiUp
+    )
