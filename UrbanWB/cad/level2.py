@@ -162,7 +162,7 @@ def _general_roofed(p, rt, why=None):
                 p.direction,
             )
             solids.append(polyhedron_solid(ph))
-            if ph.note:
+            if ph.note and ph.note not in notes:  # each note once, for 500 parts too
                 notes.append(ph.note)
             eave, pitch = ph.eave, ph.pitch_deg
     except (RoofError, ValueError, Part.OCCError) as e:

@@ -23,6 +23,7 @@ DEFAULTS = {
 
 # every registered roof shape (core/roofs/types.py); synonyms resolve there
 ROOF_SHAPES = roof_types.names()
+MIN_BUILDING_M = 0.1  # a building less tall than this is a value typed wrong (1e-320, 0 levels)
 
 
 @dataclass
@@ -31,6 +32,7 @@ class Resolved:
     roof_shape: str
     building_type: str
     roof_direction: Optional[float] = None
+    roof_pitch: Optional[float] = None  # degrees (OSM roof:angle)
     roof_orientation: Optional[str] = None
     building_colour: Optional[str] = None
     roof_colour: Optional[str] = None
@@ -81,11 +83,19 @@ def resolve(attrs, mapping, storey_height=None, default_storeys=None):
     if roof_height is None and roof_levels is not None:
         roof_height = roof_levels * sh
 
-    if height is not None and height <= min_height:
+    if height is not None and height < min_height + MIN_BUILDING_M:
         warnings.append(
-            f"height {height:g} m is not above min_height {min_height:g} m; height from levels used"
+            f"height {height:g} m is not at least {MIN_BUILDING_M:g} m above min_height "
+            f"{min_height:g} m; height from levels used"
         )
         height = None
+    if (
+        height is None
+        and levels is not None
+        and levels * sh + (roof_height or 0.0) < MIN_BUILDING_M
+    ):
+        warnings.append(f"{levels:g} levels and no roof give no height; default levels used")
+        levels = None
     if height is None:
         if levels is None:
             levels = default_storeys or DEFAULTS["storeys"]
@@ -139,6 +149,7 @@ def resolve(attrs, mapping, storey_height=None, default_storeys=None):
         roof_shape=roof_shape,
         building_type=building_type,
         roof_direction=direction,
+        roof_pitch=get("roof_pitch", values.parse_pitch),
         roof_orientation=orientation.lower() if orientation else None,
         building_colour=get("building_colour", values.parse_colour),
         roof_colour=get("roof_colour", values.parse_colour),

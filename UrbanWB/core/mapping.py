@@ -26,6 +26,7 @@ PARAMETERS = (
     "roof_levels",
     "roof_direction",
     "roof_orientation",
+    "roof_pitch",
     "building_colour",
     "roof_colour",
     "building_type",

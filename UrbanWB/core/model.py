@@ -75,6 +75,7 @@ class BuildingSpec:
     roof_shape: str
     building_type: str
     roof_direction: Optional[float] = None
+    roof_pitch: Optional[float] = None  # degrees, where the input gives one (roof:angle)
     roof_orientation: Optional[str] = None
     building_colour: Optional[str] = None
     roof_colour: Optional[str] = None

@@ -346,6 +346,7 @@ def _plan_feature(f, fid, frame, mp, table, params, storey_height, select, specs
         roof_shape=resolved.roof_shape,
         building_type=resolved.building_type,
         roof_direction=resolved.roof_direction,
+        roof_pitch=resolved.roof_pitch,
         roof_orientation=resolved.roof_orientation,
         building_colour=resolved.building_colour,
         roof_colour=resolved.roof_colour,

@@ -122,6 +122,20 @@ def parse_levels(raw, name="levels", maximum=MAX_LEVELS):
     return value, None
 
 
+def parse_pitch(raw, name="roof:angle"):
+    """A roof slope in degrees, above 0 and under 90 (OSM roof:angle): '30', '30 deg', 30."""
+    if _is_blank(raw):
+        return None, None
+    text = str(raw).strip().lower().removesuffix("°").removesuffix("deg").strip()
+    try:
+        value = _to_float(text)
+    except ValueError:
+        return None, f"{name}={raw!r} is not an angle"
+    if not (math.isfinite(value) and 0 < value < 90):
+        return None, f"{name}={raw!r} is not an angle between 0 and 90 degrees"
+    return value, None
+
+
 def parse_direction(raw, name="roof:direction"):
     """A compass direction in degrees (0 = north, clockwise) from '135', 'SE'."""
     if _is_blank(raw):

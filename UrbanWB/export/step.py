@@ -110,7 +110,8 @@ class StepWriter:
         from OCP.TCollection import TCollection_ExtendedString
         from OCP.TDataStd import TDataStd_Name
 
-        TDataStd_Name.Set_s(label, TCollection_ExtendedString(text))
+        # isMultiByte: the str is UTF-8, not one byte a character (which wrote 日 as 3 letters)
+        TDataStd_Name.Set_s(label, TCollection_ExtendedString(text, True))
 
     def _colour(self, label, rgb, surface=True):
         from OCP.Quantity import Quantity_Color, Quantity_TypeOfColor
@@ -217,7 +218,29 @@ class StepWriter:
             raise RuntimeError("STEP transfer failed")
         if w.Write(path) != IFSelect_ReturnStatus.IFSelect_RetDone:
             raise RuntimeError(f"could not write {path}")
+        encode_non_ascii(path)
         return path
+
+
+def _x2(match):
+    """A run of non-ASCII characters as ISO 10303-21 control directives: \\X2\\ with four hex
+    digits a character (\\X4\\ with eight beyond the basic plane), closed by \\X0\\."""
+    run = match.group(0)
+    if all(ord(c) < 0x10000 for c in run):
+        return "\\X2\\" + "".join(f"{ord(c):04X}" for c in run) + "\\X0\\"
+    return "\\X4\\" + "".join(f"{ord(c):08X}" for c in run) + "\\X0\\"
+
+
+def encode_non_ascii(path):
+    """OCC writes a name's UTF-8 bytes as they are; STEP files are ASCII with \\X2\\ for the
+    rest (a Japanese or Cyrillic building name came out as mojibake in other readers)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    if data.isascii():
+        return
+    text = re.sub(r"[^\x00-\x7f]+", _x2, data.decode("utf-8", errors="replace"))
+    with open(path, "w", encoding="ascii", newline="") as f:
+        f.write(text)
 
 
 def _built(objects):

@@ -31,6 +31,8 @@ def make_building(doc, spec, detail=1):
         h.height * MM_PER_M
     )  # after Storeys: a given height wins over storeys x storey height
     obj.RoofShape = spec.roof_shape
+    if spec.roof_pitch is not None:
+        obj.RoofPitch = spec.roof_pitch
     if spec.roof_direction is not None:
         obj.RoofDirection = spec.roof_direction
         obj.HasRoofDirection = True

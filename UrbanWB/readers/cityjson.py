@@ -2,6 +2,7 @@
 2-D outline of its surfaces where no ground is labelled."""
 
 import json
+import os
 
 import numpy as np
 
@@ -38,7 +39,16 @@ def _surfaces(geom):
             yield surface, kind
 
 
+MAX_BYTES = 512 * 2**20  # read whole by json.load: a file this big needs about 2x in memory
+
+
 def read_cityjson(path, crs=None):
+    size = os.path.getsize(path)
+    if size > MAX_BYTES:
+        raise InputError(
+            f"{path} is {size / 2**20:.0f} MiB, more than the {MAX_BYTES // 2**20} MiB a CityJSON "
+            "file is read whole to; split it (cjio subset, or CityJSONSeq) and run the parts"
+        )
     try:
         with open(path, encoding="utf-8") as f:
             data = json.load(f)

@@ -99,7 +99,7 @@ def read_osm(path):
 
 
 def _read_osm(path, osmium, bad_nodes):
-    nodes, ways, relations = {}, {}, []
+    nodes, ways, relations, repeated = {}, {}, [], {}
     try:
         for obj in osmium.FileProcessor(path):
             if obj.is_node():
@@ -108,6 +108,8 @@ def _read_osm(path, osmium, bad_nodes):
                     nodes[obj.id] = (loc.lon, loc.lat)
             elif obj.is_way():
                 tags = dict(obj.tags) if len(obj.tags) else None
+                if obj.id in ways:
+                    repeated[obj.id] = repeated.get(obj.id, 1) + 1
                 ways[obj.id] = ([n.ref for n in obj.nodes], tags)
             elif obj.is_relation():
                 tags = dict(obj.tags)
@@ -170,6 +172,10 @@ def _read_osm(path, osmium, bad_nodes):
     for f in features:
         if f.id in parent_of:
             f.parent_id = parent_of[f.id]
+        if f.id.startswith("way/") and int(f.id[4:]) in repeated:
+            f.warnings.append(
+                f"the file has {repeated[int(f.id[4:])]} ways with this id; the last one is used"
+            )
     roads = []
     for wid, (refs, tags) in ways.items():
         if tags and is_road(tags) and not _is_candidate(tags):

@@ -488,3 +488,109 @@ CASES += [
         args=("--lod", "2", "--timeout", "0.3"),
     ),
 ]
+
+
+def _volume(fid, m3, warning=None):
+    def check(report, out):
+        e = next(e for e in report["buildings"] if e["id"] == fid)
+        assert abs(e["volume_m3"] - m3) < 0.5, (e["volume_m3"], m3)
+        if warning:
+            assert any(warning in w for w in e["warnings"]), e["warnings"]
+
+    return check
+
+
+def _notes_once(report, out):
+    e = next(e for e in report["buildings"] if e["id"] == "many")
+    for text in [e.get("reason") or ""] + e["warnings"]:
+        parts = [p for p in text.split("; ") if p]
+        assert len(parts) == len(set(parts)), text[:300]
+
+
+def _many_squares(n=500):
+    polys = [[square(6 * (k % 25), 6 * (k // 25), 3.0)] for k in range(n)]
+    return json.dumps(
+        {
+            "type": "FeatureCollection",
+            "crs": CRS,
+            "features": [
+                {
+                    "type": "Feature",
+                    "id": "many",
+                    "properties": {
+                        "building": "yes",
+                        "roof:shape": "half-hipped",
+                        "building:levels": 1,
+                    },
+                    "geometry": {"type": "MultiPolygon", "coordinates": polys},
+                }
+            ],
+        }
+    )
+
+
+def _huge_cityjson(tmp_path, out):
+    """A CityJSON of 600 MiB that takes no disk (sparse): refused by its size, not read."""
+    path = tmp_path / "big.city.json"
+    with open(path, "wb") as f:
+        f.write(b'{"type": "CityJSON", "CityObjects": {}, "vertices": []}')
+        f.truncate(600 * 2**20)
+
+
+GABLE_10x20 = [[X0, Y0], [X0 + 20, Y0], [X0 + 20, Y0 + 10], [X0, Y0 + 10], [X0, Y0]]
+
+CASES += [
+    Case(
+        "roof:angle is the pitch",
+        {
+            "a.geojson": geojson(
+                [
+                    feature(
+                        "g",
+                        [GABLE_10x20],
+                        **{"roof:shape": "gabled", "roof:angle": "45", "building:levels": 2},
+                    )
+                ]
+            )
+        },
+        "report",
+        statuses={"g": "built"},
+        args=("--lod", "2"),
+        check=_volume("g", 10 * 20 * 6 + 0.5 * 10 * 5 * 20),
+    ),
+    Case(
+        "building:levels=0",
+        {"a.geojson": geojson([feature("z", [square(0, 0)], **{"building:levels": "0"})])},
+        "report",
+        statuses={"z": "built"},
+        check=_volume("z", 600, "give no height"),
+    ),
+    Case(
+        "height 1e-320",
+        {"a.geojson": geojson([feature("t", [square(0, 0)], height="1e-320")])},
+        "report",
+        statuses={"t": "built"},
+        check=_volume("t", 600, "height from levels used"),
+    ),
+    Case(
+        "osm way id twice",
+        {"a.osm": osm(osm_square(1, 10) + osm_square(1, 20, lon=38.14))},
+        "report",
+        statuses={"way/1": "built"},
+        check=lambda r, o: next(e for e in r["buildings"] if e["id"] == "way/1")["warnings"],
+    ),
+    Case(
+        "500-part MultiPolygon: each note once",
+        {"a.geojson": _many_squares()},
+        "report",
+        args=("--lod", "2"),
+        check=_notes_once,
+    ),
+    Case(
+        "CityJSON of 600 MiB",
+        {"big.city.json": None},
+        "error",
+        says="split it",
+        setup=_huge_cityjson,
+    ),
+]

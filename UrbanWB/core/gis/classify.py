@@ -269,7 +269,7 @@ def analyse(geom, opts=GisOptions()):
         merged.spikes_removed += p.spikes_removed
         merged.duplicates_removed += p.duplicates_removed
         merged.max_snap_m = max(merged.max_snap_m, p.max_snap_m)
-        merged.notes += p.notes
+        merged.notes += [n for n in p.notes if n not in merged.notes]  # each note once
     if all(p.turn_string for p in parts):
         merged.turn_string = "|".join(p.turn_string for p in parts)  # one per polygon
     if not merged.geometry.is_valid:  # separately snapped parts now overlap: keep the input
