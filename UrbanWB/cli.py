@@ -292,11 +292,11 @@ def _main(argv=None):
             dask_client=_dask_client(args.dask),
         )
     except UrbanError as e:
-        if bar:
+        if bar is not None:
             bar.close()
         print(f"error: {e}", file=sys.stderr)
         return 1
-    if bar:
+    if bar is not None:
         bar.close()
     s = report.summary()
     print(json.dumps({"summary": s, "outputs": report.outputs}, indent=1))

@@ -22,6 +22,7 @@ class Case:
     command: str = "generate"
     setup: Optional[Callable] = None  # setup(tmp_path, outdir) before the run
     check: Optional[Callable] = None  # check(report, outdir) after a `report` run
+    quiet: bool = True  # False: with the progress bar, as a user sees it
 
 
 def square(x, y, d=10.0):
@@ -592,5 +593,24 @@ CASES += [
         "error",
         says="split it",
         setup=_huge_cityjson,
+    ),
+]
+
+
+CASES += [
+    Case(
+        "input is a folder",
+        {"d/x.txt": "not a footprint file"},
+        "error",
+        says="is a folder",
+        args=(),
+    ),
+    # with the progress bar on stderr, the error still has a line of its own
+    Case(
+        "error after the progress bar",
+        {"a.geojson": geojson([feature("n", [square(0, 0)], building="no")])},
+        "error",
+        says="nothing was built",
+        quiet=False,
     ),
 ]

@@ -62,19 +62,46 @@ def _check_statuses(report, statuses):
             assert e.get("reason"), fid
 
 
+def _check_document(report, out):
+    """Each built or fallback entry has exactly one object of its volume in the FCStd."""
+    import FreeCAD
+
+    fcstd = [p for p in out.iterdir() if p.suffix == ".FCStd"]
+    made = [e for e in report["buildings"] if e["status"] in ("built", "fallback")]
+    if not fcstd:
+        assert not made
+        return
+    doc = FreeCAD.openDocument(str(fcstd[0]))
+    try:
+        objs = {}
+        for o in doc.Objects:
+            if "BuildStatus" in o.PropertiesList:
+                objs.setdefault(o.SourceId, []).append(o)
+        for e in made:
+            assert len(objs.get(e["id"], [])) == 1, (e["id"], len(objs.get(e["id"], [])))
+            v = objs[e["id"]][0].Shape.Volume / 1e9
+            assert v == pytest.approx(e["volume_m3"], abs=2e-3, rel=1e-5), e["id"]
+        assert set(objs) <= {e["id"] for e in made}
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+
+
 @pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
 def test_hostile_case(case, tmp_path):
     for name, content in case.files.items():
+        (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
         if content is not None:  # None: a file that is not there
             (tmp_path / name).write_text(content)
     first = str(tmp_path / next(iter(case.files)))
+    if case.name == "input is a folder":
+        first = str(tmp_path / "d")
     out = tmp_path / "out"
     if case.setup is not None:
         case.setup(tmp_path, out)
     args = [case.command, first, *case.args]
     if case.command == "generate":
         args += [] if "-o" in case.args else ["-o", str(out)]
-        args += ["--quiet"]
+        args += ["--quiet"] if case.quiet else []
         args += [] if "--jobs" in case.args else ["--jobs", "1"]
         args += (
             []
@@ -104,6 +131,7 @@ def test_hostile_case(case, tmp_path):
     counted = sum(report["summary"][k] for k in ("built", "fallback", "failed", "skipped"))
     assert counted == total
     _check_statuses(report, case.statuses)
+    _check_document(report, out)
     if case.says:
         assert any(case.says in n for n in report.get("notes", [])), report.get("notes")
     if case.check is not None:
