@@ -13,7 +13,16 @@ from .solids import solid_problems
 
 
 def build_shape(p):
-    """BuildResult of BuildParams `p`; its note says why the roof is not the one asked for."""
+    """BuildResult of BuildParams `p`; its note says why the outline or the roof is not the
+    one asked for (then it is a fallback)."""
+    r = _build(p)
+    if p.footprint_note and r.shape is not None:
+        note = "; ".join(n for n in (p.footprint_note, r.note) if n)
+        return BuildResult(r.shape, r.problems, note, r.windows)
+    return r
+
+
+def _build(p):
     try:
         if p.detail >= 3:
             return level3_shape(p)

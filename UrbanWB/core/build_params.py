@@ -33,6 +33,7 @@ class BuildParams:
     height_given: bool = True  # `top` is a measured ridge (else the roof sits on the storeys)
     pset: Mapping = field(default_factory=lambda: MappingProxyType({}))  # the set's values
     pset_error: Optional[str] = None  # why the parameter set could not be read
+    footprint_note: Optional[str] = None  # why the source outline stands in for the cleaned one
 
     def but(self, **changes):
         """A copy with some fields changed (level 3 rebuilds the roof over grown outlines)."""
@@ -89,4 +90,5 @@ def from_spec(spec, detail=1):
         height_given="height" not in spec.defaulted,
         pset=MappingProxyType(pset),
         pset_error=error,
+        footprint_note=g.get("fallback"),
     )

@@ -287,6 +287,7 @@ def _fill_entry(entry, spec):
         entry.ellipse = g["ellipse"]
         entry.removed_vertices = g["removed_vertices"]
         entry.max_snap_m = round(g["max_snap_m"], 4)
+        entry.footprint_deviation_m = round(g.get("deviation_m", 0.0), 4)
         entry.warnings += [
             w for w in g["notes"] + g["contours"]["notes"] if w not in entry.warnings
         ]

@@ -26,6 +26,7 @@ class ReportEntry:
     ellipse: Optional[dict] = None
     removed_vertices: Optional[int] = None
     max_snap_m: Optional[float] = None
+    footprint_deviation_m: Optional[float] = None  # Hausdorff distance, built base to source
     storeys: Optional[int] = None
     parameter_set: Optional[str] = None
     windows: Optional[int] = None  # level 3: openings with glass

@@ -74,4 +74,5 @@ def _set_gis(obj, spec):
         v for a in g.get("arcs", []) for v in (a["start"], a["end"], a["cx"], a["cy"], a["r"])
     ]
     obj.RemovedVertices = g["removed_vertices"]
+    obj.FootprintNote = g.get("fallback") or ""
     obj.MaxSnap = g["max_snap_m"] * MM_PER_M

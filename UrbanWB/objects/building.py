@@ -106,6 +106,15 @@ class Building(Proxy):
         )
         ensure(
             obj,
+            "App::PropertyString",
+            "FootprintNote",
+            g,
+            "Why the source outline is "
+            "built instead of the GIS module's cleaned one (empty: it is not)",
+            mode=READ_ONLY,
+        )
+        ensure(
+            obj,
             "App::PropertyLength",
             "MaxSnap",
             g,
@@ -351,6 +360,7 @@ def params_of(obj):
         height_given=obj.HeightGiven,
         pset=MappingProxyType(pset),
         pset_error=error,
+        footprint_note=getattr(obj, "FootprintNote", "") or None,
     )
 
 

@@ -112,7 +112,12 @@ def test_parts_make_a_compound_of_valid_solids(doc):
         assert len(b.Shape.Solids) == len(b.Parts)
         _assert_valid_solids(list(b.Parts) + [b])
     s = report.summary()
-    assert s["built"] == s["features"]  # the official tile is clean
+    # the official tile is clean: every unit is built, on the cleaned outline or, where
+    # cleaning would move it more than the snap tolerance, on the source outline
+    assert s["built"] + s["fallback"] == s["features"]
+    for e in report.entries:
+        if e.status == "fallback":
+            assert "built on the source outline" in e.reason, e.reason
 
 
 @pytest.mark.slow

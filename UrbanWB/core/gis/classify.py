@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 from typing import List, Optional
 
 import numpy as np
-from shapely.geometry import MultiPolygon, Polygon
+from shapely.geometry import MultiPolygon, Polygon, box
 from shapely.geometry.polygon import orient
 
 from .angles import filter_ring, open_ring
@@ -93,6 +93,41 @@ class Analysis:
     max_snap_m: float = 0.0
     frame_angle_deg: float = 0.0
     notes: List[str] = field(default_factory=list)
+    fallback: Optional[str] = None  # why the source outline is built instead of the cleaned one
+    deviation_m: float = 0.0  # Hausdorff distance of the built outline to the source
+
+
+AREA_TOL = 0.02  # a built outline's area within this share of the source outline's
+ROUND_TOL_REL = 0.03  # a fitted ellipse within this share of its radius of the outline
+ROUND_BOX_REL = 0.03  # ... and inside the outline's box grown by this share of its diagonal
+
+
+def built_outline(analysis):
+    """The outline the solids stand on: the fitted ellipse of a round footprint, else the
+    cleaned geometry."""
+    if analysis.footprint_class == "round" and analysis.ellipse is not None:
+        return Polygon(analysis.ellipse.points(144))
+    return analysis.geometry
+
+
+def _faithful_ellipse(e, poly, opts):
+    """(the fitted ellipse scaled to the outline's area, None), or (None, why) where it
+    strays from the outline: a fit judged at the vertices alone took a D-shaped house for
+    an ellipse 40 % larger, and a thin crescent for one of 12 times its area."""
+    k = math.sqrt(poly.area / (math.pi * e.a * e.b))
+    if abs(k * k - 1) > 0.25:
+        return None, f"ellipse fit has {1 / (k * k):.2f} x the outline's area"
+    scaled = Ellipse(e.cx, e.cy, e.a * k, e.b * k, e.angle, e.residual)
+    outline = Polygon(scaled.points(144))
+    h = outline.hausdorff_distance(poly)
+    tol = max(opts.fit_tol_min_m, ROUND_TOL_REL * math.sqrt(scaled.a * scaled.b))
+    if h > tol:
+        return None, f"ellipse fit strays {h:.2f} m from the outline (more than {tol:.2f} m)"
+    x0, y0, x1, y1 = poly.bounds
+    grow = ROUND_BOX_REL * math.hypot(x1 - x0, y1 - y0)
+    if not box(x0 - grow, y0 - grow, x1 + grow, y1 + grow).contains(outline):
+        return None, "ellipse fit reaches out of the outline's bounding box"
+    return scaled, None
 
 
 def _unify(rings, tol=1e-6):
@@ -183,10 +218,14 @@ def _analyse_polygon(poly, opts):
         try:
             e = _circle_if_round(fit_ellipse(outer.points), outer.points, opts)
             if _fit_ok(e.residual, e.b, opts):
-                res.footprint_class, res.ellipse = "round", e
-                res.geometry = Polygon(e.points(144))
-                return res
-            res.notes.append(f"ellipse fit residual {e.residual:.2f} m too large")
+                e, why = _faithful_ellipse(e, poly, opts)
+                if e is not None:
+                    res.footprint_class, res.ellipse = "round", e
+                    res.geometry = Polygon(e.points(144))
+                    return res
+                res.notes.append(f"{why}; not round")
+            else:
+                res.notes.append(f"ellipse fit residual {e.residual:.2f} m too large")
         except (ValueError, np.linalg.LinAlgError) as err:
             res.notes.append(f"ellipse fit failed: {err}")
 
@@ -248,7 +287,35 @@ def _circle_if_round(e, points, opts):
 
 
 def analyse(geom, opts=GisOptions()):
-    """Analyse a repaired footprint (Polygon or MultiPolygon) in local metres."""
+    """Analyse a repaired footprint (Polygon or MultiPolygon) in local metres. The outline it
+    would build is checked against `geom`: more than 2 % off in area, or further from it
+    than the snap tolerance, and the source outline is built instead (`fallback` says why)."""
+    return _checked(_analyse(geom, opts), geom, opts)
+
+
+def _checked(analysis, geom, opts):
+    out = built_outline(analysis)
+    area_off = abs(out.area - geom.area) / geom.area if geom.area else 0.0
+    far = out.hausdorff_distance(geom)
+    analysis.deviation_m = float(far)
+    if area_off <= AREA_TOL and far <= opts.snap_max_move_m:
+        return analysis
+    why = (
+        f"the cleaned outline is {area_off * 100:.1f} % off in area and up to {far:.2f} m "
+        "from the source outline; built on the source outline"
+    )
+    source = orient(geom, 1.0) if geom.geom_type == "Polygon" else geom
+    return Analysis(
+        footprint_class="general",
+        geometry=source,
+        notes=analysis.notes + [why],
+        removed_vertices=[],
+        fallback=why,
+        deviation_m=0.0,
+    )
+
+
+def _analyse(geom, opts):
     polys = list(getattr(geom, "geoms", [geom]))
     parts = [_analyse_polygon(p, opts) for p in polys]
     if len(parts) == 1:

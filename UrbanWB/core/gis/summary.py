@@ -60,6 +60,8 @@ def gis_summary(analysis):
         "max_snap_m": float(analysis.max_snap_m),
         "frame_angle_deg": float(analysis.frame_angle_deg),
         "notes": analysis.notes,
+        "fallback": analysis.fallback,
+        "deviation_m": float(analysis.deviation_m),
     }
 
 
