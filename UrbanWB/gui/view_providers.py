@@ -22,10 +22,19 @@ class _ViewProvider:
     def attach(self, vobj):
         self.Object = vobj.Object
 
+    # Nothing to save. FreeCAD 0.20+ under Python 3.11 takes object.__getstate__ (the
+    # __dict__, which holds the document object: "not JSON serializable" on every save),
+    # and restores a saved null through __setstate__ ("setAttr failed" without it).
     def dumps(self):
         return None
 
     def loads(self, state):
+        return None
+
+    def __getstate__(self):
+        return None
+
+    def __setstate__(self, state):
         return None
 
 

@@ -35,3 +35,9 @@ class Proxy:
 
     def loads(self, state):
         return None
+
+    def __getstate__(self):  # as dumps, for FreeCAD under Python 3.11 (see view_providers)
+        return None
+
+    def __setstate__(self, state):
+        return None

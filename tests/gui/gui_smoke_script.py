@@ -167,6 +167,22 @@ try:
         for k, v in FreeCAD.getExportType().items()
         if "UrbanWB.exporter" in (v if isinstance(v, list) else [v])
     )
+    # Save, save a copy (what the autosave's recovery writer does) and reopen: quietly
+    saved = os.path.join(os.path.dirname(out), "gui_saved.FCStd")
+    doc.saveAs(saved)
+    doc.saveCopy(saved.replace(".FCStd", "_copy.FCStd"))
+    reopened = FreeCAD.openDocument(saved.replace(".FCStd", "_copy.FCStd"))
+    FreeCADGui.updateGui()
+    result["reopened_buildings"] = len(
+        [o for o in reopened.Objects if "BuildStatus" in o.PropertiesList]
+    )
+    result["reopened_view_proxies"] = all(
+        o.ViewObject.Proxy is not None
+        for o in reopened.Objects
+        if "BuildStatus" in o.PropertiesList
+    )
+    FreeCAD.closeDocument(reopened.Name)
+    FreeCAD.setActiveDocument(doc.Name)
     result.update(gui_editing(doc, objs))
     view = FreeCADGui.ActiveDocument.ActiveView
     view.viewIsometric()
@@ -203,6 +219,12 @@ try:
         for o in bs
         if o.Role == "building" and not o.Parts
     )
+    # the Report view after all of it: no serialisation errors, no tracebacks
+    texts = [w.toPlainText() for w in mw.findChildren(QtGui.QTextEdit)]
+    bad = ("not JSON serializable", "setAttr failed", "Traceback")
+    result["report_view_errors"] = [
+        line for t in texts for line in t.splitlines() if any(b in line for b in bad)
+    ][:20]
     result["ok"] = True
 except Exception:
     result["error"] = traceback.format_exc()

@@ -44,6 +44,12 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
     assert result_file.exists(), r.stdout[-3000:] + r.stderr[-3000:]
     result = json.loads(result_file.read_text())
     assert result["ok"], result.get("error")
+    # saving, a saved copy and reopening left no red lines (one per object, before)
+    assert result["report_view_errors"] == []
+    for bad in ("not JSON serializable", "setAttr failed"):
+        assert bad not in r.stdout + r.stderr
+    assert result["reopened_buildings"] == result["buildings"]
+    assert result["reopened_view_proxies"]
     assert result["workbench"] == "Urban"
     assert {
         "UrbanWB_Import",
