@@ -112,6 +112,12 @@ def _truth_solid(surfaces, origin, ground):
 def _iou(a, b):
     inter = a.common(b).Volume
     union = a.fuse(b).Volume
+    by_union = a.Volume + b.Volume - union
+    if inter <= 0 and by_union > 1e-6 * union:
+        # OCC's common can come back empty for solids whose faces nearly coincide (a unit
+        # that matches its truth to the millimetre scored 0); the fuse still holds, and
+        # where both work the two agree (a fuzzy common gave the same to 0.01 %)
+        inter = by_union
     return inter / union if union > 0 else 0.0
 
 
@@ -148,26 +154,75 @@ def measure(path=TILE):
         lod1_mid = prism(geom, 0.0, (eave + ridge) / 2 if spec.roof_shape != "flat" else ridge)
         kind = spec.roof_shape + (" (fallback)" if note else "")
         rows[kind]["ours"].append(_iou(ours, truth))
+        rows[kind]["units"].append(
+            (
+                uid,
+                spec.footprint_class,
+                len(spec.gis.get("pieces", [])) if spec.gis else 0,
+                note or "",
+            )
+        )
         rows[kind]["lod1_top"].append(_iou(lod1_top, truth))
         rows[kind]["lod1_mid"].append(_iou(lod1_mid, truth))
     return rows, skipped
 
 
-def main(path=TILE):
-    rows, skipped = measure(path)
-    print(
+TILES = [
+    os.path.join(SHARED, "nrw-lod2", f"LoD2_32_{t}_1_NW.gml")
+    for t in ("326_5727", "327_5727", "328_5729")
+]
+PITCHED = ("gabled", "hipped", "skillion")
+
+
+def table(rows):
+    out = [
         "| roof type | units | level 2 median | level 2 p10 | LoD1 to height median | "
-        "LoD1 to mid-roof median |"
-    )
-    print("|---|---|---|---|---|---|")
+        "LoD1 to mid-roof median |",
+        "|---|---|---|---|---|---|",
+    ]
     for kind in sorted(rows, key=lambda k: -len(rows[k]["ours"])):
         r = rows[kind]
-        print(
+        out.append(
             f"| {kind} | {len(r['ours'])} | {np.median(r['ours']):.3f} | "
             f"{np.percentile(r['ours'], 10):.3f} | {np.median(r['lod1_top']):.3f} | "
             f"{np.median(r['lod1_mid']):.3f} |"
         )
-    print(f"\nnot compared: {dict(skipped)}")
+    return out
+
+
+def pitched_summary(rows):
+    """(gabled median, pitched p10, the 10 worst pitched units as (iou, id, why))."""
+    gabled = [v for k, r in rows.items() if k.startswith("gabled") for v in r["ours"]]
+    pitched = [
+        (v, u)
+        for k, r in rows.items()
+        if k.split(" ")[0] in PITCHED
+        for v, u in zip(r["ours"], r["units"])
+    ]
+    worst = sorted(pitched)[:10]
+    return (
+        float(np.median(gabled)) if gabled else None,
+        float(np.percentile([v for v, _ in pitched], 10)) if pitched else None,
+        worst,
+    )
+
+
+def main(*paths):
+    """Per tile (all three shared tiles by default): the table per roof type, then the
+    gabled median, the pitched 10th percentile and the 10 worst pitched units."""
+    for path in paths or TILES:
+        rows, skipped = measure(path)
+        print(f"\n### {os.path.basename(path)}\n")
+        print("\n".join(table(rows)))
+        med, p10, worst = pitched_summary(rows)
+        print(f"\ngabled median {med:.3f}; pitched (gabled, hipped, skillion) p10 {p10:.3f}")
+        print("worst pitched units:")
+        for iou, (uid, cls, pieces, note) in worst:
+            print(
+                f"- {uid}: IoU {iou:.3f}, {cls} footprint, {pieces} pieces"
+                + (f"; {note}" if note else "")
+            )
+        print(f"not compared: {dict(skipped)}")
 
 
 if __name__ == "__main__":
