@@ -7,26 +7,15 @@ import pytest
 
 FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
 
+from builds import built as _built  # noqa: E402
+from builds import parameter_values
 from shapely.geometry import Polygon, box  # noqa: E402
 
 from UrbanWB import api  # noqa: E402
-from UrbanWB.cad.build import build_shape  # noqa: E402
 from UrbanWB.cad.solids import solid_problems  # noqa: E402
 from UrbanWB.core.build_params import BuildParams  # noqa: E402
-from UrbanWB.core.build_params import parameter_values as _pv  # noqa: E402
 from UrbanWB.core.detail import PART_NAMES  # noqa: E402
 from UrbanWB.core.gis.contours import contours  # noqa: E402
-
-
-def parameter_values(*args):
-    values, error = _pv(*args)
-    assert error is None, error
-    return values
-
-
-def _built(p):
-    r = build_shape(p)
-    return r.shape, list(r.problems), r.note
 
 
 def _params(
