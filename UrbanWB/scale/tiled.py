@@ -126,103 +126,63 @@ def generate_tiled(
     """The batch job over spatial tiles of `tile_size` metres; returns the merged Report.
     With `dask_client` (a dask.distributed Client) the tiles run on its cluster instead."""
     outdir = outdir_.prepare(outdir)
-    with outdir_.Lock(outdir):
-        return _tiled(
-            input_path,
-            outdir,
-            tile_size,
-            crs,
-            target_crs,
-            lod,
-            formats,
-            jobs,
-            mapping,
-            layer,
-            storey_height,
-            progress,
-            gis_options,
-            nurbs,
-            resume,
-            timeout,
-            dask_client,
+    with outdir_.Lock(outdir):  # one run at a time writes into OUTDIR
+        t0 = time.perf_counter()
+        stem = os.path.basename(input_path).split(".")[0] or "city"
+        gis_options = gis_options_of(gis_options)
+        plan = plan_file(
+            input_path, crs, target_crs, mapping, layer, storey_height, gis_options, analyse=False
         )
+        report = plan.report
+        all_jobs = tile_jobs(plan, outdir, stem, lod, formats, tile_size, gis_options, nurbs)
+        t1 = time.perf_counter()
+        done = {}
+        if resume:
+            for key, payload in all_jobs:
+                data = finished_tile(outdir, key, payload["inputs"])
+                if data is not None:
+                    done[key] = data
+        todo = [(k, p) for k, p in all_jobs if k not in done]
+        if dask_client is not None:
+            from .distributed import run_on_dask
 
-
-def _tiled(
-    input_path,
-    outdir,
-    tile_size,
-    crs,
-    target_crs,
-    lod,
-    formats,
-    jobs,
-    mapping,
-    layer,
-    storey_height,
-    progress,
-    gis_options,
-    nurbs,
-    resume,
-    timeout,
-    dask_client,
-):
-    t0 = time.perf_counter()
-    stem = os.path.basename(input_path).split(".")[0] or "city"
-    gis_options = gis_options_of(gis_options)
-    plan = plan_file(
-        input_path, crs, target_crs, mapping, layer, storey_height, gis_options, analyse=False
-    )
-    report = plan.report
-    all_jobs = tile_jobs(plan, outdir, stem, lod, formats, tile_size, gis_options, nurbs)
-    t1 = time.perf_counter()
-    done = {}
-    if resume:
+            results, errors = run_on_dask(dask_client, todo, timeout)
+        else:
+            results, errors = run_local(todo, jobs, timeout, progress)
+        t2 = time.perf_counter()
+        tiles = []
+        index = {e.id: i for i, e in enumerate(report.entries)}  # one index for every tile's merge
         for key, payload in all_jobs:
-            data = finished_tile(outdir, key, payload["inputs"])
-            if data is not None:
-                done[key] = data
-    todo = [(k, p) for k, p in all_jobs if k not in done]
-    if dask_client is not None:
-        from .distributed import run_on_dask
-
-        results, errors = run_on_dask(dask_client, todo, timeout)
-    else:
-        results, errors = run_local(todo, jobs, timeout, progress)
-    t2 = time.perf_counter()
-    tiles = []
-    index = {e.id: i for i, e in enumerate(report.entries)}  # one index for every tile's merge
-    for key, payload in all_jobs:
-        data = done.get(key) or results.get(key)
-        if data is None:
-            reason = f"tile {key} failed: {errors.get(key, 'no result')}"
-            for e in payload["entries"]:
-                if e.status in ("built", "fallback"):
-                    e.status, e.reason = "failed", reason
-            tiles.append(
-                {
-                    "key": key,
-                    "status": "failed",
-                    "reason": reason,
-                    "bbox": payload["bbox"],
-                    "buildings": len(payload["specs"]),
-                }
+            data = done.get(key) or results.get(key)
+            if data is None:
+                reason = f"tile {key} failed: {errors.get(key, 'no result')}"
+                for e in payload["entries"]:
+                    if e.status in ("built", "fallback"):
+                        e.status, e.reason = "failed", reason
+                tiles.append(
+                    {
+                        "key": key,
+                        "status": "failed",
+                        "reason": reason,
+                        "bbox": payload["bbox"],
+                        "buildings": len(payload["specs"]),
+                    }
+                )
+                continue
+            _merge_tile_report(report, index, outdir, data)
+            tiles.append({**data, "status": "resumed" if key in done else "built"})
+        report.timings_s.update({"read_and_plan": round(t1 - t0, 3), "tiles": round(t2 - t1, 3)})
+        if done:
+            report.notes.append(
+                f"--resume: {len(done)} of {len(all_jobs)} tiles were finished and kept"
             )
-            continue
-        _merge_tile_report(report, index, outdir, data)
-        tiles.append({**data, "status": "resumed" if key in done else "built"})
-    report.timings_s.update({"read_and_plan": round(t1 - t0, 3), "tiles": round(t2 - t1, 3)})
-    if done:
-        report.notes.append(
-            f"--resume: {len(done)} of {len(all_jobs)} tiles were finished and kept"
-        )
-    index_path = os.path.join(outdir, "index.json")
-    _write_index(index_path, plan.georeference, tile_size, lod, tiles)
-    report.outputs = {"index": index_path, "tiles": len(tiles)}
-    report_path = os.path.join(outdir, "report.json")
-    report.write(report_path)
-    report.outputs["report"] = report_path
-    return report
+        index_path = os.path.join(outdir, "index.json")
+        _write_index(index_path, plan.georeference, tile_size, lod, tiles)
+        report.outputs = {"index": index_path, "tiles": len(tiles)}
+        report_path = os.path.join(outdir, "report.json")
+        report.write(report_path)
+        report.outputs["report"] = report_path
+        return report
 
 
 def _merge_tile_report(report, index, outdir, tile):
