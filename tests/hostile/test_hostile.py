@@ -19,16 +19,18 @@ MAX_RSS_KIB = 2**20  # 1 GiB
 TIMEOUT_S = 60
 
 
-# the command in a child Python that reports its own peak resident memory on exit
+# the command in a child Python that reports its own peak resident memory on exit: VmHWM,
+# which starts again at exec (ru_maxrss does not: it carried pytest's own 1.1 GiB over)
 CHILD = """
-import resource, runpy, sys
+import runpy, sys
 sys.argv = ["UrbanWB"] + sys.argv[1:]
 code = 0
 try:
     runpy.run_module("UrbanWB", run_name="__main__")
 except SystemExit as e:
     code = e.code
-sys.stderr.write("\\nPEAK_RSS_KIB %d\\n" % resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+hwm = [l.split()[1] for l in open("/proc/self/status") if l.startswith("VmHWM:")]
+sys.stderr.write("\\nPEAK_RSS_KIB %s\\n" % hwm[0])
 sys.exit(code)
 """
 
