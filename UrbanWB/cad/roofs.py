@@ -7,6 +7,7 @@ import FreeCAD
 import numpy as np
 import Part
 
+from ..core.roofs.boxes import PROFILE_SHAPES, WEDGE_ARGS, piece_box, wedge
 from ..core.roofs.plan import GAMBREL_BREAK, MANSARD_BREAK, SALTBOX_RIDGE
 from ..core.roofs.union import UnionError, boundary_volume, union_boundary
 from .polyhedra import brep_solid
@@ -14,22 +15,10 @@ from .solids import MM_PER_M, is_planar, remember_volume, solid_problems
 
 
 def _wedge(shape, length, width, rise, high_side_max=True, hip_ratio=0.0):
-    """A roof wedge on [0, length] x [0, width] (length along the ridge), rise high, in the
-    wedge's own axes: x along the ridge, z across it, y up (as Part.makeWedge has them)."""
-    if shape == "gabled":
-        args = (0, 0, 0, width / 2, 0, length, rise, width, width / 2, length)
-    elif shape == "hipped":
-        # the method's top-edge ratio sets the ridge; else hips at the side slope
-        hip = (1.0 - hip_ratio) * length / 2 if hip_ratio > 0 else min(width / 2, length / 2)
-        args = (0, 0, 0, width / 2, hip, length, rise, width, width / 2, length - hip)
-    elif shape == "pyramidal":
-        args = (0, 0, 0, width / 2, length / 2, length, rise, width, width / 2, length / 2)
-    elif shape == "skillion":
-        edge = 0.0 if high_side_max else width  # wedge z=0 ends up at the frame's max side
-        args = (0, 0, 0, edge, 0, length, rise, width, edge, length)
-    else:
-        raise ValueError(f"no wedge roof for {shape!r}")
-    return Part.makeWedge(*[a * MM_PER_M for a in args])
+    """A roof wedge in its own axes (x along the ridge, y up, z across), as
+    core/roofs/boxes.wedge defines it for the CAD tree too."""
+    dims = wedge(shape, length, width, rise, high_side_max, hip_ratio)
+    return Part.makeWedge(*[dims[k] * MM_PER_M for k in WEDGE_ARGS])
 
 
 def _profile_roof(shape, length, width, rise):
@@ -78,41 +67,57 @@ def _profile_roof(shape, length, width, rise):
     return side.common(end)
 
 
-def _placed(solid, rect, along_x, z_m, frame_angle_deg):
-    """Move a wedge-axes solid onto `rect` of the frame at height z, then into local axes."""
-    x0, y0, x1, y1 = rect
-    # Wedge (x, up, z) -> frame: x along the ridge, z across it, up to Z.
-    solid.rotate(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(1, 0, 0), 90)  # (x, y, z) -> (x, -z, y)
-    if along_x:
-        solid.translate(FreeCAD.Vector(x0 * MM_PER_M, y1 * MM_PER_M, z_m * MM_PER_M))
+# A wedge's axes (x along the ridge, y up, z across) into its box's: x stays, z runs down
+# the box's y from the roof's far side, y is up.
+WEDGE_TO_BOX = FreeCAD.Matrix(1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1)
+
+
+def _box_to_frame(box, z_m):
+    """The exact matrix from a PieceBox's axes (at height z) to the frame, mm."""
+    (ox, oy), mm = box.origin, MM_PER_M
+    if box.turn_deg == 0.0:
+        return FreeCAD.Matrix(1, 0, 0, ox * mm, 0, 1, 0, oy * mm, 0, 0, 1, z_m * mm, 0, 0, 0, 1)
+    return FreeCAD.Matrix(0, -1, 0, ox * mm, 1, 0, 0, oy * mm, 0, 0, 1, z_m * mm, 0, 0, 0, 1)
+
+
+def roof_in_box(box):
+    """A PieceBox's roof solid in the box's axes, its base at the box's top."""
+    if box.shape in PROFILE_SHAPES:
+        roof = _profile_roof(box.shape, box.roof_length, box.roof_width, box.rise)
     else:
-        solid.rotate(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1), 90)  # x -> y, -y -> x
-        solid.translate(FreeCAD.Vector(x0 * MM_PER_M, y0 * MM_PER_M, z_m * MM_PER_M))
-    solid.rotate(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1), frame_angle_deg)
-    return solid
+        roof = _wedge(
+            box.shape, box.roof_length, box.roof_width, box.rise, box.high_side_max, box.hip_ratio
+        )
+    m = FreeCAD.Matrix()
+    m.move(
+        FreeCAD.Vector(
+            box.roof_start * MM_PER_M,
+            (box.roof_side + box.roof_width) * MM_PER_M,
+            (box.eave - box.base) * MM_PER_M,
+        )
+    )
+    roof.transformShape(m.multiply(WEDGE_TO_BOX))  # a location: faces stay planes
+    return roof
 
 
 def piece_solids(piece, frame_angle_deg):
-    """(body box, roof wedge) of one PieceRoof, in local millimetres."""
-    x0, y0, x1, y1 = piece.body
-    body = None  # all roof: no box
-    if piece.eave - piece.base >= 1e-6:
+    """(body box, roof) of one PieceRoof, in local millimetres; no box where the piece is
+    all roof."""
+    box = piece_box(piece)
+    to_frame = _box_to_frame(box, box.base)
+    body = None
+    if box.eave - box.base >= 1e-6:
         body = Part.makeBox(
-            (x1 - x0) * MM_PER_M,
-            (y1 - y0) * MM_PER_M,
-            (piece.eave - piece.base) * MM_PER_M,
-            FreeCAD.Vector(x0 * MM_PER_M, y0 * MM_PER_M, piece.base * MM_PER_M),
+            box.length * MM_PER_M, box.width * MM_PER_M, (box.eave - box.base) * MM_PER_M
         )
-    if body is not None:
-        body.rotate(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1), frame_angle_deg)
-    rx0, ry0, rx1, ry1 = piece.roof
-    length, width = (rx1 - rx0, ry1 - ry0) if piece.ridge_along_x else (ry1 - ry0, rx1 - rx0)
-    high = piece.high_side_max if piece.ridge_along_x else not piece.high_side_max
-    if piece.shape in ("gambrel", "mansard", "saltbox", "round"):
-        roof = _profile_roof(piece.shape, length, width, piece.ridge - piece.eave)
-    else:
-        roof = _wedge(piece.shape, length, width, piece.ridge - piece.eave, high, piece.hip_ratio)
-    return body, _placed(roof, piece.roof, piece.ridge_along_x, piece.eave, frame_angle_deg)
+        body.transformShape(to_frame)
+    roof = roof_in_box(box)
+    roof.transformShape(to_frame)
+    if frame_angle_deg:
+        for s in (body, roof):
+            if s is not None:
+                s.rotate(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1), frame_angle_deg)
+    return body, roof
 
 
 def fused_building(plan, frame_angle_deg):
