@@ -81,13 +81,15 @@ def _without_boxes(p, rt, why=None):
     return Roofed(None, f"{why}; flat roof", p.top)
 
 
-def _pieces_roofed(p, rt):
-    """The method's boxes with their wedge or profile roofs, fused into one solid."""
+def piece_plan(p, rt=None):
+    """(RoofPlan, frame angle) of the method's boxes for BuildParams `p`, or (None, why not):
+    the plan both the solid (below) and the CAD tree (make/tree.py) are built from."""
+    rt = rt or roof_types.get(p.roof_shape)
     if p.footprint_class not in ("rectangle", "orthogonal"):
-        return _without_boxes(p, rt)
+        return None, None
     analysis = analyse(shapely.from_wkt(p.footprint))
     if not analysis.pieces:
-        return _without_boxes(p, rt, "footprint did not divide into pieces")
+        return None, "footprint did not divide into pieces"
     heights = Heights(
         height=p.top,
         min_height=p.base,
@@ -107,8 +109,16 @@ def _pieces_roofed(p, rt):
         hip_ratio=p.pset["hip_top_ratio"],
     )
     if plan.eave < p.base - 1e-9:
-        return _without_boxes(p, rt, "the roof is taller than the building's boxes")
-    solid = fused_building(plan, analysis.frame_angle_deg)
+        return None, "the roof is taller than the building's boxes"
+    return plan, analysis.frame_angle_deg
+
+
+def _pieces_roofed(p, rt):
+    """The method's boxes with their wedge or profile roofs, fused into one solid."""
+    plan, angle = piece_plan(p, rt)
+    if plan is None:
+        return _without_boxes(p, rt, angle)
+    solid = fused_building(plan, angle)
     problems = solid_problems(solid)
     if problems or len(solid.Solids) != 1:
         return _without_boxes(

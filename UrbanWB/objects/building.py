@@ -17,7 +17,7 @@ from ..core.build_params import BuildParams
 from ..core.detail import part_names
 from ..core.roofs import types as roof_types
 from ..units import MM_PER_M
-from . import colours
+from . import colours, tree
 from .piece import footprint_from_pieces
 from .properties import READ_ONLY, Proxy, ensure
 
@@ -255,6 +255,22 @@ class Building(Proxy):
             "Editable Box1, Box2, ... "
             "(api.make_piece_boxes); when set, the footprint is the union of their plans",
         )
+        ensure(
+            obj,
+            "App::PropertyLink",
+            "Tree",
+            "Structure",
+            "CAD tree mode: the top feature (Part::MultiFuse, Part::Cut, Part::Extrusion) whose "
+            "result is this Building's shape (make/tree.py; empty: the solid is built here)",
+        )
+        ensure(
+            obj,
+            "App::PropertyLink",
+            "TreeParams",
+            "Structure",
+            "CAD tree mode: the heights the tree's expressions read, kept in step with this "
+            "Building's",
+        )
         g = "Result"
         ensure(
             obj,
@@ -311,8 +327,18 @@ class Building(Proxy):
             top = obj.MinHeight.Value + obj.Storeys * obj.StoreyHeight.Value + obj.RoofHeight.Value
             if abs(obj.Height.Value - top) > 1e-6:
                 obj.Height = top
+        if (
+            prop in tree.FOLLOWED
+            and "TreeParams" in obj.PropertiesList
+            and obj.TreeParams is not None
+            and "Restore" not in obj.State
+            and not obj.Document.Transacting  # undo restores the holder itself
+        ):
+            tree.sync(obj, params_of(obj))
 
     def execute(self, obj):
+        if tree.in_tree(obj):
+            return self._execute_tree(obj)
         result = build_building_shape(obj)
         shape, problems, note = result.shape, list(result.problems), result.note
         obj.BuildProblems = problems
@@ -331,6 +357,25 @@ class Building(Proxy):
         obj.PartNames = part_names(obj.Detail if not obj.Parts else 0, shape)
         if problems:
             FreeCAD.Console.PrintWarning(f"UrbanWB: {obj.SourceId}: {'; '.join(problems)}\n")
+
+    def _execute_tree(self, obj):
+        """The tree's result is the shape; the status and note stay those of the build that
+        made the tree, unless the tree fails or was edited past what it can follow."""
+        problems = tree.tree_problems(obj)
+        obj.BuildProblems = problems
+        note = tree.structure_note(obj)
+        if problems:
+            obj.BuildStatus = "failed"
+            FreeCAD.Console.PrintWarning(f"UrbanWB: {obj.SourceId}: {'; '.join(problems)}\n")
+            return
+        if note:
+            obj.BuildNote, obj.BuildStatus = note, "fallback"
+        elif obj.BuildStatus == "failed":
+            obj.BuildStatus = "fallback" if obj.BuildNote else "built"
+        shape = obj.Tree.Shape.copy()
+        obj.Shape = shape
+        obj.SolidVolume = shape_volume(shape)
+        obj.PartNames = part_names(obj.Detail, shape)
 
 
 def params_of(obj):

@@ -285,6 +285,30 @@ def pyramid_building(poly, base, eave, rise=None, pitch_deg=None):
     )
 
 
+def roof_part(ph, eps=1e-9):
+    """The roof of a Polyhedron alone, standing on the footprint at the eave: its roof
+    faces and the parts of its walls above the eave (gable triangles, a skillion's high
+    walls). The CAD tree stands it on an extruded body."""
+    walls = ph.faces[: len(ph.faces) - ph.roof_faces]
+    faces = ph.faces[len(ph.faces) - ph.roof_faces :]
+    for ring in walls:
+        (ax, ay, _), (bx, by, _) = ring[0], ring[1]
+        upper = [(bx, by, ph.eave)] + [q for q in ring[2:] if q[2] > ph.eave + eps]
+        upper.append((ax, ay, ph.eave))
+        if len(upper) >= 3:
+            faces.append(upper)
+    return Polyhedron(
+        bottom=ph.bottom,
+        base=ph.eave,
+        faces=faces,
+        eave=ph.eave,
+        ridge=ph.ridge,
+        note=ph.note,
+        roof_faces=ph.roof_faces,
+        pitch_deg=ph.pitch_deg,
+    )
+
+
 def compass_to_vector(direction_deg):
     """Unit xy vector of a compass bearing (0 = north, clockwise), x east, y north."""
     a = math.radians(direction_deg)

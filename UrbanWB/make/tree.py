@@ -1,0 +1,364 @@
+"""CAD-tree mode: a Building expanded into FreeCAD's own features, so that the document is
+ordinary CAD a user edits in the property editor.
+
+- Right-angled footprints with wedge roofs: one Part::Box per piece of the method (Box1,
+  Box2, ... with x along the piece's ridge: Length is L_box, Width is W_box), one
+  Part::Wedge per roof (Roof1, ...) attached to its box, joined by a Part::MultiFuse with
+  Refine on. A box's height, a wedge's length, width and rise are expressions of its box and
+  of the holder's heights (objects/tree.py), so a hand edit of Box2.Length carries its
+  roof along, and Storeys 2 -> 4 moves every box and wedge by a plain recompute.
+- Flat and level-1 buildings: a Part::Extrusion of a Part::Polygon profile per polygon,
+  courtyards taken out by a Part::Cut. Part::Polygon rather than a Sketch or a Draft Wire:
+  it is in the Part module (no solver, no Draft proxy, opens in any FreeCAD), a city has
+  thousands, and its vertices are one editable list (Nodes).
+- Round bodies: a Part::Cylinder, or a Part::Extrusion of a Part::Ellipse.
+
+Every tree is checked against the solid the same parameters build: where its result is not
+that solid's volume (1e-6 relative), or a building has no primitives here (roofs from the
+straight skeleton, domes, level 3), it stays a solid and `expand` says why.
+"""
+
+import math
+
+import FreeCAD
+import Part
+import shapely
+from shapely.geometry.polygon import orient
+
+from ..cad.level2 import piece_plan, pitch_of
+from ..cad.polyhedra import polyhedron_solid
+from ..cad.solids import shape_volume
+from ..core.roofs import types as roof_types
+from ..core.roofs.boxes import (
+    WEDGE_SHAPES,
+    Expr,
+    expr_min,
+    expr_tan,
+    piece_box,
+    rise,
+    span,
+    wedge,
+)
+from ..core.roofs.flat import wants_box3
+from ..core.roofs.polyhedra import RoofError, general_building, roof_part
+from ..objects import tree as tree_obj
+from ..objects.building import params_of
+from ..units import MM_PER_M
+
+VOLUME_TOL = 1e-6
+Z = FreeCAD.Vector(0, 0, 1)
+
+
+def expand(building):
+    """Turn `building` (and each of its parts) into a CAD tree. Returns {SourceId: why not}
+    for those that stay solids (empty: all expanded)."""
+    targets = [p for p in building.Parts if p is not None] or [building]
+    kept = {}
+    for obj in targets:
+        why = _expand_one(obj)
+        if why:
+            kept[obj.SourceId] = why
+    if building.Parts:
+        building.recompute()  # the compound of the parts' new shapes
+    return kept
+
+
+def collapse(building):
+    """Back to solid mode: the tree's features go, the Building builds its own solid."""
+    for obj in [p for p in building.Parts if p is not None] or [building]:
+        _remove_tree(obj)
+        obj.touch()
+        obj.recompute()
+    if building.Parts:
+        building.recompute()
+
+
+def regenerate(building):
+    """Rebuild the tree from the footprint (hand edits of its features are replaced), as
+    one undo step."""
+    doc = building.Document
+    doc.openTransaction(f"Regenerate {building.Label}")
+    try:
+        collapse(building)
+        kept = expand(building)
+    finally:
+        doc.commitTransaction()
+    return kept
+
+
+def _expand_one(obj):
+    if tree_obj.in_tree(obj):
+        return None
+    if obj.Shape.isNull() or obj.BuildStatus not in ("built", "fallback"):
+        return "no solid to match"
+    p = params_of(obj)
+    route, why = _route(p)
+    if route is None:
+        return why
+    reference = obj.SolidVolume.Value or shape_volume(obj.Shape)
+    holder = _holder(obj, route, p)
+    top = route(obj, p, holder)
+    if isinstance(top, str):
+        _remove(obj.Document, holder)
+        return top
+    obj.Tree, obj.TreeParams = top, holder
+    for o in [top] + top.OutListRecursive:
+        if o is not holder:
+            o.Visibility = False
+    _recompute(obj)
+    problems = tree_obj.tree_problems(obj)
+    volume = shape_volume(top.Shape) if not problems else 0.0
+    if not problems and abs(volume - reference) > VOLUME_TOL * reference:
+        problems = [f"its volume {volume / 1e9:.6f} m3 is not the solid's {reference / 1e9:.6f}"]
+    if problems:
+        _remove_tree(obj)
+        obj.touch()
+        obj.recompute()
+        return "CAD tree: " + "; ".join(problems)
+    return None
+
+
+def _recompute(obj):
+    """Recompute the tree's features and the Building, in dependency order (the document's
+    other objects are left as they are)."""
+    features = [obj.TreeParams, obj.Tree] + obj.Tree.OutListRecursive
+    obj.touch()
+    obj.Document.recompute(features + [obj], True)
+
+
+def _route(p):
+    """(builder, None) for BuildParams the tree expresses exactly, else (None, why)."""
+    if p.detail >= 3:
+        return None, "level 3 has no CAD tree yet"
+    if p.arcs:
+        return None, "arc edges have no Part::Polygon profile"
+    rt = roof_types.get(p.roof_shape)
+    pitched = p.detail == 2 and rt is not None and rt.family not in ("flat", "none")
+    if pitched:
+        if p.ellipse or rt.solid is not None or rt.family == "revolved":
+            return None, f"a {p.roof_shape} roof here comes from no primitive"
+        plan = None
+        if rt.pieces and not rt.skeleton_first:
+            plan, _ = piece_plan(p, rt)
+        if plan is None:
+            if rt.skeleton or rt.skeleton_first:
+                return _skeleton, None
+            return None, f"a {p.roof_shape} roof on a {p.footprint_class} footprint"
+        if rt.name not in WEDGE_SHAPES:
+            return None, f"a {p.roof_shape} roof is a profile, not a Part::Wedge"
+        return _pieces, None
+    if p.detail == 2 and rt is not None and rt.family == "flat":
+        geom = shapely.from_wkt(p.footprint)
+        if p.pset["parapet_height_m"] > 0 or wants_box3(geom, p.pset, p.height_given):
+            return None, "parapets and Box3 are not in the CAD tree yet"
+    return (_round if p.ellipse else _prism), None
+
+
+def _holder(obj, route, p):
+    holder = obj.Document.addObject("App::FeaturePython", f"{obj.Name}_Params")
+    holder.Label = f"{obj.Label} parameters"
+    tree_obj.add_holder_properties(holder)
+    holder.Kind = {_pieces: "pieces", _skeleton: "skeleton"}.get(route, "prism")
+    holder.RoofShape = obj.RoofShape
+    holder.Base, holder.Top = p.base * MM_PER_M, p.top * MM_PER_M
+    return holder
+
+
+def _feature(obj, type_, role):
+    f = obj.Document.addObject(type_, f"{obj.Name}_{role}")
+    f.Label = f"{obj.Label} {role}"
+    return f
+
+
+def _pieces(obj, p, holder):
+    """A Part::Box and a Part::Wedge per piece, fused."""
+    plan, angle = piece_plan(p)
+    holder.Eave, holder.Pitch = plan.eave * MM_PER_M, plan.pitch_deg
+    h = holder.Name
+    t = math.radians(angle)
+    shapes = []
+    for i, piece in enumerate(plan.pieces, 1):
+        box = piece_box(piece)
+        if box.eave - box.base < 1e-6:
+            return f"{piece.name} is all roof: no Part::Box"
+        b = _feature(obj, "Part::Box", box.name)
+        b.Length, b.Width = box.length * MM_PER_M, box.width * MM_PER_M
+        b.setExpression("Height", f"{h}.Eave - {h}.Base")
+        ox, oy = box.origin
+        corner = FreeCAD.Vector(
+            (ox * math.cos(t) - oy * math.sin(t)) * MM_PER_M,
+            (ox * math.sin(t) + oy * math.cos(t)) * MM_PER_M,
+            0,
+        )
+        b.Placement = FreeCAD.Placement(corner, FreeCAD.Rotation(Z, angle + box.turn_deg))
+        b.setExpression(".Placement.Base.z", f"{h}.Base")
+        shapes += [b, _wedge_on(obj, b, box, f"Roof{i}", h)]
+    fusion = _feature(obj, "Part::MultiFuse", "Fusion")
+    fusion.Shapes = shapes
+    fusion.Refine = True
+    return fusion
+
+
+def _wedge_on(obj, b, box, role, h):
+    """The roof wedge of PieceBox `box`, attached to its Part::Box `b`: its length and
+    width follow the box's (plus the run into a neighbour), its rise the box's span and the
+    holder's pitch."""
+    length, width = Expr(f"{b.Name}.Length"), Expr(f"{b.Name}.Width")
+    run = length + (box.roof_length - box.length) * MM_PER_M
+    across = width + (box.roof_width - box.width) * MM_PER_M
+    up = rise(box.shape, span(box.shape, length, width, expr_min), Expr(f"{h}.Pitch"), expr_tan)
+    dims = wedge(box.shape, run, across, up, box.high_side_max, box.hip_ratio, expr_min)
+    w = _feature(obj, "Part::Wedge", role)
+    for prop, value in dims.items():
+        if isinstance(value, Expr):
+            w.setExpression(prop, str(value))
+        else:
+            setattr(w, prop, value)
+    w.Support = [(b, "")]
+    w.MapMode = "ObjectXY"
+    # wedge axes (x along the ridge, y up, z across) into the box's: turned about x
+    w.AttachmentOffset = FreeCAD.Placement(
+        FreeCAD.Vector(box.roof_start * MM_PER_M, 0, 0),
+        FreeCAD.Rotation(FreeCAD.Vector(1, 0, 0), 90),
+    )
+    w.setExpression(".AttachmentOffset.Base.y", str(across + box.roof_side * MM_PER_M))
+    w.setExpression(".AttachmentOffset.Base.z", f"{b.Name}.Height")
+    return w
+
+
+def _prism(obj, p, holder, height=None):
+    """A Part::Extrusion of a Part::Polygon per polygon, courtyards cut out; `height` the
+    extrusions' length (an expression; default the whole building)."""
+    geom = shapely.from_wkt(p.footprint)
+    polys = list(getattr(geom, "geoms", [geom]))
+    tops = []
+    for k, poly in enumerate(polys, 1):
+        n = "" if len(polys) == 1 else str(k)
+        body = _extruded(obj, poly.exterior.coords, f"Profile{n}", f"Body{n}", holder, height)
+        holes = [
+            _extruded(
+                obj, ring.coords, f"Courtyard{n}_{j}_Profile", f"Courtyard{n}_{j}", holder, height
+            )
+            for j, ring in enumerate(orient(poly).interiors, 1)
+        ]
+        if holes:
+            cut = _feature(obj, "Part::Cut", f"Cut{n}")
+            cut.Base = body
+            if len(holes) == 1:
+                cut.Tool = holes[0]
+            else:
+                tool = _feature(obj, "Part::MultiFuse", f"Courtyards{n}")
+                tool.Shapes = holes
+                cut.Tool = tool
+            body = cut
+        tops.append(body)
+    if len(tops) == 1:
+        return tops[0]
+    fusion = _feature(obj, "Part::MultiFuse", "Fusion")
+    fusion.Shapes = tops
+    fusion.Refine = True
+    return fusion
+
+
+def _skeleton(obj, p, holder):
+    """A roof from the straight skeleton (a Part::Feature: no primitive makes it) on the
+    footprint's extruded body; the body's profile stays editable."""
+    geom = shapely.from_wkt(p.footprint)
+    rt = roof_types.get(p.roof_shape)
+    roofs, eave = [], p.top
+    for poly in getattr(geom, "geoms", [geom]):
+        try:
+            ph = general_building(
+                poly,
+                rt.name,
+                p.base,
+                p.top,
+                p.roof_height,
+                pitch_of(p, rt),
+                p.height_given,
+                p.direction,
+            )
+            roofs.append(polyhedron_solid(roof_part(ph)))
+        except (RoofError, ValueError, Part.OCCError) as e:
+            return f"the skeleton roof does not stand alone: {e}"
+        if ph.eave - p.base < 1e-6:
+            return "all roof: no body to extrude"
+        eave = ph.eave
+    holder.Eave = eave * MM_PER_M
+    body = _prism(obj, p, holder, height=f"{holder.Name}.Eave - {holder.Name}.Base")
+    roof = _feature(obj, "Part::Feature", "Roof")
+    roof.Shape = roofs[0] if len(roofs) == 1 else Part.makeCompound(roofs)
+    # a fixed solid, but it stays on its body when the heights change
+    roof.setExpression(".Placement.Base.z", f"{holder.Name}.Eave - {_mm(eave)}")
+    fusion = _feature(obj, "Part::MultiFuse", "Fusion")
+    fusion.Shapes = [body, roof]
+    fusion.Refine = True
+    return fusion
+
+
+def _mm(metres):
+    return f"{metres * MM_PER_M!r} mm"
+
+
+def _extruded(obj, coords, profile_role, role, holder, height=None):
+    pts = [FreeCAD.Vector(x * MM_PER_M, y * MM_PER_M, 0) for x, y in list(coords)[:-1]]
+    profile = _feature(obj, "Part::Polygon", profile_role)
+    profile.Nodes = pts
+    profile.Close = True
+    profile.setExpression(".Placement.Base.z", f"{holder.Name}.Base")
+    return _extrusion(obj, profile, role, holder, height)
+
+
+def _extrusion(obj, base, role, holder, height=None):
+    e = _feature(obj, "Part::Extrusion", role)
+    e.Base = base
+    e.DirMode = "Custom"
+    e.Dir = Z
+    e.Solid = True
+    e.setExpression("LengthFwd", height or f"{holder.Name}.Top - {holder.Name}.Base")
+    return e
+
+
+def _round(obj, p, holder):
+    """A Part::Cylinder over a circle, an extruded Part::Ellipse over an ellipse."""
+    cx, cy, a, b, angle = p.ellipse
+    h = holder.Name
+    centre = FreeCAD.Vector(cx * MM_PER_M, cy * MM_PER_M, 0)
+    if abs(a - b) <= max(1e-6, 1e-9 * a):
+        c = _feature(obj, "Part::Cylinder", "Body")
+        c.Radius = a * MM_PER_M
+        c.Placement = FreeCAD.Placement(centre, FreeCAD.Rotation())
+        c.setExpression("Height", f"{h}.Top - {h}.Base")
+        c.setExpression(".Placement.Base.z", f"{h}.Base")
+        return c
+    e = _feature(obj, "Part::Ellipse", "Profile")
+    e.MajorRadius, e.MinorRadius = a * MM_PER_M, b * MM_PER_M
+    e.Placement = FreeCAD.Placement(centre, FreeCAD.Rotation(Z, angle))
+    e.setExpression(".Placement.Base.z", f"{h}.Base")
+    return _extrusion(obj, e, "Body", holder)
+
+
+def _remove_tree(obj):
+    doc = obj.Document
+    top, holder = obj.Tree, obj.TreeParams
+    features = ([top] + top.OutListRecursive) if top is not None else []
+    obj.Tree, obj.TreeParams = None, None
+    for o in features + ([holder] if holder is not None else []):
+        _remove(doc, o)
+
+
+def _remove(doc, o):
+    if o is not None and doc.getObject(o.Name) is not None:
+        for e in list(o.ExpressionEngine):
+            o.setExpression(e[0], None)
+        doc.removeObject(o.Name)
+
+
+def expand_all(buildings, progress=None):
+    """Expand many buildings; returns {SourceId: why it stays a solid}."""
+    kept = {}
+    for i, b in enumerate(buildings):
+        kept.update(expand(b))
+        if progress is not None:
+            progress(i + 1, len(buildings))
+    return kept

@@ -1,0 +1,116 @@
+"""A Building in CAD-tree mode (make/tree.py builds the tree): its Shape is the result of
+FreeCAD's own features (Part::Box, Part::Wedge, Part::Extrusion, Part::MultiFuse ...), whose
+expressions read the tree's parameter holder.
+
+The holder breaks what would be a cycle: the Building depends on the tree's top feature,
+so the primitives cannot read the Building. They read the holder, a plain
+App::FeaturePython without a proxy (it opens in any FreeCAD), and the Building writes its
+heights into it whenever they change (`sync`), so a plain recompute updates the tree.
+"""
+
+import shapely
+
+from ..cad.level2 import piece_plan, pitch_of
+from ..cad.solids import solid_problems
+from ..core.roofs import types as roof_types
+from ..core.roofs.polyhedra import RoofError, general_building
+from ..units import MM_PER_M
+
+# Building properties whose change the holder follows; other edits (roof shape, footprint,
+# roof direction) change the tree's structure: Regenerate.
+FOLLOWED = (
+    "MinHeight",
+    "Height",
+    "RoofHeight",
+    "RoofPitch",
+    "HeightGiven",
+    "StoreyHeight",
+    "ParameterSet",
+    "ParameterOverrides",
+)
+STRUCTURAL = ("RoofShape", "Footprint", "CleanFootprint", "RoofDirection", "RoofOrientation")
+
+HOLDER_PROPS = (
+    ("App::PropertyString", "Kind", "pieces (boxes and roofs) or prism (extruded profiles)"),
+    ("App::PropertyString", "RoofShape", "Roof shape the tree was built for"),
+    ("App::PropertyLength", "Base", "Bottom of the building (its MinHeight)"),
+    ("App::PropertyLength", "Top", "Top of the building (its Height)"),
+    ("App::PropertyLength", "Eave", "Top of the boxes, where the roofs stand"),
+    ("App::PropertyAngle", "Pitch", "Roof gradient the wedges rise at"),
+)
+
+
+def in_tree(obj):
+    return "Tree" in obj.PropertiesList and obj.Tree is not None
+
+
+def add_holder_properties(holder):
+    for type_, name, doc in HOLDER_PROPS:
+        if name not in holder.PropertiesList:
+            holder.addProperty(type_, name, "Tree", doc + "; follows the Building: edit it there")
+            holder.setEditorMode(name, 1)
+
+
+def sync(obj, params):
+    """Write the Building's heights (BuildParams `params`) into its tree's holder; the
+    primitives' expressions take them from there at the next recompute."""
+    holder = obj.TreeParams
+    if holder is None:
+        return
+    values = {"Base": params.base * MM_PER_M, "Top": params.top * MM_PER_M}
+    if holder.Kind == "pieces":
+        plan, _ = piece_plan(params)
+        if plan is not None:
+            values.update(Eave=plan.eave * MM_PER_M, Pitch=plan.pitch_deg)
+    elif holder.Kind == "skeleton":
+        eave = skeleton_eave(params)
+        if eave is not None:
+            values["Eave"] = eave * MM_PER_M
+    for name, value in values.items():
+        if abs(getattr(holder, name).Value - value) > 1e-9:
+            setattr(holder, name, value)
+
+
+def skeleton_eave(p):
+    """The eave the solid builder would put a skeleton roof at (the first polygon's)."""
+    rt = roof_types.get(p.roof_shape)
+    geom = shapely.from_wkt(p.footprint)
+    poly = next(iter(getattr(geom, "geoms", [geom])))
+    try:
+        ph = general_building(
+            poly,
+            rt.name,
+            p.base,
+            p.top,
+            p.roof_height,
+            pitch_of(p, rt),
+            p.height_given,
+            p.direction,
+        )
+    except (RoofError, ValueError):
+        return None
+    return ph.eave
+
+
+def tree_problems(obj):
+    """Why the tree's result cannot stand as the Building's shape (empty: it can)."""
+    top = obj.Tree
+    bad = [
+        o.Label for o in [top] + top.OutListRecursive if "Invalid" in o.State or "Error" in o.State
+    ]
+    if bad:
+        return [f"CAD tree features failed: {', '.join(sorted(bad)[:5])}"]
+    if top.Shape.isNull():
+        return ["the CAD tree has no shape"]
+    return list(solid_problems(top.Shape))
+
+
+def structure_note(obj):
+    """A note when the Building was edited in a way the tree cannot follow."""
+    holder = obj.TreeParams
+    if holder is not None and holder.RoofShape and holder.RoofShape != obj.RoofShape:
+        return (
+            f"the CAD tree was built for a {holder.RoofShape} roof: "
+            "Regenerate it to follow RoofShape"
+        )
+    return None
