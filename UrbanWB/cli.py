@@ -116,6 +116,12 @@ def _parser():
         action="store_true",
         help="add a Pieces group showing how each footprint divides (debug)",
     )
+    g.add_argument(
+        "--tree",
+        action="store_true",
+        help="CAD-tree mode: each building as Part::Box, Part::Wedge and Part::Extrusion "
+        "features joined by Part::MultiFuse, editable in FreeCAD (see docs/cad-tree.md)",
+    )
     g.add_argument("--quiet", action="store_true", help="no progress bar")
     pl = sub.add_parser("plan", help="draw one footprint's GIS analysis as a picture")
     pl.add_argument("input")
@@ -284,6 +290,7 @@ def _main(argv=None):
             storey_height=args.storey_height,
             progress=progress,
             pieces=args.pieces,
+            tree=args.tree,
             gis_options=args.gis,
             nurbs=args.nurbs,
             timeout=args.timeout,

@@ -15,6 +15,7 @@ from .export import outdir as outdir_
 from .export import write_outputs
 from .formats import DEFAULT_FORMATS, check_formats
 from .make import make_city, make_pieces, make_roads
+from .make.tree import expand
 from .scale.chunks import DEFAULT_TIMEOUT_S, build_in_workers, can_spawn, default_jobs
 from .scale.tiled import generate_tiled
 
@@ -34,6 +35,7 @@ def import_footprints(
     gis_options=None,
     timeout=DEFAULT_TIMEOUT_S,
     params=None,
+    tree=False,
     ids=None,
     bbox=None,
     overrides=None,
@@ -45,7 +47,9 @@ def import_footprints(
     With jobs > 1 the GIS module and the solids run in that many worker processes, where a
     building that takes longer than `timeout` seconds, or crashes its worker, is reported
     failed and the rest still build. With pieces=True a "Pieces" group shows how each
-    right-angled footprint divides (see make_pieces).
+    right-angled footprint divides (see make_pieces). With tree=True each building becomes
+    a CAD tree of FreeCAD's own features (make/tree.py); the report's `cad_tree` says
+    which did and why the others stay solids.
     """
     if lod not in (1, 2, 3):
         raise UrbanError(f"level of detail must be 1, 2 or 3, not {lod}")
@@ -104,6 +108,8 @@ def import_footprints(
         cancelled=cancelled,
         clock_s=None if pooled else timeout,  # the workers' pool keeps its own clock
     )
+    if tree:
+        expand_into_report(built, report)
     roads = make_roads(doc, plan.roads)
     city.Group = built + ([roads] if roads is not None else [])
     if pieces:
@@ -138,6 +144,7 @@ def generate(
     pieces=False,
     gis_options=None,
     nurbs=False,
+    tree=False,
     timeout=DEFAULT_TIMEOUT_S,
     tile_size=None,
     resume=False,
@@ -163,8 +170,8 @@ def generate(
     if tile_size:
         if tile_size <= 0:
             raise UrbanError("--tile-size must be a positive number of metres")
-        if pieces:
-            raise UrbanError("--pieces is not available in a tiled run")
+        if pieces or tree:
+            raise UrbanError("--pieces and --tree are not available in a tiled run")
         if not can_spawn():
             raise UrbanError(
                 "a tiled run starts Python workers: run it with "
@@ -203,6 +210,7 @@ def generate(
         pieces=pieces,
         gis_options=gis_options,
         timeout=timeout,
+        tree=tree,
     )
     with outdir_.Lock(outdir):
         doc = FreeCAD.newDocument(doc_name(stem))
@@ -230,6 +238,17 @@ def _write_city(doc, input_path, outdir, stem, formats, nurbs, imports):
         raise UrbanError(f"cannot write the outputs into {outdir}: {e}{full}") from None
     report.outputs["report"] = report_path
     return report
+
+
+def expand_into_report(built, report):
+    """CAD-tree mode for the built buildings: each entry's `cad_tree` is "tree", or why the
+    building stays a solid (a tree it cannot express exactly)."""
+    for b in built:
+        kept = expand(b)
+        for o in [p for p in b.Parts if p is not None] or [b]:
+            e = report.entry(o.SourceId)
+            if e is not None:
+                e.cad_tree = kept.get(o.SourceId, "tree")
 
 
 def nothing_built(report, input_path, report_path):

@@ -130,26 +130,34 @@ def _pieces_roofed(p, rt):
     return Roofed(solid, None, plan.eave, plan.pitch_deg)
 
 
-def _flat_roofed(p):
-    """Flat roof with a parapet and the method's Box3 (an upper storey, e.g. a stair house)
-    where the set asks for them; None where the plain level-1 block is all there is. The
-    parapet stands within the building's height."""
+def flat_plan(p):
+    """(parapet height, Box3 rectangle or None) of a flat roof, as the parameter set asks:
+    both the solid (below) and the CAD tree take them from here. (0, None): the plain block."""
     ps = p.pset
     ph = ps["parapet_height_m"]
     geom = shapely.from_wkt(p.footprint)
     rect = box3_rect(geom, ps) if wants_box3(geom, ps, p.height_given) else None
     if (ph <= 0 and rect is None) or p.ellipse:
-        return None
+        return 0.0, None
     if ph > 0 and p.top - ph <= p.base + 0.5:
         ph = 0.0  # too low a building for a parapet
+    return max(ph, 0.0), rect
+
+
+def _flat_roofed(p):
+    """Flat roof with a parapet and the method's Box3 (an upper storey, e.g. a stair house)
+    where the set asks for them; None where the plain level-1 block is all there is. The
+    parapet stands within the building's height."""
+    ph, rect = flat_plan(p)
+    if ph <= 0 and rect is None:
+        return None
+    geom = shapely.from_wkt(p.footprint)
     tools = []
     body = block(p.but(top=p.top - ph)) if ph > 0 else block(p)
     if ph > 0:
-        tools.append(prism(parapet_ring(geom, ps["wall_thickness_m"]), p.top - ph, p.top))
+        tools.append(prism(parapet_ring(geom, p.pset["wall_thickness_m"]), p.top - ph, p.top))
     if rect is not None:
         tools.append(prism(rect, p.top - ph, p.top - ph + p.storey_height))
-    if not tools:
-        return None
     solid = body.fuse(tools).removeSplitter()
     return solid if len(solid.Solids) == len(body.Solids) and not solid_problems(solid) else None
 

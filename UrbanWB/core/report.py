@@ -30,6 +30,7 @@ class ReportEntry:
     storeys: Optional[int] = None
     parameter_set: Optional[str] = None
     windows: Optional[int] = None  # level 3: openings with glass
+    cad_tree: Optional[str] = None  # tree mode: "tree", or why it stays a solid
     warnings: List[str] = field(default_factory=list)
     repairs: List[str] = field(default_factory=list)
     defaulted: List[str] = field(default_factory=list)
@@ -69,10 +70,19 @@ class Report:
             "volume_m3": round(sum(e.volume_m3 or 0.0 for e in built), 3),
             "roads": sum(1 for r in self.roads if r["status"] == "built"),
             "roads_failed": sum(1 for r in self.roads if r["status"] != "built"),
+            **self._tree_summary(),
             "footprint_classes": dict(
                 Counter(e.footprint_class for e in self.entries if e.footprint_class)
             ),
         }
+
+    def _tree_summary(self):
+        """In CAD-tree mode: buildings (and parts) in a tree, and those kept as solids."""
+        marked = [e for e in self.entries if e.cad_tree]
+        if not marked:
+            return {}
+        trees = sum(1 for e in marked if e.cad_tree == "tree")
+        return {"cad_tree": trees, "cad_tree_kept_solid": len(marked) - trees}
 
     def to_dict(self):
         return {

@@ -25,8 +25,9 @@ import Part
 import shapely
 from shapely.geometry.polygon import orient
 
-from ..cad.level2 import piece_plan, pitch_of
+from ..cad.level2 import flat_plan, piece_plan, pitch_of
 from ..cad.polyhedra import polyhedron_solid
+from ..cad.roofs import roof_in_box
 from ..cad.solids import shape_volume
 from ..core.roofs import types as roof_types
 from ..core.roofs.boxes import (
@@ -39,7 +40,7 @@ from ..core.roofs.boxes import (
     span,
     wedge,
 )
-from ..core.roofs.flat import wants_box3
+from ..core.roofs.flat import roof_well
 from ..core.roofs.polyhedra import RoofError, general_building, roof_part
 from ..objects import tree as tree_obj
 from ..objects.building import params_of
@@ -96,10 +97,13 @@ def _expand_one(obj):
     if route is None:
         return why
     reference = obj.SolidVolume.Value or shape_volume(obj.Shape)
+    doc = obj.Document
+    before = {o.Name for o in doc.Objects}
     holder = _holder(obj, route, p)
     top = route(obj, p, holder)
-    if isinstance(top, str):
-        _remove(obj.Document, holder)
+    if isinstance(top, str):  # nothing of a half-made tree stays
+        for name in [o.Name for o in doc.Objects if o.Name not in before][::-1]:
+            _remove(doc, doc.getObject(name))
         return top
     obj.Tree, obj.TreeParams = top, holder
     for o in [top] + top.OutListRecursive:
@@ -144,14 +148,12 @@ def _route(p):
             if rt.skeleton or rt.skeleton_first:
                 return _skeleton, None
             return None, f"a {p.roof_shape} roof on a {p.footprint_class} footprint"
-        if rt.name not in WEDGE_SHAPES:
-            return None, f"a {p.roof_shape} roof is a profile, not a Part::Wedge"
         return _pieces, None
+    if p.ellipse:
+        return _round, None
     if p.detail == 2 and rt is not None and rt.family == "flat":
-        geom = shapely.from_wkt(p.footprint)
-        if p.pset["parapet_height_m"] > 0 or wants_box3(geom, p.pset, p.height_given):
-            return None, "parapets and Box3 are not in the CAD tree yet"
-    return (_round if p.ellipse else _prism), None
+        return _flat, None
+    return _block, None
 
 
 def _holder(obj, route, p):
@@ -175,28 +177,52 @@ def _pieces(obj, p, holder):
     plan, angle = piece_plan(p)
     holder.Eave, holder.Pitch = plan.eave * MM_PER_M, plan.pitch_deg
     h = holder.Name
-    t = math.radians(angle)
     shapes = []
     for i, piece in enumerate(plan.pieces, 1):
         box = piece_box(piece)
-        if box.eave - box.base < 1e-6:
-            return f"{piece.name} is all roof: no Part::Box"
+        if box.eave - box.base < 1e-6:  # a vault on its walls' part: the roof alone
+            shapes.append(_roof_alone(obj, box, angle, f"Roof{i}", h))
+            continue
         b = _feature(obj, "Part::Box", box.name)
         b.Length, b.Width = box.length * MM_PER_M, box.width * MM_PER_M
         b.setExpression("Height", f"{h}.Eave - {h}.Base")
-        ox, oy = box.origin
-        corner = FreeCAD.Vector(
-            (ox * math.cos(t) - oy * math.sin(t)) * MM_PER_M,
-            (ox * math.sin(t) + oy * math.cos(t)) * MM_PER_M,
-            0,
-        )
-        b.Placement = FreeCAD.Placement(corner, FreeCAD.Rotation(Z, angle + box.turn_deg))
+        b.Placement = _box_placement(box, angle)
         b.setExpression(".Placement.Base.z", f"{h}.Base")
-        shapes += [b, _wedge_on(obj, b, box, f"Roof{i}", h)]
-    fusion = _feature(obj, "Part::MultiFuse", "Fusion")
+        on = _wedge_on if box.shape in WEDGE_SHAPES else _profile_on
+        shapes += [b, on(obj, b, box, f"Roof{i}", h)]
+    return _fused(obj, shapes)
+
+
+def _fused(obj, shapes, role="Fusion"):
+    """A Part::MultiFuse with Refine on (coplanar faces merged, as the solid's); one shape
+    needs none."""
+    if len(shapes) == 1:
+        return shapes[0]
+    fusion = _feature(obj, "Part::MultiFuse", role)
     fusion.Shapes = shapes
     fusion.Refine = True
     return fusion
+
+
+def _box_placement(box, angle):
+    """A PieceBox's axes in the local frame (z = 0: the holder's Base sets it)."""
+    t = math.radians(angle)
+    ox, oy = box.origin
+    corner = FreeCAD.Vector(
+        (ox * math.cos(t) - oy * math.sin(t)) * MM_PER_M,
+        (ox * math.sin(t) + oy * math.cos(t)) * MM_PER_M,
+        0,
+    )
+    return FreeCAD.Placement(corner, FreeCAD.Rotation(Z, angle + box.turn_deg))
+
+
+def _roof_alone(obj, box, angle, role, h):
+    """The roof of a piece without a box, as a Part::Feature in the piece's axes."""
+    roof = _feature(obj, "Part::Feature", role)
+    roof.Shape = Part.Solid(roof_in_box(box).Shells[0])
+    roof.Placement = _box_placement(box, angle)
+    roof.setExpression(".Placement.Base.z", f"{h}.Base")
+    return roof
 
 
 def _wedge_on(obj, b, box, role, h):
@@ -226,38 +252,88 @@ def _wedge_on(obj, b, box, role, h):
     return w
 
 
-def _prism(obj, p, holder, height=None):
-    """A Part::Extrusion of a Part::Polygon per polygon, courtyards cut out; `height` the
-    extrusions' length (an expression; default the whole building)."""
+def _profile_on(obj, b, box, role, h):
+    """A gambrel, mansard, saltbox or barrel roof (a cross-section, no primitive): a
+    Part::Feature of the solid builder's roof, moved with its box by expressions (its
+    shape stays as built: Regenerate after changing the box)."""
+    roof = _feature(obj, "Part::Feature", role)
+    local = roof_in_box(box)
+    roof.Shape = Part.Solid(local.Shells[0])  # the box-axes location inside, under Placement
+    roof.setExpression(".Placement.Base.x", f"{b.Name}.Placement.Base.x")
+    roof.setExpression(".Placement.Base.y", f"{b.Name}.Placement.Base.y")
+    roof.setExpression(".Placement.Rotation.Angle", f"{b.Name}.Placement.Rotation.Angle")
+    height = (box.eave - box.base) * MM_PER_M
+    roof.setExpression(
+        ".Placement.Base.z", f"{b.Name}.Placement.Base.z + {b.Name}.Height - {height!r} mm"
+    )
+    return roof
+
+
+def _block(obj, p, holder):
+    return _prism(obj, shapely.from_wkt(p.footprint), holder)
+
+
+def _flat(obj, p, holder):
+    """The block; where the set asks for them a roof well inside the parapet cut out of its
+    top (what stands is the parapet) and the method's Box3 on the roof."""
+    ph, rect = flat_plan(p)
     geom = shapely.from_wkt(p.footprint)
+    top = _prism(obj, geom, holder)
+    h = holder.Name
+    if ph > 0:
+        well = roof_well(geom, p.pset["wall_thickness_m"])
+        if not well.is_empty:  # cut 1 m through the top: no coplanar faces to sew
+            tool = _prism(obj, well, holder, "Well", f"{h}.Top - {_mm(ph)}", _mm(ph + 1.0))
+            cut = _feature(obj, "Part::Cut", "RoofWell")
+            cut.Base, cut.Tool = top, tool
+            top = cut
+    if rect is None:
+        return top
+    return _fused(obj, [top, _box3(obj, rect, f"{h}.Top - {_mm(ph)}", p.storey_height)])
+
+
+def _box3(obj, rect, z, height):
+    """The method's Box3 (an upper storey on a flat roof) as a Part::Box."""
+    (x0, y0), (x1, y1), _, (x3, y3) = list(orient(rect).exterior.coords)[:4]
+    u, v = (x1 - x0, y1 - y0), (x3 - x0, y3 - y0)
+    b = _feature(obj, "Part::Box", "Box3")
+    b.Length, b.Width = math.hypot(*u) * MM_PER_M, math.hypot(*v) * MM_PER_M
+    b.Height = height * MM_PER_M
+    corner = FreeCAD.Vector(x0 * MM_PER_M, y0 * MM_PER_M, 0)
+    b.Placement = FreeCAD.Placement(
+        corner, FreeCAD.Rotation(Z, math.degrees(math.atan2(u[1], u[0])))
+    )
+    b.setExpression(".Placement.Base.z", z)
+    return b
+
+
+def _prism(obj, geom, holder, prefix="", z=None, height=None):
+    """A Part::Extrusion of a Part::Polygon per polygon of `geom`, courtyards cut out.
+    `z`, `height`: expressions of the profiles' level and the extrusions' length (default
+    the whole building)."""
     polys = list(getattr(geom, "geoms", [geom]))
     tops = []
     for k, poly in enumerate(polys, 1):
-        n = "" if len(polys) == 1 else str(k)
-        body = _extruded(obj, poly.exterior.coords, f"Profile{n}", f"Body{n}", holder, height)
+        n = prefix + ("" if len(polys) == 1 else str(k))
+        body = _extruded(obj, poly.exterior.coords, f"{n}Profile", f"{n}Body", holder, height, z)
         holes = [
             _extruded(
-                obj, ring.coords, f"Courtyard{n}_{j}_Profile", f"Courtyard{n}_{j}", holder, height
+                obj, ring.coords, f"{n}Courtyard{j}_Profile", f"{n}Courtyard{j}", holder, height, z
             )
             for j, ring in enumerate(orient(poly).interiors, 1)
         ]
         if holes:
-            cut = _feature(obj, "Part::Cut", f"Cut{n}")
+            cut = _feature(obj, "Part::Cut", f"{n}Cut")
             cut.Base = body
             if len(holes) == 1:
                 cut.Tool = holes[0]
             else:
-                tool = _feature(obj, "Part::MultiFuse", f"Courtyards{n}")
+                tool = _feature(obj, "Part::MultiFuse", f"{n}Courtyards")
                 tool.Shapes = holes
                 cut.Tool = tool
             body = cut
         tops.append(body)
-    if len(tops) == 1:
-        return tops[0]
-    fusion = _feature(obj, "Part::MultiFuse", "Fusion")
-    fusion.Shapes = tops
-    fusion.Refine = True
-    return fusion
+    return _fused(obj, tops, f"{prefix}Fusion")
 
 
 def _skeleton(obj, p, holder):
@@ -285,7 +361,7 @@ def _skeleton(obj, p, holder):
             return "all roof: no body to extrude"
         eave = ph.eave
     holder.Eave = eave * MM_PER_M
-    body = _prism(obj, p, holder, height=f"{holder.Name}.Eave - {holder.Name}.Base")
+    body = _prism(obj, geom, holder, height=f"{holder.Name}.Eave - {holder.Name}.Base")
     roof = _feature(obj, "Part::Feature", "Roof")
     roof.Shape = roofs[0] if len(roofs) == 1 else Part.makeCompound(roofs)
     # a fixed solid, but it stays on its body when the heights change
@@ -300,12 +376,12 @@ def _mm(metres):
     return f"{metres * MM_PER_M!r} mm"
 
 
-def _extruded(obj, coords, profile_role, role, holder, height=None):
+def _extruded(obj, coords, profile_role, role, holder, height=None, z=None):
     pts = [FreeCAD.Vector(x * MM_PER_M, y * MM_PER_M, 0) for x, y in list(coords)[:-1]]
     profile = _feature(obj, "Part::Polygon", profile_role)
     profile.Nodes = pts
     profile.Close = True
-    profile.setExpression(".Placement.Base.z", f"{holder.Name}.Base")
+    profile.setExpression(".Placement.Base.z", z or f"{holder.Name}.Base")
     return _extrusion(obj, profile, role, holder, height)
 
 
@@ -342,9 +418,10 @@ def _remove_tree(obj):
     doc = obj.Document
     top, holder = obj.Tree, obj.TreeParams
     features = ([top] + top.OutListRecursive) if top is not None else []
+    names = list(dict.fromkeys(o.Name for o in features + [holder] if o is not None))
     obj.Tree, obj.TreeParams = None, None
-    for o in features + ([holder] if holder is not None else []):
-        _remove(doc, o)
+    for name in names:
+        _remove(doc, doc.getObject(name))
 
 
 def _remove(doc, o):

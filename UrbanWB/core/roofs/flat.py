@@ -5,9 +5,14 @@ import math
 from shapely.geometry import Polygon
 
 
+def roof_well(footprint, thickness):
+    """The roof inside a parapet `thickness` thick (empty where the parapet fills it)."""
+    return footprint.buffer(-thickness, join_style="mitre", mitre_limit=4.0)
+
+
 def parapet_ring(footprint, thickness):
     """Plan of a parapet: the band of the footprint within `thickness` of its outline."""
-    inner = footprint.buffer(-thickness, join_style="mitre", mitre_limit=4.0)
+    inner = roof_well(footprint, thickness)
     return footprint.difference(inner) if not inner.is_empty else footprint
 
 

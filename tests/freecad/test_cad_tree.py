@@ -1,0 +1,365 @@
+"""CAD-tree mode (make/tree.py): buildings as FreeCAD's own Part::Box, Part::Wedge,
+Part::Extrusion and Part::MultiFuse features, the same geometry as solid mode, and edits a
+CAD user makes in the property editor."""
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
+import Part  # noqa: E402, F401
+from cities import CITY, E0, N0, _feature, write_city  # noqa: E402
+from conftest import SHARED_DATASETS, shared  # noqa: E402
+
+from UrbanWB import api  # noqa: E402
+from UrbanWB.cad.build import build_shape  # noqa: E402
+from UrbanWB.core.roofs import types as roof_types  # noqa: E402
+from UrbanWB.make import tree  # noqa: E402
+from UrbanWB.objects.building import params_of  # noqa: E402
+from UrbanWB.objects.queries import city_buildings  # noqa: E402
+
+
+def _objects(doc, city):
+    out = []
+    for b in city_buildings(city):
+        out += [b] + [p for p in b.Parts if p is not None]
+    return {o.SourceId: o for o in out}
+
+
+def _both(path, lod=2, crs=None):
+    """(solid-mode objects, tree-mode objects, tree-mode report) of one file."""
+    docs = [FreeCAD.newDocument("Solid"), FreeCAD.newDocument("Tree")]
+    solid, _ = api.import_footprints(path, docs[0], crs=crs, lod=lod)
+    treed, report = api.import_footprints(path, docs[1], crs=crs, lod=lod, tree=True)
+    return docs, _objects(docs[0], solid), _objects(docs[1], treed), report
+
+
+def _assert_same_geometry(solid, treed):
+    assert solid.keys() == treed.keys()
+    for sid, a in solid.items():
+        b = treed[sid]
+        assert (a.BuildStatus, a.BuildNote) == (b.BuildStatus, b.BuildNote), sid
+        if a.Shape.isNull():
+            continue
+        va, vb = a.Shape.Volume, b.Shape.Volume
+        assert vb == pytest.approx(va, rel=1e-6), sid
+        for s in b.Shape.Solids:
+            assert s.isValid() and s.isClosed() and s.Volume > 0, sid
+
+
+def _pitched(o):
+    rt = roof_types.get(o.RoofShape)
+    return o.Detail == 2 and rt is not None and rt.family not in ("flat", "none", "revolved")
+
+
+def _kept(objects):
+    """The objects (buildings without parts, and parts) that stayed solids."""
+    return [o for o in objects.values() if not o.Parts and o.Tree is None]
+
+
+@pytest.fixture
+def city_tree(tmp_path):
+    docs, solid, treed, report = _both(write_city(tmp_path / "city.geojson"), crs="EPSG:25832")
+    yield solid, treed, report, docs[1]
+    for d in docs:
+        FreeCAD.closeDocument(d.Name)
+
+
+def test_tree_mode_gives_solid_modes_geometry_on_the_test_city(city_tree):
+    solid, treed, report, _ = city_tree
+    _assert_same_geometry(solid, treed)
+    kept = {o.SourceId: report.entry(o.SourceId).cad_tree for o in _kept(treed)}
+    assert set(kept) == {"tower"}, kept  # a dome has no primitive here
+    assert report.summary()["cad_tree"] == len([o for o in treed.values() if not o.Parts]) - 1
+
+
+def test_the_booleans_are_real_features_of_freecads_own(city_tree):
+    _, treed, _, doc = city_tree
+    ell = treed["ell"]
+    fusion = ell.Tree
+    assert fusion.TypeId == "Part::MultiFuse" and fusion.Refine
+    kinds = sorted(o.TypeId for o in fusion.Shapes)
+    assert kinds == ["Part::Box", "Part::Box", "Part::Wedge", "Part::Wedge"], kinds
+    assert [o.Label for o in fusion.Shapes] == [
+        "ell Box1",
+        "ell Roof1",
+        "ell Box2",
+        "ell Roof2",
+    ]
+    court = treed["court"].Tree
+    assert court.TypeId == "Part::Cut"
+    assert court.Base.TypeId == "Part::Extrusion" and court.Base.Base.TypeId == "Part::Polygon"
+    assert treed["main-west"].Tree.TypeId == "Part::MultiFuse"
+    # the Building's shape is the fuse's result
+    assert ell.Shape.Volume == pytest.approx(fusion.Shape.Volume, rel=1e-12)
+
+
+# An L house: Box1 20 x 8 m with its ridge along x, Box2 a wing as wide out of its west
+# end and longer than wide, so that the two ridges cross at one height. (A wing shorter than
+# it is wide gets a parallel ridge today: issue 18.)
+L_HOUSE = [
+    [
+        [E0 + 0, N0 + 0],
+        [E0 + 20, N0 + 0],
+        [E0 + 20, N0 + 8],
+        [E0 + 8, N0 + 8],
+        [E0 + 8, N0 + 18],
+        [E0 + 0, N0 + 18],
+        [E0 + 0, N0 + 0],
+    ]
+]
+
+
+@pytest.fixture
+def l_house(tmp_path):
+    src = write_city(
+        tmp_path / "l.geojson",
+        [
+            _feature(
+                "l", L_HOUSE, building="house", **{"roof:shape": "gabled", "building:levels": 2}
+            )
+        ],
+    )
+    doc = FreeCAD.newDocument("LHouse")
+    doc.UndoMode = 1
+    city, report = api.import_footprints(src, doc, crs="EPSG:25832", lod=2, tree=True)
+    b = city_buildings(city)[0]
+    assert report.entry("l").cad_tree == "tree"
+    yield doc, b
+    FreeCAD.closeDocument(doc.Name)
+
+
+def _feature_of(b, label):
+    return next(o for o in b.Tree.OutListRecursive if o.Label == f"{b.Label} {label}")
+
+
+def _ridge(wedge):
+    """The top edge of a gable wedge, as two points."""
+    top = max(v.Point.z for v in wedge.Shape.Vertexes)
+    pts = [v.Point for v in wedge.Shape.Vertexes if abs(v.Point.z - top) < 1e-6]
+    return pts[0], pts[-1]
+
+
+def _on_segment(p, a, b):
+    d = b - a
+    t = max(0.0, min(1.0, (p - a).dot(d) / d.dot(d)))
+    return (a + d * t - p).Length
+
+
+def _matches_solid_mode(b):
+    """The tree's result has the volume the solid builder gives the Building's parameters."""
+    r = build_shape(params_of(b))
+    assert b.Shape.Volume == pytest.approx(r.shape.Volume, rel=1e-6)
+
+
+def test_a_longer_box1_adds_exactly_its_box_and_roof_and_the_ridges_still_meet(l_house):
+    doc, b = l_house
+    box1, roof1 = _feature_of(b, "Box1"), _feature_of(b, "Roof1")
+    assert box1.Width.Value == 8000 and box1.Length.Value == 20000  # Box1 runs along x
+    v0 = b.Shape.Volume
+    h, rise = box1.Height.Value, roof1.Ymax.Value
+    doc.openTransaction("longer Box1")
+    box1.Length = box1.Length.Value + 5000
+    doc.commitTransaction()
+    doc.recompute()
+    assert roof1.Xmax.Value == pytest.approx(box1.Length.Value)  # the wedge follows its box
+    added = 5000 * (8000 * h + 8000 * rise / 2)
+    assert b.Shape.Volume == pytest.approx(v0 + added, rel=1e-9)
+    assert len(b.Shape.Solids) == 1 and b.Shape.isValid() and b.BuildStatus == "built"
+    a1, b1 = _ridge(roof1)
+    roof2 = _feature_of(b, "Roof2")
+    ends = _ridge(roof2)
+    assert min(_on_segment(p, a1, b1) for p in ends) < 1e-6  # Roof2 runs into Roof1's ridge
+    doc.undo()
+    doc.recompute()
+    assert box1.Length.Value == 20000 and b.Shape.Volume == pytest.approx(v0, rel=1e-9)
+
+
+def test_more_storeys_move_every_box_and_wedge_through_the_expressions_and_undo(l_house):
+    doc, b = l_house
+    boxes = [o for o in b.Tree.Shapes if o.TypeId == "Part::Box"]
+    wedges = [o for o in b.Tree.Shapes if o.TypeId == "Part::Wedge"]
+    heights = [o.Height.Value for o in boxes]
+    tops = [w.Placement.Base.z for w in wedges]
+    v0 = b.Shape.Volume
+    doc.openTransaction("storeys")
+    b.Storeys = 4
+    doc.commitTransaction()
+    doc.recompute()
+    storey = b.StoreyHeight.Value
+    assert [o.Height.Value for o in boxes] == pytest.approx([x + 2 * storey for x in heights])
+    assert [w.Placement.Base.z for w in wedges] == pytest.approx([z + 2 * storey for z in tops])
+    assert all("Touched" not in o.State for o in [b] + b.Tree.OutListRecursive)
+    _matches_solid_mode(b)
+    doc.undo()
+    doc.recompute()
+    assert b.Storeys == 2 and [o.Height.Value for o in boxes] == pytest.approx(heights)
+    assert b.Shape.Volume == pytest.approx(v0, rel=1e-9)
+
+
+def test_regenerate_replaces_hand_edits_in_one_undo_step(l_house):
+    doc, b = l_house
+    v0 = b.Shape.Volume
+    _feature_of(b, "Box2").Length = 20000
+    doc.recompute()
+    assert b.Shape.Volume > v0
+    tree.regenerate(b)
+    assert b.Shape.Volume == pytest.approx(v0, rel=1e-6)
+    assert _feature_of(b, "Box2").Length.Value == pytest.approx(10000)
+    assert doc.UndoNames[0] == f"Regenerate {b.Label}"
+
+
+def test_collapse_gives_the_solid_back_and_removes_the_features(l_house):
+    doc, b = l_house
+    v0, n0 = b.Shape.Volume, len(doc.Objects)
+    features = len(b.Tree.OutListRecursive) + 1
+    tree.collapse(b)
+    assert b.Tree is None and b.TreeParams is None
+    assert len(doc.Objects) == n0 - features
+    assert b.Shape.Volume == pytest.approx(v0, rel=1e-6) and b.BuildStatus == "built"
+
+
+def test_moving_a_profile_vertex_rebuilds_a_flat_building(city_tree):
+    _, treed, _, doc = city_tree
+    court = treed["court"]
+    profile = court.Tree.Base.Base
+    nodes = list(profile.Nodes)
+    v0, area = court.Shape.Volume, court.Shape.Volume / (court.Height.Value)
+    i = max(range(len(nodes)), key=lambda k: nodes[k].x + nodes[k].y)  # the NE corner
+    nodes[i] = nodes[i] + FreeCAD.Vector(4000, 0, 0)  # 4 m east: a 30 m x 2 m triangle more
+    profile.Nodes = nodes
+    doc.recompute()
+    added = 0.5 * 4000 * 30000 * court.Height.Value
+    assert court.Shape.Volume == pytest.approx(v0 + added, rel=1e-9)
+    assert court.Shape.isValid() and area > 0
+
+
+def test_a_tree_document_reopens_and_edits_in_freecad_without_urbanwb(city_tree, tmp_path):
+    """The primitives and booleans are FreeCAD's own: a FreeCAD that has no UrbanWB opens
+    the file and recomputes the fuse after a Box edit."""
+    _, treed, _, doc = city_tree
+    path = str(tmp_path / "tree.FCStd")
+    doc.saveAs(path)
+    ell = treed["ell"]
+    script = tmp_path / "plain.py"
+    script.write_text(
+        f"""
+import json, sys
+import FreeCAD
+try:
+    import UrbanWB
+    found = True
+except ImportError:
+    found = False
+doc = FreeCAD.openDocument({path!r})
+fusion = doc.getObject({ell.Tree.Name!r})
+box = doc.getObject({_feature_of(ell, "Box1").Name!r})
+before = fusion.Shape.Volume
+box.Length = box.Length.Value + 5000
+doc.recompute()
+out = dict(urbanwb=found, before=before, after=fusion.Shape.Volume, valid=fusion.Shape.isValid(),
+           invalid=[o.Name for o in doc.Objects if "Invalid" in o.State and "_" in o.Name])
+open({str(tmp_path / "out.json")!r}, "w").write(json.dumps(out))
+"""
+    )
+    home = tmp_path / "home"  # no user Mod folder: FreeCAD without the workbench
+    home.mkdir()
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH",)}
+    env["HOME"] = str(home)
+    subprocess.run(
+        ["freecadcmd", str(script)], env=env, cwd=str(tmp_path), timeout=300, check=False
+    )
+    out = json.loads((tmp_path / "out.json").read_text())
+    assert out["urbanwb"] is False
+    assert out["valid"] and out["after"] > out["before"] * 1.05, out
+    assert out["invalid"] == [], out
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "rel",
+    [
+        "osm/lavra-sp.osm",
+        "nrw-lod2/LoD2_32_326_5727_1_NW.gml",
+        "nrw-lod2/LoD2_32_327_5727_1_NW.gml",
+        "nrw-lod2/LoD2_32_328_5729_1_NW.gml",
+    ]
+    + [r for r in SHARED_DATASETS if not r.startswith(("osm/lavra", "nrw"))],
+)
+def test_tree_mode_gives_solid_modes_geometry_on_every_shared_dataset(rel):
+    docs, solid, treed, report = _both(shared(rel), crs=SHARED_DATASETS.get(rel))
+    try:
+        _assert_same_geometry(solid, treed)
+        pitched = [o for o in treed.values() if not o.Parts and _pitched(o)]
+        kept = [o for o in pitched if o.Tree is None]
+        print(rel, len(kept), "of", len(pitched), "pitched kept as solids")
+        if rel.startswith(("osm/lavra", "nrw")):
+            assert len(kept) < 0.05 * len(pitched), [
+                (o.SourceId, report.entry(o.SourceId).cad_tree) for o in kept
+            ]
+        for o in _kept(treed):
+            e = report.entry(o.SourceId)
+            assert e.cad_tree and e.cad_tree != "tree"
+    finally:
+        for d in docs:
+            FreeCAD.closeDocument(d.Name)
+
+
+def test_random_right_angled_houses_have_trees_of_solid_modes_volume(tmp_path):
+    """Footprints nobody tuned to: L, T and U shapes of random sizes, with every wedge roof;
+    each tree must be built (not kept a solid) and match the solid to 1e-6."""
+    import random
+
+    rnd = random.Random(17)
+    feats = []
+    for k in range(24):
+        w, d = rnd.uniform(8, 20), rnd.uniform(6, 12)
+        a, c = rnd.uniform(3, w - 3), rnd.uniform(3, 10)
+        x0 = 40.0 * k
+        kind = k % 3
+        if kind == 0:  # L
+            ring = [(0, 0), (w, 0), (w, d), (a, d), (a, d + c), (0, d + c)]
+        elif kind == 1:  # T
+            s = (w - a) / 2
+            ring = [(0, 0), (w, 0), (w, d), (s + a, d), (s + a, d + c), (s, d + c), (s, d), (0, d)]
+        else:  # U
+            t = min(a, w / 3)
+            ring = [(0, 0), (w, 0), (w, d + c), (w - t, d + c), (w - t, d), (t, d), (t, d + c)]
+            ring.append((0, d + c))
+        coords = [[E0 + x0 + x, N0 + y] for x, y in ring]
+        shape = ("gabled", "hipped", "pyramidal", "skillion")[k % 4]
+        feats.append(
+            _feature(
+                f"h{k}",
+                [coords + coords[:1]],
+                building="house",
+                **{"roof:shape": shape, "building:levels": 1 + k % 3},
+            )
+        )
+    docs, solid, treed, report = _both(write_city(tmp_path / "r.geojson", feats), crs="EPSG:25832")
+    try:
+        _assert_same_geometry(solid, treed)
+        kept = [(o.SourceId, report.entry(o.SourceId).cad_tree) for o in _kept(treed)]
+        assert len(kept) <= 1, kept
+    finally:
+        for d in docs:
+            FreeCAD.closeDocument(d.Name)
+
+
+def test_the_tree_command_line_writes_the_same_files(tmp_path):
+    src = write_city(tmp_path / "city.geojson", CITY)
+    outs = {}
+    for mode in ("solid", "tree"):
+        out = tmp_path / mode
+        args = [sys.executable, "-m", "UrbanWB", "generate", src, "-o", str(out), "--lod", "2"]
+        args += ["--crs", "EPSG:25832", "--format", "fcstd,ifc,step", "--quiet", "--jobs", "1"]
+        subprocess.run(args + (["--tree"] if mode == "tree" else []), check=True, timeout=600)
+        outs[mode] = json.loads((out / "report.json").read_text())
+    a, b = outs["solid"]["summary"], outs["tree"]["summary"]
+    assert b["cad_tree"] > 0 and b["volume_m3"] == pytest.approx(a["volume_m3"], rel=1e-6)
+    assert {k: v for k, v in a.items() if not k.startswith("cad_tree")} == {
+        k: v for k, v in b.items() if not k.startswith("cad_tree")
+    }
