@@ -6,6 +6,8 @@ import json
 
 from .core.params import load_table
 from .core.roofs import types as roof_types
+from .make import tree
+from .objects.tree import STRUCTURAL, in_tree
 
 # Building properties the Edit panel changes; lengths in mm as FreeCAD stores them.
 EDITABLE = (
@@ -37,12 +39,17 @@ def regenerate(buildings, lod=None, progress=None):
     out = {"rebuilt": 0, "failed": [], "cancelled": False}
     total = len(buildings)
     for i, b in enumerate(buildings):
+        treed = tree.is_tree(b)
+        if treed:  # a tree is made for one level: rebuilt as a solid, then expanded again
+            tree.collapse(b)
         for o in list(b.Parts) + [b]:
             if lod is not None and o.Detail != lod:
                 o.Detail = lod
             o.touch()
             o.recompute()
             o.purgeTouched()
+        if treed:
+            tree.expand(b)
         out["rebuilt"] += 1
         if b.BuildStatus == "failed":
             out["failed"].append(b.SourceId)
@@ -63,6 +70,12 @@ def edit_building(obj, **values):
         setattr(obj, k, values[k])
     if "Height" in values:  # after Storeys, which moves it
         obj.Height = values["Height"]
+    if in_tree(obj):
+        if any(k in STRUCTURAL for k in values):  # another roof: another tree
+            tree.rebuild(obj)
+        else:  # the expressions carry the heights into the tree
+            tree.recompute(obj)
+        return obj.BuildStatus
     obj.recompute()
     obj.purgeTouched()
     return obj.BuildStatus

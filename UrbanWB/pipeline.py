@@ -48,8 +48,9 @@ def import_footprints(
     building that takes longer than `timeout` seconds, or crashes its worker, is reported
     failed and the rest still build. With pieces=True a "Pieces" group shows how each
     right-angled footprint divides (see make_pieces). With tree=True each building becomes
-    a CAD tree of FreeCAD's own features (make/tree.py); the report's `cad_tree` says
-    which did and why the others stay solids.
+    a CAD tree of FreeCAD's own features (make/tree.py), and with tree=N when the file has
+    at most N buildings (the GUI's default); the report's `cad_tree` says which did and why
+    the others stay solids.
     """
     if lod not in (1, 2, 3):
         raise UrbanError(f"level of detail must be 1, 2 or 3, not {lod}")
@@ -108,7 +109,7 @@ def import_footprints(
         cancelled=cancelled,
         clock_s=None if pooled else timeout,  # the workers' pool keeps its own clock
     )
-    if tree:
+    if tree is True or (tree and len(plan.buildings) <= tree):
         expand_into_report(built, report)
     roads = make_roads(doc, plan.roads)
     city.Group = built + ([roads] if roads is not None else [])

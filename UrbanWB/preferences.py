@@ -14,6 +14,7 @@ DEFAULTS = {
     "CRS": ("string", ""),  # "": the file's own
     "TargetCRS": ("string", ""),  # "": the file's own if projected, else its UTM zone
     "WallThickness": ("float", 0.0),  # metres; 0: the parameter set's own
+    "TreeUpTo": ("int", 2000),  # imports of up to this many buildings as CAD trees; 0: never
 }
 
 
@@ -56,4 +57,5 @@ def import_options(prefs=None):
         "storey_height": p["StoreyHeight"] or None,
         "params": p["Template"] or None,
         "overrides": {"wall_thickness_m": p["WallThickness"]} if p["WallThickness"] else None,
+        "tree": p["TreeUpTo"] or False,
     }

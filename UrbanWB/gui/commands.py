@@ -295,6 +295,69 @@ class Export:
         FreeCADGui.doCommand(f"UrbanWB.exporter.export([{objs}], {path!r}, nurbs={nurbs!r})")
 
 
+def _run_on_selection(doc, call, title):
+    """`call(buildings)` on the selected buildings as a replayable line, one undo step."""
+    sel = _selected_buildings()
+    which = "[" + ", ".join(f"_d.getObject({o.Name!r})" for o in sel) + "]"
+    doc.openTransaction(title)
+    try:
+        FreeCADGui.doCommand("import UrbanWB.make.tree")
+        FreeCADGui.doCommand(f"_d = App.getDocument({doc.Name!r})")
+        FreeCADGui.doCommand(f"_r = {call.format(which=which)}")
+        FreeCADGui.doCommand("App.Console.PrintMessage('UrbanWB: %s\\n' % (_r,))")
+    finally:
+        doc.commitTransaction()
+
+
+class ExpandTree:
+    """The selected buildings as CAD trees: Part::Box, Part::Wedge, Part::Extrusion and
+    Part::MultiFuse features driven by the Building's parameters."""
+
+    def GetResources(self):
+        return {
+            "Pixmap": icon("UrbanWB_ExpandTree"),
+            "MenuText": "Expand to CAD tree",
+            "ToolTip": "Turn the selected buildings into FreeCAD features (Box1, Roof1, ... "
+            "joined by a MultiFuse) to edit in the property editor",
+        }
+
+    def IsActive(self):
+        from ..make.tree import is_tree
+
+        return any(not is_tree(b) for b in _selected_buildings())
+
+    def Activated(self):
+        _run_on_selection(
+            FreeCAD.ActiveDocument,
+            "{{k: why for b in {which} for k, why in UrbanWB.make.tree.expand(b).items()}}",
+            "Expand to CAD tree",
+        )
+
+
+class CollapseTree:
+    """The selected buildings back to one solid each (the tree's features go)."""
+
+    def GetResources(self):
+        return {
+            "Pixmap": icon("UrbanWB_CollapseTree"),
+            "MenuText": "Collapse to solid",
+            "ToolTip": "Replace the selected buildings' CAD trees by the solid built from "
+            "their parameters (hand edits of the features are dropped)",
+        }
+
+    def IsActive(self):
+        from ..make.tree import is_tree
+
+        return any(is_tree(b) for b in _selected_buildings())
+
+    def Activated(self):
+        _run_on_selection(
+            FreeCAD.ActiveDocument,
+            "len([UrbanWB.make.tree.collapse(b) for b in {which}])",
+            "Collapse to solid",
+        )
+
+
 COMMANDS = {
     "UrbanWB_Import": ImportFootprints,
     "UrbanWB_Generate": Generate,
@@ -302,6 +365,8 @@ COMMANDS = {
     "UrbanWB_Variants": Variants,
     "UrbanWB_Export": Export,
     "UrbanWB_Report": Report,
+    "UrbanWB_ExpandTree": ExpandTree,
+    "UrbanWB_CollapseTree": CollapseTree,
 }
 
 

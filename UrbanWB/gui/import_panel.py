@@ -48,6 +48,13 @@ class ImportPanel:
         self.lod.addItems(["1: blocks", "2: bodies with roofs", "3: walls, glass, windows, slabs"])
         self.lod.setCurrentIndex(min(max(prefs["Level"], 1), 3) - 1)
         lay.addRow("Level of detail", self.lod)
+        self.tree = QtGui.QCheckBox("buildings as Part::Box, Part::Wedge and Part::MultiFuse")
+        self.tree.setToolTip(
+            "A CAD tree to edit in the property editor; on by default up to "
+            f"{prefs['TreeUpTo']} buildings (Preferences > Urban)"
+        )
+        self.tree.setChecked(0 < info["footprints"] <= prefs["TreeUpTo"])
+        lay.addRow("CAD tree", self.tree)
         self.template = QtGui.QComboBox()
         self.template.addItems(_names(PARAMS_DIR))
         self.template.setCurrentText(prefs["Template"])
@@ -99,6 +106,8 @@ class ImportPanel:
     def options(self):
         """The import_footprints keyword arguments the panel stands for."""
         opts = {"lod": self.lod.currentIndex() + 1}
+        if self.tree.isChecked():
+            opts["tree"] = True
         crs = self.crs.text().strip()
         if crs and crs != self.info["crs"]:
             opts["crs"] = crs

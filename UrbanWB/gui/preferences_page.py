@@ -33,6 +33,14 @@ class PreferencesPage:
         self.wall.setDecimals(3)
         self.wall.setSpecialValueText("the parameter set's")
         lay.addRow("Wall thickness (m)", self.wall)
+        self.tree = QtGui.QSpinBox()
+        self.tree.setRange(0, 1_000_000)
+        self.tree.setSpecialValueText("never")
+        self.tree.setToolTip(
+            "Imports of up to this many buildings become CAD trees (Part::Box, Part::Wedge, "
+            "Part::MultiFuse) to edit; larger ones stay solids, which are faster"
+        )
+        lay.addRow("CAD tree up to (buildings)", self.tree)
 
     def loadSettings(self):
         p = preferences.get()
@@ -42,6 +50,7 @@ class PreferencesPage:
         self.crs.setText(p["CRS"])
         self.target.setText(p["TargetCRS"])
         self.wall.setValue(p["WallThickness"])
+        self.tree.setValue(p["TreeUpTo"])
 
     def saveSettings(self):
         preferences.set(
@@ -51,4 +60,5 @@ class PreferencesPage:
             CRS=self.crs.text().strip(),
             TargetCRS=self.target.text().strip(),
             WallThickness=self.wall.value(),
+            TreeUpTo=self.tree.value(),
         )

@@ -43,12 +43,16 @@ class ViewProviderBuilding(_ViewProvider):
         return icon("UrbanWB_Building")
 
     def claimChildren(self):
+        """Its parts; in CAD-tree mode its tree's top feature and parameter holder."""
         obj = getattr(self, "Object", None)
-        return list(obj.Parts) if obj is not None and "Parts" in obj.PropertiesList else []
+        if obj is None or "Parts" not in obj.PropertiesList:
+            return []
+        tree = [getattr(obj, k, None) for k in ("Tree", "TreeParams")]
+        return list(obj.Parts) + [o for o in tree if o is not None]
 
     def updateData(self, obj, prop):
         if prop in ("Shape", "BuildingColour", "RoofColour"):
-            apply_colours(obj)
+            apply_colours_later(obj)
 
     def onChanged(self, vobj, prop):
         pass
@@ -80,6 +84,30 @@ def apply_colours(obj):
         vobj.DiffuseColor = colours
     except Exception:
         vobj.ShapeColor = tuple(obj.BuildingColour)[:3]
+
+
+_PENDING = set()
+
+
+def apply_colours_later(obj):
+    """Colours once the event loop runs again. FreeCAD calls the proxy's updateData for a
+    new Shape before its own view provider has made the new faces, which then keep the
+    colours of the old ones, in the old order (walls red, roofs beige, or grey); set a
+    moment later, they land on the faces they were computed for."""
+    key = (obj.Document.Name, obj.Name)
+    if key in _PENDING:
+        return
+    _PENDING.add(key)
+    from PySide import QtCore
+
+    def apply():
+        _PENDING.discard(key)
+        doc = FreeCAD.getDocument(key[0]) if key[0] in FreeCAD.listDocuments() else None
+        o = doc.getObject(key[1]) if doc is not None else None
+        if o is not None:
+            apply_colours(o)
+
+    QtCore.QTimer.singleShot(0, apply)
 
 
 def attach(obj, kind):

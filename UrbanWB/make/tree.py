@@ -80,8 +80,7 @@ def regenerate(building):
     doc = building.Document
     doc.openTransaction(f"Regenerate {building.Label}")
     try:
-        collapse(building)
-        kept = expand(building)
+        kept = rebuild(building)
     finally:
         doc.commitTransaction()
     return kept
@@ -120,6 +119,30 @@ def _expand_one(obj):
         obj.recompute()
         return "CAD tree: " + "; ".join(problems)
     return None
+
+
+def is_tree(building):
+    """Whether `building` (or one of its parts) is in CAD-tree mode."""
+    return any(tree_obj.in_tree(o) for o in [building] + [p for p in building.Parts if p])
+
+
+def rebuild(building):
+    """The tree made again from the Building's properties (after a structural edit)."""
+    collapse(building)
+    return expand(building)
+
+
+def recompute(building):
+    """Recompute a tree-mode Building after an edit: its features, then itself."""
+    for o in [p for p in building.Parts if p is not None] or [building]:
+        if tree_obj.in_tree(o):
+            _recompute(o)
+        else:
+            o.recompute()
+            o.purgeTouched()
+    if building.Parts:
+        building.recompute()
+        building.purgeTouched()
 
 
 def _recompute(obj):

@@ -89,6 +89,98 @@ def gui_editing(doc, objs):
     return r
 
 
+def grab(path):
+    """The screen as the X server shows it, after the 3-D view has redrawn."""
+    import time
+
+    from PySide import QtGui
+
+    FreeCADGui.ActiveDocument.ActiveView.redraw()
+    for _ in range(5):
+        FreeCADGui.updateGui()
+        time.sleep(0.1)
+    QtGui.QApplication.primaryScreen().grabWindow(0).save(path)
+
+
+def gui_tree(doc, objs):
+    """The import made CAD trees: expand a building in the model tree, make its Box1 5 m
+    longer in the property editor's way, undo; Collapse to solid and undo."""
+    from PySide import QtGui
+
+    from UrbanWB.gui.commands import CollapseTree, ExpandTree
+
+    r = {}
+    treed = [o for o in objs if "Tree" in o.PropertiesList and o.Tree is not None]
+    r["tree_buildings"] = len(treed)
+
+    def boxes(o):
+        return [s for s in o.Tree.Shapes if s.TypeId == "Part::Box"]
+
+    b = max(
+        (
+            o
+            for o in treed
+            if o.Role == "building" and o.Tree.TypeId == "Part::MultiFuse" and len(boxes(o)) >= 2
+        ),
+        key=lambda o: o.Shape.Volume,
+    )
+    r["tree_wedges"] = sum(s.TypeId == "Part::Wedge" for s in b.Tree.Shapes)
+    box1 = boxes(b)[0]
+    mw = FreeCADGui.getMainWindow()
+    mw.showMaximized()
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(b)
+    FreeCADGui.SendMsgToActiveView("ViewSelection")
+    r["collapse_active"] = CollapseTree().IsActive()
+    r["expand_inactive"] = not ExpandTree().IsActive()
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.ActiveDocument.ActiveView.viewIsometric()
+    FreeCADGui.Selection.addSelection(b)
+    FreeCADGui.SendMsgToActiveView("ViewSelection")
+    FreeCADGui.Selection.clearSelection()
+    # Box1 picked in the model tree: Tree view > Go to selection opens its branch
+    FreeCADGui.Selection.addSelection(box1)
+    FreeCADGui.runCommand("Std_TreeSelection")
+    FreeCADGui.updateGui()
+    tree_labels = []
+    for t in mw.findChildren(QtGui.QTreeWidget):
+        if not t.isVisible():
+            continue
+        for it in t.findItems(box1.Label, QtGui.Qt.MatchExactly | QtGui.Qt.MatchRecursive):
+            text, index, shown = it.text(0), t.indexFromItem(it), True
+            while index.parent().isValid():  # model indexes: item wrappers would own items
+                index = index.parent()
+                shown = shown and t.isExpanded(index)
+            if shown:
+                tree_labels.append(text)
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(box1)  # the property editor shows Box1
+    r["tree_view_shows_box1"] = box1.Label in tree_labels
+    before = os.path.join(os.path.dirname(shot), "gui_tree_before.png")
+    after = os.path.join(os.path.dirname(shot), "gui_tree_after.png")
+    grab(before)
+    v0 = b.Shape.Volume
+    doc.openTransaction("Box1 longer")
+    box1.Length = box1.Length.Value + 5000
+    doc.commitTransaction()
+    doc.recompute()
+    r["tree_box_edit_grew"] = b.Shape.Volume > v0 * 1.01 and b.Shape.isValid()
+    grab(after)
+    r["tree_shots"] = [before, after]
+    doc.undo()
+    doc.recompute()
+    r["tree_box_edit_undone"] = abs(b.Shape.Volume - v0) < 1e-6 * v0
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(b)
+    CollapseTree().Activated()
+    r["tree_collapsed"] = b.Tree is None and abs(b.Shape.Volume - v0) < 1e-6 * v0
+    doc.undo()
+    doc.recompute()
+    r["tree_collapse_undone"] = b.Tree is not None and abs(b.Shape.Volume - v0) < 1e-6 * v0
+    FreeCADGui.Selection.clearSelection()
+    return r
+
+
 try:
     FreeCADGui.showMainWindow() if not FreeCADGui.getMainWindow() else None
     FreeCADGui.activateWorkbench("UrbanWorkbench")
@@ -183,6 +275,7 @@ try:
     )
     FreeCAD.closeDocument(reopened.Name)
     FreeCAD.setActiveDocument(doc.Name)
+    result.update(gui_tree(doc, objs))
     result.update(gui_editing(doc, objs))
     view = FreeCADGui.ActiveDocument.ActiveView
     view.viewIsometric()

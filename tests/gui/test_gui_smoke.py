@@ -58,12 +58,28 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
         "UrbanWB_Variants",
         "UrbanWB_Export",
         "UrbanWB_Report",
+        "UrbanWB_ExpandTree",
+        "UrbanWB_CollapseTree",
     } <= set(result["commands"])
     # the Import task panel: detected CRS, a preview of the first features and the fields used
     ip = result["import_panel"]
     assert ip["dialog"] and ip["crs"] == "EPSG:4326" and ip["rows"] == 5 and ip["mapping"] == "osm"
     assert "roof_shape ← roof:shape" in ip["feeds"] and "height ← height" in ip["feeds"]
     assert result["import_options"]["lod"] == "2" and result["import_undoable"]
+    # a city under the preference's threshold imports as CAD trees
+    assert result["import_options"]["tree"] == "True"
+    assert result["tree_buildings"] > 500 and result["tree_wedges"] >= 2
+    for key in (
+        "collapse_active",
+        "expand_inactive",
+        "tree_view_shows_box1",
+        "tree_box_edit_grew",
+        "tree_box_edit_undone",
+        "tree_collapsed",
+        "tree_collapse_undone",
+    ):
+        assert result[key], (key, {k: v for k, v in result.items() if k.startswith("tree")})
+    _assert_longer_in_the_view(*result["tree_shots"])
     # Edit building: live preview, Cancel restores, OK applies, undo restores
     for key in (
         "edit_active",
@@ -111,3 +127,21 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
     background = np.median(view, axis=1, keepdims=True)
     differs = (np.abs(view - background).sum(axis=2) > 0.15).mean()
     assert differs > 0.05, f"only {differs:.1%} of the window's 3-D view shows the city"
+
+
+def _assert_longer_in_the_view(before, after):
+    """Box1 5 m longer: more of the window's 3-D view shows the building's colours (walls
+    and roof, far from the grey-blue background), and the view is not grey."""
+    import matplotlib.image as mpimg
+
+    def building_pixels(path):
+        img = mpimg.imread(path)[..., :3]
+        h, w = img.shape[:2]
+        view = img[h // 8 : 7 * h // 8, int(w * 0.3) : int(w * 0.97)]
+        r, g, b = view[..., 0], view[..., 1], view[..., 2]
+        roof = (r > g + 0.12) & (r > b + 0.12)  # the roofs' red-brown
+        return roof.mean()
+
+    a, b = building_pixels(before), building_pixels(after)
+    assert a > 0.01, f"only {a:.2%} of the view is roof-coloured before the edit"
+    assert b > a * 1.05, f"the longer Box1 did not show: {a:.2%} -> {b:.2%} roof pixels"
