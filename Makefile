@@ -33,6 +33,7 @@ fidelity: venv
 # BENCH_ARGS=--with-100k adds 100,000 buildings (tiled).
 bench: venv mod
 	$(PY) bench/run.py $(BENCH_ARGS)
+	$(PY) bench/tree_cost.py
 
 test-core: venv
 	$(PY) -m pytest -q tests/core

@@ -73,16 +73,27 @@ class Generate:
         return doc is not None and bool(buildings_of(doc))
 
     def Activated(self, lod=None):
+        from ..editing import buildings_of
+
         doc = FreeCAD.ActiveDocument
         sel = _selected_buildings()
         if lod is None:
             from PySide import QtGui
 
+            from ..make.tree import is_tree
+
             items = ["1: blocks", "2: bodies with roofs", "3: walls, glass, windows, slabs"]
+            trees = sum(1 for b in (sel or buildings_of(doc)) if is_tree(b))
+            replaced = (
+                f"\n{trees} CAD trees are rebuilt from their footprints: hand edits of "
+                "their features are replaced."
+                if trees
+                else ""
+            )
             text, ok = QtGui.QInputDialog.getItem(
                 FreeCADGui.getMainWindow(),
                 "Generate",
-                f"Level of detail for {len(sel) or 'all'} buildings:",
+                f"Level of detail for {len(sel) or 'all'} buildings:{replaced}",
                 items,
                 1,
                 False,

@@ -19,6 +19,7 @@ straight skeleton, domes, level 3), it stays a solid and `expand` says why.
 """
 
 import math
+from functools import partial
 
 import FreeCAD
 import Part
@@ -92,23 +93,30 @@ def _expand_one(obj):
     if obj.Shape.isNull() or obj.BuildStatus not in ("built", "fallback"):
         return "no solid to match"
     p = params_of(obj)
-    route, why = _route(p)
+    route, kind, why = _route(p)
     if route is None:
         return why
     reference = obj.SolidVolume.Value or shape_volume(obj.Shape)
     doc = obj.Document
-    before = {o.Name for o in doc.Objects}
-    holder = _holder(obj, route, p)
+    _MADE.clear()
+    holder = _holder(obj, kind, p)
     top = route(obj, p, holder)
+    made = list(_MADE)
     if isinstance(top, str):  # nothing of a half-made tree stays
-        for name in [o.Name for o in doc.Objects if o.Name not in before][::-1]:
-            _remove(doc, doc.getObject(name))
+        for o in made[::-1]:
+            _remove(doc, o)
         return top
     obj.Tree, obj.TreeParams = top, holder
-    for o in [top] + top.OutListRecursive:
-        if o is not holder:
-            o.Visibility = False
-    _recompute(obj)
+    for o in made[1:]:
+        o.Visibility = False
+    # made in dependency order (each feature after those it reads): recomputed one by
+    # one, without sorting the whole document for each building
+    for o in made:
+        o.recompute()
+    obj.touch()
+    obj.recompute()
+    for o in made + [obj]:
+        o.purgeTouched()
     problems = tree_obj.tree_problems(obj)
     volume = shape_volume(top.Shape) if not problems else 0.0
     if not problems and abs(volume - reference) > VOLUME_TOL * reference:
@@ -154,36 +162,41 @@ def _recompute(obj):
 
 
 def _route(p):
-    """(builder, None) for BuildParams the tree expresses exactly, else (None, why)."""
+    """(builder, holder kind, None) for BuildParams the tree expresses exactly, else
+    (None, None, why)."""
     if p.detail >= 3:
-        return None, "level 3 has no CAD tree yet"
+        return None, None, "level 3 has no CAD tree yet"
     if p.arcs:
-        return None, "arc edges have no Part::Polygon profile"
+        return None, None, "arc edges have no Part::Polygon profile"
     rt = roof_types.get(p.roof_shape)
     pitched = p.detail == 2 and rt is not None and rt.family not in ("flat", "none")
     if pitched:
         if p.ellipse or rt.solid is not None or rt.family == "revolved":
-            return None, f"a {p.roof_shape} roof here comes from no primitive"
-        plan = None
+            return None, None, f"a {p.roof_shape} roof here comes from no primitive"
+        plan = angle = None
         if rt.pieces and not rt.skeleton_first:
-            plan, _ = piece_plan(p, rt)
+            plan, angle = piece_plan(p, rt)
         if plan is None:
             if rt.skeleton or rt.skeleton_first:
-                return _skeleton, None
-            return None, f"a {p.roof_shape} roof on a {p.footprint_class} footprint"
-        return _pieces, None
+                return _skeleton, "skeleton", None
+            return None, None, f"a {p.roof_shape} roof on a {p.footprint_class} footprint"
+        return partial(_pieces, plan=plan, angle=angle), "pieces", None
     if p.ellipse:
-        return _round, None
+        return _round, "prism", None
     if p.detail == 2 and rt is not None and rt.family == "flat":
-        return _flat, None
-    return _block, None
+        return _flat, "prism", None
+    return _block, "prism", None
 
 
-def _holder(obj, route, p):
+_MADE = []  # the features of the tree being made, in order
+
+
+def _holder(obj, kind, p):
     holder = obj.Document.addObject("App::FeaturePython", f"{obj.Name}_Params")
+    _MADE.append(holder)
     holder.Label = f"{obj.Label} parameters"
     tree_obj.add_holder_properties(holder)
-    holder.Kind = {_pieces: "pieces", _skeleton: "skeleton"}.get(route, "prism")
+    holder.Kind = kind
     holder.RoofShape = obj.RoofShape
     holder.Base, holder.Top = p.base * MM_PER_M, p.top * MM_PER_M
     return holder
@@ -191,13 +204,13 @@ def _holder(obj, route, p):
 
 def _feature(obj, type_, role):
     f = obj.Document.addObject(type_, f"{obj.Name}_{role}")
+    _MADE.append(f)
     f.Label = f"{obj.Label} {role}"
     return f
 
 
-def _pieces(obj, p, holder):
-    """A Part::Box and a Part::Wedge per piece, fused."""
-    plan, angle = piece_plan(p)
+def _pieces(obj, p, holder, plan, angle):
+    """A Part::Box and a Part::Wedge per piece of the plan, fused."""
     holder.Eave, holder.Pitch = plan.eave * MM_PER_M, plan.pitch_deg
     h = holder.Name
     shapes = []
@@ -277,17 +290,16 @@ def _wedge_on(obj, b, box, role, h):
 
 def _profile_on(obj, b, box, role, h):
     """A gambrel, mansard, saltbox or barrel roof (a cross-section, no primitive): a
-    Part::Feature of the solid builder's roof, moved with its box by expressions (its
-    shape stays as built: Regenerate after changing the box)."""
+    Part::Feature of the solid builder's roof in its box's axes, placed by its box's
+    placement and height (its shape stays as built: Regenerate after changing the box)."""
     roof = _feature(obj, "Part::Feature", role)
     local = roof_in_box(box)
     roof.Shape = Part.Solid(local.Shells[0])  # the box-axes location inside, under Placement
-    roof.setExpression(".Placement.Base.x", f"{b.Name}.Placement.Base.x")
-    roof.setExpression(".Placement.Base.y", f"{b.Name}.Placement.Base.y")
-    roof.setExpression(".Placement.Rotation.Angle", f"{b.Name}.Placement.Rotation.Angle")
-    height = (box.eave - box.base) * MM_PER_M
+    height = _mm(box.eave - box.base)
     roof.setExpression(
-        ".Placement.Base.z", f"{b.Name}.Placement.Base.z + {b.Name}.Height - {height!r} mm"
+        "Placement",
+        f"{b.Name}.Placement * create(<<placement>>; create(<<vector>>; 0; 0; "
+        f"{b.Name}.Height - {height}); create(<<rotation>>))",
     )
     return roof
 

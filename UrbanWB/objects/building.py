@@ -372,7 +372,7 @@ class Building(Proxy):
             obj.BuildNote, obj.BuildStatus = note, "fallback"
         elif obj.BuildStatus == "failed":
             obj.BuildStatus = "fallback" if obj.BuildNote else "built"
-        shape = obj.Tree.Shape.copy()
+        shape = obj.Tree.Shape  # the one just checked (the check is remembered by identity)
         obj.Shape = shape
         obj.SolidVolume = shape_volume(shape)
         obj.PartNames = part_names(obj.Detail, shape)

@@ -309,16 +309,19 @@ def test_tree_mode_gives_solid_modes_geometry_on_every_shared_dataset(rel):
 
 
 def test_random_right_angled_houses_have_trees_of_solid_modes_volume(tmp_path):
-    """Footprints nobody tuned to: L, T and U shapes of random sizes, with every wedge roof;
-    each tree must be built (not kept a solid) and match the solid to 1e-6."""
+    """Footprints nobody tuned to: L, T and U shapes of random sizes, turned to random
+    angles, with every roof on boxes (wedges and cross-sections); each tree must be built
+    (not kept a solid) and match the solid to 1e-6. (Turned by 250 degrees, the profile
+    roofs once took only the angle of their box's rotation, whose axis FreeCAD had flipped.)"""
+    import math
     import random
 
     rnd = random.Random(17)
+    shapes = ("gabled", "hipped", "pyramidal", "skillion", "gambrel", "mansard", "saltbox")
     feats = []
-    for k in range(24):
+    for k in range(42):
         w, d = rnd.uniform(8, 20), rnd.uniform(6, 12)
         a, c = rnd.uniform(3, w - 3), rnd.uniform(3, 10)
-        x0 = 40.0 * k
         kind = k % 3
         if kind == 0:  # L
             ring = [(0, 0), (w, 0), (w, d), (a, d), (a, d + c), (0, d + c)]
@@ -329,37 +332,66 @@ def test_random_right_angled_houses_have_trees_of_solid_modes_volume(tmp_path):
             t = min(a, w / 3)
             ring = [(0, 0), (w, 0), (w, d + c), (w - t, d + c), (w - t, d), (t, d), (t, d + c)]
             ring.append((0, d + c))
-        coords = [[E0 + x0 + x, N0 + y] for x, y in ring]
-        shape = ("gabled", "hipped", "pyramidal", "skillion")[k % 4]
+        turn = math.radians(rnd.uniform(0, 360))
+        x0, y0 = 40.0 * (k % 7), 40.0 * (k // 7)
+        coords = [
+            [E0 + x0 + x * math.cos(turn) - y * math.sin(turn), N0 + y0 + x * math.sin(turn)]
+            for x, y in ring
+        ]
+        for pt, (x, y) in zip(coords, ring):
+            pt[1] += y * math.cos(turn)
         feats.append(
             _feature(
                 f"h{k}",
                 [coords + coords[:1]],
                 building="house",
-                **{"roof:shape": shape, "building:levels": 1 + k % 3},
+                **{"roof:shape": shapes[k % len(shapes)], "building:levels": 1 + k % 3},
             )
         )
     docs, solid, treed, report = _both(write_city(tmp_path / "r.geojson", feats), crs="EPSG:25832")
     try:
         _assert_same_geometry(solid, treed)
         kept = [(o.SourceId, report.entry(o.SourceId).cad_tree) for o in _kept(treed)]
-        assert len(kept) <= 1, kept
+        assert len(kept) <= 2, kept
     finally:
         for d in docs:
             FreeCAD.closeDocument(d.Name)
 
 
 def test_the_tree_command_line_writes_the_same_files(tmp_path):
+    """`generate --tree` against solid mode, each file read back by a reader we did not
+    write: the same products, volumes within 0.1 %."""
+    from checks.glb_check import check_glb
+    from checks.ifc_check import check_ifc
+    from checks.step_check import step_products
+
     src = write_city(tmp_path / "city.geojson", CITY)
-    outs = {}
+    outs, files = {}, {}
     for mode in ("solid", "tree"):
         out = tmp_path / mode
         args = [sys.executable, "-m", "UrbanWB", "generate", src, "-o", str(out), "--lod", "2"]
-        args += ["--crs", "EPSG:25832", "--format", "fcstd,ifc,step", "--quiet", "--jobs", "1"]
+        args += ["--crs", "EPSG:25832", "--format", "fcstd,ifc,step,cityjson,glb", "--quiet"]
         subprocess.run(args + (["--tree"] if mode == "tree" else []), check=True, timeout=600)
         outs[mode] = json.loads((out / "report.json").read_text())
+        files[mode] = {k: str(out / f"city{s}") for k, s in (("ifc", ".ifc"), ("step", ".step"))}
+        files[mode].update(glb=str(out / "city.glb"), cityjson=str(out / "city.city.json"))
     a, b = outs["solid"]["summary"], outs["tree"]["summary"]
     assert b["cad_tree"] > 0 and b["volume_m3"] == pytest.approx(a["volume_m3"], rel=1e-6)
     assert {k: v for k, v in a.items() if not k.startswith("cad_tree")} == {
         k: v for k, v in b.items() if not k.startswith("cad_tree")
     }
+    ifc = {m: check_ifc(files[m]["ifc"]) for m in files}
+    assert ifc["tree"]["errors"] == [] and ifc["tree"]["counts"] == ifc["solid"]["counts"]
+    assert ifc["tree"]["volumes"].keys() == ifc["solid"]["volumes"].keys()
+    for name, v in ifc["solid"]["volumes"].items():
+        assert ifc["tree"]["volumes"][name] == pytest.approx(v, rel=1e-3), name
+    assert [n for n, _ in step_products(files["tree"]["step"])] == [
+        n for n, _ in step_products(files["solid"]["step"])
+    ]
+    glb = {m: check_glb(files[m]["glb"]) for m in files}
+    assert glb["tree"].keys() == glb["solid"].keys()
+    for name, (closed, v) in glb["solid"].items():
+        assert glb["tree"][name][0] == closed
+        assert glb["tree"][name][1] == pytest.approx(v, rel=1e-3), name
+    cj = {m: json.loads(open(files[m]["cityjson"]).read())["CityObjects"] for m in files}
+    assert cj["tree"].keys() == cj["solid"].keys()
