@@ -38,7 +38,8 @@ def export_file(fmt, buildings, city, path, nurbs=False, progress=None):
     if fmt == "ifc":
         from .ifc import export_ifc
 
-        return export_ifc(buildings, georeference_of(city), path, progress=progress)
+        source = os.path.basename(getattr(city, "SourceFile", "") or "") or None
+        return export_ifc(buildings, georeference_of(city), path, progress=progress, source=source)
     if fmt == "cityjson":
         from .cityjson import export_cityjson
 

@@ -7,6 +7,7 @@ Property sets, quantities and surface styles go with every element."""
 
 import math
 import time
+import uuid
 
 import FreeCAD
 import ifcopenshell
@@ -15,7 +16,7 @@ from pyproj import CRS
 from shapely.geometry import Point
 
 from .. import __version__
-from ..cad.brep.faces import prism_of
+from ..cad.brep.faces import outward_normal, prism_of
 from ..cad.solids import SharedMemo
 from ..core.roofs import types as roof_types
 from .collect import records
@@ -27,26 +28,50 @@ GLASS_TRANSPARENCY = 0.6
 MAPS_KEPT = 32  # window prototypes remembered (a building has a few sizes)
 
 
-def _guid():
-    return ifcopenshell.guid.new()
+# GlobalIds are name-based UUIDs (uuid5) under this namespace of the source's identity and
+# the entity's role: the same input gives the same ids, and a changed building changes only
+# its own (issue tracking, BCF and model comparison follow an element across runs).
+ID_NAMESPACE = uuid.uuid5(uuid.NAMESPACE_URL, "urbanwb:ifc")
+
+
+class Ids:
+    """GlobalIds from keys: `ids("building", "way/123")`. A key met twice (two elements of
+    one name) is told apart by its count, in the writer's fixed order."""
+
+    def __init__(self, source):
+        self.ns = uuid.uuid5(ID_NAMESPACE, source or "UrbanWB city")
+        self.used = set()
+
+    def __call__(self, *key):
+        text = "/".join(str(k) for k in key)
+        name, n = text, 0
+        while name in self.used:
+            n += 1
+            name = f"{text}#{n}"
+        self.used.add(name)
+        return ifcopenshell.guid.compress(uuid.uuid5(self.ns, name).hex)
 
 
 class IfcWriter:
-    def __init__(self, georeference, project_name="UrbanWB city"):
+    def __init__(self, georeference, project_name="UrbanWB city", source=None):
         f = self.f = ifcopenshell.file(schema="IFC4")
+        # geometry: swept solids, B-reps and face sets, as the Design Transfer View allows
+        f.header.file_description.description = ("ViewDefinition [DesignTransferView_V1.0]",)
+        _guid = self.ids = Ids(source)
         self.g = GeometryWriter(f)
         person = f.createIfcPerson(None, None, "UrbanWB")
         org = f.createIfcOrganization(None, "UrbanWB")
         app = f.createIfcApplication(org, __version__, "UrbanWB", "UrbanWB")
-        self.history = f.createIfcOwnerHistory(
+        now = int(time.time())
+        self.history = f.createIfcOwnerHistory(  # ADDED needs its date (CorrectChangeAction)
             f.createIfcPersonAndOrganization(person, org),
             app,
             None,
             "ADDED",
+            now,
             None,
             None,
-            None,
-            int(time.time()),
+            now,
         )
         units = [
             f.createIfcSIUnit(None, "LENGTHUNIT", None, "METRE"),
@@ -63,7 +88,7 @@ class IfcWriter:
             "Body", "Model", None, None, None, None, self.context, None, "MODEL_VIEW", None
         )
         self.project = f.createIfcProject(
-            _guid(),
+            _guid("project"),
             self.history,
             project_name,
             None,
@@ -76,7 +101,7 @@ class IfcWriter:
         self._georeference(georeference)
         self.site_placement = f.createIfcLocalPlacement(None, wcs)
         self.site = f.createIfcSite(
-            _guid(),
+            _guid("site"),
             self.history,
             "Site",
             None,
@@ -121,12 +146,19 @@ class IfcWriter:
 
     def _aggregate(self, whole, parts):
         if parts:
-            self.f.createIfcRelAggregates(_guid(), self.history, None, None, whole, parts)
+            self.f.createIfcRelAggregates(
+                self.ids(whole.GlobalId, "aggregates"), self.history, None, None, whole, parts
+            )
 
     def _contain(self, structure, elements):
         if elements:
             self.f.createIfcRelContainedInSpatialStructure(
-                _guid(), self.history, None, None, elements, structure
+                self.ids(structure.GlobalId, "contains"),
+                self.history,
+                None,
+                None,
+                elements,
+                structure,
             )
 
     def _pset(self, target, name, values, quantities=False):
@@ -144,7 +176,10 @@ class IfcWriter:
                 else:
                     props.append(f.createIfcQuantityVolume(key, None, None, float(v), None))
                 continue
-            if isinstance(value, bool):
+            measure = template_measure(name, key)
+            if measure is not None:
+                nv = typed(f, measure, value)
+            elif isinstance(value, bool):
                 nv = f.create_entity("IfcBoolean", value)
             elif isinstance(value, int):
                 nv = f.create_entity("IfcInteger", value)
@@ -155,11 +190,14 @@ class IfcWriter:
             props.append(f.createIfcPropertySingleValue(str(key), None, nv, None))
         if not props:
             return
+        gid = self.ids(target.GlobalId, name)
         if quantities:
-            pset = f.createIfcElementQuantity(_guid(), self.history, name, None, None, props)
+            pset = f.createIfcElementQuantity(gid, self.history, name, None, None, props)
         else:
-            pset = f.createIfcPropertySet(_guid(), self.history, name, None, props)
-        f.createIfcRelDefinesByProperties(_guid(), self.history, None, None, [target], pset)
+            pset = f.createIfcPropertySet(gid, self.history, name, None, props)
+        f.createIfcRelDefinesByProperties(
+            self.ids(gid, "defines"), self.history, None, None, [target], pset
+        )
 
     def _shared_pset(self, target, name, values):
         """A property set whose values many objects share (every storey's
@@ -168,8 +206,10 @@ class IfcWriter:
         key = (name, tuple(sorted(values.items())))
         if key not in self._shared:
             f = self.f
-            props = [
-                f.createIfcPropertySingleValue(k, None, f.create_entity("IfcBoolean", v), None)
+            props = [  # typed as the template types them (AboveGround: IfcLogical)
+                f.createIfcPropertySingleValue(
+                    k, None, f.create_entity(template_measure(name, k) or "IfcBoolean", v), None
+                )
                 if isinstance(v, bool)
                 else f.createIfcPropertySingleValue(
                     k, None, f.create_entity("IfcLabel", str(v)), None
@@ -177,7 +217,7 @@ class IfcWriter:
                 for k, v in values.items()
             ]
             self._shared[key] = (
-                f.createIfcPropertySet(_guid(), self.history, name, None, props),
+                f.createIfcPropertySet(self.ids("shared", key), self.history, name, None, props),
                 [],
             )
         self._shared[key][1].append(target)
@@ -244,7 +284,7 @@ class IfcWriter:
         f = self.f
         place = self._placement(rel)
         b = f.createIfcBuilding(
-            _guid(),
+            self.ids("building", rec.id),
             self.history,
             rec.id,
             rec.building_type,
@@ -259,7 +299,9 @@ class IfcWriter:
         )
         self.counts["IfcBuilding"] += 1
         if composition == "ELEMENT":
-            self.f.createIfcRelAggregates(_guid(), self.history, None, None, self.site, [b])
+            self.f.createIfcRelAggregates(
+                self.ids(b.GlobalId, "on site"), self.history, None, None, self.site, [b]
+            )
         self._pset(
             b,
             "Pset_BuildingCommon",
@@ -295,7 +337,7 @@ class IfcWriter:
             {
                 "Height": ("length", rec.top - rec.base),
                 "EavesHeight": ("length", rec.eave - rec.base) if rec.eave is not None else None,
-                "FootPrintArea": ("area", rec.footprint_area),
+                "FootprintArea": ("area", rec.footprint_area),
                 "GrossVolume": ("volume", rec.volume),
             },
             quantities=True,
@@ -311,7 +353,7 @@ class IfcWriter:
         storeys = []
         for i in range(n):
             s = f.createIfcBuildingStorey(
-                _guid(),
+                self.ids(b.GlobalId, "storey", i),
                 self.history,
                 f"{rec.id} storey {i}",
                 None,
@@ -347,7 +389,7 @@ class IfcWriter:
         shape = self._shape(items, rgb, transparency)
         el = self.f.create_entity(
             ifc_class,
-            GlobalId=_guid(),
+            GlobalId=self.ids(ifc_class, name),
             OwnerHistory=self.history,
             Name=name,
             ObjectPlacement=self._placement(storey.ObjectPlacement),
@@ -405,7 +447,7 @@ class IfcWriter:
             z = sp.eave if sp.eave is not None else solid.BoundBox.ZMin / 1000
             storey = storeys[storey_of(z)]
             if sp.roof_slabs:
-                roof = self._roof_of_slabs(rec, sp.roof_slabs, rec.roof_colour, storey)
+                roof = self._roof_of_slabs(rec, sp.roof_slabs, rec.roof_colour, storey, [solid])
             elif sp.roof_solids:
                 roof = self._element(
                     "IfcRoof",
@@ -415,12 +457,26 @@ class IfcWriter:
                     storey,
                     predefined=_roof_type(rec.roof_shape),
                 )
-                self._quantities(roof, "Qto_RoofBaseQuantities", sp.roof_solids)
+                self._roof_quantities(roof, [solid])
             else:
                 continue
             contained[storey_of(z)].append(roof)
 
-    def _roof_of_slabs(self, rec, slabs, rgb, storey):
+    def _roof_quantities(self, roof, solids):
+        """Qto_RoofBaseQuantities of the roof surfaces of `solids` (their upward faces)."""
+        gross, projected = roof_areas(solids)
+        self._pset(
+            roof,
+            "Qto_RoofBaseQuantities",
+            {
+                "GrossArea": ("area", gross),
+                "NetArea": ("area", gross),
+                "ProjectedArea": ("area", projected),
+            },
+            quantities=True,
+        )
+
+    def _roof_of_slabs(self, rec, slabs, rgb, storey, solids):
         """IfcRoof aggregating one IfcSlab ROOF per roof plane (the roof itself when one)."""
         if len(slabs) == 1:
             roof = self._element(
@@ -432,17 +488,18 @@ class IfcWriter:
                 predefined=_roof_type(rec.roof_shape),
                 items=[self.g.polygonal(slabs[0][0])],
             )
-            self._quantities(roof, "Qto_RoofBaseQuantities", volume=slabs[0][1])
+            self._roof_quantities(roof, solids)
             return roof
         roof = self.f.create_entity(
             "IfcRoof",
-            GlobalId=_guid(),
+            GlobalId=self.ids("IfcRoof", f"{rec.id} roof"),
             OwnerHistory=self.history,
             Name=f"{rec.id} roof",
             ObjectPlacement=self._placement(storey.ObjectPlacement),
             PredefinedType=_roof_type(rec.roof_shape),
         )
         self.counts["IfcRoof"] += 1
+        self._roof_quantities(roof, solids)
         parts = []
         for k, (faces, vol) in enumerate(slabs):
             s = self._element(
@@ -469,7 +526,7 @@ class IfcWriter:
                 break
             slabs += s
         if slabs:
-            return self._roof_of_slabs(rec, slabs, part.colour, storey)
+            return self._roof_of_slabs(rec, slabs, part.colour, storey, part.solids)
         roof = self._element(
             "IfcRoof",
             f"{rec.id} roof",
@@ -478,7 +535,7 @@ class IfcWriter:
             storey,
             predefined=_roof_type(rec.roof_shape),
         )
-        self._quantities(roof, "Qto_RoofBaseQuantities", part.solids)
+        self._roof_quantities(roof, part.solids)
         return roof
 
     def _level3(self, rec, parts, storeys, storey_of, contained):
@@ -542,7 +599,7 @@ class IfcWriter:
             )
             bb = pane.BoundBox
             win = self.f.createIfcWindow(
-                _guid(),
+                self.ids("IfcWindow", f"{rec.id} window {k + 1}"),
                 self.history,
                 f"{rec.id} window {k + 1}",
                 None,
@@ -563,7 +620,7 @@ class IfcWriter:
                 body = self.g.extrusion(prism, outer=hole, holes=[], extra=0.02, shift=0.01)
                 orep = self.f.createIfcShapeRepresentation(self.body, "Body", "SweptSolid", [body])
                 op = self.f.createIfcOpeningElement(
-                    _guid(),
+                    self.ids("IfcOpeningElement", f"{rec.id} opening {k + 1}"),
                     self.history,
                     f"{rec.id} opening {k + 1}",
                     None,
@@ -574,8 +631,12 @@ class IfcWriter:
                     "OPENING",
                 )
                 self.counts["IfcOpeningElement"] += 1
-                self.f.createIfcRelVoidsElement(_guid(), self.history, None, None, wall, op)
-                self.f.createIfcRelFillsElement(_guid(), self.history, None, None, op, win)
+                self.f.createIfcRelVoidsElement(
+                    self.ids(op.GlobalId, "voids"), self.history, None, None, wall, op
+                )
+                self.f.createIfcRelFillsElement(
+                    self.ids(op.GlobalId, "fills"), self.history, None, None, op, win
+                )
         for solid in parts["Slabs"].solids:
             z = solid.BoundBox.ZMin / 1000
             s = self._element(
@@ -595,10 +656,52 @@ class IfcWriter:
 
     def write(self, path):
         for pset, targets in self._shared.values():
-            self.f.createIfcRelDefinesByProperties(_guid(), self.history, None, None, targets, pset)
+            self.f.createIfcRelDefinesByProperties(
+                self.ids(pset.GlobalId, "defines"), self.history, None, None, targets, pset
+            )
         self._shared.clear()
         self.f.write(path)
         return path
+
+
+_MEASURES = {}  # (property-set template, property) -> its IfcValue type, or None
+
+
+def template_measure(pset, prop):
+    """The value type IFC4's template gives a property of a standard set (Pset_*), else None."""
+    if not pset.startswith("Pset_"):
+        return None
+    if pset not in _MEASURES:
+        import ifcopenshell.util.pset
+
+        t = ifcopenshell.util.pset.get_template("IFC4").get_by_name(pset)
+        _MEASURES[pset] = {
+            p.Name: p.PrimaryMeasureType for p in (t.HasPropertyTemplates if t else [])
+        }
+    return _MEASURES[pset].get(prop)
+
+
+def typed(f, measure, value):
+    """An IfcValue of the template's type (IfcLogical, IfcIdentifier, IfcInteger, ...)."""
+    if measure in ("IfcBoolean", "IfcLogical"):
+        return f.create_entity(measure, bool(value))
+    if measure in ("IfcInteger", "IfcCountMeasure"):
+        return f.create_entity(measure, int(value))
+    if measure in ("IfcLabel", "IfcIdentifier", "IfcText"):
+        return f.create_entity(measure, str(value))
+    return f.create_entity(measure, float(value))
+
+
+def roof_areas(solids, up=1e-9):
+    """(surface area, area projected on plan) in m2 of the upward faces of solids."""
+    gross = projected = 0.0
+    for s in solids:
+        for face in s.Faces:
+            n = outward_normal(face)
+            if n[2] > up:
+                gross += face.Area
+                projected += face.Area * n[2]
+    return gross / 1e6, projected / 1e6
 
 
 def _representation_type(items):
@@ -628,9 +731,10 @@ def _roof_type(shape):
     return rt.ifc if rt is not None else "NOTDEFINED"
 
 
-def export_ifc(buildings, georeference, path, progress=None):
-    """Write the IFC4 file of Building objects; returns (path, counts)."""
-    w = IfcWriter(georeference)
+def export_ifc(buildings, georeference, path, progress=None, source=None):
+    """Write the IFC4 file of Building objects; returns (path, counts). `source`: the
+    input's identity (its file name), which the GlobalIds are derived from."""
+    w = IfcWriter(georeference, source=source)
     for rec in records(buildings):
         w.add_building(rec)
         if progress:

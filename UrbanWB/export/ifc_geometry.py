@@ -85,8 +85,8 @@ class GeometryWriter:
         segs[-1][-1] = 1  # close the loop on its first point
         plist = f.createIfcCartesianPointList2D([tuple(map(float, q)) for q in pts])
         items = [f.create_entity("IfcArcIndex" if len(i) == 3 else "IfcLineIndex", i) for i in segs]
-        if all(len(i) == 2 for i in segs):
-            return f.createIfcIndexedPolyCurve(plist, None, False)
+        if all(len(i) == 2 for i in segs):  # one line index back to the first point: closed
+            items = [f.create_entity("IfcLineIndex", list(range(1, len(pts) + 1)) + [1])]
         return f.createIfcIndexedPolyCurve(plist, items, False)
 
     # ---- solids -------------------------------------------------------------------

@@ -1,0 +1,136 @@
+"""What an engineer reviewing the IFC relies on (issue 21): GlobalIds that stay the same
+for the same source feature and element, template names and value types in the standard
+property and quantity sets, closed profile curves, a header of IFC4, and the express rules
+(ifcopenshell.validate --rules)."""
+
+import pytest
+
+FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
+import ifcopenshell  # noqa: E402
+import ifcopenshell.util.pset  # noqa: E402
+import ifcopenshell.validate  # noqa: E402
+from cities import write_city  # noqa: E402
+
+from UrbanWB import api  # noqa: E402
+from UrbanWB.export import export_file  # noqa: E402
+
+TEMPLATES = ifcopenshell.util.pset.get_template("IFC4")
+
+
+@pytest.fixture(scope="module", params=[2, pytest.param(3, marks=pytest.mark.slow)])
+def city(request, tmp_path_factory):
+    tmp = tmp_path_factory.mktemp(f"review{request.param}")
+    doc = FreeCAD.newDocument(f"Review{request.param}")
+    city, _ = api.import_footprints(
+        write_city(tmp / "city.geojson"), doc, crs="EPSG:25832", lod=request.param
+    )
+    yield doc, city, tmp
+    FreeCAD.closeDocument(doc.Name)
+
+
+def _export(city, path):
+    export_file("ifc", api.city_buildings(city), city, str(path))
+    return ifcopenshell.open(str(path))
+
+
+def _ids(f):
+    return {(e.is_a(), e.Name or "", e.GlobalId) for e in f.by_type("IfcRoot")}
+
+
+def test_two_runs_give_the_same_globalids_and_every_id_is_unique(city):
+    doc, c, tmp = city
+    a, b = _export(c, tmp / "a.ifc"), _export(c, tmp / "b.ifc")
+    ids = [e.GlobalId for e in a.by_type("IfcRoot")]
+    assert len(ids) == len(set(ids)) > 100
+    assert _ids(a) == _ids(b)
+
+
+def test_a_changed_building_changes_only_its_own_ids(city):
+    doc, c, tmp = city
+    a = _export(c, tmp / "before.ifc")
+    shed = next(b for b in api.city_buildings(c) if b.SourceId == "shed")
+    shed.Storeys = shed.Storeys + 1
+    shed.recompute()
+    try:
+        b = _export(c, tmp / "after.ifc")
+    finally:
+        shed.Storeys = shed.Storeys - 1
+        shed.recompute()
+
+    def products(f, mine):
+        return {
+            (p.is_a(), p.Name, p.GlobalId)
+            for p in f.by_type("IfcProduct")
+            if (p.Name or "").startswith("shed") == mine and not p.is_a("IfcSite")
+        }
+
+    assert products(a, False) == products(b, False)  # every other building as it was
+    assert products(a, True) != products(b, True)  # the shed gained a storey
+    # property sets follow their objects: those of unchanged objects keep their ids
+    others = {gid for _, _, gid in products(a, False)}
+    for rel in a.by_type("IfcRelDefinesByProperties"):
+        if {o.GlobalId for o in rel.RelatedObjects} <= others:
+            assert b.by_guid(rel.RelatingPropertyDefinition.GlobalId).Name == (
+                rel.RelatingPropertyDefinition.Name
+            )
+
+
+def test_standard_sets_use_the_templates_names_and_types(city):
+    doc, c, tmp = city
+    f = _export(c, tmp / "q.ifc")
+    seen = 0
+    for q in f.by_type("IfcElementQuantity"):
+        if not q.Name.startswith("Qto_"):
+            continue
+        t = TEMPLATES.get_by_name(q.Name)
+        assert t is not None, q.Name
+        names = {p.Name for p in t.HasPropertyTemplates}
+        for quantity in q.Quantities:
+            assert quantity.Name in names, (q.Name, quantity.Name)
+            seen += 1
+    for ps in f.by_type("IfcPropertySet"):
+        if not ps.Name.startswith("Pset_"):
+            continue
+        t = TEMPLATES.get_by_name(ps.Name)
+        assert t is not None, ps.Name
+        types = {p.Name: p.PrimaryMeasureType for p in t.HasPropertyTemplates}
+        for prop in ps.HasProperties:
+            assert prop.Name in types, (ps.Name, prop.Name)
+            assert prop.NominalValue.is_a() == types[prop.Name], (ps.Name, prop.Name)
+            seen += 1
+    assert seen > 50
+    roofs = [q for q in f.by_type("IfcElementQuantity") if q.Name == "Qto_RoofBaseQuantities"]
+    assert roofs and all(
+        {x.Name for x in q.Quantities} == {"GrossArea", "NetArea", "ProjectedArea"} for q in roofs
+    )
+    footprints = [
+        x
+        for q in f.by_type("IfcElementQuantity")
+        if q.Name == "Qto_BuildingBaseQuantities"
+        for x in q.Quantities
+        if x.Name == "FootprintArea"
+    ]
+    assert footprints and all(x.AreaValue > 0 for x in footprints)
+
+
+def test_profile_curves_are_closed_and_the_header_is_ifc4s(city):
+    doc, c, tmp = city
+    f = _export(c, tmp / "c.ifc")
+    curves = f.by_type("IfcIndexedPolyCurve")
+    assert curves
+    for curve in curves:
+        assert curve.Segments, "a polyline without segments is open in IFC4.3"
+        first, last = curve.Segments[0].wrappedValue[0], curve.Segments[-1].wrappedValue[-1]
+        assert first == last
+    description = f.header.file_description.description
+    assert not any("CoordinationView" in d for d in description), description
+
+
+def test_the_express_rules_pass(city):
+    doc, c, tmp = city
+    path = tmp / "rules.ifc"
+    _export(c, path)
+    logger = ifcopenshell.validate.json_logger()
+    ifcopenshell.validate.validate(str(path), logger, express_rules=True)
+    errors = [s for s in logger.statements if s.get("level", "ERROR").upper() == "ERROR"]
+    assert errors == [], errors[:5]
