@@ -25,6 +25,15 @@ from .ifc_split import polygon_prism, solid_roof_slabs, split_solid, wall_rings
 from .windows import hole_centre, pair_windows
 
 GLASS_TRANSPARENCY = 0.6
+# (class, predefined type) -> IsExternal and LoadBearing of its Pset_*Common
+COMMON_FLAGS = {
+    ("IfcWall", None): {"IsExternal": True, "LoadBearing": True},
+    ("IfcSlab", "FLOOR"): {"IsExternal": False, "LoadBearing": True},
+    ("IfcSlab", "ROOF"): {"IsExternal": True, "LoadBearing": False},
+    ("IfcRoof", None): {"IsExternal": True},
+    ("IfcWindow", None): {"IsExternal": True},
+    ("IfcBuildingElementProxy", None): {"IsExternal": True, "LoadBearing": True},
+}
 MAPS_KEPT = 32  # window prototypes remembered (a building has a few sizes)
 
 
@@ -121,6 +130,7 @@ class IfcWriter:
         self._styles = {}
         self._maps = SharedMemo(MAPS_KEPT)  # solid -> (its placement, IfcRepresentationMap, style)
         self._shared = {}  # (pset name, values) -> (IfcPropertySet, [objects])
+        self._down = {}  # storey placement id -> the axis placement back down to the site's z
         self.counts = {
             "IfcBuilding": 0,
             "IfcWall": 0,
@@ -270,8 +280,22 @@ class IfcWriter:
 
     def _placement(self, rel):
         """A local placement at its parent's origin: one shared identity axis placement
-        (two entities fewer per product)."""
-        return self.f.createIfcLocalPlacement(rel, self.identity)
+        (two entities fewer per product). Under a storey, which stands at its elevation,
+        it is moved back down by it: element geometry is written in the site's frame."""
+        down = self._down.get(rel.id()) if rel is not None else None
+        return self.f.createIfcLocalPlacement(rel, down or self.identity)
+
+    def _raised(self, rel, z):
+        """A storey's placement at elevation z (m) above its building's origin."""
+        f = self.f
+        place = f.createIfcLocalPlacement(
+            rel, f.createIfcAxis2Placement3D(self.g.point((0.0, 0.0, float(z))), None, None)
+        )
+        if abs(z) > 0:
+            self._down[place.id()] = f.createIfcAxis2Placement3D(
+                self.g.point((0.0, 0.0, -float(z))), None, None
+            )
+        return place
 
     # ---- buildings ---------------------------------------------------------------
     def add_building(self, rec):
@@ -295,7 +319,7 @@ class IfcWriter:
             composition,
             None,
             None,
-            None,
+            self._address(rec.attrs),
         )
         self.counts["IfcBuilding"] += 1
         if composition == "ELEMENT":
@@ -330,6 +354,19 @@ class IfcWriter:
         if rec.children:
             parts = [self._building(c, place, "PARTIAL") for c in rec.children]
             self._aggregate(b, parts)
+            self._pset(  # the building's totals over its parts
+                b,
+                "Qto_BuildingBaseQuantities",
+                {
+                    "Height": (
+                        "length",
+                        max(c.top for c in rec.children) - min(c.base for c in rec.children),
+                    ),
+                    "FootprintArea": ("area", rec.footprint_area),
+                    "GrossVolume": ("volume", sum(c.volume for c in rec.children)),
+                },
+                quantities=True,
+            )
             return b
         self._pset(
             b,
@@ -346,23 +383,43 @@ class IfcWriter:
             self._storeys_and_elements(rec, b, place)
         return b
 
+    def _address(self, attrs):
+        """IfcPostalAddress of the source's address attributes (OSM addr:*), or None."""
+        a = {k[5:]: v for k, v in attrs.items() if k.startswith("addr:") and v}
+        street = " ".join(x for x in (a.get("street"), a.get("housenumber")) if x)
+        if not (street or a.get("city") or a.get("postcode")):
+            return None
+        return self.f.createIfcPostalAddress(
+            None,
+            None,
+            None,
+            None,
+            [street] if street else None,
+            None,
+            a.get("city") or a.get("place"),
+            a.get("state") or a.get("province"),
+            a.get("postcode"),
+            a.get("country"),
+        )
+
     def _storeys_and_elements(self, rec, b, place):
         f = self.f
         n = max(1, int(rec.storeys))
         h = rec.storey_height or 3.0
         storeys = []
         for i in range(n):
+            elevation = rec.base + i * h
             s = f.createIfcBuildingStorey(
                 self.ids(b.GlobalId, "storey", i),
                 self.history,
                 f"{rec.id} storey {i}",
                 None,
                 None,
-                self._placement(place),
+                self._raised(place, elevation),
                 None,
                 str(i),
                 "ELEMENT",
-                rec.base + i * h,
+                elevation,
             )
             self._shared_pset(
                 s, "Pset_BuildingStoreyCommon", {"EntranceLevel": i == 0, "AboveGround": True}
@@ -398,7 +455,16 @@ class IfcWriter:
         if predefined and hasattr(el, "PredefinedType"):
             el.PredefinedType = predefined
         self.counts[ifc_class] = self.counts.get(ifc_class, 0) + 1
+        self._common(el, predefined)
         return el
+
+    def _common(self, el, predefined=None):
+        """Pset_<Class>Common with IsExternal and LoadBearing, as a reviewer filters by them:
+        walls, roofs, windows and level-2 bodies are the envelope; floor slabs are inside."""
+        cls = el.is_a()
+        flags = COMMON_FLAGS.get((cls, predefined)) or COMMON_FLAGS.get((cls, None))
+        if flags is not None:
+            self._shared_pset(el, f"Pset_{cls[3:]}Common", flags)
 
     def _quantities(self, el, name, solids=(), extra=None, volume=None):
         vol = volume if volume is not None else sum(s.Volume for s in solids) / 1e9
@@ -499,6 +565,7 @@ class IfcWriter:
             PredefinedType=_roof_type(rec.roof_shape),
         )
         self.counts["IfcRoof"] += 1
+        self._common(roof)
         self._roof_quantities(roof, solids)
         parts = []
         for k, (faces, vol) in enumerate(slabs):
@@ -614,6 +681,7 @@ class IfcWriter:
                 None,
             )
             self.counts["IfcWindow"] += 1
+            self._common(win)
             contained[storey_of(z)].append(win)
             if hole_index is not None:
                 wall, prism, hole = openings[hole_index]

@@ -9,7 +9,7 @@ FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
 import ifcopenshell  # noqa: E402
 import ifcopenshell.util.pset  # noqa: E402
 import ifcopenshell.validate  # noqa: E402
-from cities import write_city  # noqa: E402
+from cities import CITY, _feature, _rect, write_city  # noqa: E402
 
 from UrbanWB import api  # noqa: E402
 from UrbanWB.export import export_file  # noqa: E402
@@ -21,8 +21,24 @@ TEMPLATES = ifcopenshell.util.pset.get_template("IFC4")
 def city(request, tmp_path_factory):
     tmp = tmp_path_factory.mktemp(f"review{request.param}")
     doc = FreeCAD.newDocument(f"Review{request.param}")
+    addressed = _feature(
+        "office",
+        _rect(100, 0, 14, 10),
+        building="office",
+        **{
+            "building:levels": 3,
+            "addr:street": "Hauptstraße",
+            "addr:housenumber": "12a",
+            "addr:postcode": "40210",
+            "addr:city": "Düsseldorf",
+            "addr:country": "DE",
+        },
+    )
     city, _ = api.import_footprints(
-        write_city(tmp / "city.geojson"), doc, crs="EPSG:25832", lod=request.param
+        write_city(tmp / "city.geojson", CITY + [addressed]),
+        doc,
+        crs="EPSG:25832",
+        lod=request.param,
     )
     yield doc, city, tmp
     FreeCAD.closeDocument(doc.Name)
@@ -134,3 +150,72 @@ def test_the_express_rules_pass(city):
     ifcopenshell.validate.validate(str(path), logger, express_rules=True)
     errors = [s for s in logger.statements if s.get("level", "ERROR").upper() == "ERROR"]
     assert errors == [], errors[:5]
+
+
+def test_storeys_stand_at_their_elevation_and_elements_where_the_solids_are(city):
+    """A storey's placement is at its Elevation; the elements in it are where FreeCAD's
+    solids are (their placements step back down), read in world coordinates by
+    ifcopenshell.geom."""
+    import ifcopenshell.geom
+    import ifcopenshell.util.placement
+    import numpy as np
+
+    doc, c, tmp = city
+    f = _export(c, tmp / "s.ifc")
+    raised = 0
+    for s in f.by_type("IfcBuildingStorey"):
+        z = ifcopenshell.util.placement.get_local_placement(s.ObjectPlacement)[2][3]
+        assert z == pytest.approx(s.Elevation, abs=1e-9), s.Name
+        raised += s.Elevation > 0
+    assert raised > 5
+    settings = ifcopenshell.geom.settings()
+    settings.set("use-world-coords", True)
+    lows = {}
+    for p in f.by_type("IfcProduct"):
+        if p.Representation is None or p.is_a("IfcOpeningElement") or p.is_a("IfcSpatialElement"):
+            continue
+        verts = np.array(ifcopenshell.geom.create_shape(settings, p).geometry.verts).reshape(-1, 3)
+        name = p.Name.split(" ")[0]
+        lows[name] = min(lows.get(name, 1e9), verts[:, 2].min())
+    for b in api.city_buildings(c):
+        for o in [p for p in b.Parts if p is not None] or [b]:
+            assert lows[o.SourceId] == pytest.approx(o.Shape.BoundBox.ZMin / 1000, abs=1e-6)
+
+
+def test_elements_say_whether_they_are_external_and_load_bearing(city):
+    import ifcopenshell.util.element
+
+    doc, c, tmp = city
+    f = _export(c, tmp / "p.ifc")
+    kinds = ["IfcWall", "IfcWindow", "IfcRoof", "IfcSlab"] if "3" in doc.Name else []
+    kinds += ["IfcBuildingElementProxy"] if "2" in doc.Name else []
+    for kind in kinds:
+        elements = f.by_type(kind)
+        assert elements, kind
+        for el in elements:
+            psets = ifcopenshell.util.element.get_psets(el)
+            common = psets.get(f"Pset_{kind[3:]}Common")
+            assert common is not None and "IsExternal" in common, (kind, el.Name, list(psets))
+    walls = f.by_type("IfcWall")
+    assert all(
+        ifcopenshell.util.element.get_psets(w)["Pset_WallCommon"]["LoadBearing"] for w in walls
+    )
+
+
+def test_addresses_and_totals_of_buildings_with_parts(city):
+    import ifcopenshell.util.element
+
+    doc, c, tmp = city
+    f = _export(c, tmp / "a.ifc")
+    office = next(b for b in f.by_type("IfcBuilding") if b.Name == "office")
+    a = office.BuildingAddress
+    assert a.AddressLines == ("Hauptstraße 12a",) and a.Town == "Düsseldorf"
+    assert a.PostalCode == "40210" and a.Country == "DE"
+    main = next(b for b in f.by_type("IfcBuilding") if b.Name == "main")
+    q = ifcopenshell.util.element.get_psets(main)["Qto_BuildingBaseQuantities"]
+    parts = [b for b in f.by_type("IfcBuilding") if b.Name in ("main-west", "main-east")]
+    total = sum(
+        ifcopenshell.util.element.get_psets(p)["Qto_BuildingBaseQuantities"]["GrossVolume"]
+        for p in parts
+    )
+    assert q["GrossVolume"] == pytest.approx(total) and q["FootprintArea"] == pytest.approx(200.0)
