@@ -46,7 +46,15 @@ NUMBERS = {
     "parapet_height_m": (0.0, 3.0, "flat roofs: parapet wall above the roof (0: none)"),
 }
 COLOURS = ("wall_colour", "roof_colour", "window_colour", "frame_colour")
-KEYS = tuple(NUMBERS) + COLOURS
+# names of the materials (IFC's IfcMaterial): optional, a table without them gets these
+MATERIALS = {
+    "wall_material": "masonry",
+    "roof_material": "clay roof tiles",
+    "slab_material": "reinforced concrete",
+    "glass_material": "glass",
+    "frame_material": "aluminium",
+}
+KEYS = tuple(NUMBERS) + COLOURS + tuple(MATERIALS)
 MATCH_KEYS = ("building_type", "roof_shape")
 
 
@@ -88,6 +96,10 @@ def _matches(conditions, building_type, roof_shape):
 
 
 def _check_value(key, raw, where):
+    if key in MATERIALS:
+        if not isinstance(raw, str) or not raw.strip() or len(raw) > 200:
+            raise ParameterError(f"{where}: {key} must be a material name, not {raw!r}")
+        return raw.strip()
     if key in COLOURS:
         colour, warning = values.parse_colour(raw, name=key)
         if colour is None:
@@ -154,7 +166,7 @@ def table_from_dict(data, path, base=None):
                 continue
             if parent is not None and parent not in sets:
                 raise ParameterError(f"{where}: extends unknown set {parent!r}")
-            vals = dict(sets[parent]) if parent else {}
+            vals = dict(sets[parent]) if parent else dict(MATERIALS)
             for key, v in raw.items():
                 if key in ("extends", "match", "description"):
                     continue

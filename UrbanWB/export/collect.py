@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from typing import List, Optional, Tuple
 
 from ..core.build_params import parameter_values
+from ..core.params import MATERIALS
 from ..objects.colours import PART_COLOUR_PROPS, ROOF, WALL, _rgb
 from ..units import MM_PER_M as MM
 
@@ -42,11 +43,22 @@ class BuildingRecord:
     wall_colour: Tuple[float, float, float] = WALL
     roof_colour: Tuple[float, float, float] = ROOF
     slab_thickness: float = 0.3
+    materials: dict = field(default_factory=dict)  # role (wall, roof, ...) -> material name
+
+
+def _pset(obj):
+    v, _ = parameter_values(obj.ParameterTable, obj.ParameterSet, dict(obj.ParameterOverrides))
+    return v
 
 
 def slab_thickness(obj):
-    v, _ = parameter_values(obj.ParameterTable, obj.ParameterSet, dict(obj.ParameterOverrides))
-    return v.get("slab_thickness_m", 0.3)
+    return _pset(obj).get("slab_thickness_m", 0.3)
+
+
+def materials(obj):
+    """{role: material name} of the Building's parameter set (wall, roof, slab, glass, frame)."""
+    v = _pset(obj)
+    return {k[: -len("_material")]: v.get(k, d) for k, d in MATERIALS.items()}
 
 
 def _volume(obj):
@@ -84,6 +96,7 @@ def building_record(obj, entry=None):
         return rec
     if not ok:
         return rec
+    rec.materials = materials(obj)
     names = list(obj.PartNames or [])
     if names:
         for name, sub in zip(names, obj.Shape.SubShapes):

@@ -131,6 +131,9 @@ class IfcWriter:
         self._maps = SharedMemo(MAPS_KEPT)  # solid -> (its placement, IfcRepresentationMap, style)
         self._shared = {}  # (pset name, values) -> (IfcPropertySet, [objects])
         self._down = {}  # storey placement id -> the axis placement back down to the site's z
+        self._materials = {}  # name -> IfcMaterial, or (glass, frame) -> constituent set
+        self._uses = {}  # material entity id -> (material, [elements])
+        self._rec = None  # the BuildingRecord being written (its materials)
         self.counts = {
             "IfcBuilding": 0,
             "IfcWall": 0,
@@ -298,6 +301,45 @@ class IfcWriter:
         return place
 
     # ---- buildings ---------------------------------------------------------------
+    def _material(self, name, category):
+        if name not in self._materials:
+            self._materials[name] = self.f.createIfcMaterial(name, None, category)
+        return self._materials[name]
+
+    def _associate(self, el, predefined=None):
+        """The element's material from its building's parameter set: walls and bodies the
+        wall's, roofs and roof slabs the roof's, floor slabs the slab's, windows glass in a
+        frame (an IfcMaterialConstituentSet)."""
+        m = (self._rec.materials if self._rec is not None else None) or {}
+        cls = el.is_a()
+        if cls == "IfcWindow":
+            key = ("window", m.get("glass"), m.get("frame"))
+            if None in key[1:]:
+                return
+            if key not in self._materials:
+                f = self.f
+                parts = [
+                    f.createIfcMaterialConstituent(
+                        role, None, self._material(name, role), None, role
+                    )
+                    for role, name in (("glass", key[1]), ("frame", key[2]))
+                ]
+                self._materials[key] = f.createIfcMaterialConstituentSet(
+                    f"{key[1]} in {key[2]}", None, parts
+                )
+            material = self._materials[key]
+        else:
+            role = {
+                "IfcWall": "wall",
+                "IfcBuildingElementProxy": "wall",
+                "IfcRoof": "roof",
+                "IfcSlab": "roof" if predefined == "ROOF" else "slab",
+            }.get(cls)
+            if role is None or not m.get(role):
+                return
+            material = self._material(m[role], role)
+        self._uses.setdefault(material.id(), (material, []))[1].append(el)
+
     def add_building(self, rec):
         """Write one BuildingRecord; returns its IfcBuilding."""
         b = self._building(rec, self.site_placement, "ELEMENT")
@@ -306,6 +348,7 @@ class IfcWriter:
 
     def _building(self, rec, rel, composition):
         f = self.f
+        self._rec = rec
         place = self._placement(rel)
         b = f.createIfcBuilding(
             self.ids("building", rec.id),
@@ -456,6 +499,7 @@ class IfcWriter:
             el.PredefinedType = predefined
         self.counts[ifc_class] = self.counts.get(ifc_class, 0) + 1
         self._common(el, predefined)
+        self._associate(el, predefined)
         return el
 
     def _common(self, el, predefined=None):
@@ -566,6 +610,7 @@ class IfcWriter:
         )
         self.counts["IfcRoof"] += 1
         self._common(roof)
+        self._associate(roof)
         self._roof_quantities(roof, solids)
         parts = []
         for k, (faces, vol) in enumerate(slabs):
@@ -682,6 +727,7 @@ class IfcWriter:
             )
             self.counts["IfcWindow"] += 1
             self._common(win)
+            self._associate(win)
             contained[storey_of(z)].append(win)
             if hole_index is not None:
                 wall, prism, hole = openings[hole_index]
@@ -728,6 +774,11 @@ class IfcWriter:
                 self.ids(pset.GlobalId, "defines"), self.history, None, None, targets, pset
             )
         self._shared.clear()
+        for material, elements in self._uses.values():
+            self.f.createIfcRelAssociatesMaterial(
+                self.ids("material", material.Name), self.history, None, None, elements, material
+            )
+        self._uses.clear()
         self.f.write(path)
         return path
 

@@ -219,3 +219,23 @@ def test_addresses_and_totals_of_buildings_with_parts(city):
         for p in parts
     )
     assert q["GrossVolume"] == pytest.approx(total) and q["FootprintArea"] == pytest.approx(200.0)
+
+
+def test_every_element_has_its_parameter_sets_material(city):
+    import ifcopenshell.util.element
+
+    doc, c, tmp = city
+    f = _export(c, tmp / "m.ifc")
+    kinds = ("IfcWall", "IfcRoof", "IfcSlab", "IfcWindow", "IfcBuildingElementProxy")
+    names = set()
+    for kind in kinds:
+        for el in f.by_type(kind):
+            if el.is_a("IfcRoof") and el.IsDecomposedBy:  # its roof slabs carry it
+                continue
+            m = ifcopenshell.util.element.get_material(el)
+            assert m is not None, (kind, el.Name)
+            if kind == "IfcWindow":
+                assert m.is_a("IfcMaterialConstituentSet")
+                assert {x.Name for x in m.MaterialConstituents} == {"glass", "frame"}
+            names.add(m.Name)
+    assert "masonry" in names and "clay roof tiles" in names
