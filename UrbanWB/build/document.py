@@ -144,6 +144,7 @@ def set_shape(obj, result):
         obj.Shape = shape
         obj.PartNames = part_names(obj.Detail, shape)
         obj.SolidVolume = volume
+        obj.EnclosedVolume = result.enclosed
     obj.BuildProblems = list(result.problems)
     obj.BuildNote = result.note or ""
     obj.BuildStatus = (

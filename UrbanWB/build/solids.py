@@ -32,6 +32,7 @@ def as_solid_result(r):
         r.problems,
         r.note,
         shape_volume(r.shape) if r.shape is not None else 0.0,
+        r.enclosed,
     )
 
 

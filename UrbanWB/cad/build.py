@@ -18,7 +18,7 @@ def build_shape(p):
     r = _build(p)
     if p.footprint_note and r.shape is not None:
         note = "; ".join(n for n in (p.footprint_note, r.note) if n)
-        return BuildResult(r.shape, r.problems, note, r.windows)
+        return BuildResult(r.shape, r.problems, note, r.windows, r.enclosed)
     return r
 
 

@@ -18,7 +18,7 @@ from ..units import MM_PER_M
 from .level1 import block
 from .level2 import roofed
 from .result import BuildResult
-from .solids import prism, remember_volume, solid_problems, solid_volume
+from .solids import prism, remember_volume, shape_volume, solid_problems, solid_volume
 
 
 def _facade_box(w, s0, s1, z0, z1, out0, out1):
@@ -306,4 +306,9 @@ def level3_shape(p):
         if solids and name == "Roof":  # the others were checked as made
             problems += [f"{name}: {m}" for m in solid_problems(Part.makeCompound(solids))]
     shape = Part.makeCompound([Part.makeCompound(s) for s in parts])
-    return BuildResult(shape, tuple(sorted(set(problems))), note, len(plan.windows) if plan else 0)
+    # what the envelope encloses: the level-2 body over the footprint (the parts' own
+    # volume is the material's, about an eighth of it)
+    enclosed = shape_volume(level2 if level2 is not None else block(p))
+    return BuildResult(
+        shape, tuple(sorted(set(problems))), note, len(plan.windows) if plan else 0, enclosed
+    )

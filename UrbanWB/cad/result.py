@@ -10,6 +10,7 @@ class BuildResult:
     problems: Tuple[str, ...] = ()  # why the build failed (empty: it did not)
     note: Optional[str] = None  # built, but the roof is not the one asked for, and why
     windows: int = 0  # level 3: windows cut
+    enclosed: float = 0.0  # level 3: mm3 the envelope encloses (its level-2 body); 0: shape's
 
     @property
     def status(self):
@@ -27,3 +28,4 @@ class SolidResult:
     problems: Tuple[str, ...] = ()
     note: Optional[str] = None
     volume: float = 0.0  # mm3 of its solids, as measured when they were checked
+    enclosed: float = 0.0  # as BuildResult.enclosed

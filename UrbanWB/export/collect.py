@@ -44,6 +44,7 @@ class BuildingRecord:
     roof_colour: Tuple[float, float, float] = ROOF
     slab_thickness: float = 0.3
     materials: dict = field(default_factory=dict)  # role (wall, roof, ...) -> material name
+    enclosed: float = 0.0  # m3 the envelope encloses (level 3: the level-2 body; else volume)
 
 
 def _pset(obj):
@@ -93,10 +94,13 @@ def building_record(obj, entry=None):
     )
     if obj.Parts:
         rec.children = [building_record(p) for p in obj.Parts]
+        rec.enclosed = sum(c.enclosed for c in rec.children)
         return rec
     if not ok:
         return rec
     rec.materials = materials(obj)
+    enclosed = getattr(obj, "EnclosedVolume", None)
+    rec.enclosed = enclosed.Value / MM**3 if enclosed is not None and enclosed.Value else rec.volume
     names = list(obj.PartNames or [])
     if names:
         for name, sub in zip(names, obj.Shape.SubShapes):

@@ -406,7 +406,7 @@ class IfcWriter:
                         max(c.top for c in rec.children) - min(c.base for c in rec.children),
                     ),
                     "FootprintArea": ("area", rec.footprint_area),
-                    "GrossVolume": ("volume", sum(c.volume for c in rec.children)),
+                    "GrossVolume": ("volume", rec.enclosed),
                 },
                 quantities=True,
             )
@@ -418,7 +418,7 @@ class IfcWriter:
                 "Height": ("length", rec.top - rec.base),
                 "EavesHeight": ("length", rec.eave - rec.base) if rec.eave is not None else None,
                 "FootprintArea": ("area", rec.footprint_area),
-                "GrossVolume": ("volume", rec.volume),
+                "GrossVolume": ("volume", rec.enclosed),
             },
             quantities=True,
         )

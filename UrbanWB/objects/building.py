@@ -308,6 +308,16 @@ class Building(Proxy):
         )
         ensure(
             obj,
+            "App::PropertyVolume",
+            "EnclosedVolume",
+            g,
+            "Level 3: the volume the envelope encloses (its level-2 body); 0 below level 3, "
+            "where the solid is the envelope",
+            0.0,
+            mode=READ_ONLY,
+        )
+        ensure(
+            obj,
             "App::PropertyInteger",
             "SchemaVersion",
             g,
@@ -355,6 +365,7 @@ class Building(Proxy):
             else (sum(p.SolidVolume.Value for p in parts) if obj.Parts else shape_volume(shape))
         )
         obj.PartNames = part_names(obj.Detail if not obj.Parts else 0, shape)
+        obj.EnclosedVolume = result.enclosed
         if problems:
             FreeCAD.Console.PrintWarning(f"UrbanWB: {obj.SourceId}: {'; '.join(problems)}\n")
 

@@ -239,3 +239,26 @@ def test_every_element_has_its_parameter_sets_material(city):
                 assert {x.Name for x in m.MaterialConstituents} == {"glass", "frame"}
             names.add(m.Name)
     assert "masonry" in names and "clay roof tiles" in names
+
+
+def test_a_buildings_gross_volume_is_what_it_encloses(city, tmp_path):
+    """GrossVolume is the enclosed volume at every level: at level 3, whose parts are walls,
+    glass and slabs (an eighth of it), the level-2 body's."""
+    import ifcopenshell.util.element
+
+    doc, c, tmp = city
+    f = _export(c, tmp / "v.ifc")
+    gross = {
+        b.Name: ifcopenshell.util.element.get_psets(b)["Qto_BuildingBaseQuantities"]["GrossVolume"]
+        for b in f.by_type("IfcBuilding")
+    }
+    other = FreeCAD.newDocument("Level2")
+    try:
+        level2, _ = api.import_footprints(str(tmp / "city.geojson"), other, crs="EPSG:25832", lod=2)
+        for b in api.city_buildings(level2):
+            for o in [b] + [p for p in b.Parts if p is not None]:
+                assert gross[o.SourceId] == pytest.approx(o.Shape.Volume / 1e9, rel=1e-6), (
+                    o.SourceId
+                )
+    finally:
+        FreeCAD.closeDocument(other.Name)
