@@ -39,7 +39,15 @@ def export_file(fmt, buildings, city, path, nurbs=False, progress=None):
         from .ifc import export_ifc
 
         source = os.path.basename(getattr(city, "SourceFile", "") or "") or None
-        return export_ifc(buildings, georeference_of(city), path, progress=progress, source=source)
+        mapping = getattr(city, "Mapping", "") or None
+        return export_ifc(
+            buildings,
+            georeference_of(city),
+            path,
+            progress=progress,
+            source=source,
+            mapping=mapping,
+        )
     if fmt == "cityjson":
         from .cityjson import export_cityjson
 

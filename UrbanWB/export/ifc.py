@@ -25,6 +25,13 @@ from .ifc_split import polygon_prism, solid_roof_slabs, split_solid, wall_rings
 from .windows import hole_centre, pair_windows
 
 GLASS_TRANSPARENCY = 0.6
+# attribute mapping -> who defines the building-use values it reads
+CLASSIFICATION_SOURCES = {
+    "osm": "OpenStreetMap building=* (wiki.openstreetmap.org/wiki/Key:building)",
+    "adv": "AdV Gebäudefunktion (ALKIS/CityGML function codes)",
+    "plateau": "PLATEAU building usage codes (MLIT)",
+    "gsi": "GSI fundamental geospatial data building types",
+}
 # (class, predefined type) -> IsExternal and LoadBearing of its Pset_*Common
 COMMON_FLAGS = {
     ("IfcWall", None): {"IsExternal": True, "LoadBearing": True},
@@ -62,7 +69,7 @@ class Ids:
 
 
 class IfcWriter:
-    def __init__(self, georeference, project_name="UrbanWB city", source=None):
+    def __init__(self, georeference, project_name="UrbanWB city", source=None, mapping=None):
         f = self.f = ifcopenshell.file(schema="IFC4")
         # geometry: swept solids, B-reps and face sets, as the Design Transfer View allows
         f.header.file_description.description = ("ViewDefinition [DesignTransferView_V1.0]",)
@@ -134,6 +141,17 @@ class IfcWriter:
         self._materials = {}  # name -> IfcMaterial, or (glass, frame) -> constituent set
         self._uses = {}  # material entity id -> (material, [elements])
         self._rec = None  # the BuildingRecord being written (its materials)
+        # building use as the source classifies it (OSM building=*, the AdV function code)
+        self.classification = f.createIfcClassification(
+            CLASSIFICATION_SOURCES.get(mapping or "", mapping or "source attributes"),
+            None,
+            None,
+            f"building use ({mapping or 'source'})",
+            "the building type attribute of the input, as the attribute mapping reads it",
+            None,
+            None,
+        )
+        self._classes = {}  # building type -> (IfcClassificationReference, [buildings])
         self.counts = {
             "IfcBuilding": 0,
             "IfcWall": 0,
@@ -365,6 +383,16 @@ class IfcWriter:
             self._address(rec.attrs),
         )
         self.counts["IfcBuilding"] += 1
+        if rec.building_type:
+            ref = self._classes.get(rec.building_type)
+            if ref is None:
+                ref = self._classes[rec.building_type] = (
+                    self.f.createIfcClassificationReference(
+                        None, rec.building_type, rec.building_type, self.classification, None, None
+                    ),
+                    [],
+                )
+            ref[1].append(b)
         if composition == "ELEMENT":
             self.f.createIfcRelAggregates(
                 self.ids(b.GlobalId, "on site"), self.history, None, None, self.site, [b]
@@ -779,6 +807,11 @@ class IfcWriter:
                 self.ids("material", material.Name), self.history, None, None, elements, material
             )
         self._uses.clear()
+        for use, (ref, buildings) in self._classes.items():
+            self.f.createIfcRelAssociatesClassification(
+                self.ids("classified", use), self.history, None, None, buildings, ref
+            )
+        self._classes.clear()
         self.f.write(path)
         return path
 
@@ -850,10 +883,11 @@ def _roof_type(shape):
     return rt.ifc if rt is not None else "NOTDEFINED"
 
 
-def export_ifc(buildings, georeference, path, progress=None, source=None):
+def export_ifc(buildings, georeference, path, progress=None, source=None, mapping=None):
     """Write the IFC4 file of Building objects; returns (path, counts). `source`: the
-    input's identity (its file name), which the GlobalIds are derived from."""
-    w = IfcWriter(georeference, source=source)
+    input's identity (its file name), which the GlobalIds are derived from; `mapping`: the
+    attribute mapping, whose building-type values classify the buildings' use."""
+    w = IfcWriter(georeference, source=source, mapping=mapping)
     for rec in records(buildings):
         w.add_building(rec)
         if progress:

@@ -262,3 +262,25 @@ def test_a_buildings_gross_volume_is_what_it_encloses(city, tmp_path):
                 )
     finally:
         FreeCAD.closeDocument(other.Name)
+
+
+def test_buildings_are_classified_by_their_use(city):
+    import ifcopenshell.util.classification
+
+    doc, c, tmp = city
+    f = _export(c, tmp / "k.ifc")
+    uses = {}
+    for b in f.by_type("IfcBuilding"):
+        refs = ifcopenshell.util.classification.get_references(b)
+        assert len(refs) <= 1
+        if refs:
+            uses[b.Name] = next(iter(refs)).Identification
+    assert uses["house"] == "house" and uses["ell"] == "apartments" and uses["office"] == "office"
+    system = next(
+        iter(
+            ifcopenshell.util.classification.get_references(
+                next(b for b in f.by_type("IfcBuilding") if b.Name == "house")
+            )
+        )
+    ).ReferencedSource
+    assert "building use" in system.Name
