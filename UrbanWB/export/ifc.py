@@ -2,7 +2,8 @@
 as PARTIAL buildings within it) > IfcBuildingStorey per storey, georeferenced with
 IfcProjectedCRS + IfcMapConversion (FreeCAD's own exporter writes only a latitude and
 longitude). Level 3 writes IfcWall with IfcOpeningElement filled by IfcWindow, IfcSlab per
-storey and IfcRoof of roof slabs; levels 1-2 an IfcBuildingElementProxy body and an IfcRoof.
+storey and IfcRoof of roof slabs; levels 1-2 the body as the IfcBuilding's representation
+and an IfcRoof.
 Property sets, quantities and surface styles go with every element."""
 
 import math
@@ -39,7 +40,6 @@ COMMON_FLAGS = {
     ("IfcSlab", "ROOF"): {"IsExternal": True, "LoadBearing": False},
     ("IfcRoof", None): {"IsExternal": True},
     ("IfcWindow", None): {"IsExternal": True},
-    ("IfcBuildingElementProxy", None): {"IsExternal": True, "LoadBearing": True},
 }
 MAPS_KEPT = 32  # window prototypes remembered (a building has a few sizes)
 
@@ -349,7 +349,6 @@ class IfcWriter:
         else:
             role = {
                 "IfcWall": "wall",
-                "IfcBuildingElementProxy": "wall",
                 "IfcRoof": "roof",
                 "IfcSlab": "roof" if predefined == "ROOF" else "slab",
             }.get(cls)
@@ -506,7 +505,7 @@ class IfcWriter:
         if "Walls" in parts:
             self._level3(rec, parts, storeys, storey_of, contained)
         else:
-            self._level2(rec, rec.parts[0].solids, storeys, storey_of, contained)
+            self._level2(rec, b, rec.parts[0].solids, storeys, storey_of, contained)
         for i, els in contained.items():
             self._contain(storeys[i], els)
 
@@ -544,44 +543,20 @@ class IfcWriter:
         q.update(extra or {})
         self._pset(el, name, q, quantities=True)
 
-    def _level2(self, rec, solids, storeys, storey_of, contained):
-        """Levels 1-2: an IfcBuildingElementProxy body and (level 2) an IfcRoof per solid."""
+    def _level2(self, rec, b, solids, storeys, storey_of, contained):
+        """Levels 1-2: the body below the eaves is the IfcBuilding's own Body representation
+        (a massing body: not one wall, slab or element a reviewer could take off, and no
+        proxy); the roof (level 2) an IfcRoof per solid."""
+        body = []
         for solid in solids:
             if rec.detail < 2:
                 prism = prism_of(solid)
-                items = [self.g.extrusion(prism) if prism is not None else None]
-                items = [i if i is not None else self.g.brep(solid) for i in items]
-                body = self._element(
-                    "IfcBuildingElementProxy",
-                    f"{rec.id} body",
-                    [],
-                    rec.wall_colour,
-                    storeys[0],
-                    predefined="ELEMENT",
-                    items=items,
-                )
-                self._quantities(body, "Qto_BuildingElementProxyQuantities", [solid])
-                contained[0].append(body)
+                item = self.g.extrusion(prism) if prism is not None else None
+                body.append(item if item is not None else self.g.brep(solid))
                 continue
             sp = split_solid(solid, rec.roof_shape == "flat", rec.slab_thickness)
-            items = [self.g.extrusion(p) for p in sp.body_prisms]
-            items += [self.g.solid(s)[0] for s in sp.body_solids]
-            if items:
-                vol = (
-                    sum(p.area * p.depth for p in sp.body_prisms)
-                    + sum(s.Volume for s in sp.body_solids) / 1e9
-                )
-                body = self._element(
-                    "IfcBuildingElementProxy",
-                    f"{rec.id} body",
-                    [],
-                    rec.wall_colour,
-                    storeys[0],
-                    predefined="ELEMENT",
-                    items=items,
-                )
-                self._quantities(body, "Qto_BuildingElementProxyQuantities", volume=vol)
-                contained[0].append(body)
+            body += [self.g.extrusion(p) for p in sp.body_prisms]
+            body += [self.g.solid(s)[0] for s in sp.body_solids]
             z = sp.eave if sp.eave is not None else solid.BoundBox.ZMin / 1000
             storey = storeys[storey_of(z)]
             if sp.roof_slabs:
@@ -599,6 +574,8 @@ class IfcWriter:
             else:
                 continue
             contained[storey_of(z)].append(roof)
+        if body:
+            b.Representation = self._shape(body, rec.wall_colour)
 
     def _roof_quantities(self, roof, solids):
         """Qto_RoofBaseQuantities of the roof surfaces of `solids` (their upward faces)."""

@@ -1,5 +1,5 @@
 """A level-1/2 building solid split for IFC into its body (extrusions of its ground faces up
-to the eaves: IfcBuildingElementProxy) and its roof (IfcRoof: one slab per roof plane,
+to the eaves: the IfcBuilding's representation) and its roof (IfcRoof: one slab per roof plane,
 made without booleans, see roof_slabs.py). Curved roofs are cut off the body by two
 booleans and written whole."""
 

@@ -99,9 +99,13 @@ def test_ifc_structure_and_counts_match_the_report(city):
     storeys = [s for s in ue.get_decomposition(house) if s.is_a("IfcBuildingStorey")]
     h = next(b for b in city["buildings"] if b.SourceId == "house").StoreyHeight.Value / 1000
     assert sorted(s.Elevation for s in storeys) == pytest.approx([0.0, h])
+    # what the envelope encloses: the solid at level 2, its level-2 body at level 3
+    obj = next(b for b in city["buildings"] if b.SourceId == "house")
+    enclosed = obj.EnclosedVolume.Value / 1e9 or report.entry("house").volume_m3
     assert ue.get_psets(house)["Qto_BuildingBaseQuantities"]["GrossVolume"] == pytest.approx(
-        report.entry("house").volume_m3, rel=1e-3
+        enclosed, rel=1e-3
     )
+    assert (city["lod"] == 3) == (enclosed > 2 * report.entry("house").volume_m3)
     windows = sum(e.windows or 0 for e in report.entries)
     assert len(f.by_type("IfcWindow")) == windows
     if city["lod"] == 3:
@@ -112,8 +116,9 @@ def test_ifc_structure_and_counts_match_the_report(city):
             opening = w.FillsVoids[0].RelatingOpeningElement
             assert opening.VoidsElements[0].RelatingBuildingElement.is_a("IfcWall")
         assert any(s.PredefinedType == "FLOOR" for s in f.by_type("IfcSlab"))
-    else:
-        assert len(f.by_type("IfcBuildingElementProxy")) == 7
+    else:  # the bodies are the buildings' own representations: no proxies
+        assert not f.by_type("IfcBuildingElementProxy")
+        assert len([b for b in f.by_type("IfcBuilding") if b.Representation]) == 7
     # a pitched roof is decomposed into roof slabs; the body is an extrusion
     roof = next(r for r in f.by_type("IfcRoof") if r.Name == "house roof")
     slabs = ue.get_decomposition(roof)
@@ -158,8 +163,8 @@ def test_ifc_georeference_lands_on_the_source_coordinates(city):
     # boundary (level 3), back through the map conversion (scale 1, no rotation here)
     house = [
         e
-        for e in f.by_type("IfcBuildingElement")
-        if e.Name.startswith("house ") and e.is_a() in ("IfcBuildingElementProxy", "IfcWall")
+        for e in f.by_type("IfcBuildingElement") + f.by_type("IfcBuilding")
+        if (e.Name == "house" and e.Representation) or e.Name.startswith("house wall")
     ][0]
     solid = house.Representation.Representations[0].Items[0]
     assert solid.is_a("IfcExtrudedAreaSolid")

@@ -91,6 +91,16 @@ def test_a_changed_building_changes_only_its_own_ids(city):
             )
 
 
+def test_no_proxies(city):
+    """Every body has a defined type: the level-2 body is its IfcBuilding's representation."""
+    doc, c, tmp = city
+    f = _export(c, tmp / "x.ifc")
+    assert not f.by_type("IfcBuildingElementProxy")
+    if "2" in doc.Name:
+        shown = [b for b in f.by_type("IfcBuilding") if b.Representation]
+        assert {b.Name for b in shown} >= {"house", "ell", "court", "shed", "office"}
+
+
 def test_standard_sets_use_the_templates_names_and_types(city):
     doc, c, tmp = city
     f = _export(c, tmp / "q.ifc")
@@ -172,7 +182,7 @@ def test_storeys_stand_at_their_elevation_and_elements_where_the_solids_are(city
     settings.set("use-world-coords", True)
     lows = {}
     for p in f.by_type("IfcProduct"):
-        if p.Representation is None or p.is_a("IfcOpeningElement") or p.is_a("IfcSpatialElement"):
+        if p.Representation is None or p.is_a("IfcOpeningElement"):
             continue
         verts = np.array(ifcopenshell.geom.create_shape(settings, p).geometry.verts).reshape(-1, 3)
         name = p.Name.split(" ")[0]
@@ -187,8 +197,7 @@ def test_elements_say_whether_they_are_external_and_load_bearing(city):
 
     doc, c, tmp = city
     f = _export(c, tmp / "p.ifc")
-    kinds = ["IfcWall", "IfcWindow", "IfcRoof", "IfcSlab"] if "3" in doc.Name else []
-    kinds += ["IfcBuildingElementProxy"] if "2" in doc.Name else []
+    kinds = ["IfcWall", "IfcWindow", "IfcRoof", "IfcSlab"] if "3" in doc.Name else ["IfcRoof"]
     for kind in kinds:
         elements = f.by_type(kind)
         assert elements, kind
@@ -226,7 +235,7 @@ def test_every_element_has_its_parameter_sets_material(city):
 
     doc, c, tmp = city
     f = _export(c, tmp / "m.ifc")
-    kinds = ("IfcWall", "IfcRoof", "IfcSlab", "IfcWindow", "IfcBuildingElementProxy")
+    kinds = ("IfcWall", "IfcRoof", "IfcSlab", "IfcWindow")
     names = set()
     for kind in kinds:
         for el in f.by_type(kind):
@@ -238,7 +247,7 @@ def test_every_element_has_its_parameter_sets_material(city):
                 assert m.is_a("IfcMaterialConstituentSet")
                 assert {x.Name for x in m.MaterialConstituents} == {"glass", "frame"}
             names.add(m.Name)
-    assert "masonry" in names and "clay roof tiles" in names
+    assert "clay roof tiles" in names and ("masonry" in names or "2" in doc.Name)
 
 
 def test_a_buildings_gross_volume_is_what_it_encloses(city, tmp_path):
