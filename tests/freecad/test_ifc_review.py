@@ -3,13 +3,17 @@ for the same source feature and element, template names and value types in the s
 property and quantity sets, closed profile curves, a header of IFC4, and the express rules
 (ifcopenshell.validate --rules)."""
 
+import os
+
 import pytest
 
 FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
 import ifcopenshell  # noqa: E402
+import ifcopenshell.guid  # noqa: E402
 import ifcopenshell.util.pset  # noqa: E402
 import ifcopenshell.validate  # noqa: E402
 from cities import CITY, _feature, _rect, write_city  # noqa: E402
+from conftest import REPO, shared  # noqa: E402
 
 from UrbanWB import api  # noqa: E402
 from UrbanWB.export import export_file  # noqa: E402
@@ -293,3 +297,55 @@ def test_buildings_are_classified_by_their_use(city):
         )
     ).ReferencedSource
     assert "building use" in system.Name
+
+
+IDS = os.path.join(REPO, "templates", "ids", "city-review.ids")
+
+
+def ids_failures(path):
+    """{specification: failed entities} of the review IDS on an IFC file (ifctester)."""
+    import ifctester.ids
+
+    spec = ifctester.ids.open(IDS, validate=True)
+    spec.validate(ifcopenshell.open(str(path)))
+    return {s.name: len(s.failed_entities) for s in spec.specifications if not s.status}
+
+
+def rule_errors(path):
+    logger = ifcopenshell.validate.json_logger()
+    ifcopenshell.validate.validate(str(path), logger, express_rules=True)
+    return [s for s in logger.statements if s.get("level", "ERROR").upper() == "ERROR"]
+
+
+def test_the_review_ids_passes(city):
+    doc, c, tmp = city
+    path = tmp / "ids.ifc"
+    _export(c, path)
+    assert ids_failures(path) == {}
+
+
+def test_the_review_ids_can_fail(city, tmp_path):
+    """A file with a proxy and a nameless building fails it."""
+    doc, c, tmp = city
+    f = _export(c, tmp / "bad.ifc")
+    f.by_type("IfcBuilding")[0].Name = None
+    f.createIfcBuildingElementProxy(ifcopenshell.guid.new(), None, "stray")
+    f.write(str(tmp_path / "bad.ifc"))
+    failed = ids_failures(tmp_path / "bad.ifc")
+    assert set(failed) == {"Buildings named, identified and measured", "No proxies"}, failed
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "rel, lod",
+    [
+        ("osm/lavra-sp.osm", 2),
+        ("nrw-lod2/LoD2_32_326_5727_1_NW.gml", 3),
+        ("plateau/53392633_bldg_6697_2_op.gml", 3),
+    ],
+)
+def test_shared_datasets_pass_the_express_rules_and_the_review_ids(rel, lod, tmp_path):
+    api.generate(shared(rel), str(tmp_path), lod=lod, formats=["ifc"])
+    (path,) = [p for p in tmp_path.iterdir() if p.suffix == ".ifc"]
+    assert rule_errors(path) == []
+    assert ids_failures(path) == {}
