@@ -303,6 +303,17 @@ try:
     # A city saved by the batch (headless) opens with its buildings shown and coloured.
     batch_doc = FreeCAD.openDocument(os.environ["URBANWB_GUI_BATCH_FCSTD"])
     FreeCADGui.updateGui()
+    FreeCADGui.ActiveDocument.ActiveView.viewIsometric()
+    FreeCADGui.Selection.clearSelection()
+    for o in batch_doc.Objects:  # the same centre of the city as the import's picture
+        if "BuildStatus" in o.PropertiesList:
+            c = o.Shape.BoundBox.Center
+            if (c.x - cx) ** 2 + (c.y - cy) ** 2 < 220_000**2:
+                FreeCADGui.Selection.addSelection(o)
+    FreeCADGui.SendMsgToActiveView("ViewSelection")
+    FreeCADGui.Selection.clearSelection()
+    result["batch_shot"] = os.path.join(os.path.dirname(shot), "gui_batch_window.png")
+    grab(result["batch_shot"])
     bs = [o for o in batch_doc.Objects if "BuildStatus" in o.PropertiesList]
     result["batch_buildings"] = len(bs)
     result["batch_visible"] = all(o.ViewObject.Visibility for o in bs)

@@ -109,6 +109,9 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
     assert result["roads"] > 100 and result["roads_visible"]
     assert result["batch_buildings"] == result["buildings"]
     assert result["batch_visible"] and result["batch_view_proxies"] and result["batch_coloured"]
+    # and the colours show: the batch's city opened in the window has red-brown roofs
+    share = _roof_share(result["batch_shot"])
+    assert share > 0.005, f"only {share:.2%} of the opened batch city's view is roof-coloured"
     # The screenshot shows a city: plenty of non-white pixels in the middle of the view.
     import matplotlib.image as mpimg
 
@@ -129,19 +132,21 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
     assert differs > 0.05, f"only {differs:.1%} of the window's 3-D view shows the city"
 
 
-def _assert_longer_in_the_view(before, after):
-    """Box1 5 m longer: more of the window's 3-D view shows the building's colours (walls
-    and roof, far from the grey-blue background), and the view is not grey."""
+def _roof_share(path):
+    """The share of the window's 3-D view in the roofs' red-brown (far from the grey-blue
+    background, the beige walls and FreeCAD's grey)."""
     import matplotlib.image as mpimg
 
-    def building_pixels(path):
-        img = mpimg.imread(path)[..., :3]
-        h, w = img.shape[:2]
-        view = img[h // 8 : 7 * h // 8, int(w * 0.3) : int(w * 0.97)]
-        r, g, b = view[..., 0], view[..., 1], view[..., 2]
-        roof = (r > g + 0.12) & (r > b + 0.12)  # the roofs' red-brown
-        return roof.mean()
+    img = mpimg.imread(path)[..., :3]
+    h, w = img.shape[:2]
+    view = img[h // 8 : 7 * h // 8, int(w * 0.3) : int(w * 0.97)]
+    r, g, b = view[..., 0], view[..., 1], view[..., 2]
+    return ((r > g + 0.12) & (r > b + 0.12)).mean()
 
-    a, b = building_pixels(before), building_pixels(after)
+
+def _assert_longer_in_the_view(before, after):
+    """Box1 5 m longer: more of the window's 3-D view shows the roof's colour (a grey view,
+    or colours left on the old faces, shows less)."""
+    a, b = _roof_share(before), _roof_share(after)
     assert a > 0.01, f"only {a:.2%} of the view is roof-coloured before the edit"
     assert b > a * 1.05, f"the longer Box1 did not show: {a:.2%} -> {b:.2%} roof pixels"
