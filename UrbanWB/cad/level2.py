@@ -162,6 +162,16 @@ def _flat_roofed(p):
     return solid if len(solid.Solids) == len(body.Solids) and not solid_problems(solid) else None
 
 
+def skeleton_polyhedron(p, poly, rt=None):
+    """The Polyhedron of BuildParams `p`'s roof type over one polygon of its footprint,
+    by the straight skeleton (the solid below and the CAD tree's roofs both take it from
+    here); raises RoofError or ValueError where it is not defined."""
+    rt = rt or roof_types.get(p.roof_shape)
+    return general_building(
+        poly, rt.name, p.base, p.top, p.roof_height, pitch_of(p, rt), p.height_given, p.direction
+    )
+
+
 def _general_roofed(p, rt, why=None):
     """The roof from the straight skeleton (or one plane, or an apex): every footprint,
     not only right-angled ones. `why` says why the method's boxes were not used."""
@@ -169,16 +179,7 @@ def _general_roofed(p, rt, why=None):
     solids, notes, eave, pitch = [], [], p.top, None
     try:
         for poly in getattr(geom, "geoms", [geom]):
-            ph = general_building(
-                poly,
-                rt.name,
-                p.base,
-                p.top,
-                p.roof_height,
-                pitch_of(p, rt),
-                p.height_given,
-                p.direction,
-            )
+            ph = skeleton_polyhedron(p, poly, rt)
             solids.append(polyhedron_solid(ph))
             if ph.note and ph.note not in notes:  # each note once, for 500 parts too
                 notes.append(ph.note)

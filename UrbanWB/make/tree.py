@@ -26,7 +26,7 @@ import Part
 import shapely
 from shapely.geometry.polygon import orient
 
-from ..cad.level2 import flat_plan, piece_plan, pitch_of
+from ..cad.level2 import flat_plan, piece_plan, skeleton_polyhedron
 from ..cad.polyhedra import polyhedron_solid
 from ..cad.roofs import roof_in_box
 from ..cad.solids import shape_volume
@@ -42,7 +42,7 @@ from ..core.roofs.boxes import (
     wedge,
 )
 from ..core.roofs.flat import roof_well
-from ..core.roofs.polyhedra import RoofError, general_building, roof_part
+from ..core.roofs.polyhedra import RoofError, roof_part
 from ..objects import tree as tree_obj
 from ..objects.building import params_of
 from ..units import MM_PER_M
@@ -379,16 +379,7 @@ def _skeleton(obj, p, holder):
     roofs, eave = [], p.top
     for poly in getattr(geom, "geoms", [geom]):
         try:
-            ph = general_building(
-                poly,
-                rt.name,
-                p.base,
-                p.top,
-                p.roof_height,
-                pitch_of(p, rt),
-                p.height_given,
-                p.direction,
-            )
+            ph = skeleton_polyhedron(p, poly, rt)
             roofs.append(polyhedron_solid(roof_part(ph)))
         except (RoofError, ValueError, Part.OCCError) as e:
             return f"the skeleton roof does not stand alone: {e}"

@@ -10,10 +10,9 @@ heights into it whenever they change (`sync`), so a plain recompute updates the 
 
 import shapely
 
-from ..cad.level2 import piece_plan, pitch_of
+from ..cad.level2 import piece_plan, skeleton_polyhedron
 from ..cad.solids import solid_problems
-from ..core.roofs import types as roof_types
-from ..core.roofs.polyhedra import RoofError, general_building
+from ..core.roofs.polyhedra import RoofError
 from ..units import MM_PER_M
 
 # Building properties whose change the holder follows; other edits (roof shape, footprint,
@@ -72,24 +71,13 @@ def sync(obj, params):
 
 
 def skeleton_eave(p):
-    """The eave the solid builder would put a skeleton roof at (the first polygon's)."""
-    rt = roof_types.get(p.roof_shape)
+    """The eave the tree's skeleton roofs stand at (the last polygon's, as make/tree.py
+    takes it)."""
     geom = shapely.from_wkt(p.footprint)
-    poly = next(iter(getattr(geom, "geoms", [geom])))
     try:
-        ph = general_building(
-            poly,
-            rt.name,
-            p.base,
-            p.top,
-            p.roof_height,
-            pitch_of(p, rt),
-            p.height_given,
-            p.direction,
-        )
+        return [skeleton_polyhedron(p, poly).eave for poly in getattr(geom, "geoms", [geom])][-1]
     except (RoofError, ValueError):
         return None
-    return ph.eave
 
 
 def tree_problems(obj):
