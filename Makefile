@@ -8,18 +8,34 @@ APT_PKGS := freecad-python3 freecad xvfb xauth python3-venv python3-pip python3-
 SAMPLE := samples/lavra-sp.osm
 OUT := out
 
-.PHONY: demo test test-fast test-core lint fidelity bench system venv mod clean cjval
+# pytest inside an interpreter where FreeCAD is safe: this Python, or freecadcmd where FreeCAD
+# crashes in a plain python3 (FreeCAD 1.0 on Debian 13; UrbanWB/interpreter.py)
+PYTEST := $(PY) -m UrbanWB.interpreter -m pytest
+
+.PHONY: demo test test-fast test-core lint fidelity bench system venv mod clean cjval \
+	test-debian13 demo-debian13 debian13-root
 
 demo: venv mod
 	$(PY) -m UrbanWB generate $(SAMPLE) -o $(OUT) --lod 2 --format fcstd,step,ifc,cityjson,glb,png
 	$(PY) -m UrbanWB variants $(SAMPLE) --id way/118694706 -n 6 -o $(OUT)/variants > /dev/null
 
 test: venv mod cjval lint
-	$(PY) -m pytest -q tests
+	$(PYTEST) -q tests
+
+# The same suite and demo in a Debian 13 root with Debian's FreeCAD 1.0 (tools/debian13.sh:
+# debootstrap, cached in /var/cache/urbanwb/debian13; the clone's .venv there is the root's).
+test-debian13: cjval
+	tools/debian13.sh run make test
+
+demo-debian13:
+	tools/debian13.sh run make demo OUT=out-debian13
+
+debian13-root:
+	tools/debian13.sh root
 
 # The edit-run loop: ruff and every test not marked slow or gui (under 2 minutes).
 test-fast: venv lint
-	$(PY) -m pytest -q -m "not slow and not gui" tests
+	$(PYTEST) -q -m "not slow and not gui" tests
 
 lint: venv
 	$(VENV)/bin/ruff check .
@@ -36,7 +52,7 @@ bench: venv mod
 	$(PY) bench/tree_cost.py
 
 test-core: venv
-	$(PY) -m pytest -q tests/core
+	$(PYTEST) -q tests/core
 
 # Debian packages: installed only when one is missing (needs root, or sudo).
 system:

@@ -1,6 +1,6 @@
 import sys
 
-from UrbanWB.cli import main
+from UrbanWB.cli import supervised_main
 
 if __name__ == "__main__":  # worker processes (spawn) import this module too
-    sys.exit(main())
+    sys.exit(supervised_main())

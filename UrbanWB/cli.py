@@ -7,6 +7,7 @@ import os
 import sys
 
 from .formats import DEFAULT_FORMATS, names_help
+from .interpreter import CHILD_ENV, supervise, trail
 
 
 def _positive(name):
@@ -217,6 +218,28 @@ def _dask_client(address):
 def main(argv=None):
     """The command line; every way it can end other than success is one `error:` line and
     status 1 (URBANWB_DEBUG=1 shows the traceback of an unexpected one)."""
+    try:
+        rc = _guarded(argv)
+    except SystemExit as e:  # argparse's own exits: --help (0) and usage errors
+        rc = e.code
+    if rc:
+        trail("error printed")  # for the supervisor (interpreter.py): no second line
+    return rc
+
+
+def supervised_main(argv=None):
+    """`python -m UrbanWB`: `generate` and `variants` run in a child process (plain Python
+    or freecadcmd, whichever runs FreeCAD safely here) watched by this one, so that even a
+    crash of FreeCAD itself ends in an `error:` line naming the building."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if os.environ.get(CHILD_ENV) or not argv or argv[0] not in ("generate", "variants"):
+        return main(argv)
+    if "-h" in argv or "--help" in argv:
+        return main(argv)
+    return supervise(argv)
+
+
+def _guarded(argv):
     try:
         return _main(argv)
     except KeyboardInterrupt:

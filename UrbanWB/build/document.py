@@ -7,6 +7,7 @@ from dataclasses import asdict
 from ..cad.solids import shape_volume, top_z
 from ..core.detail import part_names
 from ..core.plan import analyse_building, fill_entries, set_gis_results
+from ..interpreter import trail
 from ..make import make_building
 from ..units import MM3_PER_M3, MM_PER_M
 from .solids import BuildTimeout, Clock, live_shape, solids_of
@@ -63,6 +64,7 @@ def build_into(
     built = []
     total = len(specs)
     for i, spec in enumerate(specs):
+        trail(f"building {spec.id}")  # what a crash of FreeCAD itself was on (interpreter.py)
         item = results.get(spec.id)
         reason = failed.get(spec.id) or (CANCELLED if cancelled and item is None else None)
         if not reason and item is None and clock_s:

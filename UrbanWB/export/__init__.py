@@ -191,7 +191,9 @@ def _side(doc_name, fcstd, city_name, jobs, nurbs, conn, order=None, share=None)
 def _start_side(method, doc_name, fcstd, city_name, jobs, nurbs, order=None, share=None):
     import multiprocessing
 
-    ctx = multiprocessing.get_context(method)
+    from ..interpreter import spawn_context
+
+    ctx = spawn_context() if method == "spawn" else multiprocessing.get_context(method)
     parent, child = ctx.Pipe(duplex=False)
     proc = ctx.Process(
         target=_side, args=(doc_name, fcstd, city_name, jobs, nurbs, child, order, share)

@@ -23,10 +23,11 @@ back, so a long run of tiles would otherwise creep up by megabytes per tile.
 """
 
 import importlib
-import multiprocessing
 import os
 import time
 from multiprocessing.connection import wait
+
+from ..interpreter import spawn_context
 
 CRASH_RETRIES = 2  # a job that dies outside any building is retried this often, then failed
 RECYCLE_MIB = 1024  # default memory past which an idle worker is replaced
@@ -117,7 +118,7 @@ def run_jobs(func_path, jobs, workers, timeout=None, progress=None, recycle_mib=
     may take (None: no limit). `progress(result)` is called after every event; returning
     False cancels the run (workers are killed; what finished is kept). `recycle_mib`: replace
     a worker that has grown past this between jobs (None: never). Returns a PoolResult."""
-    ctx = multiprocessing.get_context("spawn")  # a fresh FreeCAD per worker, no forked state
+    ctx = spawn_context()  # a fresh FreeCAD per worker, no forked state
     out = PoolResult()
     queue = list(jobs)
     queue.reverse()  # pop() from the end keeps the given order
