@@ -33,6 +33,7 @@ BOOT_ENV = "URBANWB_BOOT"  # the state handed to freecadcmd's interpreter
 INSIDE_ENV = "URBANWB_IN_FREECADCMD"  # set inside: the freecadcmd that runs us
 TRAIL_ENV = "URBANWB_TRAIL"  # the supervisor's trail file
 CHILD_ENV = "URBANWB_SUPERVISED"
+FAULT_ENV = "URBANWB_FAULT_SEGV_AT"  # fault injection: SIGSEGV when the trail reaches this
 
 # What the probe runs: the calls that crash a plain python3 on FreeCAD 1.0 / Python 3.13,
 # and a document recompute, the rest of what a build does.
@@ -187,20 +188,27 @@ def spawn_context():
 _trail_fd = None
 
 
+def fault_point(text):
+    """Fault injection for the tests: SIGSEGV, as a crash in OCC would, when `text` (say
+    "building way/1") is $URBANWB_FAULT_SEGV_AT."""
+    if text == os.environ.get(FAULT_ENV):
+        os.kill(os.getpid(), signal.SIGSEGV)
+
+
 def trail(text):
     """Leave `text` ("building ID", "error printed") for the supervisor, if there is one."""
     global _trail_fd
     path = os.environ.get(TRAIL_ENV)
-    if not path:
-        return
-    try:
-        if _trail_fd is None:
-            _trail_fd = os.open(path, os.O_WRONLY | os.O_CREAT, 0o600)
-        data = text.encode("utf-8", "replace")[:4000]
-        os.ftruncate(_trail_fd, 0)
-        os.pwrite(_trail_fd, data, 0)
-    except OSError:
-        pass
+    if path:
+        try:
+            if _trail_fd is None:
+                _trail_fd = os.open(path, os.O_WRONLY | os.O_CREAT, 0o600)
+            data = text.encode("utf-8", "replace")[:4000]
+            os.ftruncate(_trail_fd, 0)
+            os.pwrite(_trail_fd, data, 0)
+        except OSError:
+            pass
+    fault_point(text)
 
 
 def _describe(rc):

@@ -79,11 +79,15 @@ if [ -n "$shared" ] && [ -d "$shared" ]; then mkdir -p "$root$shared"; mount --b
 mkdir -p "$clone/.venv"
 mount --bind "$root/opt/urbanwb/venv" "$root$clone/.venv"
 cd "$root$dir"
+keep=()
+for v in CI URBANWB_SHARED_DATA URBANWB_ALLOW_MISSING_DATA URBANWB_DEBUG PYTEST_ADDOPTS; do
+  [ -n "${!v:-}" ] && keep+=("$v=${!v}")
+done
 exec chroot "$root" /usr/bin/env -i HOME=/root TERM="${TERM:-dumb}" LANG=C.UTF-8 \
   PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
   PIP_CERT=/etc/ssl/certs/host-ca.crt REQUESTS_CA_BUNDLE=/etc/ssl/certs/host-ca.crt \
   SSL_CERT_FILE=/etc/ssl/certs/host-ca.crt PIP_DISABLE_PIP_VERSION_CHECK=1 \
-  PIP_DEFAULT_TIMEOUT=180 CI="${CI:-}" URBANWB_SHARED_DATA="${URBANWB_SHARED_DATA:-}" \
+  PIP_DEFAULT_TIMEOUT=180 "${keep[@]}" \
   bash -c 'cd "$0" && exec "$@"' "$dir" "$@"
 EOF
 }

@@ -64,9 +64,10 @@ def build_into(
     built = []
     total = len(specs)
     for i, spec in enumerate(specs):
-        trail(f"building {spec.id}")  # what a crash of FreeCAD itself was on (interpreter.py)
         item = results.get(spec.id)
         reason = failed.get(spec.id) or (CANCELLED if cancelled and item is None else None)
+        if not reason:
+            trail(f"building {spec.id}")  # what a crash of FreeCAD itself was on
         if not reason and item is None and clock_s:
             try:
                 with Clock(clock_s):

@@ -17,6 +17,7 @@ from ..build.solids import solids_of
 from ..core.report import Report
 from ..export import outdir as outdir_
 from ..export import write_outputs
+from ..interpreter import fault_point
 from ..make import make_city, make_roads
 from .tiles import file_digest
 
@@ -33,6 +34,7 @@ def build_chunk(payload, failed, done, emit):
         if spec.id in failed or spec.id in done:
             continue
         emit("start", spec.id)
+        fault_point(f"building {spec.id}")
         item = solids_of(spec, payload["lod"], payload.get("gis_options"), as_brep=True)
         emit("item", spec.id, item)
     return None
