@@ -39,8 +39,51 @@ def add_dependency_paths():
     return added
 
 
-def missing_modules(names=("shapely", "pyproj", "pyogrio", "osmium", "ifcopenshell")):
-    """Names of required modules that cannot be imported here."""
+# module -> (pip name, what it is for); the first two are needed for any import
+DEPENDENCIES = {
+    "shapely": ("shapely", "footprint geometry (every import)"),
+    "pyproj": ("pyproj", "coordinate systems (every import)"),
+    "osmium": ("osmium", "OpenStreetMap files"),
+    "pyogrio": ("pyogrio", "GeoPackage, Shapefile and other GDAL formats"),
+    "ifcopenshell": ("ifcopenshell", "IFC export"),
+    "OCP": ("cadquery-ocp-novtk", "STEP export with names and colours"),
+}
+
+
+def missing_modules(names=tuple(DEPENDENCIES)):
+    """Names of the modules UrbanWB uses that cannot be imported here."""
     import importlib.util
 
-    return [n for n in names if importlib.util.find_spec(n) is None]
+    missing = []
+    for n in names:
+        try:
+            if importlib.util.find_spec(n) is None:
+                missing.append(n)
+        except (ImportError, ValueError):
+            missing.append(n)
+    return missing
+
+
+def user_packages_dir():
+    """Where the Addon Manager's dependency installer puts packages for this Python."""
+    import FreeCAD
+
+    tag = "py{}{}".format(*sys.version_info[:2])
+    return os.path.join(FreeCAD.getUserAppDataDir(), "AdditionalPythonPackages", tag)
+
+
+def install_hint(missing):
+    """What to tell a FreeCAD user whose Python lacks `missing`: what each is for, and the
+    two ways to add them."""
+    pips = sorted({DEPENDENCIES[m][0] for m in missing if m in DEPENDENCIES})
+    lines = [f"- {m} ({DEPENDENCIES[m][1]})" for m in missing if m in DEPENDENCIES]
+    python = "python{}.{}".format(*sys.version_info[:2])
+    return (
+        "UrbanWB needs Python packages that FreeCAD's Python does not have:\n"
+        + "\n".join(lines)
+        + "\n\nAdd them with Tools > Addon Manager: select UrbanWB and press "
+        "'Install dependencies' (or 'Check for updates' first), then restart FreeCAD. "
+        "Or, in a terminal:\n"
+        f"    {python} -m pip install --target '{user_packages_dir()}' {' '.join(pips)}\n"
+        "and restart FreeCAD."
+    )

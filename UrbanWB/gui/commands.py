@@ -1,6 +1,8 @@
 """Toolbar commands. Each runs the public API as a Python line (Gui.doCommand), so the
 console shows it and macros can replay it."""
 
+import os
+
 import FreeCAD
 import FreeCADGui
 
@@ -34,6 +36,10 @@ class ImportFootprints:
             )
             if not path:
                 return None
+        missing = missing_for(path)
+        if missing:
+            tell_missing(missing)
+            return None
         from .import_panel import ImportPanel, run_import
 
         if not panel:
@@ -381,7 +387,55 @@ COMMANDS = {
 }
 
 
+# Every command needs these; a file format may need one more (readers: osmium, pyogrio).
+REQUIRED = ("shapely", "pyproj")
+FORMAT_MODULES = {".osm": "osmium", ".pbf": "osmium", ".gpkg": "pyogrio", ".shp": "pyogrio"}
+
+
+def missing_for(path=None):
+    """The modules a command (an import of `path`) needs that FreeCAD's Python lacks."""
+    from .. import deps
+
+    names = list(REQUIRED)
+    ext = os.path.splitext(path or "")[1].lower()
+    if ext in FORMAT_MODULES:
+        names.append(FORMAT_MODULES[ext])
+    return deps.missing_modules(names)
+
+
+def tell_missing(missing):
+    """A message box (and the Report view) saying what is missing and how to add it."""
+    from PySide import QtGui
+
+    from .. import deps
+
+    text = deps.install_hint(missing)
+    FreeCAD.Console.PrintError(text + "\n")
+    QtGui.QMessageBox.warning(FreeCADGui.getMainWindow(), "UrbanWB: missing packages", text)
+
+
+def _checked(cls):
+    """`cls` whose Activated first checks the dependencies (not its `path` argument's own:
+    ImportFootprints checks the file's format itself)."""
+    activated = cls.Activated
+
+    def Activated(self, *args, **kw):
+        missing = missing_for()
+        if missing:
+            tell_missing(missing)
+            return None
+        return activated(self, *args, **kw)
+
+    Activated.__doc__ = activated.__doc__
+    return type(cls.__name__, (cls,), {"Activated": Activated})
+
+
 def register():
+    from .. import deps
+
     for name, cls in COMMANDS.items():
-        FreeCADGui.addCommand(name, cls())
+        FreeCADGui.addCommand(name, _checked(cls)())
+    missing = deps.missing_modules()
+    if missing:
+        FreeCAD.Console.PrintWarning(deps.install_hint(missing) + "\n")
     return list(COMMANDS)
