@@ -276,7 +276,9 @@ def _wedge_on(obj, b, box, role, h):
             w.setExpression(prop, str(value))
         else:
             setattr(w, prop, value)
-    w.Support = [(b, "")]
+    # FreeCAD 1.0 renamed Support to AttachmentSupport (and reads 0.20 files' into it)
+    support = "AttachmentSupport" if "AttachmentSupport" in w.PropertiesList else "Support"
+    setattr(w, support, [(b, "")])
     w.MapMode = "ObjectXY"
     # wedge axes (x along the ridge, y up, z across) into the box's: turned about x
     w.AttachmentOffset = FreeCAD.Placement(

@@ -4,6 +4,7 @@ freecadcmd (UrbanWB/interpreter.py); a crashing worker costs only its building."
 
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -13,7 +14,12 @@ pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
 
 from conftest import REPO  # noqa: E402
 
-from UrbanWB.interpreter import FAULT_ENV, HOST_ENV, freecadcmd  # noqa: E402
+from UrbanWB.interpreter import (  # noqa: E402
+    FAULT_ENV,
+    HOST_ENV,
+    freecadcmd,
+    plain_python_is_safe,
+)
 
 pytestmark = pytest.mark.slow
 SAMPLE = os.path.join(REPO, "samples", "lavra-sp.osm")
@@ -42,7 +48,12 @@ def test_a_crash_of_freecad_in_the_building_process_is_an_error_line_naming_it(t
     assert r.returncode == 1
     lines = [ln for ln in r.stderr.splitlines() if ln.startswith("error:")]
     assert len(lines) == 1, r.stderr[-2000:]
-    assert f"while building {VICTIM}" in lines[0]
+    if host == "python" and not plain_python_is_safe():
+        # FreeCAD 1.0 on Python 3.13: forced into plain Python it crashes by itself, at the
+        # first compound (the probe's reason), before the injected crash; still named
+        assert re.search(r"while building \S+/\d+", lines[0]), lines[0]
+    else:
+        assert f"while building {VICTIM}" in lines[0]
     assert ("SIGSEGV" in lines[0]) or ("status" in lines[0]), lines[0]
     assert r.stdout == ""  # no half a summary
 
