@@ -101,7 +101,16 @@ def _freecad_module_file():
 
     deps.add_dependency_paths()
     spec = importlib.util.find_spec("FreeCAD")
-    return spec.origin if spec is not None and spec.origin else None
+    if spec is None or not spec.origin:
+        return None
+    if os.path.isfile(spec.origin):
+        return spec.origin
+    # inside freecadcmd FreeCAD is built in: the library a plain Python would load
+    for folder in sys.path:
+        for name in ("FreeCAD.so", "FreeCAD.pyd"):
+            if folder and os.path.isfile(os.path.join(folder, name)):
+                return os.path.join(folder, name)
+    return spec.origin
 
 
 def _cache_file(key):
@@ -119,8 +128,8 @@ def plain_python_is_safe():
     module = _freecad_module_file()
     if module is None:
         return None
-    st = os.stat(module)
-    key = json.dumps([os.path.realpath(sys.executable), sys.version, module, st.st_mtime_ns])
+    stamp = os.stat(module).st_mtime_ns if os.path.isfile(module) else 0
+    key = json.dumps([os.path.realpath(sys.executable), sys.version, module, stamp])
     cache = _cache_file(key)
     try:
         with open(cache) as f:
