@@ -13,7 +13,7 @@ OUT := out
 PYTEST := $(PY) -m UrbanWB.interpreter -m pytest
 
 .PHONY: demo test test-fast test-core lint fidelity bench system venv mod clean cjval \
-	test-debian13 demo-debian13 debian13-root
+	test-debian13 demo-debian13 compare-debian13 debian13-root
 
 demo: venv mod
 	$(PY) -m UrbanWB generate $(SAMPLE) -o $(OUT) --lod 2 --format fcstd,step,ifc,cityjson,glb,png
@@ -29,6 +29,10 @@ test-debian13: cjval
 
 demo-debian13:
 	tools/debian13.sh run make demo OUT=out-debian13
+
+# The demo on both FreeCADs gives the same report: counts, statuses, volumes within 1e-6.
+compare-debian13: demo demo-debian13
+	$(PY) tools/compare_reports.py $(OUT)/report.json out-debian13/report.json
 
 debian13-root:
 	tools/debian13.sh root
