@@ -96,7 +96,8 @@ def grab(path):
     from PySide import QtGui
 
     FreeCADGui.ActiveDocument.ActiveView.redraw()
-    for _ in range(5):
+    # FreeCAD 1.0 animates "fit selection": wait out the animation (1.0 s at most)
+    for _ in range(12):
         FreeCADGui.updateGui()
         time.sleep(0.1)
     QtGui.QApplication.primaryScreen().grabWindow(0).save(path)
@@ -182,6 +183,10 @@ def gui_tree(doc, objs):
 
 
 try:
+    # pictures of a still view: FreeCAD 1.0 animates view changes by default
+    FreeCAD.ParamGet("User parameter:BaseApp/Preferences/View").SetBool(
+        "UseNavigationAnimations", False
+    )
     FreeCADGui.showMainWindow() if not FreeCADGui.getMainWindow() else None
     FreeCADGui.activateWorkbench("UrbanWorkbench")
     result["workbench"] = FreeCADGui.activeWorkbench().MenuText
