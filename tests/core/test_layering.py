@@ -56,10 +56,40 @@ def test_no_gui_imports_at_module_top_outside_gui():
     assert offenders == []
 
 
+def test_qt_only_through_freecads_pyside_shim():
+    """FreeCAD 0.20 has PySide2, 1.x PySide2 or PySide6: only FreeCAD's `PySide` shim is
+    the same on all of them."""
+    offenders = []
+    for root, _, files in os.walk(REPO):
+        if any(part in root for part in (".venv", ".git", ".tools")):
+            continue
+        for name in files:
+            if not name.endswith(".py"):
+                continue
+            path = os.path.join(root, name)
+            for node in ast.walk(ast.parse(open(path, encoding="utf-8").read())):
+                names = []
+                if isinstance(node, ast.Import):
+                    names = [a.name for a in node.names]
+                elif isinstance(node, ast.ImportFrom) and node.module:
+                    names = [node.module]
+                for n in names:
+                    if n.split(".")[0] in ("PySide2", "PySide6", "shiboken2", "shiboken6", "PyQt5"):
+                        offenders.append(f"{os.path.relpath(path, REPO)}: {n}")
+    assert offenders == []
+
+
 # The layers from the bottom up (docs/architecture.md); a module may import its own layer and
 # those below it.
 LAYERS = [
-    ("UrbanWB", "UrbanWB.units", "UrbanWB.errors", "UrbanWB.formats", "UrbanWB.deps"),
+    (
+        "UrbanWB",
+        "UrbanWB.units",
+        "UrbanWB.errors",
+        "UrbanWB.formats",
+        "UrbanWB.deps",
+        "UrbanWB.interpreter",
+    ),
     ("UrbanWB.core",),
     ("UrbanWB.readers",),
     ("UrbanWB.cad",),
