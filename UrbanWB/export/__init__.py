@@ -82,7 +82,7 @@ def write_outputs(doc, city, outdir, stem, formats, report, nurbs=False, paralle
         formats = sorted(formats, key=lambda f: f != "fcstd")
     try:
         if forked:
-            from .step import CHUNK, step_order
+            from .step import chunk_ranges, step_order
             from .step_share import ChunkShare
 
             jobs = {
@@ -91,7 +91,7 @@ def write_outputs(doc, city, outdir, stem, formats, report, nurbs=False, paralle
                 if f in formats
             }
             order = step_order(buildings)
-            share = ChunkShare(-(-len(order[0]) // CHUNK))
+            share = ChunkShare(len(chunk_ranges(order)))
             side = _start_side_fork(doc, city.Name, jobs, nurbs, order, share)
             written.update(jobs)
         for fmt in formats:

@@ -203,9 +203,12 @@ class StepWriter:
         from OCP.IFSelect import IFSelect_ReturnStatus
         from OCP.Interface import Interface_Static
         from OCP.STEPCAFControl import STEPCAFControl_Writer
-        from OCP.STEPControl import STEPControl_StepModelType
+        from OCP.STEPControl import STEPControl_Controller, STEPControl_StepModelType
 
         self.shapes.UpdateAssemblies()
+        # the STEP statics exist only once the controller has defined them: before that
+        # every SetXVal below fails, silently (and the p-curves were always written)
+        STEPControl_Controller.Init_s()
         Interface_Static.SetCVal_s("write.step.schema", "AP214IS")
         Interface_Static.SetCVal_s("write.step.unit", "MM")
         # p-curves (each edge again in its faces' parameters) double a planar model's
@@ -286,6 +289,19 @@ def step_order(objects):
     return [o for o, f in zip(objs, flat) if not f] + [o for o, f in zip(objs, flat) if f], planar
 
 
+def chunk_ranges(order, chunk=CHUNK):
+    """(start, end) of each STEP model in step_order's list: `chunk` buildings each, and
+    never a curved building with planar ones, whose model would then keep its p-curves
+    (a third of a planar model's bytes)."""
+    objs, planar = order
+    curved = sum(id(o) not in planar for o in objs)
+    return [
+        (i, min(i + chunk, end))
+        for start, end in ((0, curved), (curved, len(objs)))
+        for i in range(start, end, chunk)
+    ]
+
+
 def write_chunk(objs, planar, nurbs, path, progress=None):
     """One STEP model of a few buildings, through its own XCAF document."""
     w = StepWriter()
@@ -326,15 +342,16 @@ def export_step(objects, path, nurbs=False, progress=None, chunk=CHUNK, order=No
     order: step_order(objects), when worked out already. share (a ChunkShare made before
     the fork): another process takes chunks from the back (help_step) while this one takes
     them from the front, and this one joins theirs after its own."""
-    objs, planar = order or step_order(objects)
-    count = -(-len(objs) // chunk)
-    mine = iter(share.front, None) if share is not None else range(count)
+    order = order or step_order(objects)
+    objs, planar = order
+    ranges = chunk_ranges(order, chunk)
+    mine = iter(share.front, None) if share is not None else range(len(ranges))
     with open(path, "w", encoding="utf-8") as out, tempfile.TemporaryDirectory() as tmp:
         joined = _Joined(out)
         for i in mine:
             joined.append(
                 write_chunk(
-                    objs[i * chunk : (i + 1) * chunk],
+                    objs[slice(*ranges[i])],
                     planar,
                     nurbs,
                     os.path.join(tmp, "part.step"),
@@ -351,11 +368,12 @@ def help_step(order, nurbs, share, chunk=CHUNK):
     """The other side of export_step(share=...): chunks from the back, each to the file the
     share names for it, until the two meet. Returns how many it wrote."""
     objs, planar = order
+    ranges = chunk_ranges(order, chunk)
     done = 0
     while (j := share.back()) is not None:
         path = share.part(j)
         try:
-            write_chunk(objs[j * chunk : (j + 1) * chunk], planar, nurbs, path + ".tmp")
+            write_chunk(objs[slice(*ranges[j])], planar, nurbs, path + ".tmp")
             os.replace(path + ".tmp", path)
         except Exception as e:
             share.fail(j, f"{type(e).__name__}: {e}")

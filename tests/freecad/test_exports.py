@@ -679,3 +679,49 @@ def test_step_renumbering_shifts_references_outside_strings_only():
         "#301=PRODUCT('a #5 ''q'' #7','',#302,(#303));\n"
         "#302=X(#310,'#11');\n#399=Y(#301,#309,#399);"
     )
+
+
+def test_a_fresh_process_writes_planar_step_without_pcurves(tmp_path):
+    """The STEP statics (p-curves off for planar chunks) exist only once OCC's STEP
+    controller is initialised; in a fresh batch nothing had done that before the first
+    write, so every setting failed silently and p-curves were always written (a third of
+    a planar model). Here no other test has touched OCC's STEP first."""
+    import json
+    import subprocess
+    import sys
+
+    from conftest import REPO
+
+    def rect(x):
+        return [[[x, 0], [x + 12, 0], [x + 12, 9], [x, 9], [x, 0]]]
+
+    city = tmp_path / "flat.geojson"
+    city.write_text(
+        json.dumps(
+            {
+                "type": "FeatureCollection",
+                "features": [
+                    {
+                        "type": "Feature",
+                        "id": f"b{i}",
+                        "properties": {"building": "yes", "building:levels": 2},
+                        "geometry": {"type": "Polygon", "coordinates": rect(30 * i)},
+                    }
+                    for i in range(3)
+                ],
+            }
+        )
+    )
+    out = tmp_path / "out"
+    r = subprocess.run(
+        [sys.executable, "-m", "UrbanWB", "generate", str(city), "-o", str(out)]
+        + ["--crs", "EPSG:25832", "--lod", "2", "--format", "step", "--jobs", "1", "--quiet"],
+        capture_output=True,
+        text=True,
+        env=dict(os.environ, PYTHONPATH=REPO),
+        timeout=300,
+    )
+    assert r.returncode == 0, r.stderr[-2000:]
+    text = (out / "flat.step").read_text(encoding="utf-8")
+    assert text.count("ADVANCED_FACE(") == 18  # three boxes, in the file
+    assert "PCURVE(" not in text
