@@ -86,6 +86,48 @@ def _faces(occ):
 
 
 INSTANCED = ("Glass", "WindowFrames")  # level-3 parts made of placed copies of prototypes
+CONGRUENT = ("Walls", "Slabs")  # level-3 parts whose storeys repeat: found congruent here
+
+
+def congruent_instances(shape, tol=1e-4):
+    """`shape`'s solids as translated copies of as few prototypes as there are different
+    solids (a wall piece repeats on every storey), as a compound whose copies share their
+    prototype's geometry; None if no two solids are the same up to a translation. Two solids
+    are the same when their counts, volume, bounding box and face areas agree and their
+    vertices, each taken from its box's corner, agree within `tol` mm."""
+    groups, out = {}, []
+    for s in shape.Solids:
+        bb = s.BoundBox
+        key = (
+            len(s.Faces),
+            len(s.Edges),
+            round(s.Volume, 1),
+            round(bb.XLength, 3),
+            round(bb.YLength, 3),
+            round(bb.ZLength, 3),
+            tuple(sorted(round(f.Area, 1) for f in s.Faces)),
+        )
+        base = FreeCAD.Vector(bb.XMin, bb.YMin, bb.ZMin)
+        pts = list(
+            (
+                (round(v.X - base.x, 3), round(v.Y - base.y, 3), round(v.Z - base.z, 3)),
+                v.Point - base,
+            )
+            for v in s.Vertexes
+        )
+        pts.sort(key=lambda p: p[0])
+        for proto, pbase, ppts in groups.get(key, ()):
+            if len(ppts) == len(pts) and all(
+                a[0] == b[0] and (a[1] - b[1]).Length <= tol for a, b in zip(pts, ppts)
+            ):
+                out.append(proto.translated(base - pbase))
+                break
+        else:
+            groups.setdefault(key, []).append((s, base, pts))
+            out.append(s)
+    if sum(len(g) for g in groups.values()) == len(out):
+        return None
+    return Part.Compound(out)
 
 
 class StepWriter:
@@ -185,13 +227,22 @@ class StepWriter:
         for_step = (lambda shape, nurbs: shape) if self.planar else _for_step
         parts = part_colours(obj)
         if parts:
-            kids = [
-                self._instanced(sub, f"{obj.SourceId} {name}", rgb)
-                if name in INSTANCED and not nurbs and len(sub.Solids) > 1
-                else self._simple(for_step(sub, nurbs), f"{obj.SourceId} {name}", [rgb])
-                for name, rgb, sub in parts
-                if sub.Solids
-            ]
+            kids = []
+            for name, rgb, sub in parts:
+                if not sub.Solids:
+                    continue
+                label = f"{obj.SourceId} {name}"
+                copies = (
+                    congruent_instances(sub)
+                    if name in CONGRUENT and not nurbs and (self.planar or _planar(sub))
+                    else None
+                )
+                if copies is not None:
+                    kids.append(self._instanced(copies, label, rgb))
+                elif name in INSTANCED and not nurbs and len(sub.Solids) > 1:
+                    kids.append(self._instanced(sub, label, rgb))
+                else:
+                    kids.append(self._simple(for_step(sub, nurbs), label, [rgb]))
             return self._assembly(obj.SourceId, kids)
         rgbs = [tuple(round(c, 4) for c in rgb) for rgb in face_colours(obj)]
         shape = for_step(obj.Shape, nurbs)

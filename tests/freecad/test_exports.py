@@ -544,13 +544,15 @@ def test_parallel_writers_give_the_files_one_process_gives(tmp_path, monkeypatch
 def test_step_chunks_taken_from_both_ends_join_into_the_same_file(city, tmp_path, helped):
     """The forked writer's chunks from the front and the parent's from the back (here in
     one process, the back's written first): the same entities as one process writes."""
-    from UrbanWB.export.step import export_step, help_step, step_order
+    from UrbanWB.export.step import chunk_ranges, export_step, help_step, step_order
     from UrbanWB.export.step_share import ChunkShare
 
     order = step_order(city["buildings"])
     alone = str(tmp_path / "alone.step")
     export_step(city["buildings"], alone, chunk=2)
-    share = ChunkShare(3)  # 6 buildings, 2 a chunk
+    n = len(chunk_ranges(order, 2))  # 2 a chunk, curved ones apart from planar ones
+    assert n >= 3
+    share = ChunkShare(n)
     back, taken = share.back, []
 
     def limited():
@@ -565,7 +567,7 @@ def test_step_chunks_taken_from_both_ends_join_into_the_same_file(city, tmp_path
         export_step(city["buildings"], shared, chunk=2, order=order, share=share)
     finally:
         share.close()
-    assert taken[:helped] == [2, 1, 0][:helped]
+    assert taken[:helped] == list(range(n - 1, -1, -1))[:helped]
 
     # (OCC's label order varies from run to run, so the files are compared by content)
     import re
@@ -725,3 +727,56 @@ def test_a_fresh_process_writes_planar_step_without_pcurves(tmp_path):
     text = (out / "flat.step").read_text(encoding="utf-8")
     assert text.count("ADVANCED_FACE(") == 18  # three boxes, in the file
     assert "PCURVE(" not in text
+
+
+def test_congruent_solids_become_copies_of_one_prototype_and_mirror_images_do_not():
+    from FreeCAD import Vector
+
+    from UrbanWB.export.step import congruent_instances
+
+    def ell(mirror=1):
+        pts = [(0, 0), (4, 0), (4, 1), (1, 1), (1, 3), (0, 3), (0, 0)]
+        wire = Part.makePolygon([Vector(mirror * x, y, 0) for x, y in pts])
+        return Part.Face(wire).extrude(Vector(0, 0, 3))
+
+    storeys = [ell().translated(Vector(0, 0, 3 * k)) for k in range(3)]
+    storeys = [Part.Solid(Part.Shell(s.Faces)) for s in storeys]  # no shared geometry yet
+    mirrored = ell(-1).translated(Vector(10, 0, 0))  # same volume, box and face areas
+    other = Part.makeBox(2, 2, 3, Vector(20, 0, 0))
+    c = congruent_instances(Part.Compound(storeys + [mirrored, other]))
+    s = c.Solids
+    assert len(s) == 5
+    assert s[1].isPartner(s[0]) and s[2].isPartner(s[0])  # one B-rep, placed three times
+    assert not s[3].isPartner(s[0]) and not s[4].isPartner(s[0])
+    for a, b in zip(s, storeys + [mirrored, other]):
+        assert a.Volume == pytest.approx(b.Volume, rel=1e-12)
+        assert a.BoundBox.isInside(b.BoundBox.Center) and a.BoundBox.DiagonalLength == (
+            pytest.approx(b.BoundBox.DiagonalLength)
+        )
+    assert congruent_instances(Part.Compound([mirrored, other])) is None
+
+
+def test_level3_storeys_go_into_the_step_once(city, tmp_path, monkeypatch):
+    """At level 3 the walls and slabs of repeating storeys are instances: fewer B-reps and
+    bytes than with every solid written out, and the same solids and volume read back."""
+    if city["lod"] != 3:
+        pytest.skip("level 3")
+    from UrbanWB.export import step
+    from UrbanWB.export.step import export_step
+
+    planar = [
+        b
+        for b in city["buildings"]
+        if all(f.Surface.__class__ == Part.Plane for f in b.Shape.Faces)
+    ]
+    path = str(tmp_path / "l3.step")
+    export_step(planar, path)
+    text = open(path, encoding="utf-8").read()
+    back, ours = Part.read(path), _solids(planar)
+    assert len(back.Solids) == len(ours) and all(s.isValid() for s in back.Solids)
+    assert back.Volume == pytest.approx(sum(s.Volume for s in ours), rel=1e-9)
+    monkeypatch.setattr(step, "CONGRUENT", ())
+    export_step(planar, path + ".each")
+    each = open(path + ".each", encoding="utf-8").read()
+    assert text.count("MANIFOLD_SOLID_BREP(") < 0.7 * each.count("MANIFOLD_SOLID_BREP(")
+    assert len(text) < 0.9 * len(each)
