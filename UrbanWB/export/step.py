@@ -16,6 +16,7 @@ import Part
 
 from ..cad.solids import is_planar as _planar
 from ..objects.colours import face_colours, part_colours
+from .step_geometry import share_geometry_in_file
 
 
 def _revolved(shape):
@@ -360,7 +361,9 @@ def write_chunk(objs, planar, nurbs, path, progress=None):
         w.add(obj, nurbs, id(obj) in planar)
         if progress:
             progress(1)
-    return w.write(path)
+    w.write(path)
+    share_geometry_in_file(path)
+    return path
 
 
 class _Joined:

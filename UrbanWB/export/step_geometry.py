@@ -1,0 +1,89 @@
+"""One STEP entity per distinct geometric value. OCC writes a point, direction, vector,
+placement, line or plane afresh wherever it is used, so a level-3 model holds the same
+`DIRECTION('',(0.,0.,1.))` tens of thousands of times (tools/step_census.py: about a quarter
+of the bytes). Entities of those types with the same text, once their references are
+shared, become one; topology (vertices, edges, faces) is left alone, so the B-rep is the
+same, and sharing geometry between topological items is ordinary STEP."""
+
+import re
+
+# geometry only: values with no identity of their own (never VERTEX_POINT, EDGE_CURVE, ...)
+SHARED_TYPES = frozenset(
+    (
+        "CARTESIAN_POINT",
+        "DIRECTION",
+        "VECTOR",
+        "AXIS2_PLACEMENT_2D",
+        "AXIS2_PLACEMENT_3D",
+        "LINE",
+        "PLANE",
+        "CIRCLE",
+        "CYLINDRICAL_SURFACE",
+        "CONICAL_SURFACE",
+        "SPHERICAL_SURFACE",
+        "TOROIDAL_SURFACE",
+    )
+)
+ENTITY = re.compile(r"#(\d+)\s*=\s*([A-Z_0-9]*)\s*(\(.*)$", re.S)
+REF = re.compile(r"#(\d+)")
+WRAP = re.compile(r"\n\s*")
+
+
+def _rewrite(args, ids):
+    """`args` with every #n outside quoted strings replaced by #ids[n] (n kept if absent)."""
+    parts = args.split("'")
+    for i in range(0, len(parts), 2):
+        parts[i] = REF.sub(lambda m: f"#{ids.get(int(m.group(1)), int(m.group(1)))}", parts[i])
+    return "'".join(parts)
+
+
+def share_geometry(body):
+    """A DATA section body (OCC's: one entity a record, `;` and a newline after each) with
+    repeated geometry merged and the entities renumbered 1..N in their order."""
+    body = body.rstrip()
+    body = body[:-1] if body.endswith(";") else body
+    records = body.split(";\n")
+    ents = []  # [id, type, args] in file order; None for text that is no entity
+    for rec in records:
+        m = ENTITY.match(rec.strip())
+        ents.append([int(m.group(1)), m.group(2), m.group(3)] if m else None)
+    same = {}  # id -> the id of the first entity with the same value
+    while True:  # a pass merges points; the next, the vectors that now read the same; ...
+        seen, merged = {}, 0
+        for e in ents:
+            if e is None or e[1] not in SHARED_TYPES or e[0] in same:
+                continue
+            args = _rewrite(e[2], same) if "#" in e[2] else e[2]
+            key = (e[1], WRAP.sub("", args))  # OCC wraps long records at different places
+            first = seen.setdefault(key, e[0])
+            if first != e[0]:
+                same[e[0]] = first
+                merged += 1
+        if not merged:
+            break
+    new = {}
+    for e in ents:
+        if e is not None and e[0] not in same:
+            new[e[0]] = len(new) + 1
+    ids = {old: new[same.get(old, old)] for old in new.keys() | same.keys()}
+    out = []
+    for rec, e in zip(records, ents):
+        if e is None:
+            if rec.strip():
+                out.append(rec)
+        elif e[0] not in same:
+            out.append(f"#{ids[e[0]]}={e[1]}{_rewrite(e[2], ids)}")
+    return ";\n".join(out) + ";"
+
+
+def share_geometry_in_file(path):
+    """share_geometry on the STEP file at `path`, in place; returns (entities before, after)."""
+    with open(path, encoding="utf-8", errors="replace") as f:
+        text = f.read()
+    head, rest = text.split("\nDATA;\n", 1)
+    body, tail = rest.rsplit("\nENDSEC;", 1)
+    before = body.count(";\n") + 1
+    body = share_geometry(body)
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(head + "\nDATA;\n" + body + "\nENDSEC;" + tail)
+    return before, body.count(";\n") + 1
