@@ -73,6 +73,7 @@ KINDS = {
         "SHAPE_REPRESENTATION",
         "ADVANCED_BREP_SHAPE_REPRESENTATION",
         "PRODUCT_RELATED_PRODUCT_CATEGORY",
+        "(REPRESENTATION_RELATIONSHIP ...)",
     },
 }
 KIND_OF = {t: k for k, types in KINDS.items() for t in types}
@@ -99,9 +100,12 @@ def census(text):
     total = sum(b for _, _, b in ents.values())
     by_type = collections.Counter()
     count = collections.Counter()
-    for t, _, b in ents.values():
-        by_type[t or "(complex)"] += b
-        count[t or "(complex)"] += 1
+    for t, a, b in ents.values():
+        if not t:  # a complex entity: named by its first part
+            first = re.match(r"\s*\(?\s*([A-Z_0-9]+)", a)
+            t = f"({first.group(1) if first else 'complex'} ...)"
+        by_type[t] += b
+        count[t] += 1
     by_kind = collections.Counter()
     for t, b in by_type.items():
         by_kind[KIND_OF.get(t, "other")] += b

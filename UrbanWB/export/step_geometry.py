@@ -24,6 +24,11 @@ SHARED_TYPES = frozenset(
         "TOROIDAL_SURFACE",
     )
 )
+# and the per-representation contexts and units OCC repeats (one 3-D context a shape, one
+# 2-D context a p-curve): complex entities named by their first part, and their measures
+SHARED_TYPES |= {"UNCERTAINTY_MEASURE_WITH_UNIT", "DIMENSIONAL_EXPONENTS"}
+SHARED_COMPLEX = ("GEOMETRIC_REPRESENTATION_CONTEXT", "LENGTH_UNIT", "NAMED_UNIT")
+COMPLEX_FIRST = re.compile(r"\(\s*([A-Z_0-9]+)")
 ENTITY = re.compile(r"#(\d+)\s*=\s*([A-Z_0-9]*)\s*(\(.*)$", re.S)
 REF = re.compile(r"#(\d+)")
 WRAP = re.compile(r"\n\s*")
@@ -46,12 +51,17 @@ def share_geometry(body):
     ents = []  # [id, type, args] in file order; None for text that is no entity
     for rec in records:
         m = ENTITY.match(rec.strip())
+        if m and not m.group(2):  # a complex entity: shared if it is a context or a unit
+            first = COMPLEX_FIRST.match(m.group(3))
+            kind = "(" + first.group(1) if first and first.group(1) in SHARED_COMPLEX else ""
+            ents.append([int(m.group(1)), kind, m.group(3)])
+            continue
         ents.append([int(m.group(1)), m.group(2), m.group(3)] if m else None)
     same = {}  # id -> the id of the first entity with the same value
     while True:  # a pass merges points; the next, the vectors that now read the same; ...
         seen, merged = {}, 0
         for e in ents:
-            if e is None or e[1] not in SHARED_TYPES or e[0] in same:
+            if e is None or e[0] in same or not (e[1] in SHARED_TYPES or e[1][:1] == "("):
                 continue
             args = _rewrite(e[2], same) if "#" in e[2] else e[2]
             key = (e[1], WRAP.sub("", args))  # OCC wraps long records at different places
@@ -72,7 +82,8 @@ def share_geometry(body):
             if rec.strip():
                 out.append(rec)
         elif e[0] not in same:
-            out.append(f"#{ids[e[0]]}={e[1]}{_rewrite(e[2], ids)}")
+            kind = "" if e[1][:1] == "(" else e[1]
+            out.append(f"#{ids[e[0]]}={kind}{_rewrite(e[2], ids)}")
     return ";\n".join(out) + ";"
 
 

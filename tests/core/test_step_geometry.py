@@ -50,3 +50,37 @@ def test_a_model_without_repeats_keeps_every_entity():
     body = "#1 = CARTESIAN_POINT('',(0.,0.,0.));\n#2 = CARTESIAN_POINT('',(1.,0.,0.));"
     out = share_geometry(body)
     assert out.count("CARTESIAN_POINT") == 2 and out.endswith(";")
+
+
+def test_one_context_and_one_set_of_units_for_every_representation():
+    unit = "( LENGTH_UNIT() NAMED_UNIT(*) SI_UNIT(.MILLI.,.METRE.) )"
+    ctx = (
+        "( GEOMETRIC_REPRESENTATION_CONTEXT(3) GLOBAL_UNCERTAINTY_ASSIGNED_CONTEXT((#{u})) "
+        "GLOBAL_UNIT_ASSIGNED_CONTEXT((#{l})) REPRESENTATION_CONTEXT('Context #1',\n"
+        "  '3D Context with UNIT and UNCERTAINTY') )"
+    )
+    body = (
+        ";\n".join(
+            [
+                f"#1 = {unit}",
+                "#2 = UNCERTAINTY_MEASURE_WITH_UNIT(LENGTH_MEASURE(1.E-07),#1,'distance','')",
+                "#3 = " + ctx.format(u=2, l=1),
+                "#4 = SHAPE_REPRESENTATION('',(#9),#3)",
+                f"#5 = {unit}",
+                "#6 = UNCERTAINTY_MEASURE_WITH_UNIT(LENGTH_MEASURE(1.E-07),#5,'distance','')",
+                "#7 = "
+                + ctx.format(u=6, l=5).replace(
+                    "REPRESENTATION_CONTEXT(", "REPRESENTATION_CONTEXT\n("
+                ),
+                "#8 = SHAPE_REPRESENTATION('',(#9),#7)",
+                "#9 = CARTESIAN_POINT('',(0.,0.,0.))",
+            ]
+        )
+        + ";"
+    )
+    out = share_geometry(body)
+    assert out.count("GEOMETRIC_REPRESENTATION_CONTEXT") == 1
+    assert out.count("LENGTH_UNIT()") == 1 and out.count("UNCERTAINTY_MEASURE") == 1
+    assert out.count("SHAPE_REPRESENTATION(") == 2  # representations are not values
+    reps = re.findall(r"SHAPE_REPRESENTATION\('',\(#\d+\),#(\d+)\)", out)
+    assert len(set(reps)) == 1
