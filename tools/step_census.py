@@ -84,7 +84,7 @@ def parse(text):
     body = text.split("\nDATA;\n", 1)[1].rsplit("\nENDSEC;", 1)[0]
     out = {}
     for record in body.split(";\n"):
-        record = record.strip()
+        record = record.strip().removesuffix(";")  # the last one, before ENDSEC
         m = ENTITY.match(record)
         if m:
             out[int(m.group(1))] = (m.group(2), m.group(3), len(record) + 2)
