@@ -30,7 +30,7 @@ build_root() {
     apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q debootstrap
   }
   echo "Building the Debian 13 root in $ROOT (once)"
-  rm -rf "$ROOT.tmp"
+  rm -rf --one-file-system "$ROOT.tmp"  # never into a bound folder
   mkdir -p "$(dirname "$ROOT")"
   debootstrap --variant=minbase trixie "$ROOT.tmp" "$MIRROR" >"$ROOT.log" 2>&1 || {
     tail -20 "$ROOT.log" >&2
@@ -49,7 +49,7 @@ EOF
     exit 1
   }
   echo "$STAMP_TEXT" >"$ROOT.tmp/.urbanwb-stamp"
-  rm -rf "$ROOT"
+  rm -rf --one-file-system "$ROOT"
   mv "$ROOT.tmp" "$ROOT"
 }
 
