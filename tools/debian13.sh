@@ -30,7 +30,8 @@ build_root() {
     apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q debootstrap
   }
   echo "Building the Debian 13 root in $ROOT (once)"
-  rm -rf --one-file-system "$ROOT.tmp"  # never into a bound folder
+  # the binds live only in the private namespace of `inside`; and no other mount is crossed
+  rm -rf --one-file-system "$ROOT.tmp"
   mkdir -p "$(dirname "$ROOT")"
   debootstrap --variant=minbase trixie "$ROOT.tmp" "$MIRROR" >"$ROOT.log" 2>&1 || {
     tail -20 "$ROOT.log" >&2
