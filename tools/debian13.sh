@@ -64,6 +64,10 @@ inside() {
   cp -L /etc/resolv.conf "$root/etc/resolv.conf" 2>/dev/null || true
   [ -f /etc/ssl/certs/ca-certificates.crt ] && cp /etc/ssl/certs/ca-certificates.crt "$root/etc/ssl/certs/host-ca.crt"
   [ -f /etc/pip.conf ] && cp /etc/pip.conf "$root/etc/pip.conf"
+  # X servers' abstract sockets are shared with the host (one network namespace): make the
+  # root's `xvfb-run -a` start at display 150, so a suite on the host can run beside it
+  mkdir -p "$root/tmp" && chmod 1777 "$root/tmp"
+  for n in $(seq 99 149); do : >"$root/tmp/.X$n-lock"; done
   local parent shared
   parent="$(dirname "$CLONE")"
   shared="${URBANWB_SHARED_DATA:-}"
