@@ -34,6 +34,15 @@ def test_core_and_readers_import_with_freecad_blocked():
     assert r.stdout.startswith("ok")
 
 
+def _imported(node):
+    """The module names an import statement names (none for other statements)."""
+    if isinstance(node, ast.Import):
+        return [a.name for a in node.names]
+    if isinstance(node, ast.ImportFrom) and node.module:
+        return [node.module]
+    return []
+
+
 def test_no_gui_imports_at_module_top_outside_gui():
     offenders = []
     for root, _, files in os.walk(PKG):
@@ -45,12 +54,7 @@ def test_no_gui_imports_at_module_top_outside_gui():
             path = os.path.join(root, name)
             tree = ast.parse(open(path, encoding="utf-8").read())
             for node in tree.body:  # module top only
-                names = []
-                if isinstance(node, ast.Import):
-                    names = [a.name for a in node.names]
-                elif isinstance(node, ast.ImportFrom) and node.module:
-                    names = [node.module]
-                for n in names:
+                for n in _imported(node):
                     if n.split(".")[0] in ("FreeCADGui", "PySide", "PySide2", "pivy"):
                         offenders.append(f"{path}: {n}")
     assert offenders == []
@@ -68,12 +72,7 @@ def test_qt_only_through_freecads_pyside_shim():
                 continue
             path = os.path.join(root, name)
             for node in ast.walk(ast.parse(open(path, encoding="utf-8").read())):
-                names = []
-                if isinstance(node, ast.Import):
-                    names = [a.name for a in node.names]
-                elif isinstance(node, ast.ImportFrom) and node.module:
-                    names = [node.module]
-                for n in names:
+                for n in _imported(node):
                     if n.split(".")[0] in ("PySide2", "PySide6", "shiboken2", "shiboken6", "PyQt5"):
                         offenders.append(f"{os.path.relpath(path, REPO)}: {n}")
     assert offenders == []
