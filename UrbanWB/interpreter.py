@@ -97,9 +97,7 @@ def freecadcmd():
 def _freecad_module_file():
     import importlib.util
 
-    from . import deps
-
-    deps.add_dependency_paths()
+    # not deps.add_dependency_paths(): it imports FreeCAD, which the supervisor never needs
     spec = importlib.util.find_spec("FreeCAD")
     if spec is None or not spec.origin:
         return None
