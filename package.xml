@@ -35,4 +35,5 @@
   <depend type="python" optional="true">dask</depend>
   <!-- STEP with names and colours through OCC's XCAF (FreeCAD 0.20 headless has none) -->
   <depend type="python" optional="true">cadquery-ocp-novtk</depend>
+  <depend type="python" optional="true">rasterio</depend>
 </package>

@@ -53,6 +53,18 @@ def _parser():
         "projected, else the UTM zone of the data)",
     )
     g.add_argument(
+        "--dem",
+        metavar="FILE",
+        help="GeoTIFF (any GDAL raster) of ground heights: buildings the input gives no "
+        "ground height stand at their footprint's lowest ground point",
+    )
+    g.add_argument(
+        "--vertical-crs",
+        metavar="EPSG:N",
+        help="vertical datum of the ground heights, where neither the input nor the DEM say "
+        "(e.g. EPSG:7837 DHHN2016, EPSG:5773 EGM96)",
+    )
+    g.add_argument(
         "--lod",
         type=int,
         default=1,
@@ -320,6 +332,8 @@ def _main(argv=None):
             tile_size=args.tile_size,
             resume=args.resume,
             dask_client=_dask_client(args.dask),
+            dem=args.dem,
+            vertical_crs=args.vertical_crs,
         )
     except UrbanError as e:
         if bar is not None:

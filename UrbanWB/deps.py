@@ -47,6 +47,7 @@ DEPENDENCIES = {
     "pyogrio": ("pyogrio", "GeoPackage, Shapefile and other GDAL formats"),
     "ifcopenshell": ("ifcopenshell", "IFC export"),
     "OCP": ("cadquery-ocp-novtk", "STEP export with names and colours"),
+    "rasterio": ("rasterio", "ground heights from a DEM (--dem)"),
 }
 
 

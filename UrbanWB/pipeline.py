@@ -39,6 +39,8 @@ def import_footprints(
     ids=None,
     bbox=None,
     overrides=None,
+    dem=None,
+    vertical_crs=None,
 ):
     """Read a GIS file and build its buildings in `doc` (the active or a new document).
 
@@ -50,7 +52,8 @@ def import_footprints(
     right-angled footprint divides (see make_pieces). With tree=True each building becomes
     a CAD tree of FreeCAD's own features (make/tree.py), and with tree=N when the file has
     at most N buildings (the GUI's default); the report's `cad_tree` says which did and why
-    the others stay solids.
+    the others stay solids. Buildings stand on their ground (core/ground.py): the source's,
+    else the DEM `dem`'s; `vertical_crs` names the heights' datum where the data do not.
     """
     if lod not in (1, 2, 3):
         raise UrbanError(f"level of detail must be 1, 2 or 3, not {lod}")
@@ -71,6 +74,8 @@ def import_footprints(
         params=params,
         ids=ids,
         bbox=bbox,
+        dem=dem,
+        vertical_crs=vertical_crs,
     )
     if overrides:
         for spec in plan.buildings:
@@ -150,6 +155,8 @@ def generate(
     tile_size=None,
     resume=False,
     dask_client=None,
+    dem=None,
+    vertical_crs=None,
 ):
     """The batch job: build a file's city and write OUTDIR/<stem>.FCStd, .step, .png (and
     any of .iges, .brep, .ifc, .city.json, .glb) and report.json. Returns the Report.
@@ -196,6 +203,8 @@ def generate(
             resume,
             timeout,
             dask_client,
+            dem=dem,
+            vertical_crs=vertical_crs,
         )
     outdir = outdir_.prepare(outdir)
     stem = os.path.basename(input_path).split(".")[0] or "city"
@@ -212,6 +221,8 @@ def generate(
         gis_options=gis_options,
         timeout=timeout,
         tree=tree,
+        dem=dem,
+        vertical_crs=vertical_crs,
     )
     with outdir_.Lock(outdir):
         doc = FreeCAD.newDocument(doc_name(stem))

@@ -17,6 +17,7 @@ from .core.params import load_table
 from .errors import UrbanError
 from .export import outdir as outdir_
 from .make import make_building, make_city
+from .objects.building import elevation_of
 
 # Roof shapes tried after the footprint's own, in this order.
 ALTERNATIVE_ROOFS = ("gabled", "hipped", "half-hipped", "flat", "mansard", "gambrel")
@@ -163,6 +164,7 @@ def _spec_of(building):
         parameter_set=building.ParameterSet,
         parameter_table=building.ParameterTable,
         attrs=dict(building.SourceAttributes),
+        elevation=elevation_of(building) / mm,  # the proposals stand on its ground
     )
 
 

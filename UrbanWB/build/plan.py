@@ -21,12 +21,15 @@ def plan_file(
     params=None,
     ids=None,
     bbox=None,
+    dem=None,
+    vertical_crs=None,
 ):
     """Read and plan a file (pure core). Raises UrbanError for whole-file problems.
     `gis_options`: a GisOptions, or 'name=value' strings. analyse=False leaves the GIS
     module to the builders (the workers, for a big city). `params`: the parameter-set
     table (a name in templates/params or a file). `ids`, `bbox`: keep only those features
-    (see core.plan.FeatureFilter); the rest are reported skipped."""
+    (see core.plan.FeatureFilter); the rest are reported skipped. `dem`: a raster of ground
+    heights for the buildings the file gives none; `vertical_crs`: the heights' datum."""
     try:
         gis_options = gis_options_of(gis_options)
         read = read_features(path, crs=crs, layer=layer)
@@ -42,9 +45,23 @@ def plan_file(
             analyse=analyse,
             params=params,
             select=select,
+            dem=dem,
+            vertical_crs=_vertical(vertical_crs),
         )
     except (InputError, PlanError, MappingError, ValueError) as e:
         raise UrbanError(str(e)) from None
+
+
+def _vertical(text):
+    """'EPSG:N' of a vertical CRS the user names, or UrbanError."""
+    if not text:
+        return None
+    from ..core.crs import vertical_of
+
+    v = vertical_of(text)
+    if v is None:
+        raise UrbanError(f"--vertical-crs {text}: not a vertical CRS (try EPSG:5773, EGM96 height)")
+    return v
 
 
 def check_overrides(overrides):

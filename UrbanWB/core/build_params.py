@@ -75,8 +75,8 @@ def from_spec(spec, detail=1):
     return BuildParams(
         footprint=spec.clean_wkt or spec.footprint_wkt,
         footprint_class=spec.footprint_class,
-        base=h.min_height,
-        top=h.height,
+        base=spec.elevation + h.min_height,
+        top=spec.elevation + h.height,
         roof_height=h.roof_height,
         storeys=h.storeys,
         storey_height=h.storey_height,

@@ -6,11 +6,12 @@ the CRS's own axis order, so every transformer here uses ``always_xy=True``.
 
 import math
 import re
+from functools import lru_cache
 
 import numpy as np
 from pyproj import CRS, Transformer
 from pyproj.aoi import AreaOfInterest
-from pyproj.database import query_utm_crs_info
+from pyproj.database import query_crs_info, query_utm_crs_info
 
 from .model import Georeference
 
@@ -54,6 +55,72 @@ def parse_crs(text):
         return horizontal(CRS.from_user_input(raw))
     except Exception:
         raise CRSError(f"unknown CRS {raw!r}") from None
+
+
+# The height systems AdV srsNames name after the horizontal CRS
+# (urn:adv:crs:ETRS89_UTM32*DE_DHHN2016_NH*GCG2016: DHHN2016 normal heights, geoid GCG2016).
+_ADV_HEIGHTS = {"de_dhhn2016_nh": 7837, "de_dhhn12_nh": 7699, "de_dhhn92_nh": 5783}
+EGM96_HEIGHT = "EPSG:5773"  # OSM's ele=* (the wiki: metres above the EGM96 geoid)
+
+
+def vertical_of(text):
+    """'EPSG:N' of the height system a CRS text names (the vertical part of a compound CRS,
+    or an AdV '*DE_DHHN2016_NH' suffix), else None: a 2-D CRS says nothing of heights, and a
+    geographic 3-D CRS's are ellipsoidal, which no vertical CRS code describes."""
+    if text is None:
+        return None
+    raw = str(text).strip()
+    for part in raw.lower().split("*")[1:]:
+        if part in _ADV_HEIGHTS:
+            return f"EPSG:{_ADV_HEIGHTS[part]}"
+    try:
+        crs = CRS.from_user_input(raw)
+    except Exception:
+        for pattern in _EPSG_PATTERNS:
+            m = pattern.search(raw)
+            if m:
+                try:
+                    crs = CRS.from_epsg(int(m.group(1)))
+                    break
+                except Exception:
+                    return None
+        else:
+            return None
+    for sub in crs.sub_crs_list if crs.is_compound else (crs,):
+        if sub.is_vertical:  # (pyproj says a compound CRS is vertical too)
+            return crs_label(sub)
+    return None
+
+
+@lru_cache(maxsize=None)
+def compound_label(horizontal, vertical):
+    """The CRS of plan and height together: the EPSG code of the registered compound of the
+    two where there is one (JGD2011 / Japan Plane Rectangular CS IX + JGD2011 (vertical)
+    height is EPSG:10170), else PROJ's 'EPSG:h+v' (ETRS89 / UTM 32N + DHHN2016 has no code)."""
+    if not vertical:
+        return horizontal
+    h, v = CRS.from_user_input(horizontal), CRS.from_user_input(vertical)
+    name = f"{h.name} + {v.name}"
+    for info in query_crs_info(pj_types="COMPOUND_CRS"):
+        if info.name == name:
+            subs = CRS.from_authority(info.auth_name, info.code).sub_crs_list
+            if len(subs) == 2 and subs[0].equals(h) and subs[1].equals(v):
+                return f"{info.auth_name}:{info.code}"
+    hc, vc = h.to_authority(), v.to_authority()
+    if hc and vc and hc[0] == vc[0]:
+        return f"{hc[0]}:{hc[1]}+{vc[1]}"
+    return name
+
+
+def ogc_url(label):
+    """The OGC URL of an 'EPSG:N' or 'EPSG:h+v' label (CityJSON's referenceSystem), else None."""
+    m = re.match(r"^EPSG:(\d+)(?:\+(\d+))?$", label or "")
+    if not m:
+        return None
+    base = "https://www.opengis.net/def/crs/EPSG/0/"
+    if m.group(2) is None:
+        return base + m.group(1)
+    return f"https://www.opengis.net/def/crs-compound?1={base}{m.group(1)}&2={base}{m.group(2)}"
 
 
 def _from_epsg(code, raw):
@@ -141,6 +208,8 @@ class Frame:
         if not self.source.equals(self.target):
             self._to_target = Transformer.from_crs(self.source, self.target, always_xy=True)
         self.origin = (0.0, 0.0)
+        self.origin_h = 0.0  # height (in `vertical`) of local z = 0: see core/ground.py
+        self.vertical = None  # 'EPSG:N' of the heights, where the data says
         self.far = {}  # id -> why: features too far from the rest to build (core.plan)
 
     def project(self, xy):
@@ -177,6 +246,8 @@ class Frame:
             origin_e=self.origin[0],
             origin_n=self.origin[1],
             source_crs=crs_label(self.source),
+            origin_h=self.origin_h,
+            vertical_crs=self.vertical or "",
         )
 
 

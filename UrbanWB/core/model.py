@@ -43,13 +43,16 @@ class ReadResult:
 
 @dataclass(frozen=True)
 class Georeference:
-    """Local frame: local = projected - origin, in metres of `crs`."""
+    """Local frame: local = projected - origin, in metres of `crs`; a local z is a height
+    of `vertical_crs` less `origin_h`."""
 
     crs: str  # target (projected, metric) CRS, "EPSG:N" where it has a code, else WKT
     crs_name: str
     origin_e: float
     origin_n: float
     source_crs: str
+    origin_h: float = 0.0
+    vertical_crs: str = ""  # "EPSG:N" of the heights ("": the data do not say)
 
 
 @dataclass
@@ -86,7 +89,9 @@ class BuildingSpec:
     clean_wkt: str = ""  # the footprint after the GIS module (filtered, snapped), local metres
     gis: dict = field(default_factory=dict)  # the GIS module's results (see core/gis/summary.py)
     gis_failure: str = ""  # why the GIS module could not analyse the footprint
-    ground_z: Optional[float] = None
+    ground_z: Optional[float] = None  # height of the ground it stands on (the source's datum)
+    ground_source: str = ""  # where ground_z comes from (core/ground.py)
+    elevation: float = 0.0  # local z of that ground: ground_z less the city's origin height
     warnings: List[str] = field(default_factory=list)
     repairs: List[str] = field(default_factory=list)
     defaulted: List[str] = field(default_factory=list)

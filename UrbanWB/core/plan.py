@@ -10,8 +10,8 @@ import numpy as np
 import shapely
 from shapely.strtree import STRtree
 
-from . import attributes
-from .crs import CRSError, Frame, looks_geographic
+from . import attributes, ground
+from .crs import CRSError, Frame, looks_geographic, vertical_of
 from .gis.summary import analyse_spec
 from .mapping import load_mapping
 from .model import ROLE_BUILDING, ROLE_PART, BuildingSpec, Georeference
@@ -150,13 +150,17 @@ def plan_city(
     params=None,
     analyse=True,
     select=None,
+    dem=None,
+    vertical_crs=None,
 ):
     """Plan every feature of a ReadResult. Per-feature problems go to the report.
     `gis_options` (a GisOptions) tunes the GIS module's tolerances; `params` names the
     parameter table (else the mapping's, else templates/params/default.json).
     analyse=False leaves the GIS module (most of the planning time) to the caller, which
     runs `analyse_building` on each top-level spec, in worker processes for a big city.
-    `select`: a FeatureFilter; features it leaves out are reported skipped."""
+    `select`: a FeatureFilter; features it leaves out are reported skipped.
+    `dem`: a GeoTIFF (path) of ground heights for the buildings the source gives none;
+    `vertical_crs` ('EPSG:N') names the heights' datum where neither the file nor the DEM do."""
     frame = make_frame(read_result, target_crs)
     mp = mapping if mapping is not None else load_mapping(read_result.mapping)
     if isinstance(mp, str):
@@ -218,8 +222,57 @@ def plan_city(
         if analyse:
             analyse_building(spec, gis_options)
         fill_entries(report, spec)
+    geo = _seat(top, frame, read_result, report, dem, vertical_crs)
     roads = _plan_roads(frame, read_result.roads, report)
     return CityPlan(georeference=geo, buildings=top, report=report, specs_by_id=specs, roads=roads)
+
+
+def _seat(top, frame, read_result, report, dem, vertical_crs):
+    """Ground heights for every building (core/ground.py), the city's origin height and
+    vertical datum; each building's report line says its ground and where it came from.
+    Returns the Georeference with them."""
+    everything = [s for spec in top for s in [spec] + spec.parts]
+    if dem:
+        from .dem import Dem
+
+        with Dem(dem) as d:
+            d.seat([s for s in everything if s.ground_z is None], frame, report)
+            dem_vertical = d.vertical_crs
+    ground.inherit(top)
+    # the heights' datum: what the user says, else the sources' (most buildings' one)
+    datums = {}
+    for s in everything:
+        if s.ground_z is None:
+            continue
+        if s.ground_source.startswith("DEM"):
+            v = dem_vertical
+        else:
+            v = s.attrs.get("_ground_vertical_crs") or vertical_of(read_result.crs)
+        datums[v] = datums.get(v, 0) + 1
+    known = {v: n for v, n in datums.items() if v}
+    chosen = vertical_crs or (max(known, key=known.get) if known else None)
+    if len(datums) > 1 and not vertical_crs:
+        report.notes.append(
+            "ground heights in more than one datum ("
+            + ", ".join(f"{v or 'unknown'}: {n}" for v, n in sorted(datums.items(), key=str))
+            + f"); all taken as {chosen or 'one unknown datum'}; give --vertical-crs to say which"
+        )
+    frame.origin_h = ground.origin_height(top)
+    frame.vertical = chosen
+    for s in everything:
+        s.attrs.pop("_ground_vertical_crs", None)
+        s.elevation = ground.elevation(s, frame.origin_h)
+        entry = report.entry(s.id)
+        if entry is not None:
+            entry.ground_m = None if s.ground_z is None else round(s.ground_z, 3)
+            entry.ground_source = s.ground_source or "none: stands at the origin height"
+    geo = frame.georeference()
+    report.georeference.update(origin_h=geo.origin_h, vertical_crs=geo.vertical_crs)
+    if datums and chosen is None:
+        report.notes.append(
+            "the ground heights' vertical datum is not known; give --vertical-crs EPSG:N"
+        )
+    return geo
 
 
 def _plan_roads(frame, sources, report):
@@ -353,7 +406,6 @@ def _plan_feature(f, fid, frame, mp, table, params, storey_height, select, specs
         roof_colour=resolved.roof_colour,
         attrs={k: str(v) for k, v in f.attrs.items() if not k.startswith("_")},
         parent_id=f.parent_id,
-        ground_z=f.ground_z,
         warnings=entry.warnings,
         repairs=entry.repairs,
         defaulted=entry.defaulted,
@@ -362,6 +414,10 @@ def _plan_feature(f, fid, frame, mp, table, params, storey_height, select, specs
     )
     if resolved.name:
         specs[fid].attrs.setdefault("name", resolved.name)
+    z, source, vertical = ground.feature_ground(f)
+    specs[fid].ground_z, specs[fid].ground_source = z, source
+    if vertical:
+        specs[fid].attrs["_ground_vertical_crs"] = vertical
 
 
 def _unique_ids(ids):

@@ -31,6 +31,8 @@ class ReportEntry:
     parameter_set: Optional[str] = None
     windows: Optional[int] = None  # level 3: openings with glass
     cad_tree: Optional[str] = None  # tree mode: "tree", or why it stays a solid
+    ground_m: Optional[float] = None  # height of its ground (the city's vertical datum)
+    ground_source: Optional[str] = None  # where that height comes from (core/ground.py)
     warnings: List[str] = field(default_factory=list)
     repairs: List[str] = field(default_factory=list)
     defaulted: List[str] = field(default_factory=list)
@@ -71,6 +73,13 @@ class Report:
             "roads": sum(1 for r in self.roads if r["status"] == "built"),
             "roads_failed": sum(1 for r in self.roads if r["status"] != "built"),
             **self._tree_summary(),
+            "ground_sources": dict(
+                Counter(
+                    (e.ground_source or "").split(" of its ")[0]
+                    for e in self.entries
+                    if e.ground_source and e.status in ("built", "fallback")
+                )
+            ),
             "footprint_classes": dict(
                 Counter(e.footprint_class for e in self.entries if e.footprint_class)
             ),

@@ -16,7 +16,13 @@ ROADS_FORMATS = ("fcstd", "png")  # the formats that hold roads as well as build
 
 def georeference_of(city):
     return Georeference(
-        city.CRS, city.CRSName, city.OriginEasting, city.OriginNorthing, city.SourceCRS
+        city.CRS,
+        city.CRSName,
+        city.OriginEasting,
+        city.OriginNorthing,
+        city.SourceCRS,
+        getattr(city, "OriginHeight", 0.0),  # documents saved before heights had none
+        getattr(city, "VerticalCRS", ""),
     )
 
 

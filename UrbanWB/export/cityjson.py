@@ -9,6 +9,7 @@ import json
 from pyproj import CRS
 
 from ..cad.brep.faces import solid_faces
+from ..core.crs import compound_label, ogc_url
 from .collect import records
 from .semantics import surface_type
 
@@ -27,7 +28,7 @@ class CityJSONWriter:
         json.dump(
             {
                 "scale": [SCALE] * 3,
-                "translate": [georeference.origin_e, georeference.origin_n, 0.0],
+                "translate": [georeference.origin_e, georeference.origin_n, georeference.origin_h],
             },
             fh,
         )
@@ -142,11 +143,12 @@ class CityJSONWriter:
         auth = CRS.from_user_input(self.geo.crs).to_authority()
         meta = {"title": self.title}
         if auth and auth[0] == "EPSG":
-            meta["referenceSystem"] = f"https://www.opengis.net/def/crs/EPSG/0/{auth[1]}"
+            label = compound_label(f"EPSG:{auth[1]}", self.geo.vertical_crs or None)
+            meta["referenceSystem"] = ogc_url(label) or ogc_url(f"EPSG:{auth[1]}")
         if self.vertices:
             lo = [min(v[i] for v in self.vertices) for i in range(3)]
             hi = [max(v[i] for v in self.vertices) for i in range(3)]
-            t = (self.geo.origin_e, self.geo.origin_n, 0.0)
+            t = (self.geo.origin_e, self.geo.origin_n, self.geo.origin_h)
             meta["geographicalExtent"] = [round(lo[i] * SCALE + t[i], 3) for i in range(3)] + [
                 round(hi[i] * SCALE + t[i], 3) for i in range(3)
             ]

@@ -8,6 +8,7 @@ from typing import List, Optional, Tuple
 
 from ..core.build_params import parameter_values
 from ..core.params import MATERIALS
+from ..objects.building import elevation_of
 from ..objects.colours import PART_COLOUR_PROPS, ROOF, WALL, _rgb
 from ..units import MM_PER_M as MM
 
@@ -30,7 +31,8 @@ class BuildingRecord:
     roof_shape: str
     storeys: int
     storey_height: float  # metres
-    base: float
+    ground: float  # local z (m) of the ground it stands on (its Elevation)
+    base: float  # local z (m) of its bottom: ground + MinHeight
     top: float  # the solid's real top (ridge, crown), metres above the local origin
     eave: Optional[float]
     footprint_area: float  # m2
@@ -82,7 +84,8 @@ def building_record(obj, entry=None):
         roof_shape=obj.RoofShape,
         storeys=obj.Storeys,
         storey_height=obj.StoreyHeight.Value / MM,
-        base=obj.MinHeight.Value / MM,
+        ground=elevation_of(obj) / MM,
+        base=(elevation_of(obj) + obj.MinHeight.Value) / MM,
         top=(bb.ZMax / MM if ok else obj.Height.Value / MM),
         eave=None,
         footprint_area=obj.FootprintArea.Value / MM**2,

@@ -38,6 +38,8 @@ class GlbWriter:
                     "crs": georeference.crs,
                     "origin_easting": georeference.origin_e,
                     "origin_northing": georeference.origin_n,
+                    "origin_height": georeference.origin_h,
+                    "vertical_crs": georeference.vertical_crs,
                     "deflection_mm": deflection,
                 },
             },

@@ -7,18 +7,20 @@ and an IfcRoof.
 Property sets, quantities and surface styles go with every element."""
 
 import math
+import re
 import time
 import uuid
 
 import FreeCAD
 import ifcopenshell
 import ifcopenshell.guid
-from pyproj import CRS
+from pyproj import CRS, Transformer
 from shapely.geometry import Point
 
 from .. import __version__
 from ..cad.brep.faces import outward_normal, prism_of
 from ..cad.solids import SharedMemo
+from ..core.crs import compound_label
 from ..core.roofs import types as roof_types
 from .collect import records
 from .ifc_geometry import GeometryWriter
@@ -116,6 +118,7 @@ class IfcWriter:
         )
         self._georeference(georeference)
         self.site_placement = f.createIfcLocalPlacement(None, wcs)
+        lat, lon = _origin_lat_lon(georeference)
         self.site = f.createIfcSite(
             _guid("site"),
             self.history,
@@ -126,18 +129,20 @@ class IfcWriter:
             None,
             None,
             "ELEMENT",
-            None,
-            None,
-            None,
+            _compound_angle(lat),
+            _compound_angle(lon),
+            float(georeference.origin_h),
             None,
             None,
         )
+        self.origin_h = float(georeference.origin_h)
         self._aggregate(self.project, [self.site])
         self.buildings = []
         self._styles = {}
         self._maps = SharedMemo(MAPS_KEPT)  # solid -> (its placement, IfcRepresentationMap, style)
         self._shared = {}  # (pset name, values) -> (IfcPropertySet, [objects])
-        self._down = {}  # storey placement id -> the axis placement back down to the site's z
+        self._lift = {}  # placement id -> the local z it stands at (its origin's, in the site)
+        self._downs = {}  # z -> the axis placement back down by z, to the site's frame
         self._materials = {}  # name -> IfcMaterial, or (glass, frame) -> constituent set
         self._uses = {}  # material entity id -> (material, [elements])
         self._rec = None  # the BuildingRecord being written (its materials)
@@ -164,15 +169,35 @@ class IfcWriter:
 
     # ---- project-level -----------------------------------------------------------
     def _georeference(self, geo):
+        """IfcMapConversion to the projected CRS, with the heights' datum: the CRS is named by
+        its compound with the vertical CRS (EPSG:10170, or EPSG:25832+7837 where EPSG has
+        no code for the pair) and OrthogonalHeight is the height of local z = 0."""
         f = self.f
         crs = CRS.from_user_input(geo.crs)
         auth = crs.to_authority()
         name = f"{auth[0]}:{auth[1]}" if auth else crs.name
+        description = crs.name
+        vertical = None
+        if geo.vertical_crs and auth:
+            name = compound_label(name, geo.vertical_crs)
+            v = CRS.from_user_input(geo.vertical_crs)
+            vertical = v.datum.name if v.datum else v.name
+            description = f"{crs.name} + {v.name}"
         datum = crs.datum.name if crs.datum else None
-        projection = crs.coordinate_operation.name if crs.coordinate_operation else None
-        target = f.createIfcProjectedCRS(name, crs.name, datum, None, projection, None, self.metre)
+        op = crs.coordinate_operation
+        projection = op.method_name if op else None
+        target = f.createIfcProjectedCRS(
+            name, description, datum, vertical, projection, map_zone(crs), self.metre
+        )
         self.map_conversion = f.createIfcMapConversion(
-            self.context, target, float(geo.origin_e), float(geo.origin_n), 0.0, 1.0, 0.0, 1.0
+            self.context,
+            target,
+            float(geo.origin_e),
+            float(geo.origin_n),
+            float(geo.origin_h),
+            1.0,
+            0.0,
+            1.0,
         )
 
     def _aggregate(self, whole, parts):
@@ -264,12 +289,22 @@ class IfcWriter:
             )
         return self._styles[key]
 
-    def _shape(self, items, rgb, transparency=0.0):
+    def _shape(self, items, rgb, transparency=0.0, down=0.0):
+        """A product's Body of `items`, written in the site's frame. `down` (m): the height
+        its product stands at (a building at its ground), which one mapped item takes off."""
         f = self.f
         style = self._style(rgb, transparency)
         for item in items:
             f.createIfcStyledItem(item, [style], None)
         rep = f.createIfcShapeRepresentation(self.body, "Body", _representation_type(items), items)
+        if down:
+            op = f.createIfcCartesianTransformationOperator3D(
+                None, None, self.g.point((0.0, 0.0, -float(down))), 1.0, None
+            )
+            mapped = f.createIfcMappedItem(f.createIfcRepresentationMap(self.identity, rep), op)
+            rep = f.createIfcShapeRepresentation(
+                self.body, "Body", "MappedRepresentation", [mapped]
+            )
         return f.createIfcProductDefinitionShape(None, None, [rep])
 
     def _mapped(self, solid, style):
@@ -300,22 +335,33 @@ class IfcWriter:
         return f.createIfcMappedItem(rmap, op)
 
     def _placement(self, rel):
-        """A local placement at its parent's origin: one shared identity axis placement
-        (two entities fewer per product). Under a storey, which stands at its elevation,
-        it is moved back down by it: element geometry is written in the site's frame."""
-        down = self._down.get(rel.id()) if rel is not None else None
-        return self.f.createIfcLocalPlacement(rel, down or self.identity)
-
-    def _raised(self, rel, z):
-        """A storey's placement at elevation z (m) above its building's origin."""
-        f = self.f
-        place = f.createIfcLocalPlacement(
-            rel, f.createIfcAxis2Placement3D(self.g.point((0.0, 0.0, float(z))), None, None)
-        )
-        if abs(z) > 0:
-            self._down[place.id()] = f.createIfcAxis2Placement3D(
-                self.g.point((0.0, 0.0, -float(z))), None, None
+        """A local placement at the site's height under `rel`: element geometry is written
+        in the site's frame, so under a building or storey, which stand at their heights,
+        it is moved back down by theirs (one shared axis placement per height)."""
+        lift = self._lift.get(rel.id(), 0.0) if rel is not None else 0.0
+        if not lift:
+            return self.f.createIfcLocalPlacement(rel, self.identity)
+        down = self._downs.get(lift)
+        if down is None:
+            down = self._downs[lift] = self.f.createIfcAxis2Placement3D(
+                self.g.point((0.0, 0.0, -lift)), None, None
             )
+        return self.f.createIfcLocalPlacement(rel, down)
+
+    def _at(self, rel, z):
+        """A placement under `rel` standing at local height z (m, the site's frame): a
+        building at its ground, a storey at its floor."""
+        z = float(z)
+        lift = self._lift.get(rel.id(), 0.0) if rel is not None else 0.0
+        dz = z - lift
+        axis = (
+            self.f.createIfcAxis2Placement3D(self.g.point((0.0, 0.0, dz)), None, None)
+            if abs(dz) > 0
+            else self.identity
+        )
+        place = self.f.createIfcLocalPlacement(rel, axis)
+        if z:
+            self._lift[place.id()] = z
         return place
 
     # ---- buildings ---------------------------------------------------------------
@@ -366,7 +412,7 @@ class IfcWriter:
     def _building(self, rec, rel, composition):
         f = self.f
         self._rec = rec
-        place = self._placement(rel)
+        place = self._at(rel, rec.ground)  # 0,00 of the building is its ground
         b = f.createIfcBuilding(
             self.ids("building", rec.id),
             self.history,
@@ -377,8 +423,8 @@ class IfcWriter:
             None,
             rec.id,
             composition,
-            None,
-            None,
+            self.origin_h + rec.ground,
+            self.origin_h + rec.ground,
             self._address(rec.attrs),
         )
         self.counts["IfcBuilding"] += 1
@@ -478,18 +524,18 @@ class IfcWriter:
         h = rec.storey_height or 3.0
         storeys = []
         for i in range(n):
-            elevation = rec.base + i * h
+            floor = rec.base + i * h  # local z
             s = f.createIfcBuildingStorey(
                 self.ids(b.GlobalId, "storey", i),
                 self.history,
                 f"{rec.id} storey {i}",
                 None,
                 None,
-                self._raised(place, elevation),
+                self._at(place, floor),
                 None,
                 str(i),
                 "ELEMENT",
-                elevation,
+                floor - rec.ground,  # above the building's 0,00 (ElevationOfRefHeight)
             )
             self._shared_pset(
                 s, "Pset_BuildingStoreyCommon", {"EntranceLevel": i == 0, "AboveGround": True}
@@ -575,7 +621,7 @@ class IfcWriter:
                 continue
             contained[storey_of(z)].append(roof)
         if body:
-            b.Representation = self._shape(body, rec.wall_colour)
+            b.Representation = self._shape(body, rec.wall_colour, down=rec.ground)
 
     def _roof_quantities(self, roof, solids):
         """Qto_RoofBaseQuantities of the roof surfaces of `solids` (their upward faces)."""
@@ -871,3 +917,31 @@ def export_ifc(buildings, georeference, path, progress=None, source=None, mappin
             progress(1)
     w.write(path)
     return path, w.counts
+
+
+def map_zone(crs):
+    """The zone of a zoned projection ('32N' of UTM, 'IX' of a Japan plane CS), or None."""
+    if crs.utm_zone:
+        return crs.utm_zone
+    op = crs.coordinate_operation
+    m = re.search(r"\bzone ([0-9A-Z]+)$", op.name if op else "")
+    return m.group(1) if m else None
+
+
+def _origin_lat_lon(geo):
+    """(lat, lon) in degrees of the local origin, on the CRS's own datum."""
+    crs = CRS.from_user_input(geo.crs)
+    to_geo = Transformer.from_crs(crs, crs.geodetic_crs, always_xy=True)
+    lon, lat = to_geo.transform(float(geo.origin_e), float(geo.origin_n))
+    return lat, lon
+
+
+def _compound_angle(deg):
+    """IfcCompoundPlaneAngleMeasure: degrees, minutes, seconds, millionths of a second, each
+    with the angle's sign."""
+    sign = -1 if deg < 0 else 1
+    micro = round(abs(deg) * 3600e6)
+    d, rest = divmod(micro, 3600 * 10**6)
+    m, rest = divmod(rest, 60 * 10**6)
+    s, u = divmod(rest, 10**6)
+    return [sign * int(d), sign * int(m), sign * int(s), sign * int(u)]

@@ -13,6 +13,8 @@ def make_city(doc, georeference, source_file="", source_format="", mapping="", n
     obj.SourceCRS = georeference.source_crs
     obj.OriginEasting = georeference.origin_e
     obj.OriginNorthing = georeference.origin_n
+    obj.OriginHeight = georeference.origin_h
+    obj.VerticalCRS = georeference.vertical_crs
     obj.SourceFile = source_file
     obj.SourceFormat = source_format
     obj.Mapping = mapping

@@ -136,6 +136,23 @@ class Building(Proxy):
         ensure(
             obj, "App::PropertyLength", "MinHeight", g, "Bottom of the building above ground", 0.0
         )
+        ensure(
+            obj,
+            "App::PropertyDistance",
+            "Elevation",
+            g,
+            "Height of the ground it stands on above the City's OriginHeight: the local z of "
+            "its ground floor (before MinHeight)",
+            0.0,
+        )
+        ensure(
+            obj,
+            "App::PropertyString",
+            "GroundSource",
+            g,
+            "Where its ground height comes from (GroundSurface, ele tag, DEM, none)",
+            mode=READ_ONLY,
+        )
         ensure(obj, "App::PropertyEnumeration", "RoofShape", g, "Roof shape (OSM roof:shape)")
         if not obj.getEnumerationsOfProperty("RoofShape"):
             obj.RoofShape = list(roof_types.names())
@@ -389,6 +406,12 @@ class Building(Proxy):
         obj.PartNames = part_names(obj.Detail, shape)
 
 
+def elevation_of(obj):
+    """The local z (mm) of a Building's ground (0 for documents saved before it had one)."""
+    e = getattr(obj, "Elevation", None)
+    return e.Value if e is not None else 0.0
+
+
 def params_of(obj):
     """The BuildParams of a Building object's properties (mm to m here, at the boundary)."""
     footprint, footprint_class = obj.CleanFootprint or obj.Footprint, obj.FootprintClass
@@ -398,11 +421,12 @@ def params_of(obj):
     pset, error = build_params.parameter_values(
         obj.ParameterTable, obj.ParameterSet, dict(obj.ParameterOverrides)
     )
+    ground = elevation_of(obj) / MM_PER_M
     return BuildParams(
         footprint=footprint,
         footprint_class=footprint_class,
-        base=obj.MinHeight.Value / MM_PER_M,
-        top=obj.Height.Value / MM_PER_M,
+        base=ground + obj.MinHeight.Value / MM_PER_M,
+        top=ground + obj.Height.Value / MM_PER_M,
         roof_height=obj.RoofHeight.Value / MM_PER_M,
         storeys=obj.Storeys,
         storey_height=obj.StoreyHeight.Value / MM_PER_M,

@@ -1,7 +1,8 @@
 """The City object: a Site-like group holding the buildings and the georeference.
 
 Local coordinates in the document are metres (millimetres in FreeCAD) from the origin
-(OriginEasting, OriginNorthing) in the CRS named by `CRS`; exports add the origin back.
+(OriginEasting, OriginNorthing, OriginHeight) in the CRS named by `CRS` and the heights'
+`VerticalCRS`; exports add the origin back.
 """
 
 from .properties import READ_ONLY, Proxy, ensure
@@ -18,6 +19,21 @@ class City(Proxy):
         ensure(obj, "App::PropertyFloat", "OriginEasting", g, "Easting of the local origin, metres")
         ensure(
             obj, "App::PropertyFloat", "OriginNorthing", g, "Northing of the local origin, metres"
+        )
+        ensure(
+            obj,
+            "App::PropertyFloat",
+            "OriginHeight",
+            g,
+            "Height of local z = 0 in VerticalCRS, metres (a Building stands at its Elevation "
+            "above it)",
+        )
+        ensure(
+            obj,
+            "App::PropertyString",
+            "VerticalCRS",
+            g,
+            "Vertical CRS of the heights (EPSG:N; empty where the data do not say)",
         )
         g = "Source"
         ensure(obj, "App::PropertyString", "SourceFile", g, "Input file")

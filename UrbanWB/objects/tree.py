@@ -18,6 +18,7 @@ from ..units import MM_PER_M
 # Building properties whose change the holder follows; other edits (roof shape, footprint,
 # roof direction) change the tree's structure: Regenerate.
 FOLLOWED = (
+    "Elevation",
     "MinHeight",
     "Height",
     "RoofHeight",
@@ -32,7 +33,7 @@ STRUCTURAL = ("RoofShape", "Footprint", "CleanFootprint", "RoofDirection", "Roof
 HOLDER_PROPS = (
     ("App::PropertyString", "Kind", "pieces (boxes and roofs) or prism (extruded profiles)"),
     ("App::PropertyString", "RoofShape", "Roof shape the tree was built for"),
-    ("App::PropertyLength", "Base", "Bottom of the building (its MinHeight)"),
+    ("App::PropertyDistance", "Base", "Bottom of the building (its Elevation + MinHeight)"),
     ("App::PropertyLength", "Top", "Top of the building (its Height)"),
     ("App::PropertyLength", "Eave", "Top of the boxes, where the roofs stand"),
     ("App::PropertyAngle", "Pitch", "Roof gradient the wedges rise at"),

@@ -122,6 +122,8 @@ def generate_tiled(
     resume=False,
     timeout=None,
     dask_client=None,
+    dem=None,
+    vertical_crs=None,
 ):
     """The batch job over spatial tiles of `tile_size` metres; returns the merged Report.
     With `dask_client` (a dask.distributed Client) the tiles run on its cluster instead."""
@@ -131,7 +133,16 @@ def generate_tiled(
         stem = os.path.basename(input_path).split(".")[0] or "city"
         gis_options = gis_options_of(gis_options)
         plan = plan_file(
-            input_path, crs, target_crs, mapping, layer, storey_height, gis_options, analyse=False
+            input_path,
+            crs,
+            target_crs,
+            mapping,
+            layer,
+            storey_height,
+            gis_options,
+            analyse=False,
+            dem=dem,
+            vertical_crs=vertical_crs,
         )
         report = plan.report
         all_jobs = tile_jobs(plan, outdir, stem, lod, formats, tile_size, gis_options, nurbs)
