@@ -113,14 +113,9 @@ def compound_label(horizontal, vertical):
 
 
 def ogc_url(label):
-    """The OGC URL of an 'EPSG:N' or 'EPSG:h+v' label (CityJSON's referenceSystem), else None."""
-    m = re.match(r"^EPSG:(\d+)(?:\+(\d+))?$", label or "")
-    if not m:
-        return None
-    base = "https://www.opengis.net/def/crs/EPSG/0/"
-    if m.group(2) is None:
-        return base + m.group(1)
-    return f"https://www.opengis.net/def/crs-compound?1={base}{m.group(1)}&2={base}{m.group(2)}"
+    """The OGC URL of an 'EPSG:N' label (CityJSON's referenceSystem), else None."""
+    m = re.match(r"^EPSG:(\d+)$", label or "")
+    return f"https://www.opengis.net/def/crs/EPSG/0/{m.group(1)}" if m else None
 
 
 def _from_epsg(code, raw):

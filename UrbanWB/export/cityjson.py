@@ -143,8 +143,12 @@ class CityJSONWriter:
         auth = CRS.from_user_input(self.geo.crs).to_authority()
         meta = {"title": self.title}
         if auth and auth[0] == "EPSG":
+            # the compound with the heights' datum where EPSG has a code for it (CityJSON
+            # takes /def/crs/ URLs only: ETRS89 / UTM 32N + DHHN2016 stays EPSG:25832)
             label = compound_label(f"EPSG:{auth[1]}", self.geo.vertical_crs or None)
-            meta["referenceSystem"] = ogc_url(label) or ogc_url(f"EPSG:{auth[1]}")
+            if "+" in label:
+                label = f"EPSG:{auth[1]}"
+            meta["referenceSystem"] = ogc_url(label)
         if self.vertices:
             lo = [min(v[i] for v in self.vertices) for i in range(3)]
             hi = [max(v[i] for v in self.vertices) for i in range(3)]

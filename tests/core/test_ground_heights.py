@@ -42,10 +42,7 @@ def test_compound_crs_is_the_registered_code_where_epsg_has_one():
     assert crs.is_compound and [s.to_epsg() for s in crs.sub_crs_list] == [25832, 7837]
     assert compound_label("EPSG:25832", None) == "EPSG:25832"
     assert ogc_url("EPSG:7415") == "https://www.opengis.net/def/crs/EPSG/0/7415"
-    assert ogc_url(both) == (
-        "https://www.opengis.net/def/crs-compound?1=https://www.opengis.net/def/crs/EPSG/0/"
-        "25832&2=https://www.opengis.net/def/crs/EPSG/0/7837"
-    )
+    assert ogc_url(both) is None  # CityJSON takes registered codes only
 
 
 def _f(fid, attrs=None, ground_z=None, source=None):

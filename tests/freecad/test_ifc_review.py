@@ -38,8 +38,13 @@ def city(request, tmp_path_factory):
             "addr:country": "DE",
         },
     )
+    # OSM-style ground heights (ele, EGM96), so that the file has a vertical datum
+    features = [
+        dict(f, properties=dict(f["properties"], ele=str(41.0 + 0.7 * k)))
+        for k, f in enumerate(CITY + [addressed])
+    ]
     city, _ = api.import_footprints(
-        write_city(tmp / "city.geojson", CITY + [addressed]),
+        write_city(tmp / "city.geojson", features),
         doc,
         crs="EPSG:25832",
         lod=request.param,
@@ -177,9 +182,12 @@ def test_storeys_stand_at_their_elevation_and_elements_where_the_solids_are(city
     doc, c, tmp = city
     f = _export(c, tmp / "s.ifc")
     raised = 0
+    (mc,) = f.by_type("IfcMapConversion")
     for s in f.by_type("IfcBuildingStorey"):
         z = ifcopenshell.util.placement.get_local_placement(s.ObjectPlacement)[2][3]
-        assert z == pytest.approx(s.Elevation, abs=1e-9), s.Name
+        building = s.Decomposes[0].RelatingObject  # 0,00 at its ground's height
+        ground = building.ElevationOfRefHeight - mc.OrthogonalHeight
+        assert z == pytest.approx(ground + s.Elevation, abs=1e-9), s.Name
         raised += s.Elevation > 0
     assert raised > 5
     settings = ifcopenshell.geom.settings()
@@ -330,9 +338,16 @@ def test_the_review_ids_can_fail(city, tmp_path):
     f = _export(c, tmp / "bad.ifc")
     f.by_type("IfcBuilding")[0].Name = None
     f.createIfcBuildingElementProxy(ifcopenshell.guid.new(), None, "stray")
+    f.by_type("IfcProjectedCRS")[0].VerticalDatum = None
+    f.by_type("IfcBuilding")[1].ElevationOfRefHeight = None
     f.write(str(tmp_path / "bad.ifc"))
     failed = ids_failures(tmp_path / "bad.ifc")
-    assert set(failed) == {"Buildings named, identified and measured", "No proxies"}, failed
+    assert set(failed) == {
+        "Buildings named, identified and measured",
+        "No proxies",
+        "Heights in a vertical datum",
+        "Buildings at their ground height",
+    }, failed
 
 
 @pytest.mark.slow
@@ -345,7 +360,10 @@ def test_the_review_ids_can_fail(city, tmp_path):
     ],
 )
 def test_shared_datasets_pass_the_express_rules_and_the_review_ids(rel, lod, tmp_path):
+    """Lavra's OSM has no ground heights (no ele tags), so its file has no vertical datum:
+    the IDS says so, and only that."""
     api.generate(shared(rel), str(tmp_path), lod=lod, formats=["ifc"])
     (path,) = [p for p in tmp_path.iterdir() if p.suffix == ".ifc"]
     assert rule_errors(path) == []
-    assert ids_failures(path) == {}
+    no_heights = {"Heights in a vertical datum": 1} if rel.startswith("osm/") else {}
+    assert ids_failures(path) == no_heights

@@ -226,7 +226,8 @@ def test_the_ifc_and_cityjson_carry_the_dem_heights(dem_city):
     export_file("cityjson", buildings, city, str(tmp / "g.city.json"))
     cj = json.loads((tmp / "g.city.json").read_text())
     assert cj["transform"]["translate"][2] == city.OriginHeight
-    assert cj["metadata"]["referenceSystem"].startswith("https://www.opengis.net/def/crs-compound?")
+    # no EPSG code for UTM 32N + DHHN2016: the plan CRS alone, as cjval's schema wants
+    assert cj["metadata"]["referenceSystem"] == "https://www.opengis.net/def/crs/EPSG/0/25832"
     v = np.array(cj["vertices"]) * cj["transform"]["scale"] + cj["transform"]["translate"]
     lows = [city.OriginHeight + b.Elevation.Value / 1000 for b in buildings if not b.Parts]
     assert v[:, 2].min() == pytest.approx(min(lows), abs=1e-3)
