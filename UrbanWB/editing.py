@@ -15,6 +15,7 @@ EDITABLE = (
     "StoreyHeight",
     "Height",
     "MinHeight",
+    "Elevation",
     "RoofShape",
     "RoofHeight",
     "RoofPitch",

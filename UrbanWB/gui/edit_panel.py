@@ -43,6 +43,11 @@ class EditBuildingPanel(QtCore.QObject):
         lay.addRow("Height (m)", self.height)
         self.min_height = self._metres(v["MinHeight"], 0.0, 1000.0)
         lay.addRow("Base above ground (m)", self.min_height)
+        self.elevation = self._metres(v["Elevation"], -1000.0, 9000.0)
+        self.elevation.setToolTip(
+            f"the ground's height above the City's origin height ({obj.GroundSource})"
+        )
+        lay.addRow("Ground above the origin (m)", self.elevation)
         self.roof = QtGui.QComboBox()
         self.roof.addItems(editing.roof_shapes())
         self.roof.setCurrentText(v["RoofShape"])
@@ -71,6 +76,7 @@ class EditBuildingPanel(QtCore.QObject):
             self.storey_height,
             self.height,
             self.min_height,
+            self.elevation,
             self.pitch,
             self.roof_height,
         ):
@@ -105,6 +111,7 @@ class EditBuildingPanel(QtCore.QObject):
             "Storeys": self.storeys.value(),
             "StoreyHeight": self.storey_height.value() * MM,
             "MinHeight": self.min_height.value() * MM,
+            "Elevation": self.elevation.value() * MM,
             "RoofShape": self.roof.currentText(),
             "RoofPitch": self.pitch.value(),
             "RoofHeight": self.roof_height.value() * MM,

@@ -230,6 +230,8 @@ def _write_index(path, geo, tile_size, lod, tiles):
         "crs_name": geo.crs_name,
         "origin_e": geo.origin_e,
         "origin_n": geo.origin_n,
+        "origin_h": geo.origin_h,
+        "vertical_crs": geo.vertical_crs,
         "tile_size_m": tile_size,
         "lod": lod,
         "tiles": rows,

@@ -282,3 +282,26 @@ def test_a_cad_tree_follows_its_buildings_elevation(tmp_path):
         assert boxes and all(b.Placement.Base.z == pytest.approx(7000) for b in boxes)
     finally:
         FreeCAD.closeDocument(doc.Name)
+
+
+def test_the_edit_panels_elevation_moves_a_building_as_one_undo_step(tmp_path):
+    from UrbanWB import editing
+
+    doc = FreeCAD.newDocument("EditElevation")
+    doc.UndoMode = 1
+    try:
+        city, _ = api.import_footprints(
+            write_city(tmp_path / "city.geojson", CITY), doc, crs="EPSG:25832", lod=2
+        )
+        ell = next(b for b in api.city_buildings(city) if b.SourceId == "ell")
+        z0, v0 = ell.Shape.BoundBox.ZMin, ell.Shape.Volume
+        doc.openTransaction("Edit building")
+        assert editing.edit_building(ell, Elevation=-2500.0) == "built"
+        doc.commitTransaction()
+        assert ell.Shape.BoundBox.ZMin == pytest.approx(z0 - 2500, abs=1e-6)
+        assert ell.Shape.Volume == pytest.approx(v0, rel=1e-9)
+        doc.undo()
+        doc.recompute()
+        assert ell.Elevation.Value == 0 and ell.Shape.BoundBox.ZMin == pytest.approx(z0)
+    finally:
+        FreeCAD.closeDocument(doc.Name)
