@@ -12,19 +12,19 @@ OUT := out
 # crashes in a plain python3 (FreeCAD 1.0 on Debian 13; UrbanWB/interpreter.py)
 PYTEST := $(PY) -m UrbanWB.interpreter -m pytest
 
-.PHONY: demo test test-fast test-core lint fidelity bench system venv mod clean cjval \
+.PHONY: demo test test-fast test-core lint fidelity bench system venv mod clean cjval webifc \
 	test-debian13 demo-debian13 compare-debian13 debian13-root
 
 demo: venv mod
 	$(PY) -m UrbanWB generate $(SAMPLE) -o $(OUT) --lod 2 --format fcstd,step,ifc,cityjson,glb,png
 	$(PY) -m UrbanWB variants $(SAMPLE) --id way/118694706 -n 6 -o $(OUT)/variants > /dev/null
 
-test: venv mod cjval lint
+test: venv mod cjval webifc lint
 	$(PYTEST) -q tests
 
 # The same suite and demo in a Debian 13 root with Debian's FreeCAD 1.0 (tools/debian13.sh:
 # debootstrap, cached in /var/cache/urbanwb/debian13; the clone's .venv there is the root's).
-test-debian13: cjval
+test-debian13: cjval webifc
 	tools/debian13.sh run make test
 
 demo-debian13:
@@ -88,6 +88,17 @@ $(CJVAL):
 	@command -v cargo >/dev/null || [ -x "$$HOME/.cargo/bin/cargo" ] || { \
 	  SUDO=""; [ "$$(id -u)" = 0 ] || SUDO=sudo; $$SUDO apt-get install -y -q cargo; }
 	PATH="$$HOME/.cargo/bin:$$PATH" cargo install -q cjval@0.10.0 --features build-binary --locked --root .tools
+
+# web-ifc (npm), the second IFC reader of the tests, into .tools/node_modules; Node from
+# Debian where the machine has none.
+WEBIFC := .tools/node_modules/web-ifc/package.json
+webifc: $(WEBIFC)
+$(WEBIFC):
+	@command -v node >/dev/null && command -v npm >/dev/null || { \
+	  SUDO=""; [ "$$(id -u)" = 0 ] || SUDO=sudo; \
+	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -q --no-install-recommends nodejs npm; }
+	mkdir -p .tools
+	npm install -q --no-audit --no-fund --prefix .tools web-ifc@0.0.78
 
 # Link the repository into FreeCAD's user Mod folder so `freecad` shows the Urban workbench.
 mod: system

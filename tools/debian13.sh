@@ -15,7 +15,7 @@ MIRROR="${DEBIAN13_MIRROR:-http://deb.debian.org/debian}"
 CLONE="$(cd "$(dirname "$0")/.." && pwd)"
 # What the project's Makefile installs on Debian 12 (APT_PKGS), plus what its recipes call.
 PKGS="freecad freecad-python3 xvfb xauth xdotool x11-utils imagemagick python3-venv python3-pip
-python3-numpy python3-lxml python3-matplotlib make git ca-certificates procps gdb"
+python3-numpy python3-lxml python3-matplotlib make git ca-certificates procps gdb nodejs"
 STAMP_TEXT="trixie minbase; $PKGS"
 
 need_root() {

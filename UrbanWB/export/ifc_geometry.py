@@ -15,6 +15,47 @@ from ..cad.solids import SharedMemo
 PROTOTYPES = 32  # shared solids whose prisms GeometryWriter remembers
 
 
+WELD_M = 5e-4  # vertices nearer than this are one (web-ifc cannot triangulate a face
+# whose loop has two points 0.2 mm apart: a roof slab's sliver read 7x too big)
+
+
+def welded_faces(faces, tol=WELD_M):
+    """Face loops [[outer, holes...], ...] with the points nearer than `tol` made one (the
+    first met stands for them), repeated points in a loop dropped, and loops or faces left
+    with fewer than three points dropped: the faces of a closed shell stay closed."""
+    cells = {}
+
+    def weld(q):
+        key = tuple(int(round(c / tol)) for c in q)
+        for dx in (-1, 0, 1):
+            for dy in (-1, 0, 1):
+                for dz in (-1, 0, 1):
+                    for p in cells.get((key[0] + dx, key[1] + dy, key[2] + dz), ()):
+                        if (p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2 + (p[2] - q[2]) ** 2 < tol * tol:
+                            return p
+        p = (round(q[0], 9), round(q[1], 9), round(q[2], 9))
+        cells.setdefault(key, []).append(p)
+        return p
+
+    def loop(points):
+        out = []
+        for q in points:
+            p = weld(q)
+            if not out or out[-1] != p:
+                out.append(p)
+        while len(out) > 1 and out[0] == out[-1]:
+            out.pop()
+        return out if len(set(out)) >= 3 else None
+
+    result = []
+    for poly in faces:
+        outer = loop(poly[0])
+        if outer is None:
+            continue
+        result.append([outer] + [h for h in map(loop, poly[1:]) if h is not None])
+    return result
+
+
 def _moved(prism, place):
     """The prism under a placement (mm): origin and axes move, the profile stays."""
     o = place.multVec(FreeCAD.Vector(*prism.origin) * 1000.0) / 1000.0
@@ -107,20 +148,16 @@ class GeometryWriter:
         f = self.f
         cache = {}
 
-        def pt(q):
-            k = (round(q[0], 9), round(q[1], 9), round(q[2], 9))
+        def pt(k):
             if k not in cache:
                 cache[k] = f.createIfcCartesianPoint(k)
             return cache[k]
 
         ifc_faces = []
-        for poly in faces:
-            bounds = [
-                f.createIfcFaceOuterBound(f.createIfcPolyLoop([pt(q) for q in poly[0]]), True)
-            ]
+        for outer, *holes in welded_faces(faces):
+            bounds = [f.createIfcFaceOuterBound(f.createIfcPolyLoop([pt(k) for k in outer]), True)]
             bounds += [
-                f.createIfcFaceBound(f.createIfcPolyLoop([pt(q) for q in h]), True)
-                for h in poly[1:]
+                f.createIfcFaceBound(f.createIfcPolyLoop([pt(k) for k in h]), True) for h in holes
             ]
             ifc_faces.append(f.createIfcFace(bounds))
         return f.createIfcFacetedBrep(f.createIfcClosedShell(ifc_faces))
@@ -133,20 +170,19 @@ class GeometryWriter:
         f = self.f
         index, pts = {}, []
 
-        def at(q):
-            k = (round(q[0], 9), round(q[1], 9), round(q[2], 9))
+        def at(k):
             if k not in index:
                 pts.append(k)
                 index[k] = len(pts)  # IFC counts from 1
             return index[k]
 
         ifc_faces = []
-        for poly in faces:
-            outer = [at(q) for q in poly[0]]
-            if len(poly) > 1:
+        for outer, *holes in welded_faces(faces):
+            outer = [at(k) for k in outer]
+            if holes:
                 ifc_faces.append(
                     f.createIfcIndexedPolygonalFaceWithVoids(
-                        outer, [[at(q) for q in h] for h in poly[1:]]
+                        outer, [[at(k) for k in h] for h in holes]
                     )
                 )
             else:

@@ -38,6 +38,17 @@ def building_of(product):
 def geometry_volumes(f):
     """({building Name: volume m3}, [(product, error)]): every product with a body, its
     shape made by ifcopenshell.geom as a B-rep (openings cut) and measured by OCC."""
+    per_product, failed = product_volumes(f)
+    volumes = defaultdict(float)
+    for gid, v in per_product.items():
+        b = building_of(f.by_guid(gid))
+        volumes[b.Name if b else "?"] += v
+    return dict(volumes), failed
+
+
+def product_volumes(f):
+    """({GlobalId: volume m3}, [(product, error)]) of every product with a body (openings
+    cut), as ifcopenshell.geom makes it into a B-rep and OCC measures it."""
     import FreeCAD  # noqa: F401
     import Part
 
@@ -57,12 +68,10 @@ def geometry_volumes(f):
     if it.initialize():
         while True:
             shape = it.get()
-            product = f.by_id(shape.id)
             seen.add(shape.id)
             solid = Part.Shape()
             solid.importBrepFromString(shape.geometry.brep_data)
-            b = building_of(product)
-            volumes[b.Name if b else "?"] += abs(solid.Volume)  # metres: the file's unit
+            volumes[f.by_id(shape.id).GlobalId] += abs(solid.Volume)  # metres: the file's unit
             if not it.next():
                 break
     for p in products:

@@ -1,0 +1,91 @@
+"""A second IFC reader (issue 21): web-ifc, the npm package behind most web viewers, meshes
+our files, and every product's volume is within 0.5 % of ifcopenshell's exact B-rep of it;
+each building's products add up to its FreeCAD solid's volume."""
+
+import pytest
+
+FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
+from checks.ifc_check import building_of, product_volumes  # noqa: E402
+from checks.webifc_check import disagreements, webifc_missing, webifc_volumes  # noqa: E402
+from cities import CITY, write_city  # noqa: E402
+from conftest import shared  # noqa: E402
+
+from UrbanWB import api  # noqa: E402
+from UrbanWB.export import export_file  # noqa: E402
+
+
+@pytest.fixture(autouse=True)
+def _needs_webifc():
+    why = webifc_missing()
+    assert why is None, why
+
+
+@pytest.mark.parametrize("lod", [2, pytest.param(3, marks=pytest.mark.slow)])
+def test_webifc_reads_the_test_city_as_freecad_built_it(lod, tmp_path):
+    import ifcopenshell
+
+    doc = FreeCAD.newDocument(f"WebIfc{lod}")
+    try:
+        city, _ = api.import_footprints(
+            write_city(tmp_path / "city.geojson", CITY), doc, crs="EPSG:25832", lod=lod
+        )
+        path = tmp_path / "city.ifc"
+        buildings = api.city_buildings(city)
+        export_file("ifc", buildings, city, str(path))
+        bad, n = disagreements(path)
+        assert n > 10 and bad == [], bad[:10]
+        f = ifcopenshell.open(str(path))
+        web, _ = webifc_volumes(path)
+        per_building = {}
+        for gid, v in web.items():
+            b = building_of(f.by_guid(gid))
+            per_building[b.Name] = per_building.get(b.Name, 0.0) + v
+        for b in buildings:
+            assert per_building[b.SourceId] == pytest.approx(b.Shape.Volume / 1e9, rel=5e-3)
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+
+
+@pytest.mark.parametrize(
+    "rel, lod",
+    [
+        ("nrw-lod2/LoD2_32_326_5727_1_NW.gml", 2),
+        pytest.param("nrw-lod2/LoD2_32_326_5727_1_NW.gml", 3, marks=pytest.mark.slow),
+        pytest.param("osm/lavra-sp.osm", 2, marks=pytest.mark.slow),
+        pytest.param("plateau/53392633_bldg_6697_2_op.gml", 3, marks=pytest.mark.slow),
+    ],
+)
+def test_webifc_agrees_on_every_product_of_the_shared_datasets(rel, lod, tmp_path):
+    api.generate(shared(rel), str(tmp_path), lod=lod, formats=["ifc"])
+    (path,) = [p for p in tmp_path.iterdir() if p.suffix == ".ifc"]
+    bad, n = disagreements(path)
+    assert n > 50 and bad == [], (len(bad), bad[:10])
+
+
+def test_the_check_can_fail(tmp_path):
+    """Profile curves left without their closing segment (the files before issue 21):
+    ifcopenshell closes them, web-ifc takes them as open and misreads the courtyard, so
+    the comparison fails."""
+    import ifcopenshell
+
+    doc = FreeCAD.newDocument("WebIfcFail")
+    try:
+        city, _ = api.import_footprints(
+            write_city(tmp_path / "city.geojson", CITY), doc, crs="EPSG:25832", lod=2
+        )
+        path = tmp_path / "city.ifc"
+        export_file("ifc", api.city_buildings(city), city, str(path))
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+    f = ifcopenshell.open(str(path))
+    opened = 0
+    for curve in f.by_type("IfcIndexedPolyCurve"):
+        if curve.Segments:
+            curve.Segments = None  # an IFC4.3 reader takes it as open
+            opened += 1
+    assert opened
+    f.write(str(tmp_path / "open.ifc"))
+    bad, _ = disagreements(tmp_path / "open.ifc")
+    assert bad
+    ours, _ = product_volumes(f)
+    assert ours
