@@ -89,3 +89,14 @@ def test_the_check_can_fail(tmp_path):
     assert bad
     ours, _ = product_volumes(f)
     assert ours
+
+
+def test_points_nearer_than_half_a_millimetre_are_one():
+    """Two points of a loop 0.2 mm apart become one (web-ifc cannot triangulate the face
+    otherwise), and a loop left with fewer than three points goes."""
+    from UrbanWB.export.ifc_geometry import welded_faces
+
+    faces = [[[(0, 0, 0), (1, 0, 0), (1.0002, 0, 0), (1, 1, 0)]], [[(0, 0, 0), (1e-4, 0, 0)]]]
+    assert welded_faces(faces) == [[[(0, 0, 0), (1, 0, 0), (1, 1, 0)]]]
+    far = [[[(0, 0, 0), (1, 0, 0), (1.001, 0, 0), (1, 1, 0)]]]
+    assert welded_faces(far) == [[[(0, 0, 0), (1, 0, 0), (1.001, 0, 0), (1, 1, 0)]]]
