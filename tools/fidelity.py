@@ -86,12 +86,12 @@ def _faces(pts3):
     return out
 
 
-def _truth_solid(surfaces, origin, ground):
+def _truth_solid(surfaces, origin, height0):
     faces = []
     for kind in SURFACES:
         for pts in surfaces.get(kind, []):
             local_pts = [
-                ((x - origin[0]) * 1000, (y - origin[1]) * 1000, (z - ground) * 1000)
+                ((x - origin[0]) * 1000, (y - origin[1]) * 1000, (z - height0) * 1000)
                 for x, y, z in pts
             ]
             faces += _faces(local_pts)
@@ -136,7 +136,9 @@ def measure(path=TILE):
         ground = min(p[:, 2].min() for p in surfaces["GroundSurface"])
         roof_z = np.concatenate([p[:, 2] for p in surfaces["RoofSurface"]]) - ground
         eave, ridge = float(roof_z.min()), float(roof_z.max())
-        truth = _truth_solid(surfaces, origin, ground)
+        # both in the city's frame: the truth less the origin's height, ours at its Elevation
+        truth = _truth_solid(surfaces, origin, plan.georeference.origin_h)
+        e = spec.elevation
         if truth is None:
             skipped["official surfaces do not sew into a solid"] += 1
             continue
@@ -150,8 +152,8 @@ def measure(path=TILE):
             skipped["ours failed"] += 1
             continue
         geom = shapely.from_wkt(spec.footprint_wkt)
-        lod1_top = prism(geom, 0.0, ridge)
-        lod1_mid = prism(geom, 0.0, (eave + ridge) / 2 if spec.roof_shape != "flat" else ridge)
+        lod1_top = prism(geom, e, e + ridge)
+        lod1_mid = prism(geom, e, e + ((eave + ridge) / 2 if spec.roof_shape != "flat" else ridge))
         kind = spec.roof_shape + (" (fallback)" if note else "")
         rows[kind]["ours"].append(_iou(ours, truth))
         rows[kind]["units"].append(
