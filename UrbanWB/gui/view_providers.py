@@ -84,8 +84,14 @@ def apply_colours(obj):
         vobj.DiffuseColor = colours
     except Exception:
         vobj.ShapeColor = tuple(obj.BuildingColour)[:3]
+    # edges in a darker shade of the walls, not FreeCAD's grey: zoomed out to a whole city
+    # the edges are most of what is drawn, and grey ones hide every building's colours
+    edge = tuple(EDGE_SHADE * c for c in tuple(obj.BuildingColour)[:3])
+    vobj.LineColor = edge
+    vobj.PointColor = edge
 
 
+EDGE_SHADE = 0.6
 _PENDING = set()
 
 
@@ -123,10 +129,7 @@ def attach(obj, kind):
     else:
         ViewProviderBuilding(vobj)
         apply_colours(obj)
-        # FreeCAD's black edges and vertex dots drown a city's colours when zoomed out
-        vobj.LineColor = (0.45, 0.45, 0.45)
-        vobj.PointSize = 1
-        vobj.PointColor = (0.45, 0.45, 0.45)
+        vobj.PointSize = 1  # FreeCAD's vertex dots drown a city's colours when zoomed out
     vobj.Visibility = True
 
 

@@ -97,9 +97,7 @@ try:
     p.accept()
     settle()
     picture("edit", own)
-    result["edited_blue"] = all(
-        abs(c[2] - 0.9) < 0.01 for c in b.ViewObject.DiffuseColor[:1]
-    )
+    result["edited_blue"] = all(abs(c[2] - 0.9) < 0.01 for c in b.ViewObject.DiffuseColor[:1])
     # 7. Opening a city the batch saved headless
     opened = FreeCAD.openDocument(batch)
     settle()
