@@ -7,6 +7,8 @@ warning is None or a short text saying why the value was rejected.
 import math
 import re
 
+from .css_colours import CSS_COLOURS
+
 # Anything taller is not a building height but a typo or a unit mix-up (the tallest is 828 m).
 MAX_HEIGHT_M = 1000.0
 MAX_LEVELS = 250
@@ -153,12 +155,15 @@ def parse_direction(raw, name="roof:direction"):
 
 
 def parse_colour(raw, name="colour"):
-    """'#rrggbb', '#rgb', 'rrggbb' or a common colour name -> '#rrggbb'."""
+    """'#rrggbb', '#rgb', 'rrggbb' or a colour name -> '#rrggbb'. Names: a few common ones
+    in the shades buildings have (a tile red, not CSS's pure red), then every CSS name."""
     if _is_blank(raw):
         return None, None
-    text = str(raw).strip().lower().replace(" ", "").replace("_", "")
+    text = str(raw).strip().lower().replace(" ", "").replace("_", "").replace("-", "")
     if text in _COLOUR_NAMES:
         return _COLOUR_NAMES[text], None
+    if text in CSS_COLOURS:
+        return CSS_COLOURS[text], None
     m = _HEX_RE.match(text)
     if m:
         digits = m.group(1)

@@ -54,3 +54,20 @@ def test_colours_and_directions():
 def test_values_are_never_evaluated():
     value, warning = values.parse_length("__import__('os').system('false')")
     assert value is None and warning
+
+
+def test_every_css_colour_name_is_a_colour():
+    """OSM's colour tags take any CSS name (issue 19: khaki was refused); the table is CSS's
+    own, as matplotlib has it too."""
+    import matplotlib.colors
+
+    css = matplotlib.colors.CSS4_COLORS
+    assert len(css) == 148
+    for name, hex_ in css.items():
+        if name not in ("red", "green", "blue", "yellow", "orange", "brown", "gold", "pink"):
+            got = values.parse_colour(name)[0]
+            assert got in (hex_.lower(), values._COLOUR_NAMES.get(name)), name
+    assert values.parse_colour("khaki")[0] == "#f0e68c"
+    assert values.parse_colour("Light Goldenrod Yellow")[0] == "#fafad2"
+    assert values.parse_colour("dark-slate-grey")[0] == "#2f4f4f"
+    assert values.parse_colour("rebeccapurple")[0] == "#663399"
