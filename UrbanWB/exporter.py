@@ -7,6 +7,7 @@ import FreeCAD
 from .export import export_file
 from .formats import format_of
 from .objects.queries import city_buildings
+from .units import counted
 
 __all__ = ["export", "buildings_and_city", "format_of"]
 
@@ -36,5 +37,7 @@ def export(objects, filename, nurbs=False):
     """Write the buildings among `objects` to `filename`; returns the exporter's result."""
     buildings, city = buildings_and_city(objects)
     result = export_file(format_of(filename), buildings, city, filename, nurbs=nurbs)
-    FreeCAD.Console.PrintMessage(f"UrbanWB: wrote {filename} ({len(buildings)} buildings)\n")
+    FreeCAD.Console.PrintMessage(
+        f"UrbanWB: wrote {filename} ({counted(len(buildings), 'building')})\n"
+    )
     return result

@@ -85,6 +85,21 @@ class Report:
             ),
         }
 
+    def describe(self):
+        """The summary as a sentence for the Report view: '683 features: 677 built,
+        5 fallback, 1 failed; 145,940 m3; 356 roads'."""
+        s = self.summary()
+        n = s["features"]
+        head = f"{n} feature{'' if n == 1 else 's'}"
+        parts = [f"{s[k]} {k}" for k in STATUSES if s[k]]
+        text = head + (": " + ", ".join(parts) if parts else "")
+        text += f"; {s['volume_m3']:,.0f} m³"
+        if s["roads"] or s["roads_failed"]:
+            text += f"; {s['roads']} road{'' if s['roads'] == 1 else 's'}"
+            if s["roads_failed"]:
+                text += f" ({s['roads_failed']} failed)"
+        return text
+
     def _tree_summary(self):
         """In CAD-tree mode: buildings (and parts) in a tree, and those kept as solids."""
         marked = [e for e in self.entries if e.cad_tree]

@@ -10,6 +10,7 @@ import zipfile
 from ..core.model import Georeference
 from ..formats import FORMATS, SIDE_FORMATS
 from ..objects.queries import city_buildings, city_roads
+from ..units import counted
 
 ROADS_FORMATS = ("fcstd", "png")  # the formats that hold roads as well as buildings
 
@@ -238,7 +239,9 @@ def _write_one(fmt, doc, city, buildings, roads, path, stem, report, nurbs):
     elif fmt == "png":
         from .preview import render_preview
 
-        title = f"{stem}: {len(buildings)} buildings" + (f", {len(roads)} roads" if roads else "")
+        title = f"{stem}: {counted(len(buildings), 'building')}" + (
+            f", {counted(len(roads), 'road')}" if roads else ""
+        )
         render_preview(roads + buildings, path, title=title)
     else:
         result = export_file(fmt, buildings, city, path, nurbs=nurbs)

@@ -7,6 +7,7 @@ import FreeCAD
 import FreeCADGui
 
 from .. import formats
+from ..units import counted
 from .view_providers import icon
 
 FILE_FILTER = (
@@ -99,7 +100,8 @@ class Generate:
             text, ok = QtGui.QInputDialog.getItem(
                 FreeCADGui.getMainWindow(),
                 "Generate",
-                f"Level of detail for {len(sel) or 'all'} buildings:{replaced}",
+                f"Level of detail for {counted(len(sel), 'building') if sel else 'all buildings'}:"
+                f"{replaced}",
                 items,
                 1,
                 False,

@@ -161,7 +161,7 @@ def run_import(path, opts):
             f"city, report = UrbanWB.api.import_footprints({path!r}, App.ActiveDocument{args}, "
             f"progress=UrbanWB.gui.progress.bar('Building the city'))"
         )
-        FreeCADGui.doCommand("App.Console.PrintMessage('UrbanWB: %s\\n' % report.summary())")
+        FreeCADGui.doCommand("App.Console.PrintMessage('UrbanWB: %s\\n' % report.describe())")
     finally:
         doc.commitTransaction()
     FreeCADGui.SendMsgToActiveView("ViewFit")
