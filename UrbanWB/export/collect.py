@@ -45,6 +45,7 @@ class BuildingRecord:
     wall_colour: Tuple[float, float, float] = WALL
     roof_colour: Tuple[float, float, float] = ROOF
     slab_thickness: float = 0.3
+    wall_thickness: float = 0.3  # m, of the parameter set (level 3)
     materials: dict = field(default_factory=dict)  # role (wall, roof, ...) -> material name
     enclosed: float = 0.0  # m3 the envelope encloses (level 3: the level-2 body; else volume)
 
@@ -102,6 +103,7 @@ def building_record(obj, entry=None):
     if not ok:
         return rec
     rec.materials = materials(obj)
+    rec.wall_thickness = _pset(obj).get("wall_thickness_m", 0.3)
     enclosed = getattr(obj, "EnclosedVolume", None)
     rec.enclosed = enclosed.Value / MM**3 if enclosed is not None and enclosed.Value else rec.volume
     names = list(obj.PartNames or [])

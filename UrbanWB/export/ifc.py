@@ -711,6 +711,10 @@ class IfcWriter:
             cut = sum(p.depth * _profile_area(h) for p, h in holes)
             if abs(full - cut - sum(s.Volume for s in walls.solids) / 1e9) > 1e-6 * full:
                 rings = None
+        glass, frames = parts["Glass"], parts.get("WindowFrames")
+        through = {}  # pane index -> opening body, for walls cut as one ring (below)
+        if rings is None and None in prisms:
+            rings, through = self._ring_openings(rec, walls, glass, frames)
         openings = []  # (wall element, prism, hole profile)
         if rings is not None:
             for k, (g, z0, z1) in enumerate(rings):
@@ -733,6 +737,10 @@ class IfcWriter:
                 )
                 contained[0].append(wall)
                 openings += [(wall, p, h) for p, h in mine]
+                near = g.buffer(rec.wall_thickness + 0.05)  # a pane may sit at the inner face
+                for i, (owner, body) in through.items():
+                    if isinstance(owner, tuple) and near.contains(Point(owner[:2])):
+                        through[i] = (wall, body)
         else:  # walls as they are, their openings already in them
             for k, (solid, prism) in enumerate(zip(walls.solids, prisms)):
                 item = self.g.extrusion(prism) if prism is not None else None
@@ -747,7 +755,7 @@ class IfcWriter:
                 )
                 self._quantities(wall, "Qto_WallBaseQuantities", [solid])
                 contained[storey_of(solid.BoundBox.ZMin / 1000)].append(wall)
-        glass, frames = parts["Glass"], parts.get("WindowFrames")
+        through = {i: v for i, v in through.items() if not isinstance(v[0], tuple)}
         windows = pair_windows(
             glass.solids, frames.solids if frames else [], [(p, h) for _, p, h in openings]
         )
@@ -780,9 +788,12 @@ class IfcWriter:
             self._common(win)
             self._associate(win)
             contained[storey_of(z)].append(win)
-            if hole_index is not None:
-                wall, prism, hole = openings[hole_index]
-                body = self.g.extrusion(prism, outer=hole, holes=[], extra=0.02, shift=0.01)
+            if hole_index is not None or k in through:
+                if hole_index is not None:
+                    wall, prism, hole = openings[hole_index]
+                    body = self.g.extrusion(prism, outer=hole, holes=[], extra=0.02, shift=0.01)
+                else:
+                    wall, body = through[k]
                 orep = self.f.createIfcShapeRepresentation(self.body, "Body", "SweptSolid", [body])
                 op = self.f.createIfcOpeningElement(
                     self.ids("IfcOpeningElement", f"{rec.id} opening {k + 1}"),
@@ -818,6 +829,41 @@ class IfcWriter:
         if roof.solids:
             i = storey_of(_zmin(roof.solids))
             contained[i].append(self._roof(rec, roof, storeys[i]))
+
+    def _ring_openings(self, rec, walls, glass, frames):
+        """(rings, {pane index: (centre, opening body)}) for walls made as one ring cut by
+        every window at once (no mitred pieces: the ring is no prism along any axis, and was
+        written as it is, its windows in no opening). The ring before the cut is its plan
+        extruded (wall_rings), each hole its window frame's outline through the wall; this
+        is used only where the ring less those openings is the wall solid exactly (OCC),
+        else (None, {}) and the walls stay as they are."""
+        import Part
+
+        from ..cad.solids import prism as plan_prism
+
+        rings = wall_rings(walls.solids)
+        panes = glass.solids
+        if rings is None or not panes:
+            return None, {}
+        windows = pair_windows(panes, frames.solids if frames else [], [])
+        reach = rec.wall_thickness + 0.05
+        cutters, bodies = [], {}
+        for k, (pane, frame, _) in enumerate(windows):
+            pr = self.g.prism(frame if frame is not None else pane)
+            if pr is None or pr.outer.kind != "segments":
+                return None, {}
+            cutters.append(_prism_solid(pr, reach))
+            c = pane.BoundBox.Center
+            bodies[k] = (
+                (c.x / 1000, c.y / 1000, c.z / 1000),
+                self.g.extrusion(pr, holes=[], extra=2 * reach, shift=reach),
+            )
+        full = Part.makeCompound([plan_prism(g, z0, z1) for g, z0, z1 in rings])
+        cut = full.cut(Part.makeCompound(cutters))
+        want = sum(s.Volume for s in walls.solids)
+        if abs(cut.Volume - want) > 1e-6 * full.Volume:
+            return None, {}
+        return rings, bodies
 
     def write(self, path):
         for pset, targets in self._shared.values():
@@ -945,3 +991,20 @@ def _compound_angle(deg):
     m, rest = divmod(rest, 60 * 10**6)
     s, u = divmod(rest, 10**6)
     return [sign * int(d), sign * int(m), sign * int(s), sign * int(u)]
+
+
+def _prism_solid(pr, reach):
+    """The Part solid (mm) of a Prism's outer profile moved `reach` metres back along its
+    axis and extruded its depth plus twice that: an opening through the wall it sits in."""
+    import Part
+
+    x, z = pr.x_axis, pr.z_axis
+    y = (z[1] * x[2] - z[2] * x[1], z[2] * x[0] - z[0] * x[2], z[0] * x[1] - z[1] * x[0])
+    o = [pr.origin[i] - z[i] * reach for i in range(3)]
+
+    def at(u, v):
+        return FreeCAD.Vector(*[(o[i] + x[i] * u + y[i] * v) * 1000 for i in range(3)])
+
+    pts = [at(*q) for s in pr.outer.segments for q in s.points[:-1]]
+    face = Part.Face(Part.makePolygon(pts + pts[:1]))
+    return face.extrude(FreeCAD.Vector(*[c * (pr.depth + 2 * reach) * 1000 for c in z]))

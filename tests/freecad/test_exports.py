@@ -111,7 +111,7 @@ def test_ifc_structure_and_counts_match_the_report(city):
     if city["lod"] == 3:
         assert windows > 0 and f.by_type("IfcWall")
         filled = [w for w in f.by_type("IfcWindow") if w.FillsVoids]
-        assert len(filled) >= 0.8 * windows  # the rest sit in walls cut as one ring
+        assert len(filled) == windows  # walls cut as one ring as well (issue 21)
         for w in filled:
             opening = w.FillsVoids[0].RelatingOpeningElement
             assert opening.VoidsElements[0].RelatingBuildingElement.is_a("IfcWall")

@@ -367,3 +367,8 @@ def test_shared_datasets_pass_the_express_rules_and_the_review_ids(rel, lod, tmp
     assert rule_errors(path) == []
     no_heights = {"Heights in a vertical datum": 1} if rel.startswith("osm/") else {}
     assert ids_failures(path) == no_heights
+    # every window sits in an opening of its wall, walls cut as one ring too
+    f = ifcopenshell.open(str(path))
+    windows = f.by_type("IfcWindow")
+    assert (lod < 3) or len(windows) > 10
+    assert [w.Name for w in windows if not w.FillsVoids] == []
