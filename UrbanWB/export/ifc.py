@@ -18,7 +18,7 @@ from pyproj import CRS, Transformer
 from shapely.geometry import Point
 
 from .. import __version__
-from ..cad.brep.faces import outward_normal, prism_of
+from ..cad.brep.faces import outward_normal, prism_of, reversed_profile
 from ..cad.solids import SharedMemo
 from ..core.crs import compound_label
 from ..core.roofs import types as roof_types
@@ -791,7 +791,11 @@ class IfcWriter:
             if hole_index is not None or k in through:
                 if hole_index is not None:
                     wall, prism, hole = openings[hole_index]
-                    body = self.g.extrusion(prism, outer=hole, holes=[], extra=0.02, shift=0.01)
+                    # a hole winds clockwise in its wall's profile: as an opening's own outline,
+                    # counter-clockwise (ifcopenshell turned a wall inside out cutting it)
+                    body = self.g.extrusion(
+                        prism, outer=reversed_profile(hole), holes=[], extra=0.02, shift=0.01
+                    )
                 else:
                     wall, body = through[k]
                 orep = self.f.createIfcShapeRepresentation(self.body, "Body", "SweptSolid", [body])

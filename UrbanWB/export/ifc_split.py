@@ -141,12 +141,33 @@ def wall_rings(solids, rel_tol=1e-6):
     return [(g, z0 / MM, z1 / MM) for g in geoms]
 
 
+def despiked(coords, tol=1e-6):
+    """A closed ring's coordinates without zero-area spikes (a vertex whose neighbours are
+    one point: a union of mitred wall pieces leaves them, and a reader's boolean then turns
+    the wall inside out) and without repeated points."""
+    pts = [tuple(p) for p in coords[:-1]] if coords and coords[0] == coords[-1] else list(coords)
+
+    def same(a, b):
+        return abs(a[0] - b[0]) <= tol and abs(a[1] - b[1]) <= tol
+
+    changed = True
+    while changed and len(pts) > 3:
+        changed = False
+        for i in range(len(pts)):
+            prev, nxt = pts[i - 1], pts[(i + 1) % len(pts)]
+            if same(prev, pts[i]) or same(prev, nxt):
+                del pts[i]  # a repeated point, or the tip of a spike (then its base repeats)
+                changed = True
+                break
+    return pts + pts[:1]
+
+
 def polygon_prism(poly, z0, z1):
     """The Prism of a shapely polygon standing from z0 to z1 (metres)."""
     poly = orient(poly.simplify(1e-7), 1.0)
 
     def prof(ring):
-        c = list(ring.coords)
+        c = despiked(list(ring.coords))
         return Profile("segments", segments=[Segment([a, b]) for a, b in zip(c[:-1], c[1:])])
 
     return Prism(

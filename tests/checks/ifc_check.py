@@ -97,3 +97,28 @@ def check_ifc(path):
 
 
 logging.getLogger("ifcopenshell").setLevel(logging.ERROR)
+
+
+def inside_out(f):
+    """[(class, name, m3)] of the products ifcopenshell meshes inside out (openings cut):
+    a negative volume by the divergence theorem over its triangles."""
+    import numpy as np
+
+    settings = ifcopenshell.geom.settings()
+    settings.set("use-world-coords", True)
+    out = []
+    it = ifcopenshell.geom.iterator(settings, f, max(1, multiprocessing.cpu_count()))
+    if it.initialize():
+        while True:
+            sh = it.get()
+            v = np.array(sh.geometry.verts).reshape(-1, 3)
+            t = np.array(sh.geometry.faces).reshape(-1, 3)
+            if len(t):
+                a, b, c = v[t[:, 0]], v[t[:, 1]], v[t[:, 2]]
+                vol = float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6)
+                p = f.by_id(sh.id)
+                if vol < 0 and not p.is_a("IfcOpeningElement"):
+                    out.append((p.is_a(), p.Name, vol))
+            if not it.next():
+                break
+    return out

@@ -60,6 +60,12 @@ def test_webifc_agrees_on_every_product_of_the_shared_datasets(rel, lod, tmp_pat
     (path,) = [p for p in tmp_path.iterdir() if p.suffix == ".ifc"]
     bad, n = disagreements(path)
     assert n > 50 and bad == [], (len(bad), bad[:10])
+    # and no wall comes out inside out once its openings are cut (NRW had one: a spike of
+    # 0.85 mm left by the union of its mitred pieces)
+    import ifcopenshell
+    from checks.ifc_check import inside_out
+
+    assert inside_out(ifcopenshell.open(str(path))) == []
 
 
 def test_the_check_can_fail(tmp_path):
@@ -89,6 +95,15 @@ def test_the_check_can_fail(tmp_path):
     assert bad
     ours, _ = product_volumes(f)
     assert ours
+
+
+def test_a_spike_of_a_wall_ring_goes():
+    from UrbanWB.export.ifc_split import despiked
+
+    ring = [(0, 0), (4, 0), (4, 3), (2, 3), (2, 3.0009), (2, 3), (0, 3), (0, 0)]
+    assert despiked(ring) == [(0, 0), (4, 0), (4, 3), (2, 3), (0, 3), (0, 0)]
+    square = [(0, 0), (1, 0), (1, 1), (0, 1), (0, 0)]
+    assert despiked(square) == square
 
 
 def test_points_nearer_than_half_a_millimetre_are_one():

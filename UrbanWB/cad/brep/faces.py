@@ -7,7 +7,7 @@ edge nodes and closed solids stay closed. Prisms are recognised so that IFC can 
 as extrusions (`prism_of`)."""
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import List, Optional, Tuple
 
 import FreeCAD  # noqa: F401  (before Part)
@@ -366,3 +366,12 @@ def orient_profile(prof, ccw):
             "segments", segments=[Segment(s.points[::-1]) for s in reversed(prof.segments)]
         )
     return prof
+
+
+def reversed_profile(profile):
+    """The profile run the other way round (a face's hole used as an outline of its own)."""
+    if profile.kind != "segments":
+        return profile
+    return replace(
+        profile, segments=[Segment(list(reversed(s.points))) for s in reversed(profile.segments)]
+    )
