@@ -157,6 +157,19 @@ def test_profile_curves_are_closed_and_the_header_is_ifc4s(city):
         assert curve.Segments, "a polyline without segments is open in IFC4.3"
         first, last = curve.Segments[0].wrappedValue[0], curve.Segments[-1].wrappedValue[-1]
         assert first == last
+
+    # outlines run counter-clockwise (openings too: their outline was a wall's hole)
+    def area(curve):
+        pts = curve.Points.CoordList
+        return sum(a[0] * b[1] - b[0] * a[1] for a, b in zip(pts, pts[1:] + pts[:1])) / 2
+
+    outlines = [
+        e.SweptArea.OuterCurve
+        for e in f.by_type("IfcExtrudedAreaSolid")
+        if e.SweptArea.is_a("IfcArbitraryClosedProfileDef")
+        and e.SweptArea.OuterCurve.is_a("IfcIndexedPolyCurve")
+    ]
+    assert outlines and [area(c) for c in outlines if area(c) <= 0] == []
     description = f.header.file_description.description
     assert not any("CoordinationView" in d for d in description), description
 
