@@ -20,8 +20,15 @@ class UrbanWorkbench(Workbench):  # noqa: F821 (FreeCAD injects Workbench)
         names = commands.register()
         self.appendToolbar("Urban", names)
         self.appendMenu("Urban", names)
+        import os
+
+        import UrbanWB
         from UrbanWB.gui.preferences_page import PreferencesPage
 
+        # the preferences' group icon is looked up by name: preferences-urban
+        Gui.addIconPath(  # noqa: F821
+            os.path.join(os.path.dirname(os.path.dirname(UrbanWB.__file__)), "icons")
+        )
         Gui.addPreferencePage(PreferencesPage, "Urban")  # noqa: F821
 
     def Activated(self):

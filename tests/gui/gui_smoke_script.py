@@ -86,6 +86,34 @@ def gui_editing(doc, objs):
     r["prefs_saved"] = after["Level"] == 3 and abs(after["WallThickness"] - 0.42) < 1e-9
     r["prefs_feed_import"] = preferences.import_options()["overrides"] == {"wall_thickness_m": 0.42}
     preferences.set(**before)
+    # Edit > Preferences as a user opens it (its Urban group looks its icon up by name),
+    # closed again by a timer: the Report view must not say "Cannot find icon"
+    from PySide import QtCore, QtGui
+
+    def close_dialogs():
+        for w in QtGui.QApplication.topLevelWidgets():
+            if isinstance(w, QtGui.QDialog) and w.isVisible():
+                w.reject()
+
+    timers = []
+    for ms in (1500, 3000, 6000):
+        t = QtCore.QTimer()
+        t.setSingleShot(True)
+        t.timeout.connect(close_dialogs)
+        t.start(ms)
+        timers.append(t)
+    FreeCADGui.runCommand("Std_DlgPreferences")
+    for _ in range(70):  # a dialog that is not modal returns at once: wait for the timers
+        FreeCADGui.updateGui()
+        if not any(t.isActive() for t in timers[:1]):
+            break
+        QtCore.QThread.msleep(100)
+    close_dialogs()
+    r["prefs_dialog_closed"] = not [
+        w
+        for w in QtGui.QApplication.topLevelWidgets()
+        if isinstance(w, QtGui.QDialog) and w.isVisible()
+    ]
     return r
 
 
@@ -330,7 +358,7 @@ try:
     )
     # the Report view after all of it: no serialisation errors, no tracebacks
     texts = [w.toPlainText() for w in mw.findChildren(QtGui.QTextEdit)]
-    bad = ("not JSON serializable", "setAttr failed", "Traceback")
+    bad = ("not JSON serializable", "setAttr failed", "Traceback", "Cannot find icon")
     result["report_view_errors"] = [
         line for t in texts for line in t.splitlines() if any(b in line for b in bad)
     ][:20]

@@ -93,6 +93,7 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
         "report_click_selects",
         "prefs_saved",
         "prefs_feed_import",
+        "prefs_dialog_closed",
     ):
         assert result[key], (key, result.get("edit_state"))
     assert result["report_rows"] > 0
