@@ -232,6 +232,7 @@ def _seat(top, frame, read_result, report, dem, vertical_crs):
     vertical datum; each building's report line says its ground and where it came from.
     Returns the Georeference with them."""
     everything = [s for spec in top for s in [spec] + spec.parts]
+    dem_vertical = None
     if dem:
         from .dem import Dem
 
@@ -240,14 +241,14 @@ def _seat(top, frame, read_result, report, dem, vertical_crs):
             dem_vertical = d.vertical_crs
     ground.inherit(top)
     # the heights' datum: what the user says, else the sources' (most buildings' one)
-    datums = {}
+    datums, file_vertical = {}, vertical_of(read_result.crs)  # once: a CRS parse per building
     for s in everything:
         if s.ground_z is None:
             continue
         if s.ground_source.startswith("DEM"):
             v = dem_vertical
         else:
-            v = s.attrs.get("_ground_vertical_crs") or vertical_of(read_result.crs)
+            v = s.attrs.get("_ground_vertical_crs") or file_vertical
         datums[v] = datums.get(v, 0) + 1
     known = {v: n for v, n in datums.items() if v}
     chosen = vertical_crs or (max(known, key=known.get) if known else None)

@@ -7,24 +7,22 @@ and an IfcRoof.
 Property sets, quantities and surface styles go with every element."""
 
 import math
-import re
 import time
 import uuid
 
 import FreeCAD
 import ifcopenshell
 import ifcopenshell.guid
-from pyproj import CRS, Transformer
 from shapely.geometry import Point
 
 from .. import __version__
 from ..cad.brep.faces import outward_normal, prism_of, reversed_profile
 from ..cad.solids import SharedMemo
-from ..core.crs import compound_label
 from ..core.roofs import types as roof_types
 from .collect import records
 from .ifc_geometry import GeometryWriter
-from .ifc_split import polygon_prism, solid_roof_slabs, split_solid, wall_rings
+from .ifc_georef import map_conversion, site_position
+from .ifc_split import polygon_prism, prism_solid, solid_roof_slabs, split_solid, wall_rings
 from .windows import hole_centre, pair_windows
 
 GLASS_TRANSPARENCY = 0.6
@@ -116,9 +114,9 @@ class IfcWriter:
             [self.context],
             f.createIfcUnitAssignment(units),
         )
-        self._georeference(georeference)
+        self.map_conversion = map_conversion(f, self.context, self.metre, georeference)
         self.site_placement = f.createIfcLocalPlacement(None, wcs)
-        lat, lon = _origin_lat_lon(georeference)
+        lat, lon = site_position(georeference)
         self.site = f.createIfcSite(
             _guid("site"),
             self.history,
@@ -129,8 +127,8 @@ class IfcWriter:
             None,
             None,
             "ELEMENT",
-            _compound_angle(lat),
-            _compound_angle(lon),
+            lat,
+            lon,
             float(georeference.origin_h),
             None,
             None,
@@ -168,38 +166,6 @@ class IfcWriter:
         }
 
     # ---- project-level -----------------------------------------------------------
-    def _georeference(self, geo):
-        """IfcMapConversion to the projected CRS, with the heights' datum: the CRS is named by
-        its compound with the vertical CRS (EPSG:10170, or EPSG:25832+7837 where EPSG has
-        no code for the pair) and OrthogonalHeight is the height of local z = 0."""
-        f = self.f
-        crs = CRS.from_user_input(geo.crs)
-        auth = crs.to_authority()
-        name = f"{auth[0]}:{auth[1]}" if auth else crs.name
-        description = crs.name
-        vertical = None
-        if geo.vertical_crs and auth:
-            name = compound_label(name, geo.vertical_crs)
-            v = CRS.from_user_input(geo.vertical_crs)
-            vertical = v.datum.name if v.datum else v.name
-            description = f"{crs.name} + {v.name}"
-        datum = crs.datum.name if crs.datum else None
-        op = crs.coordinate_operation
-        projection = op.method_name if op else None
-        target = f.createIfcProjectedCRS(
-            name, description, datum, vertical, projection, map_zone(crs), self.metre
-        )
-        self.map_conversion = f.createIfcMapConversion(
-            self.context,
-            target,
-            float(geo.origin_e),
-            float(geo.origin_n),
-            float(geo.origin_h),
-            1.0,
-            0.0,
-            1.0,
-        )
-
     def _aggregate(self, whole, parts):
         if parts:
             self.f.createIfcRelAggregates(
@@ -712,9 +678,10 @@ class IfcWriter:
             if abs(full - cut - sum(s.Volume for s in walls.solids) / 1e9) > 1e-6 * full:
                 rings = None
         glass, frames = parts["Glass"], parts.get("WindowFrames")
-        through = {}  # pane index -> opening body, for walls cut as one ring (below)
+        ring_cuts = {}  # pane index -> (centre, opening body), walls cut as one ring (below)
         if rings is None and None in prisms:
-            rings, through = self._ring_openings(rec, walls, glass, frames)
+            rings, ring_cuts = self._ring_openings(rec, walls, glass, frames)
+        through = {}  # pane index -> (wall element, opening body)
         openings = []  # (wall element, prism, hole profile)
         if rings is not None:
             for k, (g, z0, z1) in enumerate(rings):
@@ -738,8 +705,8 @@ class IfcWriter:
                 contained[0].append(wall)
                 openings += [(wall, p, h) for p, h in mine]
                 near = g.buffer(rec.wall_thickness + 0.05)  # a pane may sit at the inner face
-                for i, (owner, body) in through.items():
-                    if isinstance(owner, tuple) and near.contains(Point(owner[:2])):
+                for i, (centre, body) in ring_cuts.items():
+                    if i not in through and near.contains(Point(centre[:2])):
                         through[i] = (wall, body)
         else:  # walls as they are, their openings already in them
             for k, (solid, prism) in enumerate(zip(walls.solids, prisms)):
@@ -755,7 +722,6 @@ class IfcWriter:
                 )
                 self._quantities(wall, "Qto_WallBaseQuantities", [solid])
                 contained[storey_of(solid.BoundBox.ZMin / 1000)].append(wall)
-        through = {i: v for i, v in through.items() if not isinstance(v[0], tuple)}
         windows = pair_windows(
             glass.solids, frames.solids if frames else [], [(p, h) for _, p, h in openings]
         )
@@ -856,7 +822,7 @@ class IfcWriter:
             pr = self.g.prism(frame if frame is not None else pane)
             if pr is None or pr.outer.kind != "segments":
                 return None, {}
-            cutters.append(_prism_solid(pr, reach))
+            cutters.append(prism_solid(pr, reach))
             c = pane.BoundBox.Center
             bodies[k] = (
                 (c.x / 1000, c.y / 1000, c.z / 1000),
@@ -967,48 +933,3 @@ def export_ifc(buildings, georeference, path, progress=None, source=None, mappin
             progress(1)
     w.write(path)
     return path, w.counts
-
-
-def map_zone(crs):
-    """The zone of a zoned projection ('32N' of UTM, 'IX' of a Japan plane CS), or None."""
-    if crs.utm_zone:
-        return crs.utm_zone
-    op = crs.coordinate_operation
-    m = re.search(r"\bzone ([0-9A-Z]+)$", op.name if op else "")
-    return m.group(1) if m else None
-
-
-def _origin_lat_lon(geo):
-    """(lat, lon) in degrees of the local origin, on the CRS's own datum."""
-    crs = CRS.from_user_input(geo.crs)
-    to_geo = Transformer.from_crs(crs, crs.geodetic_crs, always_xy=True)
-    lon, lat = to_geo.transform(float(geo.origin_e), float(geo.origin_n))
-    return lat, lon
-
-
-def _compound_angle(deg):
-    """IfcCompoundPlaneAngleMeasure: degrees, minutes, seconds, millionths of a second, each
-    with the angle's sign."""
-    sign = -1 if deg < 0 else 1
-    micro = round(abs(deg) * 3600e6)
-    d, rest = divmod(micro, 3600 * 10**6)
-    m, rest = divmod(rest, 60 * 10**6)
-    s, u = divmod(rest, 10**6)
-    return [sign * int(d), sign * int(m), sign * int(s), sign * int(u)]
-
-
-def _prism_solid(pr, reach):
-    """The Part solid (mm) of a Prism's outer profile moved `reach` metres back along its
-    axis and extruded its depth plus twice that: an opening through the wall it sits in."""
-    import Part
-
-    x, z = pr.x_axis, pr.z_axis
-    y = (z[1] * x[2] - z[2] * x[1], z[2] * x[0] - z[0] * x[2], z[0] * x[1] - z[1] * x[0])
-    o = [pr.origin[i] - z[i] * reach for i in range(3)]
-
-    def at(u, v):
-        return FreeCAD.Vector(*[(o[i] + x[i] * u + y[i] * v) * 1000 for i in range(3)])
-
-    pts = [at(*q) for s in pr.outer.segments for q in s.points[:-1]]
-    face = Part.Face(Part.makePolygon(pts + pts[:1]))
-    return face.extrude(FreeCAD.Vector(*[c * (pr.depth + 2 * reach) * 1000 for c in z]))

@@ -179,3 +179,18 @@ def polygon_prism(poly, z0, z1):
         [prof(h) for h in poly.interiors],
         poly.area,
     )
+
+
+def prism_solid(pr, reach):
+    """The Part solid (mm) of a Prism's outer profile moved `reach` metres back along its
+    axis and extruded its depth plus twice that: an opening through the wall it sits in."""
+    x, z = pr.x_axis, pr.z_axis
+    y = (z[1] * x[2] - z[2] * x[1], z[2] * x[0] - z[0] * x[2], z[0] * x[1] - z[1] * x[0])
+    o = [pr.origin[i] - z[i] * reach for i in range(3)]
+
+    def at(u, v):
+        return FreeCAD.Vector(*[(o[i] + x[i] * u + y[i] * v) * 1000 for i in range(3)])
+
+    pts = [at(*q) for s in pr.outer.segments for q in s.points[:-1]]
+    face = Part.Face(Part.makePolygon(pts + pts[:1]))
+    return face.extrude(FreeCAD.Vector(*[c * (pr.depth + 2 * reach) * 1000 for c in z]))
