@@ -90,8 +90,8 @@ def _parser():
         "--timeout",
         type=_positive("--timeout"),
         default=120.0,
-        help="seconds one building may take in a worker before it is reported "
-        "failed and its worker restarted (default 120)",
+        help="seconds one building (or one part of a building with parts) may take in a "
+        "worker before it is reported failed and its worker restarted (default 120)",
     )
     g.add_argument(
         "--tile-size",

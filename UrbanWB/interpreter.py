@@ -83,10 +83,20 @@ def inside_freecadcmd():
     return bool(os.environ.get(INSIDE_ENV))
 
 
+def is_python(executable):
+    """Whether `executable` is a Python interpreter (not FreeCAD's own program)."""
+    return os.path.basename(executable or "").lower().startswith("python")
+
+
 def freecadcmd():
-    """FreeCAD's console program: $URBANWB_FREECADCMD, next to the FreeCAD module, or PATH."""
+    """FreeCAD's console program: $URBANWB_FREECADCMD, beside the running FreeCAD, or PATH."""
     if os.environ.get("URBANWB_FREECADCMD"):
         return os.environ["URBANWB_FREECADCMD"]
+    if sys.executable and not is_python(sys.executable):  # the FreeCAD application itself
+        here = os.path.dirname(os.path.realpath(sys.executable))
+        for name in ("freecadcmd", "FreeCADCmd"):
+            if os.access(os.path.join(here, name), os.X_OK):
+                return os.path.join(here, name)
     for name in ("freecadcmd", "FreeCADCmd", "freecadcmd-daily"):
         found = shutil.which(name)
         if found:
@@ -173,8 +183,10 @@ def boot_command(argv, module, fcmd):
 
 def worker_executable():
     """The program multiprocessing should spawn for FreeCAD workers: None (this Python) in
-    a plain interpreter, or a wrapper that runs Python's `-c PROG` in freecadcmd."""
-    if not inside_freecadcmd():
+    a plain interpreter, or a wrapper that runs Python's `-c PROG` in freecadcmd: inside our
+    freecadcmd, and in the FreeCAD application or a user's FreeCADCmd, whose program is no
+    Python (the GUI's import builds in such workers while its window stays live)."""
+    if not inside_freecadcmd() and is_python(sys.executable):
         return None
     return os.path.join(os.path.dirname(os.path.abspath(__file__)), "scale", "freecadcmd-python")
 
@@ -186,6 +198,8 @@ def spawn_context():
     ctx = multiprocessing.get_context("spawn")
     exe = worker_executable()
     if exe is not None:
+        if not inside_freecadcmd():  # the wrapper's freecadcmd: the one beside this FreeCAD
+            os.environ.setdefault("URBANWB_FREECADCMD", freecadcmd() or "freecadcmd")
         ctx.set_executable(exe)
     return ctx
 

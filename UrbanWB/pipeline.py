@@ -4,12 +4,14 @@ call these (through api.py)."""
 
 import os
 import shutil
+import threading
 import time
 
 import FreeCAD
 
 from .build.document import Stream, build_into, doc_name, store_report
 from .build.plan import check_overrides, gis_options_of, plan_file
+from .build.solids import units_of
 from .errors import UrbanError
 from .export import outdir as outdir_
 from .export import write_outputs
@@ -62,7 +64,9 @@ def import_footprints(
     if overrides:  # before reading: a bad key should not cost a whole plan
         check_overrides(overrides)
     pooled = jobs > 1 and can_spawn()
-    plan = plan_file(
+    plan = in_background(
+        progress,
+        plan_file,
         path,
         crs,
         target_crs,
@@ -96,10 +100,14 @@ def import_footprints(
         report.notes.append(f"--jobs {jobs} needs a Python executable; built in one process")
     results, failed, cancelled = {}, {}, False
     built, rest = [], plan.buildings
+    as_tree = tree is True or (tree and len(plan.buildings) <= tree)
+    solids = sum(units_of(s) for s in plan.buildings)
+    # one bar: the solids, their CAD trees (about as long), the roads (a few ms each)
+    steps = Phases(progress, [solids, solids if as_tree else 0, len(plan.roads) // 8])
     if pooled:
-        stream = Stream(doc, plan.buildings, report, lod, gis_options)
+        stream = Stream(doc, plan.buildings, report, lod, gis_options, alive=steps.alive)
         results, failed, cancelled = build_in_workers(
-            plan.buildings, lod, jobs, gis_options, timeout, progress, ready=stream.feed
+            plan.buildings, lod, jobs, gis_options, timeout, steps.phase(0), ready=stream.feed
         )
         built, rest = stream.built, plan.buildings[stream.done :]
     built += build_into(
@@ -109,14 +117,15 @@ def import_footprints(
         lod,
         results,
         failed,
-        None if pooled else progress,
+        # pooled: the bar has counted these; its calls only keep a GUI painted
+        steps.phase(0),
         gis_options,
         cancelled=cancelled,
         clock_s=None if pooled else timeout,  # the workers' pool keeps its own clock
     )
-    if tree is True or (tree and len(plan.buildings) <= tree):
-        expand_into_report(built, report)
-    roads = make_roads(doc, plan.roads)
+    if as_tree:  # after Esc the buildings stay solids: the user asked to stop
+        expand_into_report(built, report, steps.phase(1), cancelled=cancelled or steps.cancelled)
+    roads = make_roads(doc, plan.roads, steps.phase(2))
     city.Group = built + ([roads] if roads is not None else [])
     if pieces:
         group = doc.addObject("App::DocumentObjectGroup", "Pieces")
@@ -129,6 +138,7 @@ def import_footprints(
             if p is not None
         ]
     doc.recompute()
+    steps.end()
     t2 = time.perf_counter()
     report.timings_s.update({"read_and_plan": round(t1 - t0, 3), "solids": round(t2 - t1, 3)})
     store_report(city, report)
@@ -252,15 +262,93 @@ def _write_city(doc, input_path, outdir, stem, formats, nurbs, imports):
     return report
 
 
-def expand_into_report(built, report):
+TREE_CANCELLED = "the run was cancelled before its CAD tree"
+
+
+def expand_into_report(built, report, progress=None, cancelled=False):
     """CAD-tree mode for the built buildings: each entry's `cad_tree` is "tree", or why the
-    building stays a solid (a tree it cannot express exactly)."""
+    building stays a solid (a tree it cannot express exactly, or a cancelled run: the
+    buildings are all there, the rest as solids). `progress(done, total)` in solids."""
+    total = sum(len([p for p in b.Parts if p is not None]) or 1 for b in built)
+    done = 0
+
+    def step():
+        nonlocal done, cancelled
+        done += 1
+        if progress is not None and not cancelled and progress(done, total) is False:
+            cancelled = True  # the building on hand is finished, the rest stay solids
+
     for b in built:
-        kept = expand(b)
-        for o in [p for p in b.Parts if p is not None] or [b]:
+        targets = [p for p in b.Parts if p is not None] or [b]
+        kept = (
+            {o.SourceId: TREE_CANCELLED for o in targets}
+            if cancelled
+            else expand(b, step, alive=lambda: progress and progress(done, total))
+        )
+        for o in targets:
             e = report.entry(o.SourceId)
             if e is not None:
                 e.cad_tree = kept.get(o.SourceId, "tree")
+    if progress is not None and not cancelled and not built:
+        progress(0, 0)
+
+
+def in_background(progress, func, *args, **kwargs):
+    """func(*args, **kwargs), in a thread while `progress(0, 1)` keeps a GUI painted (reading
+    and planning a district is pure core: no document is touched). Without a progress, here."""
+    if progress is None:
+        return func(*args, **kwargs)
+    out = {}
+
+    def run():
+        try:
+            out["value"] = func(*args, **kwargs)
+        except BaseException as e:  # noqa: BLE001 - raised again in the caller's thread
+            out["error"] = e
+
+    worker = threading.Thread(target=run, name="UrbanWB plan", daemon=True)
+    worker.start()
+    while worker.is_alive():
+        worker.join(0.05)
+        progress(0, 1)
+    if "error" in out:
+        raise out["error"]
+    return out["value"]
+
+
+class Phases:
+    """One progress bar over phases of planned `sizes`: phase(i) is a progress(done, total)
+    that moves the bar over phase i's share (its own `total` may differ from the plan: a
+    building that failed has no tree). `cancelled` once a call returned False."""
+
+    def __init__(self, progress, sizes):
+        self.progress, self.sizes = progress, sizes
+        self.whole = max(1, sum(sizes))
+        self.cancelled = False
+        self.at = 0
+
+    def phase(self, i):
+        if self.progress is None:
+            return None
+        start, size = sum(self.sizes[:i]), self.sizes[i]
+
+        def step(done, total):
+            self.at = at = start + (size * done // total if total else size)
+            if self.progress(at, self.whole) is False:
+                self.cancelled = True
+                return False
+            return True
+
+        return step
+
+    def alive(self):
+        """The bar where it is: a GUI handles its events (see gui/progress.py)."""
+        if self.progress is not None and self.progress(self.at, self.whole) is False:
+            self.cancelled = True
+
+    def end(self):
+        if self.progress is not None:
+            self.progress(self.whole, self.whole)
 
 
 def nothing_built(report, input_path, report_path):

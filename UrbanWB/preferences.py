@@ -15,6 +15,7 @@ DEFAULTS = {
     "TargetCRS": ("string", ""),  # "": the file's own if projected, else its UTM zone
     "WallThickness": ("float", 0.0),  # metres; 0: the parameter set's own
     "TreeUpTo": ("int", 2000),  # imports of up to this many buildings as CAD trees; 0: never
+    "Workers": ("int", 0),  # worker processes of an import; 0: every CPU, 1: in FreeCAD itself
 }
 
 
@@ -58,4 +59,14 @@ def import_options(prefs=None):
         "params": p["Template"] or None,
         "overrides": {"wall_thickness_m": p["WallThickness"]} if p["WallThickness"] else None,
         "tree": p["TreeUpTo"] or False,
+        "jobs": workers(p),
     }
+
+
+def workers(prefs=None):
+    """Worker processes an import from the GUI builds in: in them, not in FreeCAD's own
+    process, the window stays live and Esc is answered while the geometry kernel works."""
+    from .scale.chunks import can_spawn, default_jobs
+
+    n = (get() if prefs is None else prefs)["Workers"] or default_jobs()
+    return max(1, n) if can_spawn() else 1

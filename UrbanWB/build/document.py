@@ -2,6 +2,7 @@
 worker's solid, and every spec accounted for in the report."""
 
 import json
+import time
 from dataclasses import asdict
 
 from ..cad.solids import shape_volume, top_z
@@ -10,7 +11,7 @@ from ..core.plan import analyse_building, fill_entries, set_gis_results
 from ..interpreter import trail
 from ..make import make_building
 from ..units import MM3_PER_M3, MM_PER_M
-from .solids import BuildTimeout, Clock, live_shape, solids_of
+from .solids import BuildTimeout, Clock, live_shape, solids_of, units_of
 
 
 def store_report(city, report):
@@ -50,6 +51,7 @@ def build_into(
     emit=None,
     cancelled=False,
     clock_s=None,
+    alive=None,
 ):
     """Make a Building object per top-level spec in `doc`; returns those that built.
 
@@ -59,19 +61,31 @@ def build_into(
     `emit("start", id)` announces each building (the tile worker's clock). `clock_s`: the
     buildings without a worker result are built here apart from their objects
     (build/solids.py), each on a clock of that many seconds (the timeout of a one-process
-    run). Every spec ends in the report: built, fallback, or failed with a reason."""
+    run). `alive()` after each object made: a GUI stays painted through a building of
+    many parts. Every spec ends in the report: built, fallback, or failed with a reason."""
     results, failed = results or {}, failed or {}
     built = []
-    total = len(specs)
-    for i, spec in enumerate(specs):
+    total = sum(units_of(s) for s in specs)
+    done = 0
+
+    def step(*_):
+        """One solid more; False once the user cancelled (the building on hand is finished,
+        and the calls go on: they keep a GUI painted while the run winds up)."""
+        nonlocal done, cancelled
+        done += 1
+        if progress is not None and progress(done, total) is False:
+            cancelled = True
+
+    for spec in specs:
         item = results.get(spec.id)
         reason = failed.get(spec.id) or (CANCELLED if cancelled and item is None else None)
         if not reason:
             trail(f"building {spec.id}")  # what a crash of FreeCAD itself was on
+        start = done
         if not reason and item is None and clock_s:
             try:
                 with Clock(clock_s):
-                    item = solids_of(spec, lod, gis_options)
+                    item = solids_of(spec, lod, gis_options, step=step)
             except BuildTimeout as e:
                 reason = str(e)
         if reason:
@@ -80,6 +94,8 @@ def build_into(
                 e = report.entry(s.id)
                 if e is not None:
                     e.status, e.reason = "failed", reason
+            while done < start + units_of(spec):
+                step()
             continue
         if emit is not None:
             emit("start", spec.id)
@@ -96,47 +112,51 @@ def build_into(
                 o.recompute()
                 # recompute() leaves it touched: doc.recompute() would build it again
                 o.purgeTouched()
+            if item is None and done < start + units_of(spec):
+                step()  # a part's solid built here
+            elif alive is not None:
+                alive()
         record(report, obj)
         if obj.BuildStatus in ("built", "fallback"):
             built.append(obj)
         else:
             remove(doc, obj)
-        if progress is not None and progress(i + 1, total) is False:
-            cancelled = True
+        while done < start + units_of(spec):  # results from elsewhere, or the outline
+            step()
     return built
 
 
 class Stream:
     """Makes the objects of the buildings the workers have finished, in the plan's order,
     while the workers go on (the parent would otherwise wait, then spend ~2 ms a building).
-    A few at a time, so that an idle worker is not kept waiting for its next chunk."""
+    For at most PER_CALL_S a call, so that an idle worker is not kept waiting for its next
+    chunk, nor a GUI for its events (a building of many parts takes longer)."""
 
-    PER_CALL = 8
+    PER_CALL_S = 0.1
 
-    def __init__(self, doc, specs, report, lod, gis_options):
+    def __init__(self, doc, specs, report, lod, gis_options, alive=None):
         self.doc, self.specs, self.report = doc, specs, report
-        self.lod, self.gis_options = lod, gis_options
+        self.lod, self.gis_options, self.alive = lod, gis_options, alive
         self.built, self.done = [], 0
 
     def feed(self, items, failed):
-        stop = self.done
+        until = time.monotonic() + self.PER_CALL_S
         while (
-            stop < len(self.specs)
-            and stop - self.done < self.PER_CALL
-            and (self.specs[stop].id in items or self.specs[stop].id in failed)
+            self.done < len(self.specs)
+            and time.monotonic() < until
+            and (self.specs[self.done].id in items or self.specs[self.done].id in failed)
         ):
-            stop += 1
-        if stop > self.done:
             self.built += build_into(
                 self.doc,
-                self.specs[self.done : stop],
+                self.specs[self.done : self.done + 1],
                 self.report,
                 self.lod,
                 items,
                 failed,
                 gis_options=self.gis_options,
+                alive=self.alive,
             )
-            self.done = stop
+            self.done += 1
 
 
 def set_shape(obj, result):

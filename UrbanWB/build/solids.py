@@ -14,15 +14,24 @@ from ..core.build_params import from_spec
 from ..core.plan import analyse_building, gis_results
 
 
-def solids_of(spec, lod, gis_options=None, as_brep=False):
+def solids_of(spec, lod, gis_options=None, as_brep=False, step=None):
     """{"gis": the GIS fields, "shapes": {leaf id: BuildResult, or SolidResult as_brep}} of
-    a top-level spec (its parts are its leaves)."""
+    a top-level spec (its parts are its leaves). `step(leaf id)` after each leaf: a building
+    of 127 parts is minutes of work, whose progress is shown per part."""
     analyse_building(spec, gis_options)
     shapes = {}
     for leaf in spec.parts or [spec]:
         r = build_shape(from_spec(leaf, lod))
         shapes[leaf.id] = as_solid_result(r) if as_brep else r
+        if step is not None:
+            step(leaf.id)
     return {"gis": gis_results(spec), "shapes": shapes}
+
+
+def units_of(spec):
+    """How many solids a top-level spec is built as: its parts, or itself (progress counts
+    these)."""
+    return len(spec.parts) or 1
 
 
 def as_solid_result(r):

@@ -128,6 +128,8 @@ class ImportPanel:
         for k in ("storey_height", "overrides"):
             if prefs[k]:
                 opts[k] = prefs[k]
+        if prefs["jobs"] > 1:
+            opts["jobs"] = prefs["jobs"]
         return opts
 
     def accept(self):

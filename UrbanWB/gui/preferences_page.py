@@ -41,6 +41,14 @@ class PreferencesPage:
             "Part::MultiFuse) to edit; larger ones stay solids, which are faster"
         )
         lay.addRow("CAD tree up to (buildings)", self.tree)
+        self.workers = QtGui.QSpinBox()
+        self.workers.setRange(0, 256)
+        self.workers.setSpecialValueText("every CPU")
+        self.workers.setToolTip(
+            "Processes an import builds its solids in, beside FreeCAD: the window stays live "
+            "and Esc cancels. 1 builds in FreeCAD itself."
+        )
+        lay.addRow("Worker processes", self.workers)
 
     def loadSettings(self):
         p = preferences.get()
@@ -51,6 +59,7 @@ class PreferencesPage:
         self.target.setText(p["TargetCRS"])
         self.wall.setValue(p["WallThickness"])
         self.tree.setValue(p["TreeUpTo"])
+        self.workers.setValue(p["Workers"])
 
     def saveSettings(self):
         preferences.set(
@@ -61,4 +70,5 @@ class PreferencesPage:
             TargetCRS=self.target.text().strip(),
             WallThickness=self.wall.value(),
             TreeUpTo=self.tree.value(),
+            Workers=self.workers.value(),
         )

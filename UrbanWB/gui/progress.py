@@ -1,6 +1,35 @@
-"""FreeCAD's own progress bar (status bar, Esc cancels) as an api `progress` callback."""
+"""FreeCAD's own progress bar (status bar, Esc cancels) as an api `progress` callback.
+
+FreeCAD's sequencer repaints the window only when it steps, and only while it runs does it
+hold back the user's clicks and keys (a click into a half-built city must wait). A run in
+workers calls back every pool.POLL_S whether or not a solid is done, so the window is kept
+painted here, an Esc is answered at once, and after a cancel a second bar, which cannot be
+cancelled, keeps the window painted and locked while the finished buildings are put in."""
+
+import time
 
 import FreeCAD
+import FreeCADGui
+from PySide import QtCore, QtGui
+
+EVENTS_S = 0.1  # the longest the window goes without handling its events
+
+
+class _EscWatch(QtCore.QObject):
+    """Notes an Esc key press, and lets it on to the sequencer's own filter (which marks the
+    run for cancelling and asks "Abort the operation?" at its next step)."""
+
+    pressed = False
+
+    def eventFilter(self, obj, event):
+        if event.type() == QtCore.QEvent.KeyPress and event.key() == QtCore.Qt.Key_Escape:
+            self.pressed = True
+        return False
+
+
+def _aborted(e):
+    # 0.20 raises RuntimeError("abort progress indicator"), 1.0 FreeCADAbort
+    return isinstance(e, FreeCAD.Base.FreeCADAbort) or "abort" in str(e)
 
 
 class ProgressBar:
@@ -8,32 +37,68 @@ class ProgressBar:
 
     def __init__(self, text):
         self.text = text
-        self.bar = None
+        self.cancelled = self.finished = False
+        self.bar = self.esc = None
         self.shown = 0
+        self.events_at = 0.0
+
+    def _start(self, text, total):
+        self.total = total
+        self.bar = FreeCAD.Base.ProgressIndicator()
+        self.bar.start(text, max(1, total))
+        if not self.cancelled:
+            self.esc = _EscWatch()
+            QtGui.QApplication.instance().installEventFilter(self.esc)
 
     def __call__(self, done, total):
+        if self.finished:
+            return not self.cancelled
+        if self.bar is not None and total != self.total and not self.cancelled:
+            self.stop()  # the run's size is known once its file is planned
+            self.shown = 0
         if self.bar is None:
-            self.bar = FreeCAD.Base.ProgressIndicator()
-            self.bar.start(self.text, max(1, total))
+            self._start(self.text, total)
         try:
+            if self.esc is not None and self.esc.pressed and self.shown < max(1, total):
+                self.esc.pressed = False
+                self.shown += 1
+                self.bar.next(True)  # the sequencer asks; No goes on
             while self.shown < done:
                 self.shown += 1
-                self.bar.next(True)
-        except FreeCAD.Base.FreeCADAbort:
+                self.bar.next(not self.cancelled)
+        except (FreeCAD.Base.FreeCADAbort, RuntimeError) as e:
+            if not _aborted(e):
+                raise
             self.stop()
+            self.cancelled = True
             FreeCAD.Console.PrintWarning(
-                f"UrbanWB: {self.text} cancelled after {done} of "
-                f"{total}; the finished ones are kept\n"
+                f"UrbanWB: {self.text} cancelled at {100 * done // max(1, total)} %; "
+                "the buildings finished are kept\n"
             )
+            self._start(f"{self.text}: keeping the buildings finished", total)
+            self.shown = 0
             return False
         if done >= total:
             self.stop()
-        return True
+            self.finished = True
+        elif time.monotonic() - self.events_at >= EVENTS_S:
+            FreeCADGui.updateGui()  # the sequencer's filter passes only paints and Esc
+            self.events_at = time.monotonic()
+        return not self.cancelled
 
     def stop(self):
+        if self.esc is not None:
+            QtGui.QApplication.instance().removeEventFilter(self.esc)
+            self.esc = None
         if self.bar is not None:
             self.bar.stop()
             self.bar = None
+
+    def __del__(self):  # a run that ended in an exception leaves no bar running
+        try:
+            self.stop()
+        except Exception:  # noqa: BLE001 - the interpreter may be shutting down
+            pass
 
 
 def bar(text):

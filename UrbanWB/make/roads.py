@@ -5,8 +5,9 @@ from ..objects.road import Road
 from ..units import MM_PER_M
 
 
-def make_roads(doc, road_specs):
-    """A "Roads" group of Road slabs, one per RoadSpec; None when there are none."""
+def make_roads(doc, road_specs, progress=None):
+    """A "Roads" group of Road slabs, one per RoadSpec; None when there are none.
+    `progress(done, total)` after each (a city has thousands)."""
     if not road_specs:
         return None
     group = doc.addObject("App::DocumentObjectGroup", "Roads")
@@ -24,5 +25,7 @@ def make_roads(doc, road_specs):
         views.attach(obj, "road")
         obj.recompute()
         objs.append(obj)
+        if progress is not None:
+            progress(len(objs), len(road_specs))
     group.Group = objs
     return group

@@ -51,15 +51,18 @@ VOLUME_TOL = 1e-6
 Z = FreeCAD.Vector(0, 0, 1)
 
 
-def expand(building):
+def expand(building, step=None, alive=None):
     """Turn `building` (and each of its parts) into a CAD tree. Returns {SourceId: why not}
-    for those that stay solids (empty: all expanded)."""
+    for those that stay solids (empty: all expanded). `step()` after each part, `alive()`
+    after each feature (a monastery's tree takes seconds: a GUI stays painted)."""
     targets = [p for p in building.Parts if p is not None] or [building]
     kept = {}
     for obj in targets:
-        why = _expand_one(obj)
+        why = _expand_one(obj, alive)
         if why:
             kept[obj.SourceId] = why
+        if step is not None:
+            step()
     if building.Parts:
         building.recompute()  # the compound of the parts' new shapes
     return kept
@@ -87,7 +90,7 @@ def regenerate(building):
     return kept
 
 
-def _expand_one(obj):
+def _expand_one(obj, alive=None):
     if tree_obj.in_tree(obj):
         return None
     if obj.Shape.isNull() or obj.BuildStatus not in ("built", "fallback"):
@@ -113,6 +116,8 @@ def _expand_one(obj):
     # one, without sorting the whole document for each building
     for o in made:
         o.recompute()
+        if alive is not None:
+            alive()
     obj.touch()
     obj.recompute()
     for o in made + [obj]:

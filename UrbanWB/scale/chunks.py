@@ -4,6 +4,8 @@ chunk by chunk; the parent puts each result into its document as it comes."""
 import os
 import sys
 
+from ..build.solids import units_of
+from ..interpreter import freecadcmd, is_python
 from .pool import run_jobs
 from .work import CHUNK_FUNC
 
@@ -20,26 +22,34 @@ DEFAULT_TIMEOUT_S = 120.0  # one building in the geometry kernel, in worker proc
 
 
 def can_spawn():
-    """Whether this process can start Python workers (FreeCADCmd cannot)."""
-    return os.path.basename(sys.executable).startswith("python")
+    """Whether this process can start FreeCAD workers: a Python can; the FreeCAD application
+    and FreeCADCmd can where a freecadcmd runs them (interpreter.worker_executable)."""
+    return is_python(sys.executable) or freecadcmd() is not None
 
 
 def build_in_workers(specs, lod, jobs, gis_options, timeout, progress, chunk=32, ready=None):
     """The GIS module and the solids of every building in `jobs` isolated workers.
-    `ready(results, failed)` is called as results come in. Returns ({id: result},
+    `ready(results, failed)` is called as results come in, `progress(done, total)` in solids
+    (a building's parts, or the building) at least every pool.POLL_S. Returns ({id: result},
     {id: failure reason}, cancelled)."""
     jobs_list = [
         (i, {"specs": specs[i : i + chunk], "lod": lod, "gis_options": gis_options})
         for i in range(0, len(specs), chunk)
     ]
-    total = len(specs)
+    units = {s.id: units_of(s) for s in specs}
+    total = sum(units.values())
 
     def tick(out):
+        """Progress in solids: a building of 127 parts moves the bar 127 times."""
         if ready is not None:
             ready(out.items, out.failed)
         if progress is None:
             return True
-        return progress(len(out.items) + len(out.failed), total)
+        done = sum(
+            n if i in out.items or i in out.failed else min(out.steps.get(i, 0), n)
+            for i, n in units.items()
+        )
+        return progress(done, total)
 
     out = run_jobs(CHUNK_FUNC, jobs_list, jobs, timeout, tick)
     failed = dict(out.failed)

@@ -14,7 +14,8 @@ A job function has the signature `func(payload, failed, done, emit)`:
 - `emit("start", id)` before each building; `emit("start", None, n)` before a phase that
   is not one building's, such as writing a tile's files for n buildings: its clock is
   `timeout x (1 + n / 20)`, and past it the job fails as a whole (a retry would hang
-  again); `emit("item", id, result)` to deliver a result early.
+  again); `emit("item", id, result)` to deliver a result early; `emit("step", id)` when a
+  piece of that building is done (a part's solid: progress for buildings of many parts).
 It returns the job's result. It must be importable by dotted path ("package.module:name").
 
 A worker whose resident memory has grown past `recycle_mib` after a job is replaced by a
@@ -31,6 +32,7 @@ from ..interpreter import spawn_context
 
 CRASH_RETRIES = 2  # a job that dies outside any building is retried this often, then failed
 RECYCLE_MIB = 1024  # default memory past which an idle worker is replaced
+POLL_S = 0.1  # the longest the parent waits between progress calls (a GUI repaints then)
 
 
 def rss_mib(pid):
@@ -106,6 +108,7 @@ class PoolResult:
     def __init__(self):
         self.results = {}  # job key -> the job function's return value
         self.items = {}  # building id -> result emitted with "item"
+        self.steps = {}  # building id -> pieces of it done so far (emitted with "step")
         self.failed = {}  # building id -> reason (timeouts and crashes)
         self.job_errors = {}  # job key -> reason, for jobs that failed as a whole
         self.restarts = 0
@@ -115,9 +118,10 @@ class PoolResult:
 
 def run_jobs(func_path, jobs, workers, timeout=None, progress=None, recycle_mib=RECYCLE_MIB):
     """Run [(key, payload)] on `workers` isolated processes. `timeout`: seconds one building
-    may take (None: no limit). `progress(result)` is called after every event; returning
-    False cancels the run (workers are killed; what finished is kept). `recycle_mib`: replace
-    a worker that has grown past this between jobs (None: never). Returns a PoolResult."""
+    may take, or one of its parts where it emits "step" (None: no limit). `progress(result)`
+    is called after every event, and every POLL_S without one; returning False cancels the
+    run (workers are killed; what finished is kept). `recycle_mib`: replace a worker that
+    has grown past this between jobs (None: never). Returns a PoolResult."""
     ctx = spawn_context()  # a fresh FreeCAD per worker, no forked state
     out = PoolResult()
     queue = list(jobs)
@@ -160,7 +164,7 @@ def run_jobs(func_path, jobs, workers, timeout=None, progress=None, recycle_mib=
         hand_out()
         while any(w.job is not None for w in pool):
             busy = {w.conn: w for w in pool if w.job is not None}
-            for conn in wait(list(busy), timeout=0.5):
+            for conn in wait(list(busy), timeout=POLL_S):
                 w = busy[conn]
                 try:
                     kind, item_id, data = conn.recv()
@@ -177,6 +181,9 @@ def run_jobs(func_path, jobs, workers, timeout=None, progress=None, recycle_mib=
                 if kind == "start":
                     w.current, w.started = item_id, time.monotonic()
                     w.phase = data if item_id is None else None
+                elif kind == "step":  # a part done: the clock is per solid, not per city block
+                    out.steps[item_id] = out.steps.get(item_id, 0) + 1
+                    w.started = time.monotonic()
                 elif kind == "item":
                     out.items[item_id] = data
                     done_by_job.setdefault(key, set()).add(item_id)

@@ -35,7 +35,13 @@ def build_chunk(payload, failed, done, emit):
             continue
         emit("start", spec.id)
         fault_point(f"building {spec.id}")
-        item = solids_of(spec, payload["lod"], payload.get("gis_options"), as_brep=True)
+        item = solids_of(
+            spec,
+            payload["lod"],
+            payload.get("gis_options"),
+            as_brep=True,
+            step=lambda leaf, i=spec.id: emit("step", i),
+        )
         emit("item", spec.id, item)
     return None
 

@@ -1,0 +1,63 @@
+"""A responsive import in the real window (issue 19): the sample's 556 buildings through the
+Import panel build in worker processes while FreeCAD's event loop runs at least every 0.5 s
+(a QTimer's ticks) and its progress bar rises, per solid; Esc, then Yes to FreeCAD's
+"Abort the operation?", cancels and keeps the buildings finished, each a valid solid, the
+rest reported failed with the reason."""
+
+import json
+import os
+import shutil
+import subprocess
+
+import pytest
+from conftest import REPO
+
+SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "responsive_import_script.py")
+
+
+@pytest.mark.gui
+@pytest.mark.skipif(
+    not shutil.which("freecad") or not shutil.which("xvfb-run"),
+    reason="needs the freecad GUI and xvfb-run",
+)
+def test_import_keeps_the_window_live_and_esc_cancels(tmp_path, artifacts):
+    env = dict(
+        os.environ,
+        QTWEBENGINE_CHROMIUM_FLAGS="--no-sandbox",
+        URBANWB_GUI_RESULT=str(tmp_path / "responsive.json"),
+        URBANWB_GUI_SAMPLE=os.path.join(REPO, "samples", "lavra-sp.osm"),
+        URBANWB_GUI_SHOT=os.path.join(artifacts, "gui_responsive_import.png"),
+    )
+    r = subprocess.run(
+        ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24", "freecad", SCRIPT],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
+    out = tmp_path / "responsive.json"
+    assert out.exists(), r.stdout[-3000:] + r.stderr[-3000:]
+    result = json.loads(out.read_text())
+    assert result["ok"], result.get("error")
+    assert result["panel_jobs"] >= 2  # the panel builds in workers where it can
+    whole = result["whole"]
+    assert whole["summary"]["buildings"] >= 500 and whole["buildings"] >= 500
+    assert whole["summary"]["failed"] == 0
+    assert whole["longest_gap_s"] <= 0.5, whole
+    assert whole["progress_rises"] >= 10, whole
+    cancelled = result["cancelled"]
+    assert cancelled["answered"] and "abort" in cancelled["answered"].lower()
+    assert cancelled["before_esc"]["longest_gap_s"] <= 0.5, cancelled
+    # kept: what was finished, every solid valid; the rest failed, saying why
+    assert 0 < cancelled["buildings"] < whole["buildings"], cancelled
+    assert cancelled["solids_valid"]
+    assert cancelled["statuses"] == ["built", "fallback"]
+    assert "run cancelled before this building" in cancelled["reasons"]
+    assert cancelled["summary"]["failed"] > 0
+    summary = cancelled["summary"]
+    assert (
+        summary["built"] + summary["fallback"] + summary["failed"] + summary["skipped"]
+        == (summary["features"])
+    )
+    assert result["cancel_message"], "the Report view says the run was cancelled"
+    assert result["report_view_errors"] == []
