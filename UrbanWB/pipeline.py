@@ -177,7 +177,7 @@ def generate(
     in bounded memory; `resume` keeps the tiles a killed run finished; `dask_client` runs
     the tiles on a Dask cluster."""
     formats = check_formats(formats)
-    if jobs is None:  # FreeCADCmd cannot start Python workers: build in its own process
+    if jobs is None:  # where no worker can be started (no freecadcmd): in this process
         jobs = default_jobs() if can_spawn() else 1
     if jobs < 1:
         raise UrbanError("--jobs must be at least 1")
@@ -192,8 +192,8 @@ def generate(
             raise UrbanError("--pieces and --tree are not available in a tiled run")
         if not can_spawn():
             raise UrbanError(
-                "a tiled run starts Python workers: run it with "
-                "`python -m UrbanWB`, not from FreeCADCmd"
+                "a tiled run starts worker processes, and none can be started here (no "
+                "freecadcmd found): run it with `python -m UrbanWB`"
             )
         return generate_tiled(
             input_path,

@@ -1,5 +1,6 @@
 """A Building object (and its parts') from a planned BuildingSpec."""
 
+from ..core.labels import label_of
 from ..core.model import ROLE_PART
 from ..core.params import load_table
 from ..core.values import colour_to_rgb
@@ -14,7 +15,7 @@ def make_building(doc, spec, detail=1):
         "Part::FeaturePython", "BuildingPart" if spec.role == ROLE_PART else "Building"
     )
     Building(obj)
-    obj.Label = spec.id
+    obj.Label = label_of(spec)
     obj.SourceId = spec.id
     obj.Role = spec.role
     obj.SourceAttributes = {str(k): str(v) for k, v in spec.attrs.items()}

@@ -257,7 +257,10 @@ open({str(tmp_path / "done.txt")!r}, 'w').write(
     built, notes, tiled = (tmp_path / "done.txt").read_text().split("|")
     assert built == "1", r.stdout + r.stderr
     assert "Python executable" not in notes  # the default jobs fit FreeCADCmd: no note
-    assert "python -m UrbanWB" in tiled
+    # FreeCADCmd starts its workers through freecadcmd too: a tiled run works from a script
+    assert tiled == "no error", tiled
+    index = json.loads((tmp_path / "t" / "index.json").read_text())
+    assert [t["status"] for t in index["tiles"]] == ["built"], index
 
 
 @pytest.mark.slow

@@ -84,10 +84,10 @@ def test_the_booleans_are_real_features_of_freecads_own(city_tree):
     kinds = sorted(o.TypeId for o in fusion.Shapes)
     assert kinds == ["Part::Box", "Part::Box", "Part::Wedge", "Part::Wedge"], kinds
     assert [o.Label for o in fusion.Shapes] == [
-        "ell Box1",
-        "ell Roof1",
-        "ell Box2",
-        "ell Roof2",
+        "Apartments ell Box1",
+        "Apartments ell Roof1",
+        "Apartments ell Box2",
+        "Apartments ell Roof2",
     ]
     court = treed["court"].Tree
     assert court.TypeId == "Part::Cut"
