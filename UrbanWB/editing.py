@@ -4,6 +4,8 @@ read back the last run's report."""
 
 import json
 
+import FreeCAD
+
 from .core.params import load_table
 from .core.roofs import types as roof_types
 from .make import tree
@@ -66,6 +68,12 @@ def edit_building(obj, **values):
     unknown = set(values) - set(EDITABLE)
     if unknown:
         raise ValueError(f"not editable here: {', '.join(sorted(unknown))}")
+    parts = carried_by_parts(obj)
+    if parts:
+        FreeCAD.Console.PrintWarning(
+            f"UrbanWB: {obj.Label}: its {len(parts)} parts carry its shape, so this edit of "
+            "the outline changes nothing one sees; edit a part instead\n"
+        )
     order = [k for k in EDITABLE if k in values and k != "Height"]
     for k in order:
         setattr(obj, k, values[k])
@@ -76,10 +84,24 @@ def edit_building(obj, **values):
             tree.rebuild(obj)
         else:  # the expressions carry the heights into the tree
             tree.recompute(obj)
-        return obj.BuildStatus
-    obj.recompute()
-    obj.purgeTouched()
+    else:
+        obj.recompute()
+        obj.purgeTouched()
+    for whole in buildings_with_part(obj):  # its compound of the parts follows the edit
+        whole.recompute()
+        whole.purgeTouched()
     return obj.BuildStatus
+
+
+def buildings_with_part(obj):
+    """The buildings whose Parts hold `obj` (one, for a building:part)."""
+    return [o for o in obj.InList if is_building(o) and obj in (o.Parts or [])]
+
+
+def carried_by_parts(obj):
+    """The parts that carry `obj`'s shape (empty for a building without parts, or a part):
+    editing such an outline's storeys or roof changes nothing one sees."""
+    return [p for p in obj.Parts or [] if p is not None]
 
 
 def building_values(obj):

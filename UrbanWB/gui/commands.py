@@ -62,6 +62,13 @@ def _selected_buildings():
     ]
 
 
+def _selected_editable():
+    """Buildings and building parts (a dome, a porch): each is edited like a building."""
+    from ..editing import is_building
+
+    return [o for o in FreeCADGui.Selection.getSelection() if is_building(o)]
+
+
 class Generate:
     """Build or rebuild the selected buildings, or all of them, at a chosen level."""
 
@@ -137,10 +144,10 @@ class EditBuilding:
         }
 
     def IsActive(self):
-        return len(_selected_buildings()) == 1 and not FreeCADGui.Control.activeDialog()
+        return len(_selected_editable()) == 1 and not FreeCADGui.Control.activeDialog()
 
     def Activated(self):
-        sel = _selected_buildings()
+        sel = _selected_editable()
         if len(sel) != 1:
             return None
         from .edit_panel import EditBuildingPanel

@@ -30,8 +30,19 @@ class EditBuildingPanel(QtCore.QObject):
         self.start = editing.building_values(obj)
         self.doc.openTransaction("Edit building")
         self.form = w = QtGui.QWidget()
-        w.setWindowTitle(f"Edit building {obj.SourceId}")
+        part = obj.Role == "building:part"
+        w.setWindowTitle(f"Edit {'part' if part else 'building'} {obj.Label}")
         lay = QtGui.QFormLayout(w)
+        parts = editing.carried_by_parts(obj)
+        if parts:  # the outline's values: what one sees is its parts'
+            self.note = QtGui.QLabel(
+                f"<b>{len(parts)} parts carry this building's shape.</b> These are the "
+                "outline's values: its parts are built instead of it, so a change here "
+                "shows nothing. Click a part in the 3-D view (or pick it under this "
+                "building in the tree) to edit it."
+            )
+            self.note.setWordWrap(True)
+            lay.addRow(self.note)
         v = self.start
         self.storeys = QtGui.QSpinBox()
         self.storeys.setRange(1, 200)

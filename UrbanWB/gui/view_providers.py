@@ -130,7 +130,14 @@ def attach(obj, kind):
         ViewProviderBuilding(vobj)
         apply_colours(obj)
         vobj.PointSize = 1  # FreeCAD's vertex dots drown a city's colours when zoomed out
-    vobj.Visibility = True
+    vobj.Visibility = shown(obj)
+
+
+def shown(obj):
+    """Whether an object is drawn: a building whose parts carry its shape is not (its
+    compound lies on them: a click would pick it, not the dome or porch under the mouse,
+    and the coincident faces flicker); its parts are, each picked and edited on its own."""
+    return not [p for p in getattr(obj, "Parts", []) or [] if p is not None]
 
 
 def is_urban(obj):
@@ -175,7 +182,7 @@ def show_document(name):
             kind = {"City": "city", "Road": "road"}.get(type(obj.Proxy).__name__, "building")
             attach(obj, kind)
         else:
-            obj.ViewObject.Visibility = True
+            obj.ViewObject.Visibility = shown(obj)
             if type(obj.Proxy).__name__ == "Building":
                 apply_colours(obj)
 

@@ -95,3 +95,29 @@ def test_overrides_reach_every_building_and_bad_ones_are_refused(doc):
     assert dict(b.ParameterOverrides) == {"wall_thickness_m": "0.45"}
     with pytest.raises(api.UrbanError, match="unknown key"):
         api.import_footprints(SAMPLE, doc, lod=1, overrides={"wall_thicknes": 0.4})
+
+
+def test_a_part_is_edited_like_a_building_and_its_building_follows(doc, tmp_path):
+    """Issue 19: a dome or porch is edited on its own (height, roof); the building's compound
+    of its parts follows; an edit of the outline, which its parts carry, says so."""
+    import sys
+
+    sys.path.insert(0, f"{REPO}/tests/freecad")
+    from cities import write_city
+
+    path = write_city(tmp_path / "city.geojson")
+    api.import_footprints(str(path), doc, crs="EPSG:25832", lod=2)
+    main, west = editing.find_building(doc, "main"), editing.find_building(doc, "main-west")
+    assert west in editing.carried_by_parts(main) and editing.buildings_with_part(west) == [main]
+    before = west.Shape.BoundBox.ZMax
+    editing.edit_building(west, Height=west.Height.Value + 5000, RoofShape="hipped")
+    assert west.BuildStatus in ("built", "fallback") and west.RoofShape == "hipped"
+    assert west.Shape.isValid() and west.Shape.BoundBox.ZMax == pytest.approx(before + 5000, abs=1)
+    # a hipped roof: no gable wall, so every roof face slopes (no vertical face above the eave)
+    eave = west.Shape.BoundBox.ZMax - west.RoofHeight.Value
+    assert not [
+        f for f in west.Shape.Faces if f.BoundBox.ZMin > eave + 1 and abs(f.normalAt(0, 0).z) < 1e-6
+    ]
+    parts_volume = sum(p.Shape.Volume for p in editing.carried_by_parts(main))
+    assert main.Shape.Volume == pytest.approx(parts_volume, rel=1e-9)
+    assert main.Shape.BoundBox.ZMax == pytest.approx(west.Shape.BoundBox.ZMax, abs=1)

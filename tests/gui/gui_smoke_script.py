@@ -12,6 +12,59 @@ shot = os.environ["URBANWB_GUI_SHOT"]
 result = {"ok": False}
 
 
+def gui_part_editing(doc, objs):
+    """Issue 19: a click on a building's part picks the part (its outline is not drawn);
+    Edit building edits it, height and roof, and the building follows; the outline's panel
+    says its parts carry the shape."""
+    from UrbanWB.gui.commands import EditBuilding
+
+    r = {}
+    whole = max(
+        (o for o in objs if o.Role == "building" and o.Parts and o.BuildStatus == "built"),
+        key=lambda o: len(o.Parts),
+    )
+    part = max(whole.Parts, key=lambda p: p.Shape.Volume)
+    r["outline_drawn"] = whole.ViewObject.Visibility
+    r["parts_drawn"] = all(p.ViewObject.Visibility for p in whole.Parts)
+    view = FreeCADGui.ActiveDocument.ActiveView
+    view.viewTop()
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(part)
+    FreeCADGui.SendMsgToActiveView("ViewSelection")
+    FreeCADGui.Selection.clearSelection()
+    for _ in range(5):
+        FreeCADGui.updateGui()
+    w, h = view.getSize()
+    hit = view.getObjectInfo((w // 2, h // 2)) or {}
+    # from above, the pick may land on a part standing on this one: any of the parts will do
+    r["click_picks"] = [hit.get("Object"), [q.Name for q in whole.Parts], whole.Name]
+    part = next((q for q in whole.Parts if q.Name == hit.get("Object")), part)
+    FreeCADGui.Selection.addSelection(doc.getObject(hit.get("Object") or whole.Name))
+    r["edit_part_active"] = EditBuilding().IsActive()
+    p = EditBuilding().Activated()
+    r["part_panel_title"] = p.form.windowTitle()
+    top, new_roof = part.Shape.BoundBox.ZMax, "hipped" if part.RoofShape != "hipped" else "flat"
+    p.height.setValue(part.Height.Value / 1000 + 4)
+    p.roof.setCurrentText(new_roof)
+    p.accept()
+    r["part_edited"] = [
+        part.RoofShape == new_roof,
+        abs(part.Shape.BoundBox.ZMax - (top + 4000)) < 1,
+        part.Shape.isValid() and part.BuildStatus in ("built", "fallback"),
+        abs(whole.Shape.Volume - sum(q.Shape.Volume for q in whole.Parts))
+        < 1e-6 * whole.Shape.Volume,
+    ]
+    doc.undo()
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(whole)
+    p = EditBuilding().Activated()
+    note = getattr(p, "note", None)
+    r["outline_note"] = note.text() if note is not None else ""
+    p.reject()
+    FreeCADGui.Selection.clearSelection()
+    return r
+
+
 def gui_editing(doc, objs):
     """Edit (Cancel, then OK and undo), Generate and undo, Report clicks, preferences."""
     from UrbanWB import preferences
@@ -54,6 +107,7 @@ def gui_editing(doc, objs):
     r["edit_undone"] = (
         b.Storeys == s0 and b.RoofShape == "flat" and abs(b.Shape.Volume - v0) < 1e-6 * v0
     )
+    r.update(gui_part_editing(doc, objs))
     # Generate the selection at level 3, then undo
     picked = [o for o in objs if o.Role == "building" and not o.Parts][:3]
     FreeCADGui.Selection.clearSelection()
@@ -253,7 +307,8 @@ try:
     result["roads"] = len(roads)
     result["roads_visible"] = all(o.ViewObject.Visibility and o.Shape.isValid() for o in roads)
     result["valid"] = all(o.Shape.isValid() and o.Shape.Volume > 0 for o in objs)
-    result["visible"] = all(o.ViewObject.Visibility for o in objs)
+    # drawn: every building and part, except an outline whose parts are drawn instead
+    result["visible"] = all(o.ViewObject.Visibility == (not o.Parts) for o in objs)
     result["view_proxies"] = all(o.ViewObject.Proxy is not None for o in objs)
     # Variants on the selected building, picking the second proposal (no dialog).
     from UrbanWB.gui.commands import Variants
@@ -349,7 +404,7 @@ try:
     grab(result["batch_shot"])
     bs = [o for o in batch_doc.Objects if "BuildStatus" in o.PropertiesList]
     result["batch_buildings"] = len(bs)
-    result["batch_visible"] = all(o.ViewObject.Visibility for o in bs)
+    result["batch_visible"] = all(o.ViewObject.Visibility == (not o.Parts) for o in bs)
     result["batch_view_proxies"] = all(o.ViewObject.Proxy is not None for o in bs)
     result["batch_coloured"] = all(
         len(o.ViewObject.DiffuseColor) == len(o.Shape.Faces)

@@ -97,6 +97,13 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
     ):
         assert result[key], (key, result.get("edit_state"))
     assert result["report_rows"] > 0
+    # a building's part: drawn and picked in place of its outline, edited like a building
+    assert not result["outline_drawn"] and result["parts_drawn"]
+    hit, parts, _outline = result["click_picks"]
+    assert hit in parts, result["click_picks"]  # a part, not the outline lying on them
+    assert result["edit_part_active"] and result["part_panel_title"].startswith("Edit part")
+    assert all(result["part_edited"]), result["part_edited"]
+    assert "parts carry this building's shape" in result["outline_note"]
     assert result["icons"]
     # the toolbar's Export wrote the whole city; File > Export lists our four formats
     ex = result["exports"]
