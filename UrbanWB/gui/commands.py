@@ -213,19 +213,19 @@ class Variants:
         }
 
     def IsActive(self):
-        return _selected_building() is not None
+        return _selected_building() is not None and not FreeCADGui.Control.activeDialog()
 
     def Activated(self, pick=None):
+        """The candidates and the Variants panel; `pick` (0-based) applies one at once."""
         b = _selected_building()
         if b is None:
-            return
+            return None
         doc = b.Document
         doc.openTransaction("Variants")
         try:
             FreeCADGui.doCommand("import UrbanWB.variants")
             FreeCADGui.doCommand(f"_b = App.getDocument({doc.Name!r}).getObject({b.Name!r})")
             FreeCADGui.doCommand("_group, _proposals = UrbanWB.variants.propose(_b)")
-            FreeCADGui.SendMsgToActiveView("ViewFit")
             # the candidates from the document itself (the console's names are its own)
             label = f"Variants of {b.SourceId}"
             group = next(
@@ -233,25 +233,18 @@ class Variants:
                 for o in reversed(doc.Objects)
                 if o.TypeId == "App::DocumentObjectGroup" and o.Label.startswith(label)
             )
-            if pick is None:
-                from PySide import QtGui
-
-                items = [
-                    f"{i + 1}: {o.ParameterSet}, {o.RoofShape}" for i, o in enumerate(group.Group)
-                ]
-                text, ok = QtGui.QInputDialog.getItem(
-                    FreeCADGui.getMainWindow(), "Variants", "Apply variant:", items, 0, False
-                )
-                pick = items.index(text) if ok else -1
-            if pick >= 0:
-                FreeCADGui.doCommand(f"UrbanWB.variants.choose(_b, _group, {pick})")
-            else:
-                FreeCADGui.doCommand(
-                    "[App.ActiveDocument.removeObject(o.Name) for o in "
-                    "list(_group.Group) + [_group]]"
-                )
-        finally:
+        except Exception:
+            doc.abortTransaction()
+            raise
+        if pick is not None:
+            FreeCADGui.doCommand(f"UrbanWB.variants.choose(_b, _group, {pick})")
             doc.commitTransaction()
+            return None
+        from .variants_panel import VariantsPanel
+
+        panel = VariantsPanel(b, group)  # it commits (OK) or aborts (Cancel) the transaction
+        FreeCADGui.Control.showDialog(panel)
+        return panel
 
 
 EXPORT_FILTER = ";;".join(formats.export_filter(f) for f in formats.exportable())

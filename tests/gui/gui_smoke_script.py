@@ -65,6 +65,69 @@ def gui_part_editing(doc, objs):
     return r
 
 
+def gui_variants_panel(doc, target):
+    """Issue 19: the Variants panel frames the building and its candidates, highlights the
+    one picked, and Cancel leaves no undo step."""
+    import FreeCAD
+
+    from UrbanWB.gui.commands import Variants
+
+    r = {}
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(target)
+    undo_before = doc.UndoCount
+
+    def drawn():  # groups draw nothing themselves
+        return {
+            o.Name
+            for o in doc.Objects
+            if o.ViewObject is not None
+            and o.ViewObject.Visibility
+            and "Group" not in o.PropertiesList
+        }
+
+    drawn_before = drawn()
+    panel = Variants().Activated()
+    alone = {o.Name for o in [target] + panel.candidates}
+    r["variants_alone"] = sorted(drawn() - alone)[:5]
+    r["variants_shot"] = os.path.join(os.path.dirname(shot), "gui_variants.png")
+    grab(r["variants_shot"])  # after the camera's animation, if any
+    objs = [target] + panel.candidates
+    box = FreeCAD.BoundBox()
+    for o in objs:
+        box.add(o.Shape.BoundBox)
+    view = FreeCADGui.ActiveDocument.ActiveView
+    w, h = view.getSize()
+    corners = [box.getPoint(i) for i in range(8)]
+    xs, ys = zip(*(view.getPointOnScreen(c) for c in corners))
+    r["variants_on_screen"] = [min(xs), max(xs), min(ys), max(ys), w, h]
+    # the candidates fill most of the view and none sticks out of it
+    r["variants_framed"] = (
+        min(xs) >= 0
+        and min(ys) >= 0
+        and max(xs) <= w
+        and max(ys) <= h
+        and max((max(xs) - min(xs)) / w, (max(ys) - min(ys)) / h) >= 0.6
+    )
+    picked = [o.Name for o in FreeCADGui.Selection.getSelection()]
+    panel.list.setCurrentRow(2)
+    r["variants_highlight"] = [
+        picked,
+        [o.Name for o in FreeCADGui.Selection.getSelection()],
+        panel.candidates[0].Name,
+        panel.candidates[2].Name,
+    ]
+    panel.reject()
+    FreeCADGui.updateGui()
+    r["variants_cancel_clean"] = [
+        not [o for o in doc.Objects if o.Name.startswith("Variants")],
+        doc.UndoCount == undo_before,
+        not FreeCADGui.Control.activeDialog(),
+        drawn() == drawn_before,
+    ]
+    return r
+
+
 def gui_editing(doc, objs):
     """Edit (Cancel, then OK and undo), Generate and undo, Report clicks, preferences."""
     from UrbanWB import preferences
@@ -322,6 +385,7 @@ try:
     FreeCADGui.updateGui()
     result["variant_applied"] = target.ParameterSet != before and target.BuildStatus == "built"
     result["variants_removed"] = not [o for o in doc.Objects if o.Name.startswith("Variants")]
+    result.update(gui_variants_panel(doc, target))
     result["icons"] = all(
         os.path.exists(FreeCADGui.Command.get(c).getInfo()["pixmap"]) for c in result["commands"]
     )

@@ -112,6 +112,12 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
     assert result["export_types"] == ["glb", "ifc", "json", "step", "stp"]
     assert result["variants_active"] and result["variant_applied"] and result["variants_removed"]
     assert result["variants_inactive_without_selection"]
+    # the Variants panel: framed, the picked one highlighted, Cancel leaves nothing behind
+    assert result["variants_alone"] == []  # the city is hidden while they are compared
+    assert result["variants_framed"], result["variants_on_screen"]
+    first, then, c0, c2 = result["variants_highlight"]
+    assert first == [c0] and then == [c2], result["variants_highlight"]
+    assert all(result["variants_cancel_clean"]), result["variants_cancel_clean"]
     assert result["deps"] and result["valid"] and result["visible"] and result["view_proxies"]
     assert result["buildings"] > 500
     assert result["roads"] > 100 and result["roads_visible"]
