@@ -31,8 +31,12 @@ class EditBuildingPanel(QtCore.QObject):
         self.doc.openTransaction("Edit building")
         self.form = w = QtGui.QWidget()
         part = obj.Role == "building:part"
-        w.setWindowTitle(f"Edit {'part' if part else 'building'} {obj.Label}")
+        # a short title: a long one widens the panel past the Combo View
+        w.setWindowTitle(f"Edit {'part' if part else 'building'}")
         lay = QtGui.QFormLayout(w)
+        name = QtGui.QLabel(f"<b>{obj.Label}</b> ({obj.SourceId})")
+        name.setWordWrap(True)
+        lay.addRow(name)
         parts = editing.carried_by_parts(obj)
         if parts:  # the outline's values: what one sees is its parts'
             self.note = QtGui.QLabel(
