@@ -30,13 +30,16 @@ class ImportPanel:
         self.form = w = QtGui.QWidget()
         w.setWindowTitle("Import footprints")
         lay = QtGui.QFormLayout(w)
+        # the Combo View is narrow by default: fields go under their labels rather than
+        # widen the panel past it (which hid Cancel)
+        lay.setRowWrapPolicy(QtGui.QFormLayout.WrapLongRows)
         info = self.info
-        lay.addRow(
-            QtGui.QLabel(
-                f"<b>{os.path.basename(path)}</b>: {info['format']}, "
-                f"{info['footprints']} footprints of {info['features']} features"
-            )
+        head = QtGui.QLabel(
+            f"<b>{os.path.basename(path)}</b>: {info['format']}, "
+            f"{info['footprints']} footprints of {info['features']} features"
         )
+        head.setWordWrap(True)
+        lay.addRow(head)
         self.crs = QtGui.QLineEdit(prefs["CRS"] or info["crs"])
         self.crs.setPlaceholderText("the file states none: EPSG:N")
         self.crs.setToolTip(f"Detected: {info['crs'] or 'none'}. Change it to override the file.")
@@ -48,9 +51,10 @@ class ImportPanel:
         self.lod.addItems(["1: blocks", "2: bodies with roofs", "3: walls, glass, windows, slabs"])
         self.lod.setCurrentIndex(min(max(prefs["Level"], 1), 3) - 1)
         lay.addRow("Level of detail", self.lod)
-        self.tree = QtGui.QCheckBox("buildings as Part::Box, Part::Wedge and Part::MultiFuse")
+        self.tree = QtGui.QCheckBox("Part features to edit")
         self.tree.setToolTip(
-            "A CAD tree to edit in the property editor; on by default up to "
+            "Buildings as Part::Box, Part::Wedge and Part::MultiFuse, a CAD tree to edit in "
+            "the property editor; on by default up to "
             f"{prefs['TreeUpTo']} buildings (Preferences > Urban)"
         )
         self.tree.setChecked(0 < info["footprints"] <= prefs["TreeUpTo"])
@@ -79,6 +83,12 @@ class ImportPanel:
         if b:
             self.bbox.setToolTip("The file's extent: " + ", ".join(f"{v:.6g}" for v in b))
         lay.addRow("Only inside box", self.bbox)
+        for combo in w.findChildren(QtGui.QComboBox):  # long items must not widen it
+            combo.setSizeAdjustPolicy(QtGui.QComboBox.AdjustToMinimumContentsLengthWithIcon)
+            combo.setMinimumContentsLength(8)
+        for edit in w.findChildren(QtGui.QLineEdit):
+            edit.setMinimumWidth(60)
+        self.table.setMinimumWidth(60)
         self.refresh_preview()
 
     def refresh_preview(self, *_):

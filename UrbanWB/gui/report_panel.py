@@ -19,6 +19,10 @@ def select_building(doc, source_id):
     return True
 
 
+def why_of(entry):
+    return entry.get("reason") or "; ".join(entry.get("warnings", []))
+
+
 class ReportPanel:
     def __init__(self, city):
         self.city = city
@@ -32,23 +36,33 @@ class ReportPanel:
         counts = ", ".join(
             f"{k} {s[k]}" for k in ("built", "fallback", "failed", "skipped") if k in s
         )
-        lay.addWidget(
-            QtGui.QLabel(f"<b>{city.Label}</b>: {s.get('features', 0)} features — {counts}")
-        )
+        head = QtGui.QLabel(f"<b>{city.Label}</b>: {s.get('features', 0)} features — {counts}")
+        head.setWordWrap(True)
+        lay.addWidget(head)
         self.table = QtGui.QTableWidget(len(self.rows), 3)
         self.table.setHorizontalHeaderLabels(["id", "status", "reason / warnings"])
         self.table.setSelectionBehavior(QtGui.QAbstractItemView.SelectRows)
         self.table.setEditTriggers(QtGui.QAbstractItemView.NoEditTriggers)
         for r, e in enumerate(self.rows):
-            why = e.get("reason") or "; ".join(e.get("warnings", []))
-            for c, text in enumerate((e["id"], e["status"], why)):
-                self.table.setItem(r, c, QtGui.QTableWidgetItem(text))
+            for c, text in enumerate((e["id"], e["status"], why_of(e))):
+                item = QtGui.QTableWidgetItem(text)
+                item.setToolTip(text)
+                self.table.setItem(r, c, item)
         self.table.resizeColumnsToContents()
+        self.table.horizontalHeader().setStretchLastSection(True)
+        # tall: the panel has the Combo View's height; a click shows the whole reason below
+        self.table.setMinimumSize(60, 420)
         self.table.cellClicked.connect(self.on_click)
-        lay.addWidget(self.table)
+        lay.addWidget(self.table, 1)
+        self.details = QtGui.QLabel("Click a row: its building is selected, its reason shown here.")
+        self.details.setWordWrap(True)
+        self.details.setTextInteractionFlags(QtGui.Qt.TextSelectableByMouse)
+        lay.addWidget(self.details)
 
     def on_click(self, row, _column=0):
-        return select_building(self.doc, self.rows[row]["id"])
+        e = self.rows[row]
+        self.details.setText(f"<b>{e['id']}</b> ({e['status']}): {why_of(e) or 'no reason given'}")
+        return select_building(self.doc, e["id"])
 
     def accept(self):
         FreeCADGui.Control.closeDialog()

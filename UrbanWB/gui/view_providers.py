@@ -168,12 +168,12 @@ class _RestoreObserver:
 
 
 def show_document(name):
+    """Give an opened city its view proxies, show and colour it, and fit the view to it."""
     doc = FreeCAD.getDocument(name) if name in FreeCAD.listDocuments() else None
     if doc is None:
         return
-    for obj in doc.Objects:
-        if not is_urban(obj) or obj.ViewObject is None:
-            continue
+    urban = [o for o in doc.Objects if is_urban(o) and o.ViewObject is not None]
+    for obj in urban:
         # Saved headless, the view proxy reads back as None or a placeholder int, not ours.
         if not isinstance(
             getattr(obj.ViewObject, "Proxy", None),
@@ -185,6 +185,12 @@ def show_document(name):
             obj.ViewObject.Visibility = shown(obj)
             if type(obj.Proxy).__name__ == "Building":
                 apply_colours(obj)
+    import FreeCADGui
+
+    gui = FreeCADGui.getDocument(name) if urban else None
+    view = getattr(gui, "ActiveView", None) if gui is not None else None
+    if view is not None and hasattr(view, "fitAll"):  # opened: the city, not an empty view
+        view.fitAll()
 
 
 _observer = None

@@ -65,6 +65,57 @@ def gui_part_editing(doc, objs):
     return r
 
 
+def view_frames(objs, share=0.6):
+    """[fits, screen box, view size]: the objects' bounding box is inside the 3-D view and
+    fills at least `share` of its width or height (after the camera's animation, if any)."""
+    import time
+
+    import FreeCAD
+
+    for _ in range(12):
+        FreeCADGui.updateGui()
+        time.sleep(0.1)
+    box = FreeCAD.BoundBox()
+    for o in objs:
+        box.add(o.Shape.BoundBox)
+    view = FreeCADGui.ActiveDocument.ActiveView
+    w, h = view.getSize()
+    xs, ys = zip(*(view.getPointOnScreen(box.getPoint(i)) for i in range(8)))
+    inside = min(xs) >= 0 and min(ys) >= 0 and max(xs) <= w and max(ys) <= h
+    fill = max((max(xs) - min(xs)) / w, (max(ys) - min(ys)) / h)
+    return [inside and fill >= share, [min(xs), max(xs), min(ys), max(ys)], [w, h]]
+
+
+def panel_fits():
+    """Whether the open task panel fits the Combo View at its default width: its buttons
+    (OK, Cancel, Close) inside the dock, the form no wider than it (issue 19: Cancel was cut
+    off). Returns [fits, the dock's width, the form's minimum width, buttons' right edges]."""
+    from PySide import QtGui
+
+    mw = FreeCADGui.getMainWindow()
+    dock = next(d for d in mw.findChildren(QtGui.QDockWidget) if d.windowTitle() == "Combo View")
+    left = dock.mapToGlobal(dock.rect().topLeft()).x()
+    right = dock.mapToGlobal(dock.rect().topRight()).x()
+    buttons = [
+        b
+        for b in dock.findChildren(QtGui.QPushButton)
+        if b.isVisible() and b.text().replace("&", "") in ("OK", "Cancel", "Close")
+    ]
+    edges = [b.mapToGlobal(b.rect().topRight()).x() for b in buttons]
+    starts = [b.mapToGlobal(b.rect().topLeft()).x() for b in buttons]
+    form = FreeCADGui.Control.activeDialog() and _active_form()
+    width = form.minimumSizeHint().width() if form is not None else -1
+    ok = bool(buttons) and all(left <= a and z <= right for a, z in zip(starts, edges))
+    return [ok and width <= dock.width(), dock.width(), width, edges]
+
+
+_forms = []
+
+
+def _active_form():
+    return _forms[-1] if _forms else None
+
+
 def gui_variants_panel(doc, target):
     """Issue 19: the Variants panel frames the building and its candidates, highlights the
     one picked, and Cancel leaves no undo step."""
@@ -186,11 +237,19 @@ def gui_editing(doc, objs):
     # Report: a click on a fallback row selects that building
     r["report_active"] = Report().IsActive()
     p = Report().Activated()
+    _forms.append(p.form)
+    for _ in range(5):
+        FreeCADGui.updateGui()
+    r["report_panel_fits"] = panel_fits()
+    # rows one sees at once (about 6 before), and the whole reason of one clicked
+    r["report_rows_shown"] = p.table.viewport().height() // max(1, p.table.rowHeight(0))
     rows = [i for i, e in enumerate(p.rows) if e["status"] == "fallback"]
     r["report_rows"] = p.table.rowCount()
     p.table.cellClicked.emit(rows[0], 0)
     sel = FreeCADGui.Selection.getSelection()
     r["report_click_selects"] = len(sel) == 1 and sel[0].SourceId == p.rows[rows[0]]["id"]
+    why = p.rows[rows[0]].get("reason") or "; ".join(p.rows[rows[0]].get("warnings", []))
+    r["report_details"] = [why, p.details.text()]
     p.accept()
     # Preferences page round trip
     before = preferences.get()
@@ -345,6 +404,10 @@ try:
 
     # Import through its task panel, driven as a user would: level 2, preview checked
     panel = ImportFootprints().Activated(sample)
+    _forms.append(panel.form)
+    for _ in range(5):
+        FreeCADGui.updateGui()
+    result["import_panel_fits"] = panel_fits()
     result["import_panel"] = {
         "crs": panel.crs.text(),
         "rows": panel.table.rowCount(),
@@ -455,6 +518,16 @@ try:
     # A city saved by the batch (headless) opens with its buildings shown and coloured.
     batch_doc = FreeCAD.openDocument(os.environ["URBANWB_GUI_BATCH_FCSTD"])
     FreeCADGui.updateGui()
+    result["batch_fitted"] = view_frames(  # what is drawn: buildings and roads
+        [
+            o
+            for o in batch_doc.Objects
+            if o.ViewObject is not None
+            and o.ViewObject.Visibility
+            and "Shape" in o.PropertiesList
+            and "Group" not in o.PropertiesList
+        ]
+    )
     FreeCADGui.ActiveDocument.ActiveView.viewIsometric()
     FreeCADGui.Selection.clearSelection()
     for o in batch_doc.Objects:  # the same centre of the city as the import's picture

@@ -97,6 +97,12 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
     ):
         assert result[key], (key, result.get("edit_state"))
     assert result["report_rows"] > 0
+    # the panels fit the Combo View's default width; the report shows many whole reasons
+    assert result["import_panel_fits"][0], result["import_panel_fits"]
+    assert result["report_panel_fits"][0], result["report_panel_fits"]
+    assert result["report_rows_shown"] >= min(12, result["report_rows"])
+    why, shown = result["report_details"]
+    assert why and why in shown
     # a building's part: drawn and picked in place of its outline, edited like a building
     assert not result["outline_drawn"] and result["parts_drawn"]
     hit, parts, _outline = result["click_picks"]
@@ -122,6 +128,7 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
     assert result["buildings"] > 500
     assert result["roads"] > 100 and result["roads_visible"]
     assert result["batch_buildings"] == result["buildings"]
+    assert result["batch_fitted"][0], result["batch_fitted"]  # opened: the view fits the city
     assert result["batch_visible"] and result["batch_view_proxies"] and result["batch_coloured"]
     # and the colours show: the batch's city opened in the window has red-brown roofs
     share = _roof_share(result["batch_shot"])
