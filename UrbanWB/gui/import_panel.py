@@ -62,7 +62,11 @@ class ImportPanel:
         self.template = QtGui.QComboBox()
         self.template.addItems(_names(PARAMS_DIR))
         self.template.setCurrentText(prefs["Template"])
-        lay.addRow("Parameter sets", self.template)
+        self.template.setToolTip(
+            "The table of parameter sets (templates/params): each building gets the set its "
+            "type and roof pick from it"
+        )
+        lay.addRow("Parameter table", self.template)
         self.mapping = QtGui.QComboBox()
         self.mapping.addItems(_names(TEMPLATES_DIR))
         self.mapping.setCurrentText(info["mapping"])

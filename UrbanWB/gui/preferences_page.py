@@ -18,7 +18,7 @@ class PreferencesPage:
         lay.addRow("Default storey height (m)", self.storey)
         self.template = QtGui.QComboBox()
         self.template.addItems(_names(PARAMS_DIR))
-        lay.addRow("Parameter-set template", self.template)
+        lay.addRow("Parameter table", self.template)
         self.level = QtGui.QSpinBox()
         self.level.setRange(1, 3)
         lay.addRow("Level of detail", self.level)
