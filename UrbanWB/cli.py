@@ -204,7 +204,8 @@ def _progress_bar(quiet):
         return None, None
     from tqdm import tqdm
 
-    bar = tqdm(total=0, unit="bldg", desc="building", file=sys.stderr, dynamic_ncols=True)
+    # steps: each solid (a building, or each of its parts), then each CAD-tree part, roads
+    bar = tqdm(total=0, unit="step", desc="building", file=sys.stderr, dynamic_ncols=True)
 
     def progress(done, total):
         if bar.total != total:

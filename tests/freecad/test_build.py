@@ -231,7 +231,7 @@ def test_cli_builds_and_reports(tmp_path):
         timeout=300,
     )
     assert r.returncode == 0, r.stderr
-    assert "bldg/s" in r.stderr  # the progress bar
+    assert "step/s" in r.stderr  # the progress bar
     summary = json.loads(r.stdout)["summary"]
     assert summary["built"] == 2 and summary["with_warnings"] == 1
 
