@@ -66,8 +66,8 @@ def gui_part_editing(doc, objs):
 
 
 def view_frames(objs, share=0.6):
-    """[fits, screen box, view size]: the objects' bounding box is inside the 3-D view and
-    fills at least `share` of its width or height (after the camera's animation, if any)."""
+    """[fits, screen box, view size]: the objects' bounding box is centred in the 3-D view
+    and fills at least `share` of its width or height (after the camera's animation)."""
     import time
 
     import FreeCAD
@@ -81,19 +81,27 @@ def view_frames(objs, share=0.6):
     view = FreeCADGui.ActiveDocument.ActiveView
     w, h = view.getSize()
     xs, ys = zip(*(view.getPointOnScreen(box.getPoint(i)) for i in range(8)))
-    inside = min(xs) >= 0 and min(ys) >= 0 and max(xs) <= w and max(ys) <= h
+    # a box's corners stick out past the shapes: its centre in the view's middle third and
+    # its size near the view's stand for "fitted" (unfitted, it was thousands of px away)
+    cx, cy = (min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2
+    centred = w / 3 <= cx <= 2 * w / 3 and h / 3 <= cy <= 2 * h / 3
     fill = max((max(xs) - min(xs)) / w, (max(ys) - min(ys)) / h)
-    return [inside and fill >= share, [min(xs), max(xs), min(ys), max(ys)], [w, h]]
+    return [centred and share <= fill <= 1.2, [min(xs), max(xs), min(ys), max(ys)], [w, h]]
 
 
 def panel_fits():
-    """Whether the open task panel fits the Combo View at its default width: its buttons
-    (OK, Cancel, Close) inside the dock, the form no wider than it (issue 19: Cancel was cut
-    off). Returns [fits, the dock's width, the form's minimum width, buttons' right edges]."""
+    """Whether the open task panel fits its dock at the default width (the Combo View in
+    0.20, the Tasks dock in 1.0): its buttons (OK, Cancel, Close) inside the dock, the form
+    no wider than it (issue 19: Cancel was cut off). Returns [fits, the dock's width, the
+    form's minimum width, buttons' right edges]."""
     from PySide import QtGui
 
-    mw = FreeCADGui.getMainWindow()
-    dock = next(d for d in mw.findChildren(QtGui.QDockWidget) if d.windowTitle() == "Combo View")
+    form = FreeCADGui.Control.activeDialog() and _active_form()
+    dock = form
+    while dock is not None and not isinstance(dock, QtGui.QDockWidget):
+        dock = dock.parentWidget()
+    if dock is None:
+        return [False, -1, -1, "the panel is in no dock"]
     left = dock.mapToGlobal(dock.rect().topLeft()).x()
     right = dock.mapToGlobal(dock.rect().topRight()).x()
     buttons = [
@@ -103,7 +111,6 @@ def panel_fits():
     ]
     edges = [b.mapToGlobal(b.rect().topRight()).x() for b in buttons]
     starts = [b.mapToGlobal(b.rect().topLeft()).x() for b in buttons]
-    form = FreeCADGui.Control.activeDialog() and _active_form()
     width = form.minimumSizeHint().width() if form is not None else -1
     ok = bool(buttons) and all(left <= a and z <= right for a, z in zip(starts, edges))
     return [ok and width <= dock.width(), dock.width(), width, edges]
