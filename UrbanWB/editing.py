@@ -9,6 +9,7 @@ import FreeCAD
 from .core.params import load_table
 from .core.roofs import types as roof_types
 from .make import tree
+from .objects.building import parts_of
 from .objects.tree import STRUCTURAL, in_tree
 
 # Building properties the Edit panel changes; lengths in mm as FreeCAD stores them.
@@ -98,10 +99,8 @@ def buildings_with_part(obj):
     return [o for o in obj.InList if is_building(o) and obj in (o.Parts or [])]
 
 
-def carried_by_parts(obj):
-    """The parts that carry `obj`'s shape (empty for a building without parts, or a part):
-    editing such an outline's storeys or roof changes nothing one sees."""
-    return [p for p in obj.Parts or [] if p is not None]
+# the parts that carry a building's shape: editing such an outline changes nothing one sees
+carried_by_parts = parts_of
 
 
 def building_values(obj):

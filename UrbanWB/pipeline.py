@@ -18,6 +18,7 @@ from .export import write_outputs
 from .formats import DEFAULT_FORMATS, check_formats
 from .make import make_city, make_pieces, make_roads
 from .make.tree import expand
+from .objects.building import leaves_of
 from .scale.chunks import DEFAULT_TIMEOUT_S, build_in_workers, can_spawn, default_jobs
 from .scale.tiled import generate_tiled
 
@@ -269,7 +270,7 @@ def expand_into_report(built, report, progress=None, cancelled=False):
     """CAD-tree mode for the built buildings: each entry's `cad_tree` is "tree", or why the
     building stays a solid (a tree it cannot express exactly, or a cancelled run: the
     buildings are all there, the rest as solids). `progress(done, total)` in solids."""
-    total = sum(len([p for p in b.Parts if p is not None]) or 1 for b in built)
+    total = sum(len(leaves_of(b)) for b in built)
     done = 0
 
     def step():
@@ -279,7 +280,7 @@ def expand_into_report(built, report, progress=None, cancelled=False):
             cancelled = True  # the building on hand is finished, the rest stay solids
 
     for b in built:
-        targets = [p for p in b.Parts if p is not None] or [b]
+        targets = leaves_of(b)
         kept = (
             {o.SourceId: TREE_CANCELLED for o in targets}
             if cancelled

@@ -137,7 +137,9 @@ def shown(obj):
     """Whether an object is drawn: a building whose parts carry its shape is not (its
     compound lies on them: a click would pick it, not the dome or porch under the mouse,
     and the coincident faces flicker); its parts are, each picked and edited on its own."""
-    return not [p for p in getattr(obj, "Parts", []) or [] if p is not None]
+    from ..objects.building import parts_of
+
+    return not parts_of(obj)
 
 
 def is_urban(obj):

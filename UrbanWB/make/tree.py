@@ -44,7 +44,7 @@ from ..core.roofs.boxes import (
 from ..core.roofs.flat import roof_well
 from ..core.roofs.polyhedra import RoofError, roof_part
 from ..objects import tree as tree_obj
-from ..objects.building import params_of
+from ..objects.building import leaves_of, params_of
 from ..units import MM_PER_M
 
 VOLUME_TOL = 1e-6
@@ -55,7 +55,7 @@ def expand(building, step=None, alive=None):
     """Turn `building` (and each of its parts) into a CAD tree. Returns {SourceId: why not}
     for those that stay solids (empty: all expanded). `step()` after each part, `alive()`
     after each feature (a monastery's tree takes seconds: a GUI stays painted)."""
-    targets = [p for p in building.Parts if p is not None] or [building]
+    targets = leaves_of(building)
     kept = {}
     for obj in targets:
         why = _expand_one(obj, alive)
@@ -70,7 +70,7 @@ def expand(building, step=None, alive=None):
 
 def collapse(building):
     """Back to solid mode: the tree's features go, the Building builds its own solid."""
-    for obj in [p for p in building.Parts if p is not None] or [building]:
+    for obj in leaves_of(building):
         _remove_tree(obj)
         obj.touch()
         obj.recompute()
@@ -147,7 +147,7 @@ def rebuild(building):
 
 def recompute(building):
     """Recompute a tree-mode Building after an edit: its features, then itself."""
-    for o in [p for p in building.Parts if p is not None] or [building]:
+    for o in leaves_of(building):
         if tree_obj.in_tree(o):
             _recompute(o)
         else:

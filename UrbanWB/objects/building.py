@@ -406,6 +406,17 @@ class Building(Proxy):
         obj.PartNames = part_names(obj.Detail, shape)
 
 
+def parts_of(obj):
+    """The parts that carry a building's shape (none for a building without parts, or a
+    part); a link to a deleted part reads as None and is left out."""
+    return [p for p in getattr(obj, "Parts", None) or [] if p is not None]
+
+
+def leaves_of(obj):
+    """What is built for a building: its parts, or itself."""
+    return parts_of(obj) or [obj]
+
+
 def elevation_of(obj):
     """The local z (mm) of a Building's ground (0 for documents saved before it had one)."""
     e = getattr(obj, "Elevation", None)
@@ -447,7 +458,7 @@ def params_of(obj):
 def build_building_shape(obj):
     """BuildResult of a Building object. A building with parts is the compound of its
     parts' solids (each part checked its own when it was built; a failed one is reported)."""
-    parts = [p for p in obj.Parts if p is not None]
+    parts = parts_of(obj)
     if parts:
         solids = [s for p in parts if not p.Shape.isNull() for s in p.Shape.Solids]
         if not solids:

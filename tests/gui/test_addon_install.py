@@ -3,7 +3,6 @@ and its packages in FreeCAD's AdditionalPythonPackages, where the Addon Manager'
 installer puts them (pip's --target). Without them, the Import command says which are
 missing and how to add them; with them, it builds the sample in the real window."""
 
-import json
 import os
 import re
 import shutil
@@ -12,6 +11,7 @@ import sys
 
 import pytest
 from conftest import REPO
+from freecad_window import run_in_window
 
 pytestmark = [
     pytest.mark.slow,
@@ -60,22 +60,12 @@ def _run(home, phase, tmp_path):
         "PATH": "/usr/local/bin:/usr/bin:/bin",
         "HOME": str(home),
         "LANG": "C.UTF-8",
-        "QTWEBENGINE_CHROMIUM_FLAGS": "--no-sandbox",
         "URBANWB_ADDON_RESULT": str(result),
         "URBANWB_ADDON_PHASE": phase,
         "URBANWB_ADDON_SAMPLE": SAMPLE,
         "URBANWB_ADDON_SHOT": str(tmp_path / "addon.png"),
     }
-    r = subprocess.run(
-        ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24", "freecad", SCRIPT],
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=900,
-    )
-    assert result.exists(), r.stdout[-3000:] + r.stderr[-3000:]
-    out = json.loads(result.read_text())
-    assert out["ok"], out.get("error")
+    out, _ = run_in_window(SCRIPT, env, result)
     return out
 
 

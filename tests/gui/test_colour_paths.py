@@ -4,14 +4,13 @@ edit, and opening a batch file. Each picture of the 3-D view (axonometric, Fit A
 least four distinct building colours; the grey of FreeCAD's default shows none."""
 
 import colorsys
-import json
 import os
 import shutil
-import subprocess
 
 import numpy as np
 import pytest
 from conftest import REPO
+from freecad_window import run_in_window
 
 SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "colour_paths_script.py")
 PATHS = (
@@ -71,23 +70,12 @@ def test_every_path_shows_the_building_colours(tmp_path, artifacts):
     api.generate(sample, str(tmp_path / "batch"), formats=["fcstd"])
     env = dict(
         os.environ,
-        QTWEBENGINE_CHROMIUM_FLAGS="--no-sandbox",
         URBANWB_GUI_RESULT=str(tmp_path / "colours.json"),
         URBANWB_GUI_SAMPLE=sample,
         URBANWB_GUI_SHOTS=str(artifacts),
         URBANWB_GUI_BATCH_FCSTD=str(tmp_path / "batch" / "lavra-sp.FCStd"),
     )
-    r = subprocess.run(
-        ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24", "freecad", SCRIPT],
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=900,
-    )
-    out = tmp_path / "colours.json"
-    assert out.exists(), r.stdout[-3000:] + r.stderr[-3000:]
-    result = json.loads(out.read_text())
-    assert result["ok"], result.get("error")
+    result, _ = run_in_window(SCRIPT, env, tmp_path / "colours.json")
     assert set(result["shots"]) == set(PATHS)
     found = {name: colours_in(p) for name, p in result["shots"].items()}
     for name in PATHS:

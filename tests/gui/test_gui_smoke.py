@@ -1,12 +1,11 @@
 """Real FreeCAD under Xvfb: activate the workbench, run Import on the sample, look at the view."""
 
-import json
 import os
 import shutil
-import subprocess
 
 import pytest
 from conftest import REPO
+from freecad_window import run_in_window
 
 SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "gui_smoke_script.py")
 
@@ -26,24 +25,13 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
         os.remove(shot)
     env = dict(
         os.environ,
-        QTWEBENGINE_CHROMIUM_FLAGS="--no-sandbox",
         URBANWB_GUI_RESULT=str(tmp_path / "gui.json"),
         URBANWB_GUI_SAMPLE=os.path.join(REPO, "samples", "lavra-sp.osm"),
         URBANWB_GUI_SHOT=shot,
         URBANWB_GUI_BATCH_FCSTD=str(tmp_path / "batch" / "lavra-sp.FCStd"),
         HOME=os.environ.get("HOME", "/root"),
     )
-    r = subprocess.run(
-        ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24", "freecad", SCRIPT],
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    result_file = tmp_path / "gui.json"
-    assert result_file.exists(), r.stdout[-3000:] + r.stderr[-3000:]
-    result = json.loads(result_file.read_text())
-    assert result["ok"], result.get("error")
+    result, r = run_in_window(SCRIPT, env, tmp_path / "gui.json", timeout=600)
     # saving, a saved copy and reopening left no red lines (one per object, before)
     assert result["report_view_errors"] == []
     for bad in ("not JSON serializable", "setAttr failed"):

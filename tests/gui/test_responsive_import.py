@@ -4,13 +4,12 @@ Import panel build in worker processes while FreeCAD's event loop runs at least 
 "Abort the operation?", cancels and keeps the buildings finished, each a valid solid, the
 rest reported failed with the reason."""
 
-import json
 import os
 import shutil
-import subprocess
 
 import pytest
 from conftest import REPO
+from freecad_window import run_in_window
 
 SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "responsive_import_script.py")
 
@@ -23,22 +22,11 @@ SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "responsive_im
 def test_import_keeps_the_window_live_and_esc_cancels(tmp_path, artifacts):
     env = dict(
         os.environ,
-        QTWEBENGINE_CHROMIUM_FLAGS="--no-sandbox",
         URBANWB_GUI_RESULT=str(tmp_path / "responsive.json"),
         URBANWB_GUI_SAMPLE=os.path.join(REPO, "samples", "lavra-sp.osm"),
         URBANWB_GUI_SHOT=os.path.join(artifacts, "gui_responsive_import.png"),
     )
-    r = subprocess.run(
-        ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24", "freecad", SCRIPT],
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=900,
-    )
-    out = tmp_path / "responsive.json"
-    assert out.exists(), r.stdout[-3000:] + r.stderr[-3000:]
-    result = json.loads(out.read_text())
-    assert result["ok"], result.get("error")
+    result, _ = run_in_window(SCRIPT, env, tmp_path / "responsive.json")
     assert result["panel_jobs"] >= 2  # the panel builds in workers where it can
     whole = result["whole"]
     assert whole["summary"]["buildings"] >= 500 and whole["buildings"] >= 500
