@@ -5,13 +5,13 @@ import json
 import time
 from dataclasses import asdict
 
-from ..cad.solids import shape_volume, top_z
+from ..cad.solids import shape_volume
 from ..core.detail import part_names
 from ..core.plan import analyse_building, fill_entries, set_gis_results
 from ..interpreter import trail
 from ..make import make_building
 from ..units import MM3_PER_M3, MM_PER_M
-from .solids import BuildTimeout, Clock, live_shape, solids_of, units_of
+from .solids import BuildTimeout, Clock, live_shape, solid_top, solids_of, units_of
 
 
 def store_report(city, report):
@@ -105,9 +105,11 @@ def build_into(
             analyse_building(spec, gis_options)
         fill_entries(report, spec)
         obj = make_building(doc, spec, lod)
+        tops = {}  # measured by the worker
         for o in list(obj.Parts) + [obj]:
             if item is not None and o.SourceId in item["shapes"]:
                 set_shape(o, item["shapes"][o.SourceId])
+                tops[o.SourceId] = getattr(item["shapes"][o.SourceId], "top", None)
             else:
                 o.recompute()
                 # recompute() leaves it touched: doc.recompute() would build it again
@@ -116,7 +118,7 @@ def build_into(
                 step()  # a part's solid built here
             elif alive is not None:
                 alive()
-        record(report, obj)
+        record(report, obj, tops)
         if obj.BuildStatus in ("built", "fallback"):
             built.append(obj)
         else:
@@ -132,7 +134,7 @@ class Stream:
     For at most PER_CALL_S a call, so that an idle worker is not kept waiting for its next
     chunk, nor a GUI for its events (a building of many parts takes longer)."""
 
-    PER_CALL_S = 0.1
+    PER_CALL_S = 0.05
 
     def __init__(self, doc, specs, report, lod, gis_options, alive=None):
         self.doc, self.specs, self.report = doc, specs, report
@@ -176,8 +178,10 @@ def set_shape(obj, result):
     obj.purgeTouched()
 
 
-def record(report, obj):
-    """Copy a built object's result into its report entry (and its parts')."""
+def record(report, obj, tops=None):
+    """Copy a built object's result into its report entry (and its parts'). `tops`: {id:
+    solid_top in mm} where a worker measured it."""
+    tops = tops or {}
     for o in list(obj.Parts) + [obj]:
         e = report.entry(o.SourceId)
         if e is None:
@@ -185,15 +189,12 @@ def record(report, obj):
         if o.BuildStatus in ("built", "fallback"):
             volume = o.SolidVolume.Value or shape_volume(o.Shape)
             e.volume_m3 = round(volume / MM3_PER_M3, 3)
-            # the solid's real top: the ridge, a dome's crown or Box3, above ground (at
-            # level 3 the roof part's, which carries those: walls and windows stay below)
-            top = o.Shape
             if o.PartNames:
-                subs = top.SubShapes
-                e.windows = len(subs[o.PartNames.index("Glass")].Solids)
-                roof = subs[o.PartNames.index("Roof")]
-                top = roof if roof.Solids else top
-            e.height_m = round(top_z(top) / MM_PER_M, 3)
+                e.windows = len(o.Shape.SubShapes[o.PartNames.index("Glass")].Solids)
+            top = tops.get(o.SourceId)
+            if top is None:
+                top = solid_top(o.Shape, o.PartNames)
+            e.height_m = round(top / MM_PER_M, 3)
             if o.BuildStatus == "fallback":
                 e.status, e.reason = "fallback", o.BuildNote
         else:

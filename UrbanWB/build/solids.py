@@ -9,8 +9,9 @@ import FreeCAD
 
 from ..cad.build import build_shape
 from ..cad.result import BuildResult, SolidResult
-from ..cad.solids import shape_volume
+from ..cad.solids import shape_volume, top_z
 from ..core.build_params import from_spec
+from ..core.detail import part_names
 from ..core.plan import analyse_building, gis_results
 
 
@@ -22,7 +23,7 @@ def solids_of(spec, lod, gis_options=None, as_brep=False, step=None):
     shapes = {}
     for leaf in spec.parts or [spec]:
         r = build_shape(from_spec(leaf, lod))
-        shapes[leaf.id] = as_solid_result(r) if as_brep else r
+        shapes[leaf.id] = as_solid_result(r, lod) if as_brep else r
         if step is not None:
             step(leaf.id)
     return {"gis": gis_results(spec), "shapes": shapes}
@@ -34,15 +35,27 @@ def units_of(spec):
     return len(spec.parts) or 1
 
 
-def as_solid_result(r):
-    """A BuildResult as a worker sends it: BREP text and the volume measured here."""
+def as_solid_result(r, lod):
+    """A BuildResult as a worker sends it: BREP text, and the volume and top measured here
+    (for a large building each is a tenth of a second the parent, a GUI, need not spend)."""
+    shape = r.shape
     return SolidResult(
-        r.shape.exportBrepToString() if r.shape is not None else None,
+        shape.exportBrepToString() if shape is not None else None,
         r.problems,
         r.note,
-        shape_volume(r.shape) if r.shape is not None else 0.0,
+        shape_volume(shape) if shape is not None else 0.0,
         r.enclosed,
+        solid_top(shape, part_names(lod, shape)) if shape is not None else None,
     )
+
+
+def solid_top(shape, names):
+    """The solid's real top (mm): the ridge, a dome's crown or Box3, above ground; at level
+    3 the roof part's, which carries those (walls and windows stay below)."""
+    if names:
+        roof = shape.SubShapes[names.index("Roof")]
+        shape = roof if roof.Solids else shape
+    return top_z(shape)
 
 
 def live_shape(result):
@@ -54,7 +67,8 @@ def live_shape(result):
     import Part
 
     shape = Part.Shape()
-    shape.importBrepFromString(result.brep)
+    # False: no progress bar of its own (in the GUI it would reset the run's bar to 0)
+    shape.importBrepFromString(result.brep, False)
     return shape, result.volume
 
 

@@ -115,5 +115,5 @@ def brep_solid(points_m, faces):
         f"TShapes {total}\n" + "\n".join(shapes) + "\n\n+1 0 \n"
     )
     shape = Part.Shape()
-    shape.importBrepFromString(text)
+    shape.importBrepFromString(text, False)  # no progress bar of its own
     return shape.Solids[0] if shape.Solids else shape

@@ -29,3 +29,4 @@ class SolidResult:
     note: Optional[str] = None
     volume: float = 0.0  # mm3 of its solids, as measured when they were checked
     enclosed: float = 0.0  # as BuildResult.enclosed
+    top: Optional[float] = None  # mm: build/solids.solid_top, measured by the worker

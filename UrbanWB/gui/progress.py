@@ -12,7 +12,15 @@ import FreeCAD
 import FreeCADGui
 from PySide import QtCore, QtGui
 
-EVENTS_S = 0.1  # the longest the window goes without handling its events
+EVENTS_S = 0.05  # the longest the window goes without handling its events
+SHOW_AFTER_S = 2.0  # the sequencer's own delay before it shows its bar
+
+
+def _status_bar_widget():
+    """The sequencer's progress bar in the status bar (there is one), or None."""
+    mw = FreeCADGui.getMainWindow()
+    bars = mw.statusBar().findChildren(QtGui.QProgressBar) if mw is not None else []
+    return bars[0] if len(bars) == 1 else None
 
 
 class _EscWatch(QtCore.QObject):
@@ -44,6 +52,7 @@ class ProgressBar:
 
     def _start(self, text, total):
         self.total = total
+        self.started_at = time.monotonic()
         self.bar = FreeCAD.Base.ProgressIndicator()
         self.bar.start(text, max(1, total))
         if not self.cancelled:
@@ -84,7 +93,22 @@ class ProgressBar:
         elif time.monotonic() - self.events_at >= EVENTS_S:
             FreeCADGui.updateGui()  # the sequencer's filter passes only paints and Esc
             self.events_at = time.monotonic()
+            self._reclaim()
         return not self.cancelled
+
+    def _reclaim(self):
+        """Put the status bar's widget back on this run. The sequencer shares it: FreeCAD
+        0.20's Start page, a web view, sets it to 0..100 when it (re)loads, even during an
+        import, and hides it when loaded, so the bar would read 0 %, then vanish."""
+        widget = _status_bar_widget()
+        if widget is None or time.monotonic() - self.started_at < SHOW_AFTER_S:
+            return
+        if widget.maximum() != max(1, self.total):
+            widget.setRange(0, max(1, self.total))
+        if widget.value() < min(self.shown, self.total):
+            widget.setValue(min(self.shown, self.total))
+        if not widget.isVisible():
+            widget.show()
 
     def stop(self):
         if self.esc is not None:

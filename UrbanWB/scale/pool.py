@@ -32,7 +32,11 @@ from ..interpreter import spawn_context
 
 CRASH_RETRIES = 2  # a job that dies outside any building is retried this often, then failed
 RECYCLE_MIB = 1024  # default memory past which an idle worker is replaced
-POLL_S = 0.1  # the longest the parent waits between progress calls (a GUI repaints then)
+POLL_S = 0.05  # the longest the parent waits between progress calls (a GUI repaints then)
+# Workers yield the CPU to their parent: it puts their solids in the document one at a time
+# (the run's serial step) and, in the GUI, keeps the window painted; on a busy machine a
+# worker of equal priority would hold the window's event loop back for its time slices.
+WORKER_NICE = 10
 
 
 def rss_mib(pid):
@@ -51,6 +55,10 @@ def _load(path):
 
 def _serve(conn, func_path):
     """Worker main loop: run the jobs the parent sends until it sends None."""
+    try:
+        os.nice(WORKER_NICE)
+    except OSError:  # a platform without priorities: run as the parent does
+        pass
     func = _load(func_path)
 
     def emit(kind, item_id=None, result=None):

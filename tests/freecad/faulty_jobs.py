@@ -46,3 +46,8 @@ def hog(payload, failed, done, emit):
     which process ran the job."""
     _KEPT.append(bytearray(b"x" * (payload["mib"] * 2**20)))
     return os.getpid()
+
+
+def priority(payload, failed, done, emit):
+    """This worker's niceness."""
+    return os.nice(0)

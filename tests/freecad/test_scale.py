@@ -19,7 +19,7 @@ from conftest import REPO  # noqa: E402
 from bench.synthetic_city import city as synthetic_city  # noqa: E402
 from UrbanWB import api  # noqa: E402
 from UrbanWB.core.report import Report  # noqa: E402
-from UrbanWB.scale.pool import run_jobs  # noqa: E402
+from UrbanWB.scale.pool import WORKER_NICE, run_jobs  # noqa: E402
 from UrbanWB.scale.tiled import generate_tiled, tile_jobs  # noqa: E402
 
 CRS = "EPSG:25832"
@@ -88,6 +88,13 @@ def test_a_python_error_fails_its_job_and_the_worker_carries_on():
         2: "RuntimeError: not a kernel problem",
     }
     assert out.restarts == 0
+
+
+def test_workers_yield_the_cpu_to_their_parent():
+    """Workers run WORKER_NICE below the parent, so on a busy machine the parent (which puts
+    their solids in, and in the GUI keeps the window painted) is not held back by them."""
+    out = run_jobs("faulty_jobs:priority", [(1, {}), (2, {})], 2)
+    assert set(out.results.values()) == {min(19, os.nice(0) + WORKER_NICE)}
 
 
 def test_a_worker_that_grew_past_its_memory_is_replaced_between_jobs():

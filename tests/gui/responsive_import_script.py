@@ -17,20 +17,34 @@ shot = os.environ["URBANWB_GUI_SHOT"]
 result = {"ok": False}
 
 
+def now():
+    """(wall-clock time, seconds this thread has so far waited for a CPU while runnable).
+    The second is the kernel's run-queue wait (/proc/thread-self/schedstat): on a busy
+    machine (CI runs two suites side by side on two cores) other processes' time slices
+    are not time the workbench held the event loop."""
+    try:
+        with open("/proc/thread-self/schedstat") as f:
+            waited = int(f.read().split()[1]) / 1e9
+    except (OSError, ValueError, IndexError):
+        waited = 0.0
+    return time.monotonic(), waited
+
+
 class Watch:
     """Every 20 ms, when the event loop lets it: the time and the progress bar's value.
     `on_tick(watch)` runs on each tick (the cancelling run presses Esc from there)."""
 
     def __init__(self, on_tick=None):
-        self.ticks, self.values, self.on_tick = [], [], on_tick
+        self.ticks, self.values, self.texts, self.on_tick = [], [], [], on_tick
         self.timer = QtCore.QTimer()
         self.timer.timeout.connect(self.tick)
         self.timer.start(20)
 
     def tick(self):
-        self.ticks.append(time.monotonic())
+        self.ticks.append(now())
         bars = [b for b in mw.statusBar().findChildren(QtGui.QProgressBar) if b.isVisible()]
         self.values.append(max((b.value() for b in bars), default=None))
+        self.texts.append(max((b.text() for b in bars), default=""))
         self.maximum = max((b.maximum() for b in bars), default=getattr(self, "maximum", 0))
         if self.on_tick is not None:
             self.on_tick(self)
@@ -38,20 +52,34 @@ class Watch:
     def stop(self):
         self.timer.stop()
 
-    def summary(self, t0, t1):
-        ts = [t0] + [t for t in self.ticks if t0 <= t <= t1] + [t1]
-        gaps = [b - a for a, b in zip(ts, ts[1:])]
+    def summary(self, m0, m1):
+        """Gaps between ticks from mark m0 to m1 (now() values): on the wall clock, and less
+        the time the kernel kept the GUI thread waiting for a CPU (the workbench's own)."""
+        ms = [m0] + [m for m in self.ticks if m0[0] <= m[0] <= m1[0]] + [m1]
+        gaps = [
+            {
+                "at_s": round(a[0] - m0[0], 2),
+                "own_s": round((b[0] - a[0]) - (b[1] - a[1]), 3),
+                "wall_s": round(b[0] - a[0], 3),
+            }
+            for a, b in zip(ms, ms[1:])
+        ]
+        # the bar's value and text on the tick that ended each gap: where it happened
+        after = {m: (v, x) for m, v, x in zip(self.ticks, self.values, self.texts)}
+        for g, b in zip(gaps, ms[1:]):
+            g["bar"] = after.get(b)
         shown = [v for v in self.values if v is not None]
         rises = sum(1 for a, b in zip(shown, shown[1:]) if b > a)
         return {
-            "seconds": round(t1 - t0, 2),
-            "ticks": len(ts) - 2,
-            "longest_gap_s": round(max(gaps), 3),
-            "gaps_over_half_second": sum(1 for g in gaps if g > 0.5),
-            "long_gaps_at_s": [
-                (round(a - t0, 2), round(b - a, 2)) for a, b in zip(ts, ts[1:]) if b - a > 0.5
-            ],
+            "seconds": round(m1[0] - m0[0], 2),
+            "waited_for_cpu_s": round(m1[1] - m0[1], 2),
+            "ticks": len(ms) - 2,
+            "longest_gap_s": max(g["own_s"] for g in gaps),
+            "longest_wall_gap_s": max(g["wall_s"] for g in gaps),
+            "longest_gaps": sorted(gaps, key=lambda g: -g["own_s"])[:5],
+            "longest_wall_gaps": sorted(gaps, key=lambda g: -g["wall_s"])[:5],
             "progress_rises": rises,
+            "progress_values": [v for i, v in enumerate(shown) if i == 0 or v != shown[i - 1]],
             "progress_max_seen": max(shown, default=None),
             "progress_maximum": self.maximum,
         }
@@ -64,9 +92,9 @@ def import_level_2(tree):
     panel.lod.setCurrentIndex(1)
     panel.tree.setChecked(tree)
     result.setdefault("panel_jobs", panel.options().get("jobs", 1))
-    t0 = time.monotonic()
+    m0 = now()
     panel.accept()
-    return t0, time.monotonic()
+    return m0, now()
 
 
 def buildings(doc):
@@ -89,9 +117,9 @@ try:
     # 1. the whole sample as solids: the event loop at least every 0.5 s, the bar rising
     doc = FreeCAD.newDocument("Whole")
     watch = Watch()
-    t0, t1 = import_level_2(tree=False)
+    m0, m1 = import_level_2(tree=False)
     watch.stop()
-    result["whole"] = watch.summary(t0, t1)
+    result["whole"] = watch.summary(m0, m1)
     result["whole"]["buildings"] = len(buildings(doc))
     result["whole"]["summary"] = run_report(doc)["summary"]
     for _ in range(10):
@@ -110,7 +138,7 @@ try:
     def press_esc_then_yes(w):
         value = w.values[-1]
         if state["esc_at"] is None and value and w.maximum and value >= w.maximum / 3:
-            state["esc_at"], state["esc_time"] = value, time.monotonic()
+            state["esc_at"], state["esc_time"] = value, now()
             for kind in (QtCore.QEvent.KeyPress, QtCore.QEvent.KeyRelease):
                 QtGui.QApplication.postEvent(
                     mw, QtGui.QKeyEvent(kind, QtCore.Qt.Key_Escape, QtCore.Qt.NoModifier)
@@ -121,11 +149,11 @@ try:
             box.button(QtGui.QMessageBox.Yes).click()
 
     watch = Watch(press_esc_then_yes)
-    t0, t1 = import_level_2(tree=True)
+    m0, m1 = import_level_2(tree=True)
     watch.stop()
-    result["cancelled"] = watch.summary(t0, t1)
+    result["cancelled"] = watch.summary(m0, m1)
     if state["esc_time"]:
-        result["cancelled"]["before_esc"] = watch.summary(t0, state.pop("esc_time"))
+        result["cancelled"]["before_esc"] = watch.summary(m0, state.pop("esc_time"))
     result["cancelled"].update(state)
     bs = buildings(doc)
     result["cancelled"]["buildings"] = len(bs)

@@ -1,9 +1,12 @@
 """A responsive import in the real window (issue 19): the sample's 556 buildings through the
 Import panel build in worker processes while FreeCAD's event loop runs at least every 0.5 s
-(a QTimer's ticks) and its progress bar rises, per solid; Esc, then Yes to FreeCAD's
+(a QTimer's ticks; less the time the kernel kept the GUI thread waiting for a CPU, which on
+a busy machine is other processes' time, not the workbench's) and its progress bar rises,
+per solid; Esc, then Yes to FreeCAD's
 "Abort the operation?", cancels and keeps the buildings finished, each a valid solid, the
 rest reported failed with the reason."""
 
+import json
 import os
 import shutil
 
@@ -27,15 +30,24 @@ def test_import_keeps_the_window_live_and_esc_cancels(tmp_path, artifacts):
         URBANWB_GUI_SHOT=os.path.join(artifacts, "gui_responsive_import.png"),
     )
     result, _ = run_in_window(SCRIPT, env, tmp_path / "responsive.json")
+    # the measurements, kept beside the screenshot: where a long gap fell, if one did
+    with open(os.path.join(artifacts, "gui_responsive_import.json"), "w") as f:
+        json.dump(result, f, indent=1)
     assert result["panel_jobs"] >= 2  # the panel builds in workers where it can
     whole = result["whole"]
     assert whole["summary"]["buildings"] >= 500 and whole["buildings"] >= 500
     assert whole["summary"]["failed"] == 0
     assert whole["longest_gap_s"] <= 0.5, whole
+    assert whole["longest_wall_gap_s"] <= 2.0, whole  # and no freeze, however busy the CPU
     assert whole["progress_rises"] >= 10, whole
+    # one run, one bar, not restarted: it falls back only for a moment, where FreeCAD 0.20's
+    # Start page (a web view) takes the shared widget over to show its own loading
+    values = whole["progress_values"]
+    assert sum(1 for a, b in zip(values, values[1:]) if b < a) <= 3, whole
     cancelled = result["cancelled"]
     assert cancelled["answered"] and "abort" in cancelled["answered"].lower()
     assert cancelled["before_esc"]["longest_gap_s"] <= 0.5, cancelled
+    assert cancelled["before_esc"]["longest_wall_gap_s"] <= 2.0, cancelled
     # kept: what was finished, every solid valid; the rest failed, saying why
     assert 0 < cancelled["buildings"] < whole["buildings"], cancelled
     assert cancelled["solids_valid"]
