@@ -29,6 +29,7 @@ from UrbanWB.cad.build import build_shape  # noqa: E402
 from UrbanWB.cad.solids import prism  # noqa: E402
 from UrbanWB.core.build_params import from_spec  # noqa: E402
 from UrbanWB.core.plan import plan_city  # noqa: E402
+from UrbanWB.core.roofs.party_walls import RECTANGLE, long_axis  # noqa: E402
 from UrbanWB.readers import read_features  # noqa: E402
 from UrbanWB.readers.citygml import _own  # noqa: E402
 from UrbanWB.readers.xml_safe import gml_id, iter_elements, local  # noqa: E402
@@ -169,6 +170,42 @@ def measure(path=TILE):
     return rows, skipped
 
 
+def _truth_ridge(surfaces):
+    """Unit vector of the official roof's ridge in plan (the points within 15 cm of its
+    top), or None where the top is a point."""
+    pts = np.vstack(surfaces["RoofSurface"])
+    top = pts[pts[:, 2] > pts[:, 2].max() - 0.15][:, :2]
+    top = top - top.mean(axis=0)
+    if len(top) < 2 or np.abs(top).max() < 0.5:
+        return None
+    return np.linalg.svd(top)[2][0]
+
+
+def ridge_directions(path=TILE):
+    """How often the plan's ridge runs the way the official roof's does, over the box-like
+    gabled units: (units, matches with the plan's orientation, matches had every ridge
+    run along its house's own longer side). Within 45 degrees counts as the same way."""
+    plan = plan_city(read_features(path), path, analyse=False)
+    units, ours, own = 0, 0, 0
+    for uid, surfaces in _units(path).items():
+        spec = plan.specs_by_id.get(uid)
+        if spec is None or spec.roof_shape != "gabled" or not spec.footprint_wkt:
+            continue
+        poly = shapely.from_wkt(spec.footprint_wkt)
+        if poly.geom_type != "Polygon" or poly.area < RECTANGLE * (
+            poly.minimum_rotated_rectangle.area
+        ):
+            continue
+        d = _truth_ridge(surfaces)
+        if d is None:
+            continue
+        along = abs(float(np.dot(d, long_axis(poly)))) >= np.cos(np.radians(45))
+        units += 1
+        own += along
+        ours += along == (spec.roof_orientation != "across")
+    return units, ours, own
+
+
 TILES = [
     os.path.join(SHARED, "nrw-lod2", f"LoD2_32_{t}_1_NW.gml")
     for t in ("326_5727", "327_5727", "328_5729")
@@ -225,6 +262,11 @@ def main(*paths):
                 + (f"; {note}" if note else "")
             )
         print(f"not compared: {dict(skipped)}")
+        n, ours, own = ridge_directions(path)
+        print(
+            f"ridge direction as the official roof's: {ours} of {n} box-like gabled units "
+            f"({own} had every ridge run along its house's longer side)"
+        )
 
 
 if __name__ == "__main__":

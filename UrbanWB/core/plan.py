@@ -20,6 +20,7 @@ from .repair import MIN_AREA_M2, MIN_PART_AREA_M2, repair_footprint
 from .report import Report, ReportEntry
 from .roads import RoadSpec, plan_road
 from .roofs.lean_to import lean_to_bearings
+from .roofs.party_walls import ridge_orientations
 
 
 class PlanError(ValueError):
@@ -218,6 +219,14 @@ def plan_city(
         entries[fid].warnings.append(
             f"lean-to falls away from its neighbour (bearing {bearing:.0f} deg)"
         )
+    # ridges without an orientation run across the party walls of a row of houses
+    for fid, orientation in ridge_orientations(list(specs.values())).items():
+        specs[fid].roof_orientation = orientation
+        specs[fid].defaulted.append("roof_orientation")
+        if orientation == "across":
+            entries[fid].warnings.append(
+                "ridge runs across the walls it shares with its neighbours (a row of houses)"
+            )
     for spec in top:
         if analyse:
             analyse_building(spec, gis_options)

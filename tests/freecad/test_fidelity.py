@@ -24,3 +24,18 @@ def test_pitched_units_match_the_official_solids():
         ours, mid = np.median(rows[kind]["ours"]), np.median(rows[kind]["lod1_mid"])
         assert ours > 0.95 and ours > mid, kind
     assert np.median(rows["flat"]["ours"]) > 0.97
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("tile", ["326_5727", "327_5727", "328_5729"])
+def test_ridges_of_rows_of_houses_run_as_the_official_roofs_do(tile):
+    """Without a roof:orientation, a house in a block of houses sharing walls takes the
+    block's longer side for its ridge (core/roofs/party_walls.py): on each shared tile that
+    matches the official ridges of box-like gabled units more often than each house's own
+    longer side does, and for at least three in four."""
+    import fidelity
+
+    units, ours, own = fidelity.ridge_directions(shared(f"nrw-lod2/LoD2_32_{tile}_1_NW.gml"))
+    assert units >= 40
+    assert ours > own, (units, ours, own)
+    assert ours >= 0.75 * units, (units, ours, own)
