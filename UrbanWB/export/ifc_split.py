@@ -8,9 +8,9 @@ from typing import List
 
 import FreeCAD
 import Part
+import shapely
 from shapely.geometry import Polygon
 from shapely.geometry.polygon import orient
-from shapely.ops import unary_union
 
 from ..cad.brep.faces import (
     MM,
@@ -22,7 +22,10 @@ from ..cad.brep.faces import (
     prism_from_face,
     straight,
 )
+from .ifc_geometry import WELD_M
 from .roof_slabs import roof_slabs
+
+JOIN_M = 1e-9  # wall pieces nearer than this are one ring
 
 
 @dataclass
@@ -136,7 +139,10 @@ def wall_rings(solids, rel_tol=1e-6):
                     polys.append(
                         Polygon([q[:2] for q in loops[0]], [[q[:2] for q in h] for h in loops[1:]])
                     )
-    ring = unary_union(polys).buffer(0)
+    # on a grid of JOIN_M: pieces that meet along an edge, but nanometres apart after the
+    # millimetre B-rep, would leave a corner joint as a polygon of its own and pinch the
+    # ring at the footprint's corner (a non-manifold wall in the IFC)
+    ring = shapely.union_all(polys, grid_size=JOIN_M)
     geoms = [g for g in getattr(ring, "geoms", [ring]) if g.area > 1e-9]
     return [(g, z0 / MM, z1 / MM) for g in geoms]
 
@@ -163,8 +169,10 @@ def despiked(coords, tol=1e-6):
 
 
 def polygon_prism(poly, z0, z1):
-    """The Prism of a shapely polygon standing from z0 to z1 (metres)."""
-    poly = orient(poly.simplify(1e-7), 1.0)
+    """The Prism of a shapely polygon standing from z0 to z1 (metres). Bends of its rings
+    under WELD_M are straightened: a survey's edge bent by a tenth of a millimetre made
+    web-ifc cut a wall's openings 0.7 % wrong (ifcopenshell read it right)."""
+    poly = orient(poly.simplify(WELD_M), 1.0)
 
     def prof(ring):
         c = despiked(list(ring.coords))

@@ -122,3 +122,34 @@ def inside_out(f):
             if not it.next():
                 break
     return out
+
+
+def non_manifold_walls(f, weld_m=1e-5):
+    """[(name, edges)] of the walls ifcopenshell meshes (openings cut) with edges not shared
+    by exactly two triangles: a wall pinched at a corner (its ring touching the footprint)
+    or left with a gap. Vertices nearer than weld_m are one."""
+    from collections import Counter
+
+    import numpy as np
+
+    settings = ifcopenshell.geom.settings()
+    settings.set("use-world-coords", True)
+    out = []
+    it = ifcopenshell.geom.iterator(settings, f, max(1, multiprocessing.cpu_count()))
+    if it.initialize():
+        while True:
+            sh = it.get()
+            p = f.by_id(sh.id)
+            if p.is_a("IfcWall"):
+                v = np.round(np.array(sh.geometry.verts).reshape(-1, 3) / weld_m).astype(np.int64)
+                _, ids = np.unique(v, axis=0, return_inverse=True)
+                tris = ids.reshape(-1)[np.array(sh.geometry.faces)].reshape(-1, 3)
+                edges = Counter(
+                    tuple(sorted(e)) for a, b, c in tris for e in ((a, b), (b, c), (c, a))
+                )
+                bad = sum(1 for n in edges.values() if n != 2)
+                if bad:
+                    out.append((p.Name, bad))
+            if not it.next():
+                break
+    return out

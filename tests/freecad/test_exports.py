@@ -780,3 +780,17 @@ def test_level3_storeys_go_into_the_step_once(city, tmp_path, monkeypatch):
     each = open(path + ".each", encoding="utf-8").read()
     assert text.count("MANIFOLD_SOLID_BREP(") < 0.7 * each.count("MANIFOLD_SOLID_BREP(")
     assert len(text) < 0.9 * len(each)
+
+
+def test_wall_pieces_nanometres_apart_join_into_one_ring():
+    """A corner joint whose edge lies a fraction of a nanometre off its slab's (the
+    millimetre B-rep's rounding) joins the slab's ring: left apart, it pinched the IFC
+    wall at the corner."""
+    from UrbanWB.export.ifc_split import wall_rings
+
+    slab = Part.makeBox(1000, 200, 3000)
+    joint = Part.makeBox(200, 200, 3000, FreeCAD.Vector(1000 + 3e-7, 0, 0))  # 0.3 nm off
+    (ring,) = wall_rings([slab, joint])
+    poly, z0, z1 = ring
+    assert poly.geom_type == "Polygon" and abs(poly.area - 1.2 * 0.2) < 1e-9
+    assert (z0, z1) == (0.0, 3.0)

@@ -63,9 +63,13 @@ def test_webifc_agrees_on_every_product_of_the_shared_datasets(rel, lod, tmp_pat
     # and no wall comes out inside out once its openings are cut (NRW had one: a spike of
     # 0.85 mm left by the union of its mitred pieces)
     import ifcopenshell
-    from checks.ifc_check import inside_out
+    from checks.ifc_check import inside_out, non_manifold_walls
 
-    assert inside_out(ifcopenshell.open(str(path))) == []
+    f = ifcopenshell.open(str(path))
+    assert inside_out(f) == []
+    # and every wall is a clean closed shell (NRW had 5 pinched at a corner, where the
+    # union of the mitred pieces left a corner joint apart by nanometres)
+    assert non_manifold_walls(f) == []
 
 
 def test_the_check_can_fail(tmp_path):
