@@ -41,12 +41,19 @@ def picture(name, doc):
     ) / max(1, len(bs))
 
 
-def import_with_panel(lod):
-    """Import the sample through the command's task panel, at `lod`, into the active document."""
+# The monastery's core (lon, lat), about 110 of the 556 buildings and most of the coloured
+# churches: level 3 of the whole city twice over held 12 GB in FreeCAD 1.0
+CORE = "38.1265, 56.3078, 38.1345, 56.3128"
+
+
+def import_with_panel(lod, box=""):
+    """Import the sample through the command's task panel, at `lod`, into the active document
+    (only inside `box`, as typed into the panel's field)."""
     from UrbanWB.gui.commands import ImportFootprints
 
     panel = ImportFootprints().Activated(sample)
     panel.lod.setCurrentIndex(lod - 1)
+    panel.bbox.setText(box)
     panel.tree.setChecked(False) if hasattr(panel, "tree") else None
     panel.accept()
     settle()
@@ -74,14 +81,23 @@ try:
     # 3. A second import into that same document
     import_with_panel(2)
     picture("second_import", existing)
-    # 4. Level 3
+    # 4. Level 3, of the monastery's core
     l3 = FreeCAD.newDocument("Level3")
-    import_with_panel(3)
+    import_with_panel(3, CORE)
     picture("import_level_3", l3)
-    # 5. Generate at level 3 on the level-2 city of step 1
+    core = {o.SourceId for o in l3.Objects if "BuildStatus" in o.PropertiesList}
+    # 5. Generate at level 3 on the same buildings, selected in the level-2 city of step 1
     FreeCAD.setActiveDocument(own.Name)
     FreeCADGui.Selection.clearSelection()
+    for o in own.Objects:
+        if "BuildStatus" in o.PropertiesList and o.Role == "building" and o.SourceId in core:
+            FreeCADGui.Selection.addSelection(o)
+    chosen = FreeCADGui.Selection.getSelection()
+    result["generated_level_3"] = len(chosen)
     Generate().Activated(lod=3)
+    settle()
+    result["level_3_after_generate"] = sum(1 for o in chosen if o.Detail == 3)
+    FreeCADGui.Selection.clearSelection()  # the selection's highlight is no building colour
     settle()
     picture("generate_level_3", own)
     # 6. Edit: a building's walls blue through the Edit panel, OK

@@ -83,3 +83,6 @@ def test_every_path_shows_the_building_colours(tmp_path, artifacts):
         assert result["faces_coloured"][name] == 1.0, (name, result["faces_coloured"])
         assert n >= 4, f"{name}: {n} building colours ({share:.1%} coloured pixels): {found}"
     assert result["edited_blue"]
+    # Generate took the monastery's core to level 3, as the level-3 import built it
+    assert result["generated_level_3"] >= 50
+    assert result["level_3_after_generate"] == result["generated_level_3"]
