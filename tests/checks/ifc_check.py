@@ -99,28 +99,36 @@ def check_ifc(path):
 logging.getLogger("ifcopenshell").setLevel(logging.ERROR)
 
 
-def inside_out(f):
-    """[(class, name, m3)] of the products ifcopenshell meshes inside out (openings cut):
-    a negative volume by the divergence theorem over its triangles."""
+def _meshes(f):
+    """(product, vertices (n, 3), triangles (m, 3)) of every shape ifcopenshell meshes in
+    world coordinates, openings cut."""
     import numpy as np
 
     settings = ifcopenshell.geom.settings()
     settings.set("use-world-coords", True)
-    out = []
     it = ifcopenshell.geom.iterator(settings, f, max(1, multiprocessing.cpu_count()))
     if it.initialize():
         while True:
             sh = it.get()
             v = np.array(sh.geometry.verts).reshape(-1, 3)
             t = np.array(sh.geometry.faces).reshape(-1, 3)
-            if len(t):
-                a, b, c = v[t[:, 0]], v[t[:, 1]], v[t[:, 2]]
-                vol = float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6)
-                p = f.by_id(sh.id)
-                if vol < 0 and not p.is_a("IfcOpeningElement"):
-                    out.append((p.is_a(), p.Name, vol))
+            yield f.by_id(sh.id), v, t
             if not it.next():
                 break
+
+
+def inside_out(f):
+    """[(class, name, m3)] of the products ifcopenshell meshes inside out (openings cut):
+    a negative volume by the divergence theorem over its triangles."""
+    import numpy as np
+
+    out = []
+    for p, v, t in _meshes(f):
+        if len(t):
+            a, b, c = v[t[:, 0]], v[t[:, 1]], v[t[:, 2]]
+            vol = float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6)
+            if vol < 0 and not p.is_a("IfcOpeningElement"):
+                out.append((p.is_a(), p.Name, vol))
     return out
 
 
@@ -132,24 +140,14 @@ def non_manifold_walls(f, weld_m=1e-5):
 
     import numpy as np
 
-    settings = ifcopenshell.geom.settings()
-    settings.set("use-world-coords", True)
     out = []
-    it = ifcopenshell.geom.iterator(settings, f, max(1, multiprocessing.cpu_count()))
-    if it.initialize():
-        while True:
-            sh = it.get()
-            p = f.by_id(sh.id)
-            if p.is_a("IfcWall"):
-                v = np.round(np.array(sh.geometry.verts).reshape(-1, 3) / weld_m).astype(np.int64)
-                _, ids = np.unique(v, axis=0, return_inverse=True)
-                tris = ids.reshape(-1)[np.array(sh.geometry.faces)].reshape(-1, 3)
-                edges = Counter(
-                    tuple(sorted(e)) for a, b, c in tris for e in ((a, b), (b, c), (c, a))
-                )
-                bad = sum(1 for n in edges.values() if n != 2)
-                if bad:
-                    out.append((p.Name, bad))
-            if not it.next():
-                break
+    for p, v, t in _meshes(f):
+        if not p.is_a("IfcWall"):
+            continue
+        _, ids = np.unique(np.round(v / weld_m).astype(np.int64), axis=0, return_inverse=True)
+        tris = ids.reshape(-1)[t]
+        edges = Counter(tuple(sorted(e)) for a, b, c in tris for e in ((a, b), (b, c), (c, a)))
+        bad = sum(1 for n in edges.values() if n != 2)
+        if bad:
+            out.append((p.Name, bad))
     return out
