@@ -125,6 +125,37 @@ def test_l_shape_follows_the_method():
     assert box1.neighbours == ["Box2"] and box2.neighbours == ["Box1"]
 
 
+@pytest.mark.parametrize("depth", [1.0, 2.5, 5.0])
+def test_a_wide_wing_gets_a_cross_gable_into_box1s_ridge(depth):
+    # Box1 20 x 8 along x; a wing 6 m wide that sticks out `depth` m (less than it is wide)
+    # from Box1's long side: its roof runs out of Box1 (the method's L_box2 direction), into
+    # Box1's ridge at y = 4, not parallel to it.
+    poly = shapely.union_all([box(0, 0, 20, 8), box(14, 8, 20, 8 + depth)])
+    pieces = {p.rect: p for p in decompose(orient(shapely.simplify(poly, 0), 1.0))}
+    wing = next(p for r, p in pieces.items() if r[3] == 8 + depth)
+    assert wing.roof_rect == (14, 4, 20, 8 + depth) and wing.roof_control == (17, 4)
+
+
+@pytest.mark.parametrize(
+    "wing, why",
+    [
+        ((14, 8, 20, 8.6), "a bay 0.6 m deep"),
+        ((8, 8, 20, 10), "wider (12 m) than Box1 is deep (8 m)"),
+    ],
+)
+def test_shallow_bays_and_wings_wider_than_box1_keep_their_own_ridge(wing, why):
+    poly = shapely.union_all([box(0, 0, 20, 8), box(*wing)])
+    pieces = decompose(orient(shapely.simplify(poly, 0), 1.0))
+    assert [p.roof_rect for p in pieces] == [None, None], why
+
+
+def test_a_wing_on_box1s_short_side_continues_it():
+    # 6 x 3 on the 8 m end of a 20 x 8 house, along Box1's ridge: no cross gable
+    poly = shapely.union_all([box(0, 0, 20, 8), box(20, 1, 23, 7)])
+    pieces = decompose(orient(shapely.simplify(poly, 0), 1.0))
+    assert [p.roof_rect for p in pieces] == [None, None]
+
+
 def test_t_shape_branch_has_full_width_rectangle():
     pieces = decompose(shapely.union_all([box(0, 0, 12, 4), box(4, 4, 8, 10)]))
     stem = next(p for p in pieces if p.rect == (4, 4, 8, 10))

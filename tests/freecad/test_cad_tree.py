@@ -99,7 +99,7 @@ def test_the_booleans_are_real_features_of_freecads_own(city_tree):
 
 # An L house: Box1 20 x 8 m with its ridge along x, Box2 a wing as wide out of its west
 # end and longer than wide, so that the two ridges cross at one height. (A wing shorter than
-# it is wide gets a parallel ridge today: issue 18.)
+# it is wide: test_a_wide_wing_is_a_cross_gable_with_its_valleys.)
 L_HOUSE = [
     [
         [E0 + 0, N0 + 0],
@@ -176,6 +176,49 @@ def test_a_longer_box1_adds_exactly_its_box_and_roof_and_the_ridges_still_meet(l
     doc.undo()
     doc.recompute()
     assert box1.Length.Value == 20000 and b.Shape.Volume == pytest.approx(v0, rel=1e-9)
+
+
+@pytest.mark.parametrize("as_tree", [True, False])
+def test_a_wide_wing_is_a_cross_gable_with_its_valleys(tmp_path, as_tree):
+    """Box1 20 x 8 m; a wing 6 m wide and 3 m deep on its long side, east end (issue 18: it
+    had a ridge parallel to Box1's). Its ridge runs out of Box1, from its gable's apex to
+    where it meets Box1's roof: 1 m short of Box1's ridge, the wing being lower."""
+    ring = [(0, 0), (20, 0), (20, 11), (14, 11), (14, 8), (0, 8), (0, 0)]
+    src = write_city(
+        tmp_path / "wing.geojson",
+        [
+            _feature(
+                "w",
+                [[[E0 + x, N0 + y] for x, y in ring]],
+                building="house",
+                **{"roof:shape": "gabled", "building:levels": 2},
+            )
+        ],
+    )
+    doc = FreeCAD.newDocument("Wing")
+    try:
+        city, report = api.import_footprints(src, doc, crs="EPSG:25832", lod=2, tree=as_tree)
+        b = city_buildings(city)[0]
+        assert b.BuildStatus == "built" and len(b.Shape.Solids) == 1 and b.Shape.isValid()
+        shape = b.Shape
+        bb = shape.BoundBox
+        x0, y0 = bb.XMin, bb.YMin  # the footprint's south-west corner
+        eave = min(v.Point.z for v in shape.Vertexes if v.Point.z > bb.ZMin + 1)
+        wing_top = eave + (bb.ZMax - eave) * 3 / 4  # Box1's ridge has 4 m of run, the wing's 3
+
+        def has(x, y, z):
+            p = FreeCAD.Vector(x0 + x * 1000, y0 + y * 1000, z)
+            return min((v.Point - p).Length for v in shape.Vertexes) < 1e-3
+
+        assert has(17, 11, wing_top)  # the wing's gable apex, on its outer wall
+        assert has(17, 5, wing_top)  # its ridge's end in Box1's roof, between two valleys
+        assert has(14, 8, eave) and has(20, 8, eave)  # the valleys' feet
+        if as_tree:
+            ends = _ridge(_feature_of(b, "Roof2"))
+            assert abs(ends[0].x - ends[1].x) < 1e-6 and abs(ends[0].y - ends[1].y) > 3000
+            _matches_solid_mode(b)
+    finally:
+        FreeCAD.closeDocument(doc.Name)
 
 
 def test_more_storeys_move_every_box_and_wedge_through_the_expressions_and_undo(l_house):

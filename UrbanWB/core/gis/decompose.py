@@ -286,13 +286,38 @@ def _decompose(frame_poly):
         for j in range(len(pieces)):
             if i != j and _shared_length(geoms[i], geoms[j]) > EPS:
                 pieces[i].neighbours.append(pieces[j].name)
-    # A branch (one neighbour, larger than it, joined along the branch's short side) gets
-    # the full-width rectangle that its roof spans.
+    # A branch (one neighbour, larger than it) gets the full-width rectangle that its roof
+    # spans, its ridge running out of the neighbour (the method's Box2 along L_box2).
     for i, p in enumerate(pieces):
         if len(p.neighbours) == 1:
             j = next(k for k, q in enumerate(pieces) if q.name == p.neighbours[0])
-            shared = _shared_length(geoms[i], geoms[j])
-            if geoms[j].area >= geoms[i].area and shared <= p.width + EPS:
+            if geoms[j].area >= geoms[i].area and _is_branch(geoms[i], geoms[j]):
                 p.full_rect = _full_rect(geoms[i], geoms[j])
                 p.roof_rect, p.roof_control = _roof_rect(geoms[i], geoms[j])
     return pieces
+
+
+CROSS_GABLE_MIN_DEPTH_M = 1.0  # a shallower step in a long wall is a bay, not a wing
+
+
+def _is_branch(piece, other):
+    """Whether `piece` is a wing of `other` whose ridge runs out of it: joined along its
+    short side (a wing longer than wide), or a wide wing joined along its whole long side
+    to `other`'s long side, no wider than `other` and at least CROSS_GABLE_MIN_DEPTH_M deep
+    (a cross gable, as houses build such a wing, never above the main ridge). A piece on
+    `other`'s short side that is wider than deep continues `other` and keeps its own ridge
+    along its long side, as does a shallow bay."""
+    shared = _shared_length(piece, other)
+    (px0, py0, px1, py1), (ox0, oy0, ox1, oy1) = piece.bounds, other.bounds
+    pw, ph, ow, oh = px1 - px0, py1 - py0, ox1 - ox0, oy1 - oy0
+    if shared <= min(pw, ph) + EPS:
+        return True
+    on_vertical_side = abs(px0 - ox1) < EPS or abs(px1 - ox0) < EPS
+    side, depth, depth_other = (ph, pw, ow) if on_vertical_side else (pw, ph, oh)
+    other_long_side = (oh >= ow) if on_vertical_side else (ow >= oh)
+    return (
+        shared >= side - EPS
+        and other_long_side
+        and side <= depth_other + EPS
+        and depth >= CROSS_GABLE_MIN_DEPTH_M - EPS
+    )

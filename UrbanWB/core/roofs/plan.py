@@ -117,10 +117,11 @@ def plan_roofs(
         high_max = (math.cos(a) < 0) if main_ax is False else (math.sin(a) < 0)
     for p in pieces:
         rect = p.roof_frame_rect or p.frame_rect
+        # a branch's ridge runs the way its roof reaches into its neighbour (to its ridge)
         ax = (
             along_x(p.frame_rect)
             if p is main or p.roof_frame_rect is None
-            else ((rect[2] - rect[0]) >= (rect[3] - rect[1]))
+            else (rect[0] < p.frame_rect[0] - 1e-9 or rect[2] > p.frame_rect[2] + 1e-9)
         )
         sp = span(p.frame_rect, ax)
         if shape == "pyramidal":
