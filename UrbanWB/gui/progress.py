@@ -49,6 +49,7 @@ class ProgressBar:
         self.bar = self.esc = None
         self.shown = 0
         self.events_at = 0.0
+        self.guarded = None
 
     def _start(self, text, total):
         self.total = total
@@ -58,6 +59,9 @@ class ProgressBar:
         if not self.cancelled:
             self.esc = _EscWatch()
             QtGui.QApplication.instance().installEventFilter(self.esc)
+        self.guarded = _status_bar_widget()
+        if self.guarded is not None:
+            self.guarded.valueChanged.connect(self._guard)
 
     def __call__(self, done, total):
         if self.finished:
@@ -96,6 +100,12 @@ class ProgressBar:
             self._reclaim()
         return not self.cancelled
 
+    def _guard(self, value):
+        """The widget changed: if someone else set it (see _reclaim), put it back at once,
+        before it is painted or read, so the bar never jumps back."""
+        if self.bar is not None and value != min(self.shown, self.total):
+            self._reclaim()
+
     def _reclaim(self):
         """Put the status bar's widget back on this run. The sequencer shares it: FreeCAD
         0.20's Start page, a web view, sets it to 0..100 when it (re)loads, even during an
@@ -105,12 +115,18 @@ class ProgressBar:
             return
         if widget.maximum() != max(1, self.total):
             widget.setRange(0, max(1, self.total))
-        if widget.value() < min(self.shown, self.total):
+        if widget.value() != min(self.shown, self.total):
             widget.setValue(min(self.shown, self.total))
         if not widget.isVisible():
             widget.show()
 
     def stop(self):
+        if self.guarded is not None:
+            try:
+                self.guarded.valueChanged.disconnect(self._guard)
+            except (RuntimeError, TypeError):  # the widget is gone with its window
+                pass
+            self.guarded = None
         if self.esc is not None:
             QtGui.QApplication.instance().removeEventFilter(self.esc)
             self.esc = None

@@ -169,10 +169,20 @@ class _RestoreObserver:
         self.seen.discard(doc.Name)
 
 
+RESTORE_POLL_MS = 100
+
+
 def show_document(name):
-    """Give an opened city its view proxies, show and colour it, and fit the view to it."""
+    """Give an opened city its view proxies, show and colour it, and fit the view to it.
+    Activation comes while the file is still being read (its progress bar lets timers
+    run): a fit then framed a part of the city, so wait for the restore to end."""
     doc = FreeCAD.getDocument(name) if name in FreeCAD.listDocuments() else None
     if doc is None:
+        return
+    if getattr(doc, "Restoring", False):
+        from PySide import QtCore
+
+        QtCore.QTimer.singleShot(RESTORE_POLL_MS, lambda: show_document(name))
         return
     urban = [o for o in doc.Objects if is_urban(o) and o.ViewObject is not None]
     for obj in urban:

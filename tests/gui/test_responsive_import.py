@@ -40,12 +40,10 @@ def test_import_keeps_the_window_live_and_esc_cancels(tmp_path, artifacts):
     assert whole["longest_gap_s"] <= 0.5, whole
     assert whole["longest_wall_gap_s"] <= 2.0, whole  # and no freeze, however busy the CPU
     assert whole["progress_rises"] >= 10, whole
-    # one run, one bar, not restarted: it falls back only for a moment (the next reading is
-    # back), where FreeCAD 0.20's Start page (a web view) takes the shared widget over to
-    # show its own loading
+    # one run, one bar that never goes back, though FreeCAD 0.20's Start page (a web view)
+    # sets the shared widget to its own loading when it reloads mid-import
     v = whole["progress_values"]
-    restarts = [i for i in range(1, len(v) - 1) if v[i] < v[i - 1] and v[i + 1] < v[i - 1]]
-    assert restarts == [], whole
+    assert [i for i in range(1, len(v)) if v[i] < v[i - 1]] == [], whole
     cancelled = result["cancelled"]
     assert cancelled["answered"] and "abort" in cancelled["answered"].lower()
     assert cancelled["before_esc"]["longest_gap_s"] <= 0.5, cancelled
