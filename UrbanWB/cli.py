@@ -125,6 +125,19 @@ def _parser():
         help="a GIS module tolerance, e.g. flat_tol_deg=8 (repeatable; see GisOptions)",
     )
     g.add_argument(
+        "--params",
+        metavar="TABLE",
+        help="parameter-set table: a name in templates/params or a JSON file (see docs/level3.md)",
+    )
+    g.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        dest="overrides",
+        help="a parameter-set value over every building's set, e.g. wall_thickness_m=0.4 "
+        "or contour_method=method (repeatable)",
+    )
+    g.add_argument(
         "--pieces",
         action="store_true",
         help="add a Pieces group showing how each footprint divides (debug)",
@@ -214,6 +227,19 @@ def _progress_bar(quiet):
         return True
 
     return bar, progress
+
+
+def _key_values(items, flag):
+    """{key: value} of repeated KEY=VALUE arguments (None for none); UrbanError if one lacks '='."""
+    out = {}
+    for item in items or ():
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            from .errors import UrbanError
+
+            raise UrbanError(f"{flag} {item!r}: give KEY=VALUE")
+        out[key.strip()] = value.strip()
+    return out or None
 
 
 def _dask_client(address):
@@ -335,6 +361,8 @@ def _main(argv=None):
             dask_client=_dask_client(args.dask),
             dem=args.dem,
             vertical_crs=args.vertical_crs,
+            params=args.params,
+            overrides=_key_values(args.overrides, "--set"),
         )
     except UrbanError as e:
         if bar is not None:

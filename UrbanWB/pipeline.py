@@ -168,6 +168,8 @@ def generate(
     dask_client=None,
     dem=None,
     vertical_crs=None,
+    params=None,
+    overrides=None,
 ):
     """The batch job: build a file's city and write OUTDIR/<stem>.FCStd, .step, .png (and
     any of .iges, .brep, .ifc, .city.json, .glb) and report.json. Returns the Report.
@@ -176,8 +178,11 @@ def generate(
     spend in the geometry kernel before it is reported failed. `tile_size` (metres): build
     and write the city tile by tile (OUTDIR/tiles/, OUTDIR/index.json; see scale/tiled.py),
     in bounded memory; `resume` keeps the tiles a killed run finished; `dask_client` runs
-    the tiles on a Dask cluster."""
+    the tiles on a Dask cluster. `params`: the parameter-set table (a name in
+    templates/params or a JSON file); `overrides`: {key: value} over every building's set."""
     formats = check_formats(formats)
+    if overrides:
+        check_overrides(overrides)
     if jobs is None:  # where no worker can be started (no freecadcmd): in this process
         jobs = default_jobs() if can_spawn() else 1
     if jobs < 1:
@@ -216,6 +221,8 @@ def generate(
             dask_client,
             dem=dem,
             vertical_crs=vertical_crs,
+            params=params,
+            overrides=overrides,
         )
     outdir = outdir_.prepare(outdir)
     stem = os.path.basename(input_path).split(".")[0] or "city"
@@ -234,6 +241,8 @@ def generate(
         tree=tree,
         dem=dem,
         vertical_crs=vertical_crs,
+        params=params,
+        overrides=overrides,
     )
     with outdir_.Lock(outdir):
         doc = FreeCAD.newDocument(doc_name(stem))

@@ -14,6 +14,7 @@ DEFAULTS = {
     "CRS": ("string", ""),  # "": the file's own
     "TargetCRS": ("string", ""),  # "": the file's own if projected, else its UTM zone
     "WallThickness": ("float", 0.0),  # metres; 0: the parameter set's own
+    "Contours": ("string", ""),  # level 3's contours, mitre or method; "": the set's own
     "TreeUpTo": ("int", 2000),  # imports of up to this many buildings as CAD trees; 0: never
     "Workers": ("int", 0),  # worker processes of an import; 0: every CPU, 1: in FreeCAD itself
 }
@@ -57,10 +58,21 @@ def import_options(prefs=None):
         "target_crs": p["TargetCRS"] or None,
         "storey_height": p["StoreyHeight"] or None,
         "params": p["Template"] or None,
-        "overrides": {"wall_thickness_m": p["WallThickness"]} if p["WallThickness"] else None,
+        "overrides": overrides(p),
         "tree": p["TreeUpTo"] or False,
         "jobs": workers(p),
     }
+
+
+def overrides(prefs=None):
+    """Parameter-set values the preferences put over every imported building's set."""
+    p = get() if prefs is None else prefs
+    out = {}
+    if p["WallThickness"]:
+        out["wall_thickness_m"] = p["WallThickness"]
+    if p.get("Contours"):
+        out["contour_method"] = p["Contours"]
+    return out or None
 
 
 def workers(prefs=None):

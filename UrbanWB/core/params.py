@@ -54,7 +54,17 @@ MATERIALS = {
     "glass_material": "glass",
     "frame_material": "aluminium",
 }
-KEYS = tuple(NUMBERS) + COLOURS + tuple(MATERIALS)
+# key: (choices, the default, what it is): optional like the materials
+CHOICES = {
+    "contour_method": (
+        ("mitre", "method"),
+        "mitre",
+        "walls' and glass's contours: mitre (each edge moved by the thickness, walls of one "
+        "thickness) or method (the paper's: each vertex moved by it along its bisector)",
+    ),
+}
+OPTIONAL = {**MATERIALS, **{k: v[1] for k, v in CHOICES.items()}}  # key: default
+KEYS = tuple(NUMBERS) + COLOURS + tuple(MATERIALS) + tuple(CHOICES)
 MATCH_KEYS = ("building_type", "roof_shape")
 
 
@@ -96,6 +106,12 @@ def _matches(conditions, building_type, roof_shape):
 
 
 def _check_value(key, raw, where):
+    if key in CHOICES:
+        if raw not in CHOICES[key][0]:
+            raise ParameterError(
+                f"{where}: {key} must be one of {', '.join(CHOICES[key][0])}, not {raw!r}"
+            )
+        return raw
     if key in MATERIALS:
         if not isinstance(raw, str) or not raw.strip() or len(raw) > 200:
             raise ParameterError(f"{where}: {key} must be a material name, not {raw!r}")
@@ -166,7 +182,7 @@ def table_from_dict(data, path, base=None):
                 continue
             if parent is not None and parent not in sets:
                 raise ParameterError(f"{where}: extends unknown set {parent!r}")
-            vals = dict(sets[parent]) if parent else dict(MATERIALS)
+            vals = dict(sets[parent]) if parent else dict(OPTIONAL)
             for key, v in raw.items():
                 if key in ("extends", "match", "description"):
                     continue
@@ -193,7 +209,7 @@ def table_from_dict(data, path, base=None):
         sets=sets,
         rules=all_rules,
         default=default,
-        descriptions={k: v[2] for k, v in NUMBERS.items()},
+        descriptions={k: v[2] for k, v in {**NUMBERS, **CHOICES}.items()},
     )
 
 

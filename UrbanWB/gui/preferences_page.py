@@ -5,6 +5,12 @@ from PySide import QtGui
 from .. import preferences
 from .import_panel import PARAMS_DIR, _names
 
+CONTOURS = (
+    ("the parameter set's", ""),
+    ("mitre: one wall thickness", "mitre"),
+    ("the method's bisector offset", "method"),
+)
+
 
 class PreferencesPage:
     def __init__(self, parent=None):
@@ -33,6 +39,15 @@ class PreferencesPage:
         self.wall.setDecimals(3)
         self.wall.setSpecialValueText("the parameter set's")
         lay.addRow("Wall thickness (m)", self.wall)
+        self.contours = QtGui.QComboBox()
+        for text, value in CONTOURS:
+            self.contours.addItem(text, value)
+        self.contours.setToolTip(
+            "Level 3: walls between the footprint and its outside contour. Mitre moves each "
+            "edge by the wall thickness; the method's moves each vertex by it along its "
+            "bisector (Sugihara & Hayashi), so walls are thinner where the outline turns"
+        )
+        lay.addRow("Wall contours", self.contours)
         self.tree = QtGui.QSpinBox()
         self.tree.setRange(0, 1_000_000)
         self.tree.setSpecialValueText("never")
@@ -58,6 +73,7 @@ class PreferencesPage:
         self.crs.setText(p["CRS"])
         self.target.setText(p["TargetCRS"])
         self.wall.setValue(p["WallThickness"])
+        self.contours.setCurrentIndex(max(0, self.contours.findData(p["Contours"])))
         self.tree.setValue(p["TreeUpTo"])
         self.workers.setValue(p["Workers"])
 
@@ -69,6 +85,7 @@ class PreferencesPage:
             CRS=self.crs.text().strip(),
             TargetCRS=self.target.text().strip(),
             WallThickness=self.wall.value(),
+            Contours=self.contours.currentData() or "",
             TreeUpTo=self.tree.value(),
             Workers=self.workers.value(),
         )

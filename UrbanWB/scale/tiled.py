@@ -124,6 +124,8 @@ def generate_tiled(
     dask_client=None,
     dem=None,
     vertical_crs=None,
+    params=None,
+    overrides=None,
 ):
     """The batch job over spatial tiles of `tile_size` metres; returns the merged Report.
     With `dask_client` (a dask.distributed Client) the tiles run on its cluster instead."""
@@ -141,9 +143,13 @@ def generate_tiled(
             storey_height,
             gis_options,
             analyse=False,
+            params=params,
             dem=dem,
             vertical_crs=vertical_crs,
         )
+        for spec in plan.buildings if overrides else ():
+            for s in [spec] + spec.parts:
+                s.overrides = dict(overrides)
         report = plan.report
         all_jobs = tile_jobs(plan, outdir, stem, lod, formats, tile_size, gis_options, nurbs)
         t1 = time.perf_counter()

@@ -147,3 +147,11 @@ def test_plan_uses_the_sets_storey_and_box_heights():
     # a storey height given by the user wins over the set's
     plan = plan_city(_read([{"building": "house", "building:levels": "2"}]), storey_height=3.3)
     assert plan.specs_by_id["f0"].heights.height == pytest.approx(6.6)
+
+
+def test_the_contour_method_is_a_choice_with_a_default():
+    table = load_table("default")
+    assert table.values("generic")["contour_method"] == "mitre"
+    assert table.values("generic", {"contour_method": "method"})["contour_method"] == "method"
+    with pytest.raises(ParameterError, match="contour_method must be one of mitre, method"):
+        table.values("generic", {"contour_method": "bevel"})

@@ -448,6 +448,35 @@ def _small_city(tmp_path):
     return str(src)
 
 
+def _generate(*args):
+    import sys
+
+    cmd = [sys.executable, "-m", "UrbanWB", "generate", *args, "--quiet"]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=REPO)
+
+
+def test_batch_sets_parameters_the_methods_contours_into_a_clean_ifc(tmp_path):
+    """`--params` and `--set KEY=VALUE` reach every building's set from the batch (issue 18:
+    the paper's bisector contours could not be chosen); its walls go to the IFC whole."""
+    import ifcopenshell
+    from checks.ifc_check import check_ifc, non_manifold_walls
+
+    out = tmp_path / "o"
+    args = [_small_city(tmp_path), "-o", str(out), "--crs", "EPSG:25832", "--lod", "3"]
+    r = _generate(*args, "--format", "ifc", "--params", "default", "--set", "contour_method=method")
+    assert r.returncode == 0, r.stderr[-3000:]
+    report = json.loads((out / "report.json").read_text())
+    assert report["summary"]["built"] == 3 and report["summary"]["failed"] == 0
+    checked = check_ifc(str(out / "small.ifc"))
+    assert checked["errors"] == [] and checked["failed"] == []
+    assert checked["counts"]["IfcWall"] == 3  # one ring a building
+    assert non_manifold_walls(ifcopenshell.open(str(out / "small.ifc"))) == []
+    bad = _generate(*args, "--format", "ifc", "--set", "contour_method=bevel")
+    assert bad.returncode == 1 and "contour_method must be one of mitre, method" in bad.stderr
+    bad = _generate(*args, "--format", "ifc", "--set", "wall_thickness_m")
+    assert bad.returncode == 1 and "give KEY=VALUE" in bad.stderr
+
+
 @pytest.mark.slow
 def test_batch_writes_every_format_and_times_them(tmp_path):
     import sys

@@ -77,6 +77,31 @@ def test_flat_house_has_the_methods_windows_and_exact_part_volumes():
     assert all(not poly.buffer(-1e-3).intersects(_plan(s)) for s in parts["Walls"].Solids)
 
 
+def test_the_methods_bisector_contours_give_thinner_walls_cut_as_one_ring():
+    """contour_method = method (issue 18: the paper's construction could not be chosen):
+    each vertex moves the wall thickness along its bisector, so a right-angled house's walls
+    are t / sqrt(2) thick; the ring is one solid, its windows cut through it."""
+    ps = dict(parameter_values(), contour_method="method")
+    poly = box(0, 0, 14, 8)
+    shape, problems, _ = _built(_params(poly, pset=ps))
+    assert problems == []
+    parts = _parts(shape)
+    walls = parts["Walls"]
+    assert len(walls.Solids) == 1 and solid_problems(walls) == []
+    t = ps["wall_thickness_m"] / 2**0.5
+    assert walls.BoundBox.XMax / 1000 == pytest.approx(14 + t)
+    assert walls.BoundBox.YMin / 1000 == pytest.approx(-t)
+    w, h = 0.4 * 3.0, ps["window_height_ratio"] * 3.0
+    assert len(parts["Glass"].Solids) == 24  # the windows do not depend on the contours
+    wall_top = 6.25 - ps["slab_thickness_m"]
+    ring = box(-t, -t, 14 + t, 8 + t).area - poly.area
+    assert walls.Volume / 1e9 == pytest.approx(ring * wall_top - 24 * w * h * t, rel=1e-9)
+    # the slabs inside the glass's own bisector contour
+    g = ps["glass_thickness_m"] / 2**0.5
+    inside = (14 - 2 * g) * (8 - 2 * g)
+    assert parts["Slabs"].Volume / 1e9 == pytest.approx(2 * inside * ps["slab_thickness_m"])
+
+
 def _plan(solid):
     bb = solid.BoundBox
     sec = solid.slice(FreeCAD.Vector(0, 0, 1), (bb.ZMin + bb.ZMax) / 2)

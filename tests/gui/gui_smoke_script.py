@@ -86,7 +86,17 @@ def view_frames(objs, share=0.6):
     cx, cy = (min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2
     centred = w / 3 <= cx <= 2 * w / 3 and h / 3 <= cy <= 2 * h / 3
     fill = max((max(xs) - min(xs)) / w, (max(ys) - min(ys)) / h)
-    return [centred and share <= fill <= 1.2, [min(xs), max(xs), min(ys), max(ys)], [w, h]]
+    cam = [
+        x.strip()
+        for x in view.getCamera().splitlines()
+        if x.strip()[:5] in ("posit", "orien", "heigh")
+    ]
+    return [
+        centred and share <= fill <= 1.2,
+        [min(xs), max(xs), min(ys), max(ys)],
+        [w, h],
+        [FreeCADGui.ActiveDocument.Document.Name, [o.Document.Name for o in objs[:1]], cam],
+    ]
 
 
 def panel_fits():
@@ -264,10 +274,18 @@ def gui_editing(doc, objs):
     page.loadSettings()
     page.level.setValue(3)
     page.wall.setValue(0.42)
+    page.contours.setCurrentIndex(page.contours.findData("method"))
     page.saveSettings()
     after = preferences.get()
-    r["prefs_saved"] = after["Level"] == 3 and abs(after["WallThickness"] - 0.42) < 1e-9
-    r["prefs_feed_import"] = preferences.import_options()["overrides"] == {"wall_thickness_m": 0.42}
+    r["prefs_saved"] = (
+        after["Level"] == 3
+        and abs(after["WallThickness"] - 0.42) < 1e-9
+        and after["Contours"] == "method"
+    )
+    r["prefs_feed_import"] = preferences.import_options()["overrides"] == {
+        "wall_thickness_m": 0.42,
+        "contour_method": "method",
+    }
     preferences.set(**before)
     # Edit > Preferences as a user opens it (its Urban group looks its icon up by name),
     # closed again by a timer: the Report view must not say "Cannot find icon"

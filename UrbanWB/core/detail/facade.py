@@ -189,9 +189,10 @@ def plan_facade(footprint, base, wall_top, storeys, storey_height, ps):
     """FacadePlan for a shapely (Multi)Polygon footprint whose walls rise from base to
     wall_top, with `storeys` storeys of `storey_height` (the top one may be cut by the roof)."""
     t, g = ps["wall_thickness_m"], ps["glass_thickness_m"]
+    method = ps.get("contour_method", "mitre")
     notes = []
-    outer = contours(footprint, t)
-    inner = contours(footprint, g)
+    outer = contours(footprint, t, method)
+    inner = contours(footprint, g, method)
     notes += outer.notes + inner.notes
     if outer.outside is None or inner.inside is None:
         raise ValueError("footprint is thinner than its walls and glass")
@@ -219,11 +220,15 @@ def plan_facade(footprint, base, wall_top, storeys, storey_height, ps):
                 windows += edge_windows(
                     a, b, bottoms, storey_height, wall_top, ps, cos >= math.sqrt(0.5), margin
                 )
-    try:
-        pieces = wall_pieces(footprint, t)
-    except ValueError as e:
+    if method == "method":  # walls thinner than t, by corner: no slabs of one thickness
         pieces = []
-        notes.append(f"{e}: walls cut as one ring")
+        notes.append("the method's bisector contours: walls cut as one ring")
+    else:
+        try:
+            pieces = wall_pieces(footprint, t)
+        except ValueError as e:
+            pieces = []
+            notes.append(f"{e}: walls cut as one ring")
     slab_of = {p.a: p for p in pieces}  # openings keep to the straight slab of their wall
     if pieces:
         windows = [w for w in windows if slab_of[w.a].s_lo <= w.s0 and w.s1 <= slab_of[w.a].s_hi]
