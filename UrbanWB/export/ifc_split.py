@@ -139,10 +139,15 @@ def wall_rings(solids, rel_tol=1e-6):
                     polys.append(
                         Polygon([q[:2] for q in loops[0]], [[q[:2] for q in h] for h in loops[1:]])
                     )
-    # on a grid of JOIN_M: pieces that meet along an edge, but nanometres apart after the
-    # millimetre B-rep, would leave a corner joint as a polygon of its own and pinch the
-    # ring at the footprint's corner (a non-manifold wall in the IFC)
-    ring = shapely.union_all(polys, grid_size=JOIN_M)
+    ring = shapely.union_all(polys)
+    # closed by JOIN_M: pieces that meet along an edge, but nanometres apart after the
+    # millimetre B-rep, left a corner joint as a polygon of its own and pinched the ring at
+    # the footprint's corner (a non-manifold wall in the IFC). Not by a union on a grid of
+    # JOIN_M: its snap rounding split a round tower's ring at the joints of near-straight
+    # vertices, two walls each touching the other at a point
+    ring = ring.buffer(JOIN_M, join_style="mitre", mitre_limit=10.0).buffer(
+        -JOIN_M, join_style="mitre", mitre_limit=10.0
+    )
     geoms = [g for g in getattr(ring, "geoms", [ring]) if g.area > 1e-9]
     return [(g, z0 / MM, z1 / MM) for g in geoms]
 

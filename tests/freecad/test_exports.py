@@ -811,6 +811,33 @@ def test_level3_storeys_go_into_the_step_once(city, tmp_path, monkeypatch):
     assert len(text) < 0.9 * len(each)
 
 
+def test_a_round_towers_walls_are_one_ring(tmp_path):
+    """The 144 slabs and 288 corner joints of a round tower's walls join into one ring of
+    their area (a union on a nanometre grid split it in two at near-straight joints)."""
+    from UrbanWB.core.detail import PART_NAMES
+    from UrbanWB.export.ifc_split import wall_rings
+
+    src = tmp_path / "tower.geojson"
+    tower = next(f for f in CITY if f["properties"].get("roof:shape") == "dome")
+    src.write_text(json.dumps({"type": "FeatureCollection", "features": [tower]}))
+    doc = FreeCAD.newDocument("Tower")
+    try:
+        city, _ = api.import_footprints(str(src), doc, crs="EPSG:25832", lod=3)
+        (b,) = api.city_buildings(city)
+        walls = dict(zip(PART_NAMES, b.Shape.SubShapes))["Walls"].Solids
+        assert len(walls) > 100
+        (ring,) = wall_rings(walls)
+        poly, z0, z1 = ring
+        assert poly.geom_type == "Polygon" and len(poly.interiors) == 1
+        bottom = min(s.BoundBox.ZMin for s in walls)
+        ground = sum(
+            f.Area for s in walls for f in s.Faces if f.BoundBox.ZMax - bottom < 1e-6
+        )  # the pieces' ground faces, mm2: they do not overlap
+        assert poly.area == pytest.approx(ground / 1e6, rel=1e-9)
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+
+
 def test_wall_pieces_nanometres_apart_join_into_one_ring():
     """A corner joint whose edge lies a fraction of a nanometre off its slab's (the
     millimetre B-rep's rounding) joins the slab's ring: left apart, it pinched the IFC
