@@ -59,6 +59,7 @@ class ProgressBar:
         if not self.cancelled:
             self.esc = _EscWatch()
             QtGui.QApplication.instance().installEventFilter(self.esc)
+        self.last_value = 0  # the highest value this run's bar has shown
         self.guarded = _status_bar_widget()
         if self.guarded is not None:
             self.guarded.valueChanged.connect(self._guard)
@@ -103,21 +104,26 @@ class ProgressBar:
     def _guard(self, value):
         """The widget changed: if someone else set it (see _reclaim), put it back at once,
         before it is painted or read, so the bar never jumps back."""
-        if self.bar is not None and value != min(self.shown, self.total):
+        if self.bar is not None:
             self._reclaim()
 
     def _reclaim(self):
         """Put the status bar's widget back on this run. The sequencer shares it: FreeCAD
         0.20's Start page, a web view, sets it to 0..100 when it (re)loads, even during an
-        import, and hides it when loaded, so the bar would read 0 %, then vanish."""
+        import, and hides it when loaded, so the bar would read 0 %, then vanish. On this
+        run's range the value is only raised: the sequencer shows its own count, one ahead
+        of this one's, and pulling it back made the bar fall by one."""
         widget = _status_bar_widget()
-        if widget is None or time.monotonic() - self.started_at < SHOW_AFTER_S:
+        if widget is None:
             return
-        if widget.maximum() != max(1, self.total):
+        want = min(self.shown, self.total)
+        if widget.maximum() != max(1, self.total):  # another's run on the shared widget
             widget.setRange(0, max(1, self.total))
-        if widget.value() != min(self.shown, self.total):
-            widget.setValue(min(self.shown, self.total))
-        if not widget.isVisible():
+            widget.setValue(max(want, self.last_value))
+        elif widget.value() < want:
+            widget.setValue(want)
+        self.last_value = max(self.last_value, widget.value())
+        if not widget.isVisible() and time.monotonic() - self.started_at >= SHOW_AFTER_S:
             widget.show()
 
     def stop(self):
