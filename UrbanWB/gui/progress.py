@@ -110,17 +110,16 @@ class ProgressBar:
     def _reclaim(self):
         """Put the status bar's widget back on this run. The sequencer shares it: FreeCAD
         0.20's Start page, a web view, sets it to 0..100 when it (re)loads, even during an
-        import, and hides it when loaded, so the bar would read 0 %, then vanish. On this
-        run's range the value is only raised: the sequencer shows its own count, one ahead
-        of this one's, and pulling it back made the bar fall by one."""
+        import, and hides it when loaded, so the bar would read 0 %, then vanish. The value
+        is only raised, never below what the bar has shown: the sequencer's count and the
+        run's differ by one, and in CI the bar fell by one now and then on both FreeCADs."""
         widget = _status_bar_widget()
         if widget is None:
             return
-        want = min(self.shown, self.total)
+        want = max(min(self.shown, self.total), self.last_value)
         if widget.maximum() != max(1, self.total):  # another's run on the shared widget
             widget.setRange(0, max(1, self.total))
-            widget.setValue(max(want, self.last_value))
-        elif widget.value() < want:
+        if widget.value() < want:
             widget.setValue(want)
         self.last_value = max(self.last_value, widget.value())
         if not widget.isVisible() and time.monotonic() - self.started_at >= SHOW_AFTER_S:
