@@ -10,7 +10,7 @@ import time
 import FreeCAD
 
 from .build.document import Stream, build_into, doc_name, store_report
-from .build.plan import check_overrides, gis_options_of, plan_file
+from .build.plan import apply_overrides, check_overrides, gis_options_of, plan_file
 from .build.solids import units_of
 from .errors import UrbanError
 from .export import outdir as outdir_
@@ -82,10 +82,7 @@ def import_footprints(
         dem=dem,
         vertical_crs=vertical_crs,
     )
-    if overrides:
-        for spec in plan.buildings:
-            for s in [spec] + spec.parts:
-                s.overrides = dict(overrides)
+    apply_overrides(plan, overrides)
     t1 = time.perf_counter()
     if doc is None:
         doc = FreeCAD.ActiveDocument or FreeCAD.newDocument("City")

@@ -72,6 +72,14 @@ def check_overrides(overrides):
         raise UrbanError(str(e)) from None
 
 
+def apply_overrides(plan, overrides):
+    """Put parameter-set values (checked by check_overrides) over every building's and
+    part's own set."""
+    for spec in plan.buildings if overrides else ():
+        for s in [spec] + spec.parts:
+            s.overrides = dict(overrides)
+
+
 def gis_options_of(gis_options):
     """GisOptions from 'name=value' strings (or as given); UrbanError for a bad one."""
     if gis_options is not None and not isinstance(gis_options, GisOptions):

@@ -113,7 +113,7 @@ class ProgressBar:
         import, and hides it when loaded, so the bar would read 0 %, then vanish. The value
         is only raised, never below what the bar has shown: the sequencer's count and the
         run's differ by one, and in CI the bar fell by one now and then on both FreeCADs."""
-        widget = _status_bar_widget()
+        widget = self.guarded or _status_bar_widget()  # not looked up on every change
         if widget is None:
             return
         want = max(min(self.shown, self.total), self.last_value)

@@ -11,7 +11,7 @@ import json
 import os
 import time
 
-from ..build.plan import gis_options_of, plan_file
+from ..build.plan import apply_overrides, gis_options_of, plan_file
 from ..core.report import ReportEntry
 from ..export import outdir as outdir_
 from .pool import run_jobs
@@ -147,9 +147,7 @@ def generate_tiled(
             dem=dem,
             vertical_crs=vertical_crs,
         )
-        for spec in plan.buildings if overrides else ():
-            for s in [spec] + spec.parts:
-                s.overrides = dict(overrides)
+        apply_overrides(plan, overrides)
         report = plan.report
         all_jobs = tile_jobs(plan, outdir, stem, lod, formats, tile_size, gis_options, nurbs)
         t1 = time.perf_counter()
