@@ -96,6 +96,7 @@ def run_ours(path, crs, lod, outdir, jobs, tile_size=None):
                     t[k] = t.get(k, 0.0) + v
     s = report["summary"]
     return {
+        "bytes": file_bytes(outdir),
         "wall_s": wall,
         "rss_mib": rss,
         "rc": rc,
@@ -106,8 +107,29 @@ def run_ours(path, crs, lod, outdir, jobs, tile_size=None):
     }
 
 
-def run_peer(path, crs, sample, workdir):
-    """The BIM baseline and the prism floor on the first `sample` footprints."""
+SUFFIXES = {
+    ".FCStd": "FCStd",
+    ".step": "STEP",
+    ".ifc": "IFC",
+    ".city.json": "CityJSON",
+    ".glb": "glb",
+}
+
+
+def file_bytes(outdir):
+    """Bytes of the run's files by format, summed over tiles."""
+    out = {}
+    for root, _dirs, files in os.walk(outdir):
+        for f in files:
+            kind = next((k for suffix, k in SUFFIXES.items() if f.endswith(suffix)), None)
+            if kind:
+                out[kind] = out.get(kind, 0) + os.path.getsize(os.path.join(root, f))
+    return out
+
+
+def peer_input(path, crs, sample, workdir):
+    """The first `sample` footprints of the file as the BIM script reads them (mm, local,
+    eave height, pitched or not), written to workdir/peer_in.json; returns its path."""
     from UrbanWB import api
 
     plan = api.plan_file(path, crs=crs, analyse=False)
@@ -127,9 +149,16 @@ def run_peer(path, crs, sample, workdir):
                 "pitched": spec.roof_shape not in ("flat", ""),
             }
         )
-    src, dst = os.path.join(workdir, "peer_in.json"), os.path.join(workdir, "peer_out.json")
+    src = os.path.join(workdir, "peer_in.json")
     with open(src, "w") as f:
         json.dump(rows, f)
+    return src
+
+
+def run_peer(path, crs, sample, workdir):
+    """The BIM baseline and the prism floor on the first `sample` footprints."""
+    src = peer_input(path, crs, sample, workdir)
+    dst = os.path.join(workdir, "peer_out.json")
     env = dict(os.environ, URBANWB_BENCH_IN=src, URBANWB_BENCH_OUT=dst)
     wall, rss, rc = measure(["freecadcmd", os.path.join(HERE, "bim_baseline.py")], env)
     with open(dst) as f:
@@ -268,6 +297,7 @@ def report(rows, peers, args):
             f"{_stage(t, 'read_and_plan')} | {solids:.1f} | {_stage(t, 'write_fcstd')} | "
             f"{_stage(t, 'write_step')} | {_stage(t, 'write_ifc')} | {r['rss_mib']:.0f} |"
         )
+    lines += level3_files(rows)
     lines += [
         "",
         "## Beside the FreeCAD BIM/Arch way",
@@ -292,6 +322,42 @@ def report(rows, peers, args):
             f"{p['bim_per'] / p['ours_per']:.1f}× | {p['ours_per'] / p['prism_per']:.0f} |"
         )
     return "\n".join(lines) + "\n"
+
+
+def level3_files(rows):
+    """Per format, bytes and writing time per building of the level-3 one-document runs.
+    Issue 23's goals: STEP at most 10x the IFC and 200 KB a building (synthetic 1,000)."""
+    l3 = [r for r in rows if r["lod"] == 3 and r["mode"] == "one document" and r.get("bytes")]
+    if not l3:
+        return []
+    out = [
+        "",
+        "## Level-3 files, per building",
+        "",
+        "KB a building of each file, and seconds of writing per 1,000 buildings (STEP: "
+        "the time to the joined file, both processes helping; IFC: the parent's; FCStd: "
+        "whichever process saved it). Goals: STEP at most 10x the IFC, at most 200 KB a "
+        "building on the synthetic 1,000.",
+        "",
+        "| workload | buildings | FCStd KB | STEP KB | IFC KB | STEP ÷ IFC | "
+        "FCStd s/1000 | STEP s/1000 | IFC s/1000 |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in l3:
+        n, b, t = r["buildings"], r["bytes"], r["timings"]
+        kb = {k: b.get(k, 0) / 1000 / n for k in ("FCStd", "STEP", "IFC")}
+        ratio = f"{b['STEP'] / b['IFC']:.1f}" if b.get("IFC") and b.get("STEP") else "–"
+        per = {
+            k: t.get(k) * 1000 / n if t.get(k) is not None else None
+            for k in ("write_fcstd", "write_step", "write_ifc")
+        }
+        out.append(
+            f"| {r['workload']} | {n:,} | {kb['FCStd']:.0f} | {kb['STEP']:.0f} | "
+            f"{kb['IFC']:.0f} | {ratio} | "
+            + " | ".join(f"{v:.0f}" if v is not None else "–" for v in per.values())
+            + " |"
+        )
+    return out
 
 
 def _built_rate(r):
