@@ -190,23 +190,49 @@ class StepWriter:
 
     def _instanced(self, shape, name, rgb):
         """A compound of placed copies of a few solids (a building's window panes or frames:
-        one prototype per window size) as an assembly of instances, so that STEP holds each
-        prototype's B-rep once and a placement per window. Colour goes on the prototypes."""
-        from OCP.OCP.collections import Sequence_TDF_Label
-        from OCP.TDF import TDF_Label
+        one prototype per window size; the walls of repeating storeys) as an assembly: each
+        prototype that repeats is one B-rep with a placement per copy, and the solids that
+        occur once are one more part of the assembly (an instance of each would cost a
+        product and a placement for nothing). Colour goes on the prototypes."""
+        from OCP.BRep import BRep_Builder
+        from OCP.TopLoc import TopLoc_Location
+        from OCP.TopoDS import TopoDS_Compound, TopoDS_Iterator
 
         self._note_surfaces(shape)
-        label = self.shapes.AddShape(occ_shape(shape, instances=True), True)
+        groups = {}  # the prototypes in order, each with the locations of its copies
+        occ = occ_shape(shape, instances=True)  # named: the iterator does not keep it alive
+        it = TopoDS_Iterator(occ)
+        while it.More():
+            child = it.Value()
+            proto = child.Located(TopLoc_Location())
+            same = groups.setdefault(hash(proto), [])
+            for entry in same:
+                if entry[0].IsPartner(proto):
+                    entry[1].append(child.Location())
+                    break
+            else:
+                same.append((proto, [child.Location()]))
+            it.Next()
+        label = self.shapes.NewShape()
         self._name(label, name)
-        comps = Sequence_TDF_Label()
-        self.shapes.GetComponents_s(label, comps)
-        done = set()
-        for i in range(1, comps.Length() + 1):
-            proto = TDF_Label()
-            if self.shapes.GetReferredShape_s(comps.Value(i), proto) and proto.Tag() not in done:
-                done.add(proto.Tag())
-                self._name(proto, name)
-                self._colour(proto, rgb)
+        once, builder = TopoDS_Compound(), BRep_Builder()
+        builder.MakeCompound(once)
+        singles = 0
+        for proto, locations in (e for same in groups.values() for e in same):
+            if len(locations) == 1:
+                builder.Add(once, proto.Located(locations[0]))
+                singles += 1
+                continue
+            part = self.shapes.AddShape(proto, False)
+            self._name(part, name)
+            self._colour(part, rgb)
+            for loc in locations:
+                self.shapes.AddComponent(label, part, loc)
+        if singles:
+            part = self.shapes.AddShape(once, False)
+            self._name(part, name)
+            self._colour(part, rgb)
+            self.shapes.AddComponent(label, part, TopLoc_Location())
         return label
 
     def _assembly(self, name, children):

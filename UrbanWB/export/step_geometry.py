@@ -34,6 +34,50 @@ REF = re.compile(r"#(\d+)")
 WRAP = re.compile(r"\n\s*")
 
 
+def _refs(args):
+    """The entity numbers `args` refers to, outside quoted strings."""
+    parts = args.split("'")
+    return [int(n) for i in range(0, len(parts), 2) for n in REF.findall(parts[i])]
+
+
+def planar_pcurves(ents):
+    """{surface curve: its 3-D curve} for every SURFACE_CURVE whose p-curves all lie on
+    PLANEs. OCC's p-curve switch is per model, so a model with one dome keeps every wall
+    edge's p-curves too; a reader rebuilds those on a plane exactly (ISO 10303-42 lets an
+    edge's geometry be the bare 3-D curve)."""
+    by_id = {e[0]: e for e in ents if e is not None}
+    out = {}
+    for e in ents:
+        if e is None or e[1] != "SURFACE_CURVE":
+            continue
+        refs = _refs(e[2])  # ('', curve_3d, (pcurve, ...), .PCURVE_S1.)
+        curve, pcurves = refs[0], [by_id.get(r) for r in refs[1:]]
+        if pcurves and all(
+            pc is not None
+            and pc[1] == "PCURVE"
+            and by_id.get((_refs(pc[2]) or [0])[0], (0, ""))[1] == "PLANE"
+            for pc in pcurves
+        ):
+            out[e[0]] = curve
+    return out
+
+
+def _reachable(ents, same):
+    """Ids still used once the entities in `same` stand for others: everything reachable
+    from the entities nothing referred to (products, contexts, styles...)."""
+    refs = {e[0]: _refs(e[2]) for e in ents if e is not None}
+    referred = {r for rs in refs.values() for r in rs}
+    todo = [i for i in refs if i not in referred]
+    seen = set(todo)
+    while todo:
+        for r in refs.get(todo.pop(), ()):
+            r = same.get(r, r)
+            if r not in seen:
+                seen.add(r)
+                todo.append(r)
+    return seen
+
+
 def _rewrite(args, ids):
     """`args` with every #n outside quoted strings replaced by #ids[n] (n kept if absent)."""
     parts = args.split("'")
@@ -42,9 +86,10 @@ def _rewrite(args, ids):
     return "'".join(parts)
 
 
-def share_geometry(body):
+def share_geometry(body, drop_planar_pcurves=True):
     """A DATA section body (OCC's: one entity a record, `;` and a newline after each) with
-    repeated geometry merged and the entities renumbered 1..N in their order."""
+    repeated geometry merged, the p-curves on planes left out (planar_pcurves), and the
+    entities renumbered 1..N in their order."""
     body = body.rstrip()
     body = body[:-1] if body.endswith(";") else body
     records = body.split(";\n")
@@ -57,7 +102,7 @@ def share_geometry(body):
             ents.append([int(m.group(1)), kind, m.group(3)])
             continue
         ents.append([int(m.group(1)), m.group(2), m.group(3)] if m else None)
-    same = {}  # id -> the id of the first entity with the same value
+    same = planar_pcurves(ents) if drop_planar_pcurves else {}
     while True:  # a pass merges points; the next, the vectors that now read the same; ...
         seen, merged = {}, 0
         for e in ents:
@@ -71,17 +116,27 @@ def share_geometry(body):
                 merged += 1
         if not merged:
             break
+    for k in list(same):  # a surface curve's line may itself have merged into another
+        v = same[k]
+        while v in same:
+            v = same[v]
+        same[k] = v
+    used = _reachable(ents, same) if drop_planar_pcurves else None
     new = {}
     for e in ents:
-        if e is not None and e[0] not in same:
+        if e is not None and e[0] not in same and (used is None or e[0] in used):
             new[e[0]] = len(new) + 1
-    ids = {old: new[same.get(old, old)] for old in new.keys() | same.keys()}
+    ids = {
+        old: new[same.get(old, old)]
+        for old in new.keys() | same.keys()
+        if same.get(old, old) in new
+    }
     out = []
     for rec, e in zip(records, ents):
         if e is None:
             if rec.strip():
                 out.append(rec)
-        elif e[0] not in same:
+        elif e[0] in new:
             kind = "" if e[1][:1] == "(" else e[1]
             out.append(f"#{ids[e[0]]}={kind}{_rewrite(e[2], ids)}")
     return ";\n".join(out) + ";"

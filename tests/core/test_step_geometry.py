@@ -84,3 +84,56 @@ def test_one_context_and_one_set_of_units_for_every_representation():
     assert out.count("SHAPE_REPRESENTATION(") == 2  # representations are not values
     reps = re.findall(r"SHAPE_REPRESENTATION\('',\(#\d+\),#(\d+)\)", out)
     assert len(set(reps)) == 1
+
+
+PCURVES = """#1 = EDGE_CURVE('',#20,#21,#2,.T.);
+#2 = SURFACE_CURVE('',#3,(#4,#8),.PCURVE_S1.);
+#3 = LINE('',#22,#23);
+#4 = PCURVE('',#5,#6);
+#5 = PLANE('',#24);
+#6 = DEFINITIONAL_REPRESENTATION('',(#7),#30);
+#7 = LINE('',#25,#26);
+#8 = PCURVE('',#9,#10);
+#9 = PLANE('',#27);
+#10 = DEFINITIONAL_REPRESENTATION('',(#11),#30);
+#11 = LINE('',#28,#29);
+#12 = EDGE_CURVE('',#20,#21,#13,.T.);
+#13 = SURFACE_CURVE('',#3,(#14,#16),.PCURVE_S1.);
+#14 = PCURVE('',#5,#6);
+#15 = CYLINDRICAL_SURFACE('',#24,5.);
+#16 = PCURVE('',#15,#6);
+#17 = ADVANCED_FACE('',(#1,#12),#5,.T.);
+#18 = ADVANCED_FACE('',(#12),#15,.T.);
+#19 = MANIFOLD_SOLID_BREP('',#17);
+#20 = VERTEX_POINT('',#22);
+#21 = VERTEX_POINT('',#25);
+#22 = CARTESIAN_POINT('',(0.,0.,0.));
+#23 = VECTOR('',#31,1.);
+#24 = AXIS2_PLACEMENT_3D('',#22,#31,#32);
+#25 = CARTESIAN_POINT('',(1.,0.,0.));
+#26 = VECTOR('',#33,1.);
+#27 = AXIS2_PLACEMENT_3D('',#25,#31,#32);
+#28 = CARTESIAN_POINT('',(2.,0.));
+#29 = VECTOR('',#33,1.);
+#30 = ( GEOMETRIC_REPRESENTATION_CONTEXT(2) PARAMETRIC_REPRESENTATION_CONTEXT()
+  REPRESENTATION_CONTEXT('2D SPACE','') );
+#31 = DIRECTION('',(0.,0.,1.));
+#32 = DIRECTION('',(1.,0.,0.));
+#33 = DIRECTION('',(1.,0.));"""
+
+
+def test_pcurves_on_planes_go_and_those_on_curved_surfaces_stay():
+    """An edge between two planes loses its surface curve and p-curves (its edge takes the
+    line itself), with the 2-D geometry only they used; an edge on a cylinder keeps both."""
+    ents = _entities(share_geometry(PCURVES))
+    types = [v.split("(")[0] for v in ents.values()]
+    assert types.count("SURFACE_CURVE") == 1  # the cylinder's edge
+    assert types.count("PCURVE") == 2  # its two: one on the plane, one on the cylinder
+    edges = [v for v in ents.values() if v.startswith("EDGE_CURVE")]
+    line = next(k for k, v in ents.items() if v.startswith("LINE('',#") and "#" in v[9:])
+    assert any(e.endswith(f",#{line},.T.)") for e in edges)  # the plane-plane edge: the line
+    assert "(2.,0.)" not in "".join(ents.values())  # the 2-D point only the dropped line used
+    unquoted = re.sub(r"'(?:[^']|'')*'", "''", share_geometry(PCURVES))
+    assert set(re.findall(r"#(\d+)", unquoted)) <= set(ents)  # no reference left dangling
+    kept = share_geometry(PCURVES, drop_planar_pcurves=False)
+    assert kept.count("PCURVE(") == 4 and kept.count("SURFACE_CURVE(") == 2

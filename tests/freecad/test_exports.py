@@ -692,14 +692,27 @@ def test_step_of_planar_buildings_leaves_out_pcurves_and_reads_back_the_same(cit
     flat = [b for b in city["buildings"] if planar(b)]
     round_ = [b for b in city["buildings"] if not planar(b)]
     assert flat and round_
+    import re
+
+    from checks.step_check import exact_volume
+
     for group, name, pcurves in ((flat, "flat", False), (round_, "round", True)):
         path = str(tmp_path / f"{name}.step")
         export_step(group, path)
-        assert ("PCURVE(" in open(path, encoding="utf-8").read()) == pcurves
+        text = open(path, encoding="utf-8").read()
+        assert ("PCURVE(" in text) == pcurves
         back, ours = Part.read(path), _solids(group)
         assert len(back.Solids) == len(ours) and all(s.isValid() for s in back.Solids)
-        if not pcurves:
-            assert back.Volume == pytest.approx(sum(s.Volume for s in ours), rel=1e-9)
+        assert exact_volume(back) == pytest.approx(sum(s.Volume for s in ours), rel=1e-6)
+        if pcurves:  # a curved model: the p-curves on planes are left out all the same
+            types = dict(re.findall(r"^#(\d+)=([A-Z_]+)\(", text, flags=re.M))
+            on = dict(re.findall(r"^#(\d+)=PCURVE\('',#(\d+),", text, flags=re.M))
+            kept = re.findall(r"^#\d+=SURFACE_CURVE\('',#\d+,\(([#\d,]+)\)", text, flags=re.M)
+            assert kept  # each kept surface curve touches a curved face
+            assert all(any(types[on[p[1:]]] != "PLANE" for p in k.split(",")) for k in kept)
+            edges = re.findall(r"^#\d+=EDGE_CURVE\('',#\d+,#\d+,#(\d+)", text, flags=re.M)
+            # level 3: the round tower's walls are planar, their edges bare lines
+            assert any(types[g] == "LINE" for g in edges) == (city["lod"] == 3)
 
 
 def test_step_renumbering_shifts_references_outside_strings_only():
@@ -783,6 +796,37 @@ def test_congruent_solids_become_copies_of_one_prototype_and_mirror_images_do_no
             pytest.approx(b.BoundBox.DiagonalLength)
         )
     assert congruent_instances(Part.Compound([mirrored, other])) is None
+
+
+def test_only_repeating_solids_become_step_instances():
+    """Three storeys of one wall piece are one prototype placed three times; the two solids
+    that occur once go together as one more part, not as a product and placement each."""
+    from FreeCAD import Vector
+    from OCP.OCP.collections import Sequence_TDF_Label
+    from OCP.TDF import TDF_Label
+    from OCP.TopAbs import TopAbs_SOLID
+    from OCP.TopExp import TopExp_Explorer
+
+    from UrbanWB.export.step import StepWriter, congruent_instances
+
+    storeys = [Part.makeBox(4, 1, 3, Vector(0, 0, 3 * k)) for k in range(3)]
+    others = [Part.makeBox(2, 2, 3, Vector(20, 0, 0)), Part.makeBox(1, 5, 3, Vector(30, 0, 0))]
+    w = StepWriter()
+    label = w._instanced(
+        congruent_instances(Part.Compound(storeys + others)), "b1 Walls", (1, 0, 0)
+    )
+    comps = Sequence_TDF_Label()
+    w.shapes.GetComponents_s(label, comps)
+    solids_of = []
+    for i in range(1, comps.Length() + 1):
+        ref = TDF_Label()
+        assert w.shapes.GetReferredShape_s(comps.Value(i), ref)
+        exp, n = TopExp_Explorer(w.shapes.GetShape_s(ref), TopAbs_SOLID), 0
+        while exp.More():
+            n, _ = n + 1, exp.Next()
+        solids_of.append((ref.Tag(), n))
+    assert len(solids_of) == 4  # three copies of the storey, one part of the two others
+    assert len({tag for tag, _ in solids_of[:3]}) == 1 and solids_of[3][1] == 2
 
 
 def test_level3_storeys_go_into_the_step_once(city, tmp_path, monkeypatch):
