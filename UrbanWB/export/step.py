@@ -90,41 +90,93 @@ INSTANCED = ("Glass", "WindowFrames")  # level-3 parts made of placed copies of 
 CONGRUENT = ("Walls", "Slabs")  # level-3 parts whose storeys repeat: found congruent here
 
 
+def _frames(solid, tol):
+    """Candidate canonical frames of a planar solid: for each of its longest horizontal
+    edges, both ways, the rotation about z that lays the edge along +x. Each is (angle,
+    vertices turned by it, less their lowest corner, sorted)."""
+    import math
+
+    edges = [
+        (e.Length, e.Vertexes[0].Point, e.Vertexes[-1].Point)
+        for e in solid.Edges
+        if len(e.Vertexes) == 2 and abs(e.Vertexes[0].Point.z - e.Vertexes[-1].Point.z) <= tol
+    ]
+    if not edges:
+        return []
+    longest = max(length for length, _, _ in edges)
+    pts = [v.Point for v in solid.Vertexes]
+    out, seen = [], set()
+    for length, a, b in edges:
+        if length < longest - tol:
+            continue
+        for d in (b - a, a - b):
+            angle = math.atan2(d.y, d.x)
+            key = round(angle, 9)
+            if key in seen:
+                continue
+            seen.add(key)
+            c, s = math.cos(-angle), math.sin(-angle)
+            turned = [(c * p.x - s * p.y, s * p.x + c * p.y, p.z) for p in pts]
+            low = [min(t[i] for t in turned) for i in range(3)]
+            rel = sorted(
+                (
+                    (round(x - low[0], 3), round(y - low[1], 3), round(z - low[2], 3)),
+                    (x - low[0], y - low[1], z - low[2]),
+                )
+                for x, y, z in turned
+            )
+            out.append((angle, low, rel))
+        if len(out) >= 8:  # a regular polygon's many equal edges: enough to find a match
+            break
+    return out
+
+
+def _same_points(a, b, tol):
+    return len(a) == len(b) and all(
+        p[0] == q[0] and max(abs(u - v) for u, v in zip(p[1], q[1])) <= tol for p, q in zip(a, b)
+    )
+
+
+def _placement(angle, low):
+    """The motion that takes a canonical solid back to where its frame came from: the
+    lowest corner back, then the rotation by `angle` about z."""
+    import math
+
+    rot = FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1), math.degrees(angle))
+    return FreeCAD.Placement(rot.multVec(FreeCAD.Vector(*low)), rot)
+
+
 def congruent_instances(shape, tol=1e-4):
-    """`shape`'s solids as translated copies of as few prototypes as there are different
-    solids (a wall piece repeats on every storey), as a compound whose copies share their
-    prototype's geometry; None if no two solids are the same up to a translation. Two solids
-    are the same when their counts, volume, bounding box and face areas agree and their
-    vertices, each taken from its box's corner, agree within `tol` mm."""
+    """`shape`'s solids as placed copies of as few prototypes as there are different
+    solids, as a compound whose copies share their prototype's geometry; None if no two
+    solids are the same up to a translation and a turn about the vertical (a wall piece
+    repeats on every storey, on the opposite facade, and all round a round tower). Two
+    solids are the same when their counts, volume, height and face areas agree and their
+    vertices, laid in a frame along one of their longest horizontal edges, agree within
+    `tol` mm; mirror images are not the same. Planar solids only (vertices say it all)."""
     groups, out = {}, []
     for s in shape.Solids:
-        bb = s.BoundBox
         key = (
             len(s.Faces),
             len(s.Edges),
             round(s.Volume, 1),
-            round(bb.XLength, 3),
-            round(bb.YLength, 3),
-            round(bb.ZLength, 3),
+            round(s.BoundBox.ZLength, 3),
             tuple(sorted(round(f.Area, 1) for f in s.Faces)),
         )
-        base = FreeCAD.Vector(bb.XMin, bb.YMin, bb.ZMin)
-        pts = list(
-            (
-                (round(v.X - base.x, 3), round(v.Y - base.y, 3), round(v.Z - base.z, 3)),
-                v.Point - base,
-            )
-            for v in s.Vertexes
-        )
-        pts.sort(key=lambda p: p[0])
-        for proto, pbase, ppts in groups.get(key, ()):
-            if len(ppts) == len(pts) and all(
-                a[0] == b[0] and (a[1] - b[1]).Length <= tol for a, b in zip(pts, ppts)
-            ):
-                out.append(proto.translated(base - pbase))
+        frames = None
+        for proto, pframe in groups.get(key, ()):
+            frames = _frames(s, tol) if frames is None else frames
+            match = next((f for f in frames if _same_points(f[2], pframe[2], tol)), None)
+            if match is not None:
+                # s = (its frame)^-1 . (proto's frame) . proto
+                there = _placement(match[0], match[1])
+                back = _placement(pframe[0], pframe[1]).inverse()
+                out.append(proto.transformed(there.multiply(back).toMatrix()))
                 break
         else:
-            groups.setdefault(key, []).append((s, base, pts))
+            frames = _frames(s, tol) if frames is None else frames
+            if frames:
+                groups.setdefault(key, []).append((s, frames[0]))
             out.append(s)
     if sum(len(g) for g in groups.values()) == len(out):
         return None

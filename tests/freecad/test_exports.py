@@ -782,19 +782,27 @@ def test_congruent_solids_become_copies_of_one_prototype_and_mirror_images_do_no
         return Part.Face(wire).extrude(Vector(0, 0, 3))
 
     storeys = [ell().translated(Vector(0, 0, 3 * k)) for k in range(3)]
-    storeys = [Part.Solid(Part.Shell(s.Faces)) for s in storeys]  # no shared geometry yet
+    # the same piece on other facades: turned about the vertical by 90 and 180 degrees
+    turned = [
+        ell().rotated(Vector(0, 0, 0), Vector(0, 0, 1), angle).translated(Vector(40, 5, 0))
+        for angle in (90, 180, 33.3)
+    ]
+    storeys = [Part.Solid(Part.Shell(s.Faces)) for s in storeys + turned]  # nothing shared
     mirrored = ell(-1).translated(Vector(10, 0, 0))  # same volume, box and face areas
     other = Part.makeBox(2, 2, 3, Vector(20, 0, 0))
     c = congruent_instances(Part.Compound(storeys + [mirrored, other]))
     s = c.Solids
-    assert len(s) == 5
-    assert s[1].isPartner(s[0]) and s[2].isPartner(s[0])  # one B-rep, placed three times
-    assert not s[3].isPartner(s[0]) and not s[4].isPartner(s[0])
+    assert len(s) == 8
+    assert all(s[k].isPartner(s[0]) for k in range(1, 6))  # one B-rep, placed six times
+    assert not s[6].isPartner(s[0]) and not s[7].isPartner(s[0])
     for a, b in zip(s, storeys + [mirrored, other]):
         assert a.Volume == pytest.approx(b.Volume, rel=1e-12)
         assert a.BoundBox.isInside(b.BoundBox.Center) and a.BoundBox.DiagonalLength == (
             pytest.approx(b.BoundBox.DiagonalLength)
         )
+        # vertex by vertex where the solid was
+        for v in a.Vertexes:
+            assert min((v.Point - w.Point).Length for w in b.Vertexes) < 1e-6
     assert congruent_instances(Part.Compound([mirrored, other])) is None
 
 
