@@ -54,6 +54,7 @@ fidelity: venv
 bench: venv mod
 	$(PY) bench/run.py $(BENCH_ARGS)
 	$(PY) bench/tree_cost.py
+	$(PY) bench/real_city.py
 
 test-core: venv
 	$(PYTEST) -q tests/core
