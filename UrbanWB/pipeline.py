@@ -17,6 +17,7 @@ from .export import outdir as outdir_
 from .export import write_outputs
 from .formats import DEFAULT_FORMATS, check_formats
 from .make import make_city, make_pieces, make_roads
+from .make.names import bulk
 from .make.tree import expand
 from .objects.building import leaves_of
 from .preferences import tree_up_to
@@ -104,28 +105,31 @@ def import_footprints(
     solids = sum(units_of(s) for s in plan.buildings)
     # one bar: the solids, their CAD trees (about as long), the roads (a few ms each)
     steps = Phases(progress, [solids, solids if as_tree else 0, len(plan.roads) // 8])
-    if pooled:
-        stream = Stream(doc, plan.buildings, report, lod, gis_options, alive=steps.alive)
-        results, failed, cancelled = build_in_workers(
-            plan.buildings, lod, jobs, gis_options, timeout, steps.phase(0), ready=stream.feed
+    with bulk(doc):  # a city of objects: names and labels checked in constant time
+        if pooled:
+            stream = Stream(doc, plan.buildings, report, lod, gis_options, alive=steps.alive)
+            results, failed, cancelled = build_in_workers(
+                plan.buildings, lod, jobs, gis_options, timeout, steps.phase(0), ready=stream.feed
+            )
+            built, rest = stream.built, plan.buildings[stream.done :]
+        built += build_into(
+            doc,
+            rest,
+            report,
+            lod,
+            results,
+            failed,
+            # pooled: the bar has counted these; its calls only keep a GUI painted
+            steps.phase(0),
+            gis_options,
+            cancelled=cancelled,
+            clock_s=None if pooled else timeout,  # the workers' pool keeps its own clock
         )
-        built, rest = stream.built, plan.buildings[stream.done :]
-    built += build_into(
-        doc,
-        rest,
-        report,
-        lod,
-        results,
-        failed,
-        # pooled: the bar has counted these; its calls only keep a GUI painted
-        steps.phase(0),
-        gis_options,
-        cancelled=cancelled,
-        clock_s=None if pooled else timeout,  # the workers' pool keeps its own clock
-    )
-    if as_tree:  # after Esc the buildings stay solids: the user asked to stop
-        expand_into_report(built, report, steps.phase(1), cancelled=cancelled or steps.cancelled)
-    roads = make_roads(doc, plan.roads, steps.phase(2))
+        if as_tree:  # after Esc the buildings stay solids: the user asked to stop
+            expand_into_report(
+                built, report, steps.phase(1), cancelled=cancelled or steps.cancelled
+            )
+        roads = make_roads(doc, plan.roads, steps.phase(2))
     city.Group = built + ([roads] if roads is not None else [])
     if pieces:
         group = doc.addObject("App::DocumentObjectGroup", "Pieces")

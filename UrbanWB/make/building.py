@@ -8,15 +8,16 @@ from ..core.values import colour_to_rgb
 from ..objects import views
 from ..objects.building import Building
 from ..units import MM_PER_M
+from .names import add_object, set_label
 
 
 def make_building(doc, spec, detail=1):
     """One Building object from a BuildingSpec (parts become Building objects of their own)."""
-    obj = doc.addObject(
-        "Part::FeaturePython", "BuildingPart" if spec.role == ROLE_PART else "Building"
+    obj = add_object(
+        doc, "Part::FeaturePython", "BuildingPart" if spec.role == ROLE_PART else "Building"
     )
     Building(obj)
-    obj.Label = label_of(spec)
+    set_label(obj, label_of(spec))
     obj.SourceId = spec.id
     obj.Role = spec.role
     obj.SourceAttributes = {str(k): str(v) for k, v in spec.attrs.items()}

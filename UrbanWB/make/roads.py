@@ -3,6 +3,7 @@
 from ..objects import views
 from ..objects.road import Road
 from ..units import MM_PER_M
+from .names import add_object, set_label
 
 
 def make_roads(doc, road_specs, progress=None):
@@ -13,9 +14,9 @@ def make_roads(doc, road_specs, progress=None):
     group = doc.addObject("App::DocumentObjectGroup", "Roads")
     objs = []
     for spec in road_specs:
-        obj = doc.addObject("Part::FeaturePython", "Road")
+        obj = add_object(doc, "Part::FeaturePython", "Road")
         Road(obj)
-        obj.Label = f"{spec.highway} {spec.id}"
+        set_label(obj, f"{spec.highway} {spec.id}")
         obj.SourceId = spec.id
         obj.Highway = spec.highway
         obj.Centreline = spec.centreline_wkt

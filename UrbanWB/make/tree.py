@@ -49,6 +49,7 @@ from ..core.roofs.polyhedra import RoofError, roof_part
 from ..objects import tree as tree_obj
 from ..objects.building import leaves_of, params_of
 from ..units import MM_PER_M
+from .names import add_object, set_label
 
 VOLUME_TOL = 1e-6
 Z = FreeCAD.Vector(0, 0, 1)
@@ -202,9 +203,9 @@ _MADE = []  # the features of the tree being made, in order
 
 
 def _holder(obj, kind, p):
-    holder = obj.Document.addObject("App::FeaturePython", f"{obj.Name}_Params")
+    holder = add_object(obj.Document, "App::FeaturePython", f"{obj.Name}_Params")
     _MADE.append(holder)
-    holder.Label = f"{obj.Label} parameters"
+    set_label(holder, f"{obj.Label} parameters")
     tree_obj.add_holder_properties(holder)
     holder.Kind = kind
     holder.RoofShape = obj.RoofShape
@@ -215,9 +216,9 @@ def _holder(obj, kind, p):
 
 
 def _feature(obj, type_, role):
-    f = obj.Document.addObject(type_, f"{obj.Name}_{role}")
+    f = add_object(obj.Document, type_, f"{obj.Name}_{role}")
     _MADE.append(f)
-    f.Label = f"{obj.Label} {role}"
+    set_label(f, f"{obj.Label} {role}")
     return f
 
 

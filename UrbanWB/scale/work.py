@@ -19,6 +19,7 @@ from ..export import outdir as outdir_
 from ..export import write_outputs
 from ..interpreter import fault_point
 from ..make import make_city, make_roads
+from ..make.names import bulk
 from .tiles import file_digest
 
 # the job functions by dotted path, as workers load them (keep: running pools name them)
@@ -80,16 +81,17 @@ def run_tile(payload, failed, done, emit):
             name="City",
         )
         city.Label = f"City tile {key}"
-        built = build_into(
-            doc,
-            payload["specs"],
-            report,
-            payload["lod"],
-            failed=failed,
-            gis_options=payload.get("gis_options"),
-            emit=emit,
-        )
-        roads = make_roads(doc, payload.get("roads", []))
+        with bulk(doc):  # names and labels checked in constant time
+            built = build_into(
+                doc,
+                payload["specs"],
+                report,
+                payload["lod"],
+                failed=failed,
+                gis_options=payload.get("gis_options"),
+                emit=emit,
+            )
+            roads = make_roads(doc, payload.get("roads", []))
         city.Group = built + ([roads] if roads is not None else [])
         doc.recompute()
         t1 = time.perf_counter()
