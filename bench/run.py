@@ -298,6 +298,8 @@ def report(rows, peers, args):
             f"{_stage(t, 'write_step')} | {_stage(t, 'write_ifc')} | {r['rss_mib']:.0f} |"
         )
     lines += level3_files(rows)
+    if not peers:  # no level-2 runs: no BIM comparison
+        return "\n".join(lines) + "\n"
     lines += [
         "",
         "## Beside the FreeCAD BIM/Arch way",
