@@ -105,9 +105,12 @@ def import_footprints(
     solids = sum(units_of(s) for s in plan.buildings)
     # one bar: the solids, their CAD trees (about as long), the roads (a few ms each)
     steps = Phases(progress, [solids, solids if as_tree else 0, len(plan.roads) // 8])
+    trees = Trees(report, steps) if as_tree else None
     with bulk(doc):  # a city of objects: names and labels checked in constant time
         if pooled:
-            stream = Stream(doc, plan.buildings, report, lod, gis_options, alive=steps.alive)
+            stream = Stream(
+                doc, plan.buildings, report, lod, gis_options, alive=steps.alive, then=trees
+            )
             results, failed, cancelled = build_in_workers(
                 plan.buildings, lod, jobs, gis_options, timeout, steps.phase(0), ready=stream.feed
             )
@@ -126,9 +129,7 @@ def import_footprints(
             clock_s=None if pooled else timeout,  # the workers' pool keeps its own clock
         )
         if as_tree:  # after Esc the buildings stay solids: the user asked to stop
-            expand_into_report(
-                built, report, steps.phase(1), cancelled=cancelled or steps.cancelled
-            )
+            trees(built[trees.done :], cancelled=cancelled, last=True)
         roads = make_roads(doc, plan.roads, steps.phase(2))
     city.Group = built + ([roads] if roads is not None else [])
     if pieces:
@@ -278,17 +279,40 @@ def _write_city(doc, input_path, outdir, stem, formats, nurbs, imports):
 TREE_CANCELLED = "the run was cancelled before its CAD tree"
 
 
-def expand_into_report(built, report, progress=None, cancelled=False):
+class Trees:
+    """CAD-tree mode for the buildings of a run, in the order they were built: while the
+    workers build (the Stream hands each new object on; the bar stays with the solids) and
+    for the rest after them (the bar's tree phase). `done`: the buildings handed in."""
+
+    def __init__(self, report, steps):
+        self.report, self.steps, self.done = report, steps, 0
+
+    def __call__(self, built, cancelled=False, last=False):
+        steps = self.steps
+        self.done += len(built)
+        expand_into_report(
+            built,
+            self.report,
+            steps.phase(1) if last else None,
+            cancelled=cancelled or steps.cancelled,
+            alive=steps.alive,
+        )
+
+
+def expand_into_report(built, report, progress=None, cancelled=False, alive=None):
     """CAD-tree mode for the built buildings: each entry's `cad_tree` is "tree", or why the
     building stays a solid (a tree it cannot express exactly, or a cancelled run: the
-    buildings are all there, the rest as solids). `progress(done, total)` in solids."""
+    buildings are all there, the rest as solids). `progress(done, total)` in solids;
+    `alive()` keeps a GUI painted where there is no progress."""
     total = sum(len(leaves_of(b)) for b in built)
     done = 0
+    if progress is None:
+        progress = alive and (lambda done, total: alive())
 
     def step():
         nonlocal done, cancelled
         done += 1
-        if progress is not None and not cancelled and progress(done, total) is False:
+        if progress and not cancelled and progress(done, total) is False:
             cancelled = True  # the building on hand is finished, the rest stay solids
 
     for b in built:

@@ -136,10 +136,13 @@ class Stream:
 
     PER_CALL_S = 0.05
 
-    def __init__(self, doc, specs, report, lod, gis_options, alive=None):
+    def __init__(self, doc, specs, report, lod, gis_options, alive=None, then=None):
         self.doc, self.specs, self.report = doc, specs, report
         self.lod, self.gis_options, self.alive = lod, gis_options, alive
         self.built, self.done = [], 0
+        # then(objects): more work on each new object while the workers go on (CAD-tree
+        # mode expands it: one process alone took as long again as the solids)
+        self.then, self.handed = then, 0
 
     def feed(self, items, failed):
         until = time.monotonic() + self.PER_CALL_S
@@ -159,6 +162,9 @@ class Stream:
                 alive=self.alive,
             )
             self.done += 1
+            if self.then is not None and self.handed < len(self.built):
+                self.then(self.built[self.handed :])
+                self.handed = len(self.built)
 
 
 def set_shape(obj, result):

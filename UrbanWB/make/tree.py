@@ -135,6 +135,7 @@ def _expand_one(obj, alive=None):
         obj.touch()
         obj.recompute()
         return "CAD tree: " + "; ".join(problems)
+    tree_obj.keep_shape_once(obj)
     return None
 
 

@@ -57,6 +57,30 @@ def in_tree(obj):
     return "Tree" in obj.PropertiesList and obj.Tree is not None
 
 
+# A tree's top feature makes its result again from its inputs (a boolean, a compound, an
+# extrusion, a primitive), and the Building holds that result as its own Shape: the top's
+# copy is not saved (a third of a tree-mode file; FreeCAD's writer also takes longer for
+# each shape file than the last). A FreeCAD without UrbanWB rebuilds it when an input
+# changes, as any feature. Shapes that were set, not made, are saved.
+SET_SHAPES = ("Part::Feature", "Part::FeaturePython")
+
+
+def keep_shape_once(obj):
+    """The Building's shape is saved, not its tree's top's copy of it."""
+    top = obj.Tree
+    if top is not None and top.TypeId.startswith("Part::") and top.TypeId not in SET_SHAPES:
+        top.setPropertyStatus("Shape", "Transient")
+
+
+def top_shape(obj):
+    """The tree's result: the top feature's shape, made again where the file left it out
+    (a document just opened, whose Building recomputes for an edit of its own)."""
+    top = obj.Tree
+    if top.Shape.isNull() and "Transient" in top.getPropertyStatus("Shape"):
+        top.recompute()
+    return top.Shape
+
+
 def add_holder_properties(holder):
     for type_, name, doc in HOLDER_PROPS:
         if name not in holder.PropertiesList:
@@ -106,7 +130,7 @@ def tree_problems(obj):
     ]
     if bad:
         return [f"CAD tree features failed: {', '.join(sorted(bad)[:5])}"]
-    if top.Shape.isNull():
+    if top_shape(obj).isNull():
         return ["the CAD tree has no shape"]
     holder = obj.TreeParams
     if holder is not None and holder.Kind == "level3":

@@ -4,6 +4,7 @@ CAD user makes in the property editor."""
 
 import json
 import os
+import shutil
 import subprocess
 import sys
 
@@ -305,10 +306,12 @@ except ImportError:
 doc = FreeCAD.openDocument({path!r})
 fusion = doc.getObject({ell.Tree.Name!r})
 box = doc.getObject({_feature_of(ell, "Box1").Name!r})
-before = fusion.Shape.Volume
+saved = not fusion.Shape.isNull()  # the Building holds the result; the fusion makes it again
+before = doc.getObject({ell.Name!r}).Shape.Volume
 box.Length = box.Length.Value + 5000
 doc.recompute()
-out = dict(urbanwb=found, before=before, after=fusion.Shape.Volume, valid=fusion.Shape.isValid(),
+out = dict(urbanwb=found, saved=saved, before=before, after=fusion.Shape.Volume,
+           valid=fusion.Shape.isValid(),
            invalid=[o.Name for o in doc.Objects if "Invalid" in o.State and "_" in o.Name])
 open({str(tmp_path / "out.json")!r}, "w").write(json.dumps(out))
 """
@@ -321,9 +324,39 @@ open({str(tmp_path / "out.json")!r}, "w").write(json.dumps(out))
         ["freecadcmd", str(script)], env=env, cwd=str(tmp_path), timeout=300, check=False
     )
     out = json.loads((tmp_path / "out.json").read_text())
-    assert out["urbanwb"] is False
+    assert out["urbanwb"] is False and out["saved"] is False
+    assert out["before"] == pytest.approx(ell.Shape.Volume, rel=1e-9)
     assert out["valid"] and out["after"] > out["before"] * 1.05, out
     assert out["invalid"] == [], out
+
+
+def test_a_reopened_tree_document_rebuilds_the_fusion_it_did_not_save(city_tree, tmp_path):
+    """The file keeps the Building's shape, not the fusion's copy of it: reopened, a
+    Building recomputed for an edit of its own makes the fusion again (the same solid),
+    and an edit of a box goes through the fusion as before the save."""
+    from UrbanWB import editing
+
+    _, treed, _, doc = city_tree
+    path = str(tmp_path / "tree.FCStd")
+    doc.saveAs(path)
+    shutil.copy(path, tmp_path / "copy.FCStd")  # the saved file opened as a document of its own
+    names = {sid: (o.Name, o.Shape.Volume) for sid, o in treed.items() if o.Tree is not None}
+    again = FreeCAD.openDocument(str(tmp_path / "copy.FCStd"))
+    try:
+        fused = [again.getObject(n) for n, _ in names.values()]
+        fused = [b for b in fused if b.Tree.TypeId == "Part::MultiFuse"]
+        assert fused and all(b.Tree.Shape.isNull() for b in fused)
+        assert all(b.Shape.Volume == pytest.approx(names[b.SourceId][1]) for b in fused)
+        b = fused[0]
+        b.touch()  # as an edit of the Building alone (its colour, a note) recomputes it
+        again.recompute()
+        assert b.BuildStatus == "built" and not b.Tree.Shape.isNull()
+        assert b.Shape.Volume == pytest.approx(names[b.SourceId][1], rel=1e-9)
+        assert editing.edit_building(fused[-1], Storeys=fused[-1].Storeys + 1) == "built"
+        assert fused[-1].Shape.Volume > names[fused[-1].SourceId][1]
+        _matches_solid_mode(fused[-1])
+    finally:
+        FreeCAD.closeDocument(again.Name)
 
 
 @pytest.mark.slow
