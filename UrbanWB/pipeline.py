@@ -106,10 +106,13 @@ def import_footprints(
     # one bar: the solids, their CAD trees (about as long), the roads (a few ms each)
     steps = Phases(progress, [solids, solids if as_tree else 0, len(plan.roads) // 8])
     trees = Trees(report, steps) if as_tree else None
+    # a batch makes the trees while the workers build; a window waits for the solids, as a
+    # tree step between two events held it 2.2 s (a Lavra roof mid-stream, in the GUI test)
+    streamed = trees if progress is None else None
     with bulk(doc):  # a city of objects: names and labels checked in constant time
         if pooled:
             stream = Stream(
-                doc, plan.buildings, report, lod, gis_options, alive=steps.alive, then=trees
+                doc, plan.buildings, report, lod, gis_options, alive=steps.alive, then=streamed
             )
             results, failed, cancelled = build_in_workers(
                 plan.buildings, lod, jobs, gis_options, timeout, steps.phase(0), ready=stream.feed

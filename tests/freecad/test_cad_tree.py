@@ -330,6 +330,27 @@ open({str(tmp_path / "out.json")!r}, "w").write(json.dumps(out))
     assert out["invalid"] == [], out
 
 
+def test_trees_made_while_the_workers_build_are_those_of_one_process(tmp_path):
+    """With workers (and no progress bar) each Building is expanded as its solid arrives:
+    the same trees, statuses and volumes as one process making them after the solids."""
+    path = str(write_city(tmp_path / "city.geojson"))
+    docs = [FreeCAD.newDocument("One"), FreeCAD.newDocument("Workers")]
+    try:
+        runs = [
+            api.import_footprints(path, d, crs="EPSG:25832", lod=2, tree=True, jobs=jobs)
+            for d, jobs in zip(docs, (1, 2))
+        ]
+        one, two = (_objects(d, city) for d, (city, _) in zip(docs, runs))
+        _assert_same_geometry(one, two)
+        trees = [{sid for sid, o in objs.items() if o.Tree is not None} for objs in (one, two)]
+        assert trees[0] == trees[1] and len(trees[0]) >= 5
+        entries = [{e.id: e.cad_tree for e in r.entries} for _, r in runs]
+        assert entries[0] == entries[1]
+    finally:
+        for d in docs:
+            FreeCAD.closeDocument(d.Name)
+
+
 def test_a_reopened_tree_document_rebuilds_the_fusion_it_did_not_save(city_tree, tmp_path):
     """The file keeps the Building's shape, not the fusion's copy of it: reopened, a
     Building recomputed for an edit of its own makes the fusion again (the same solid),

@@ -16,15 +16,11 @@ def city_file(tmp_path_factory):
 
 
 def _run(path, jobs, tree=False, stop_after=None):
-    calls, at_stop = [], set()
+    calls = []
 
     def progress(done, total):
         calls.append((done, total))
-        go_on = stop_after is None or done < stop_after
-        if not go_on and not at_stop:  # what is in a CAD tree when the user stops
-            at_stop.update(o.SourceId for o in doc.Objects if getattr(o, "Tree", None))
-            at_stop.add(None)
-        return go_on
+        return stop_after is None or done < stop_after
 
     doc = FreeCAD.newDocument("progress")
     try:
@@ -33,8 +29,7 @@ def _run(path, jobs, tree=False, stop_after=None):
         )
         kept = [o for o in doc.Objects if "BuildStatus" in o.PropertiesList]
         kept = [o for o in kept if o.Role == "building"]
-        kept = [(o.SourceId, o.Shape.isValid(), o.Shape.Volume) for o in kept]
-        return (calls, report, kept, at_stop) if stop_after else (calls, report, kept)
+        return calls, report, [(o.SourceId, o.Shape.isValid(), o.Shape.Volume) for o in kept]
     finally:
         FreeCAD.closeDocument(doc.Name)
 
@@ -63,7 +58,7 @@ def test_progress_counts_solids_and_rises_to_the_end(city_file, jobs):
 
 @pytest.mark.parametrize("jobs", [1, 2])
 def test_a_cancel_keeps_what_is_finished_and_accounts_for_the_rest(city_file, jobs):
-    calls, report, kept, at_stop = _run(city_file, jobs, tree=True, stop_after=2)
+    calls, report, kept = _run(city_file, jobs, tree=True, stop_after=2)
     s = report.summary()
     assert s["built"] + s["fallback"] + s["failed"] + s["skipped"] == s["features"]
     failed = [e for e in report.entries if e.status == "failed"]
@@ -71,9 +66,5 @@ def test_a_cancel_keeps_what_is_finished_and_accounts_for_the_rest(city_file, jo
     assert all(valid and volume > 0 for _, valid, volume in kept)
     built = {e.id for e in report.entries if e.status in ("built", "fallback")}
     assert {i for i, _, _ in kept} <= built
-    # after the cancel no CAD tree is made: the user asked to stop (with workers, those
-    # made while the workers went on stay trees, finished work as the solids are)
-    assert at_stop
-    trees = {e.id for e in report.entries if e.cad_tree == "tree"}
-    assert trees <= at_stop and (jobs > 1 or not trees)
-    assert all(e.cad_tree != "tree" for e in report.entries if e.status == "failed")
+    # after the cancel no CAD tree is made: the user asked to stop
+    assert all(e.cad_tree != "tree" for e in report.entries if e.status != "failed")
