@@ -10,7 +10,7 @@ OUT := out
 
 # pytest inside an interpreter where FreeCAD is safe: this Python, or freecadcmd where FreeCAD
 # crashes in a plain python3 (FreeCAD 1.0 on Debian 13; UrbanWB/interpreter.py)
-PYTEST := $(PY) -m UrbanWB.interpreter -m pytest
+PYTEST := $(PY) -m UrbanWB.interpreter -m pytest --durations=30
 
 .PHONY: demo test test-fast test-core lint fidelity bench system venv mod clean cjval webifc \
 	test-debian13 demo-debian13 compare-debian13 debian13-root
@@ -19,13 +19,19 @@ demo: venv mod
 	$(PY) -m UrbanWB generate $(SAMPLE) -o $(OUT) --lod 2 --format fcstd,step,ifc,cityjson,glb,png
 	$(PY) -m UrbanWB variants $(SAMPLE) --id way/118694706 -n 6 -o $(OUT)/variants > /dev/null
 
+# MARK: a pytest marker expression (MARK="not slow": all but the whole-dataset builds)
+MARK ?=
 test: venv mod cjval webifc lint
-	$(PYTEST) -q tests
+	$(PYTEST) -q $(if $(MARK),-m "$(MARK)") tests
 
-# The same suite and demo in a Debian 13 root with Debian's FreeCAD 1.0 (tools/debian13.sh:
+# The suite and demo in a Debian 13 root with Debian's FreeCAD 1.0 (tools/debian13.sh:
 # debootstrap, cached in /var/cache/urbanwb/debian13; the clone's .venv there is the root's).
+# CI runs it without the whole-dataset builds (D13_MARK; the host runs those, and
+# compare-debian13 builds the demo on both): the two whole suites side by side took over 90
+# minutes on 2 cores. `make test-debian13 D13_MARK=` runs every test there.
+D13_MARK ?= not slow
 test-debian13: cjval webifc
-	tools/debian13.sh run make test
+	tools/debian13.sh run make test MARK="$(D13_MARK)"
 
 demo-debian13:
 	tools/debian13.sh run make demo OUT=out-debian13
