@@ -298,24 +298,20 @@ class Trees:
             self.report,
             steps.phase(1) if last else None,
             cancelled=cancelled or steps.cancelled,
-            alive=steps.alive,
         )
 
 
-def expand_into_report(built, report, progress=None, cancelled=False, alive=None):
+def expand_into_report(built, report, progress=None, cancelled=False):
     """CAD-tree mode for the built buildings: each entry's `cad_tree` is "tree", or why the
     building stays a solid (a tree it cannot express exactly, or a cancelled run: the
-    buildings are all there, the rest as solids). `progress(done, total)` in solids;
-    `alive()` keeps a GUI painted where there is no progress."""
+    buildings are all there, the rest as solids). `progress(done, total)` in solids."""
     total = sum(len(leaves_of(b)) for b in built)
     done = 0
-    if progress is None:
-        progress = alive and (lambda done, total: alive())
 
     def step():
         nonlocal done, cancelled
         done += 1
-        if progress and not cancelled and progress(done, total) is False:
+        if progress is not None and not cancelled and progress(done, total) is False:
             cancelled = True  # the building on hand is finished, the rest stay solids
 
     for b in built:
