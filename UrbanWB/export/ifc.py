@@ -20,9 +20,17 @@ from ..cad.brep.faces import outward_normal, prism_of, reversed_profile
 from ..cad.solids import SharedMemo
 from ..core.roofs import types as roof_types
 from .collect import records
+from .ifc_file import IfcFile
 from .ifc_geometry import GeometryWriter
 from .ifc_georef import map_conversion, site_position
-from .ifc_split import polygon_prism, prism_solid, solid_roof_slabs, split_solid, wall_rings
+from .ifc_split import (
+    polygon_prism,
+    prism_solid,
+    solid_roof_slabs,
+    split_solid,
+    upward_areas,
+    wall_rings,
+)
 from .windows import hole_centre, pair_windows
 
 GLASS_TRANSPARENCY = 0.6
@@ -71,7 +79,7 @@ class Ids:
 
 class IfcWriter:
     def __init__(self, georeference, project_name="UrbanWB city", source=None, mapping=None):
-        f = self.f = ifcopenshell.file(schema="IFC4")
+        f = self.f = IfcFile(schema="IFC4")
         # geometry: swept solids, B-reps and face sets, as the Design Transfer View allows
         f.header.file_description.description = ("ViewDefinition [DesignTransferView_V1.0]",)
         _guid = self.ids = Ids(source)
@@ -578,7 +586,9 @@ class IfcWriter:
             z = sp.eave if sp.eave is not None else solid.BoundBox.ZMin / 1000
             storey = storeys[storey_of(z)]
             if sp.roof_slabs:
-                roof = self._roof_of_slabs(rec, sp.roof_slabs, rec.roof_colour, storey, [solid])
+                roof = self._roof_of_slabs(
+                    rec, sp.roof_slabs, rec.roof_colour, storey, sp.roof_areas
+                )
             elif sp.roof_solids:
                 roof = self._element(
                     "IfcRoof",
@@ -588,16 +598,16 @@ class IfcWriter:
                     storey,
                     predefined=_roof_type(rec.roof_shape),
                 )
-                self._roof_quantities(roof, [solid])
+                self._roof_quantities(roof, sp.roof_areas)
             else:
                 continue
             contained[storey_of(z)].append(roof)
         if body:
             b.Representation = self._shape(body, rec.wall_colour, down=rec.ground)
 
-    def _roof_quantities(self, roof, solids):
-        """Qto_RoofBaseQuantities of the roof surfaces of `solids` (their upward faces)."""
-        gross, projected = roof_areas(solids)
+    def _roof_quantities(self, roof, areas):
+        """Qto_RoofBaseQuantities of roof surfaces of (gross, projected) m2 (roof_areas)."""
+        gross, projected = areas
         self._pset(
             roof,
             "Qto_RoofBaseQuantities",
@@ -609,8 +619,9 @@ class IfcWriter:
             quantities=True,
         )
 
-    def _roof_of_slabs(self, rec, slabs, rgb, storey, solids):
-        """IfcRoof aggregating one IfcSlab ROOF per roof plane (the roof itself when one)."""
+    def _roof_of_slabs(self, rec, slabs, rgb, storey, areas):
+        """IfcRoof aggregating one IfcSlab ROOF per roof plane (the roof itself when one);
+        `areas`: of its surfaces (roof_areas)."""
         if len(slabs) == 1:
             roof = self._element(
                 "IfcRoof",
@@ -621,7 +632,7 @@ class IfcWriter:
                 predefined=_roof_type(rec.roof_shape),
                 items=[self.g.polygonal(slabs[0][0])],
             )
-            self._roof_quantities(roof, solids)
+            self._roof_quantities(roof, areas)
             return roof
         roof = self.f.create_entity(
             "IfcRoof",
@@ -634,7 +645,7 @@ class IfcWriter:
         self.counts["IfcRoof"] += 1
         self._common(roof)
         self._associate(roof)
-        self._roof_quantities(roof, solids)
+        self._roof_quantities(roof, areas)
         parts = []
         for k, (faces, vol) in enumerate(slabs):
             s = self._element(
@@ -661,7 +672,7 @@ class IfcWriter:
                 break
             slabs += s
         if slabs:
-            return self._roof_of_slabs(rec, slabs, part.colour, storey, part.solids)
+            return self._roof_of_slabs(rec, slabs, part.colour, storey, roof_areas(part.solids))
         roof = self._element(
             "IfcRoof",
             f"{rec.id} roof",
@@ -670,7 +681,7 @@ class IfcWriter:
             storey,
             predefined=_roof_type(rec.roof_shape),
         )
-        self._roof_quantities(roof, part.solids)
+        self._roof_quantities(roof, roof_areas(part.solids))
         return roof
 
     def _level3(self, rec, parts, storeys, storey_of, contained):
@@ -915,16 +926,10 @@ def typed(f, measure, value):
     return f.create_entity(measure, float(value))
 
 
-def roof_areas(solids, up=1e-9):
+def roof_areas(solids):
     """(surface area, area projected on plan) in m2 of the upward faces of solids."""
-    gross = projected = 0.0
-    for s in solids:
-        for face in s.Faces:
-            n = outward_normal(face)
-            if n[2] > up:
-                gross += face.Area
-                projected += face.Area * n[2]
-    return gross / 1e6, projected / 1e6
+    faces = [(f, outward_normal(f)) for s in solids for f in s.Faces]
+    return upward_areas(faces)
 
 
 def _representation_type(items):

@@ -35,18 +35,18 @@ class Split:
     roof_slabs: list = field(default_factory=list)  # [(face loops, volume m3)]
     roof_solids: List = field(default_factory=list)
     eave: float = None  # metres
+    roof_areas: tuple = (0.0, 0.0)  # the solid's upward_areas, m2
 
 
-def split_height(solid):
+def split_height(solid, faces):
     """Height (mm) where the roof starts: the lowest face that is neither vertical nor on
-    the ground, or None for a solid that is all walls."""
+    the ground, or None for a solid that is all walls. `faces`: its (face, outward normal)."""
     zmin = solid.BoundBox.ZMin
     lows = []
-    for f in solid.Faces:
+    for f, n in faces:
         s = f.Surface
         if isinstance(s, Part.Plane):
-            nz = outward_normal(f)[2]
-            if abs(nz) < 1e-9 or (nz < 0 and f.BoundBox.ZMax - zmin < 1e-6):
+            if abs(n[2]) < 1e-9 or (n[2] < 0 and f.BoundBox.ZMax - zmin < 1e-6):
                 continue
         elif isinstance(s, Part.Cylinder) and abs(abs(s.Axis.z) - 1) < 1e-9:
             continue
@@ -56,26 +56,38 @@ def split_height(solid):
     return min(lows) if lows else None
 
 
+def upward_areas(faces, up=1e-9):
+    """(surface area, area projected on plan) in m2 of the upward ones of (face, outward
+    normal): a roof's gross and projected areas."""
+    gross = projected = 0.0
+    for f, n in faces:
+        if n[2] > up:
+            a = f.Area
+            gross += a
+            projected += a * n[2]
+    return gross / MM**2, projected / MM**2
+
+
 def split_solid(solid, flat, slab_thickness_m):
     """Split of one building solid; the parts' volumes add up to the solid's."""
     bb = solid.BoundBox
-    z = split_height(solid)
+    faces = [(f, outward_normal(f)) for f in solid.Faces]  # each normal once: they cost
+    z = split_height(solid, faces)
     if z is None or bb.ZMax - z < 1e-6 or flat:
         z = min(z if z is not None else bb.ZMax, bb.ZMax) - slab_thickness_m * MM
     z = max(z, bb.ZMin)
     volume = solid.Volume / MM**3
-    out = Split(eave=z / MM)
+    out = Split(eave=z / MM, roof_areas=upward_areas(faces))
     depth = (z - bb.ZMin) / MM
     ground = [
         f
-        for f in solid.Faces
+        for f, n in faces
         if isinstance(f.Surface, Part.Plane)
         and f.BoundBox.ZMax - bb.ZMin < 1e-6
-        and outward_normal(f)[2] < -1 + 1e-9
+        and n[2] < -1 + 1e-9
     ]
     ups, curved = [], False
-    for f in solid.Faces:
-        n = outward_normal(f)
+    for f, n in faces:
         if n[2] > 1e-9:
             if not isinstance(f.Surface, Part.Plane) or not straight(f):
                 curved = True
