@@ -692,7 +692,10 @@ class IfcWriter:
         if rings is not None:  # check: the rings less the openings are the walls exactly
             full = sum(g.area * (z1 - z0) for g, z0, z1 in rings)
             cut = sum(p.depth * _profile_area(h) for p, h in holes)
-            if abs(full - cut - sum(s.Volume for s in walls.solids) / 1e9) > 1e-6 * full:
+            # the walls' volume from their prisms (prism_of: exactly depth x area), not
+            # integrated over every wall's hundreds of faces again
+            walls_m3 = sum(p.depth * p.area for p in prisms)
+            if abs(full - cut - walls_m3) > 1e-6 * full:
                 rings = None
         glass, frames = parts["Glass"], parts.get("WindowFrames")
         # what marks each window: its pane, or with the method's glass band (one plate
