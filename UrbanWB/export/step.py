@@ -16,7 +16,7 @@ import Part
 
 from ..cad.solids import is_planar as _planar
 from ..objects.colours import face_colours, part_colours
-from .step_geometry import share_geometry_in_file
+from .step_geometry import renumbered, share_geometry_in_file
 
 
 def _revolved(shape):
@@ -388,10 +388,7 @@ CHUNK = 20  # buildings per STEP model: OCC holds a whole model in memory, so go
 
 def _renumber(text, offset):
     """STEP entity references #n -> #(n + offset), outside quoted strings."""
-    parts = text.split("'")
-    for i in range(0, len(parts), 2):  # even parts are outside strings ('' escapes split evenly)
-        parts[i] = re.sub(r"#(\d+)", lambda m: f"#{int(m.group(1)) + offset}", parts[i])
-    return "'".join(parts)
+    return renumbered(text, lambda n: n + offset)
 
 
 def _last_id(body):

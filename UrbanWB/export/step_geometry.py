@@ -30,14 +30,27 @@ SHARED_TYPES |= {"UNCERTAINTY_MEASURE_WITH_UNIT", "DIMENSIONAL_EXPONENTS"}
 SHARED_COMPLEX = ("GEOMETRIC_REPRESENTATION_CONTEXT", "LENGTH_UNIT", "NAMED_UNIT")
 COMPLEX_FIRST = re.compile(r"\(\s*([A-Z_0-9]+)")
 ENTITY = re.compile(r"#(\d+)\s*=\s*([A-Z_0-9]*)\s*(\(.*)$", re.S)
-REF = re.compile(r"#(\d+)")
+# a quoted string (its '' escapes inside) or a reference #n, whichever comes first
+TOKEN = re.compile(r"'(?:[^']|'')*'|#(\d+)")
 WRAP = re.compile(r"\n\s*")
 
 
 def _refs(args):
     """The entity numbers `args` refers to, outside quoted strings."""
-    parts = args.split("'")
-    return [int(n) for i in range(0, len(parts), 2) for n in REF.findall(parts[i])]
+    return [int(n) for n in TOKEN.findall(args) if n]
+
+
+def renumbered(args, new):
+    """`args` with every #n outside quoted strings replaced by #new(n): one pass of one
+    regular expression (a file's worth of entities goes through here twice or more)."""
+    if "#" not in args:
+        return args
+
+    def sub(m):
+        n = m.group(1)
+        return m.group(0) if n is None else f"#{new(int(n))}"
+
+    return TOKEN.sub(sub, args)
 
 
 def planar_pcurves(ents):
@@ -80,10 +93,49 @@ def _reachable(ents, same):
 
 def _rewrite(args, ids):
     """`args` with every #n outside quoted strings replaced by #ids[n] (n kept if absent)."""
-    parts = args.split("'")
-    for i in range(0, len(parts), 2):
-        parts[i] = REF.sub(lambda m: f"#{ids.get(int(m.group(1)), int(m.group(1)))}", parts[i])
-    return "'".join(parts)
+    return renumbered(args, lambda n: ids.get(n, n))
+
+
+def _merge_same_values(ents, same):
+    """Add to `same` {entity: the first in the file that reads the same} for the shared
+    types. Two read the same when their type and text agree once each reference to a shared
+    entity stands for the class of values it reads as: worked out children first (a
+    placement after its point and directions), so one pass over the file does it."""
+    cand = {
+        e[0]: e
+        for e in ents
+        if e is not None and e[0] not in same and (e[1] in SHARED_TYPES or e[1][:1] == "(")
+    }
+    token, classes = {}, {}  # entity -> its class; (type, text) -> class
+
+    def tok(n):
+        n = same.get(n, n)
+        return f"c{token[n]}" if n in cand else n
+
+    for start in cand:
+        if start in token:
+            continue
+        stack = [(start, False)]
+        while stack:
+            i, ready = stack.pop()
+            if i in token:
+                continue
+            args = cand[i][2]
+            if ready:
+                key = (cand[i][1], WRAP.sub("", renumbered(args, tok)))  # OCC wraps lines
+                token[i] = classes.setdefault(key, len(classes))  # anywhere: unwrapped
+                continue
+            stack.append((i, True))
+            for r in _refs(args):
+                r = same.get(r, r)
+                if r in cand and r not in token:
+                    stack.append((r, False))
+    first = {}
+    for e in ents:
+        if e is not None and e[0] in cand:
+            rep = first.setdefault(token[e[0]], e[0])
+            if rep != e[0]:
+                same[e[0]] = rep
 
 
 def share_geometry(body, drop_planar_pcurves=True):
@@ -103,19 +155,7 @@ def share_geometry(body, drop_planar_pcurves=True):
             continue
         ents.append([int(m.group(1)), m.group(2), m.group(3)] if m else None)
     same = planar_pcurves(ents) if drop_planar_pcurves else {}
-    while True:  # a pass merges points; the next, the vectors that now read the same; ...
-        seen, merged = {}, 0
-        for e in ents:
-            if e is None or e[0] in same or not (e[1] in SHARED_TYPES or e[1][:1] == "("):
-                continue
-            args = _rewrite(e[2], same) if "#" in e[2] else e[2]
-            key = (e[1], WRAP.sub("", args))  # OCC wraps long records at different places
-            first = seen.setdefault(key, e[0])
-            if first != e[0]:
-                same[e[0]] = first
-                merged += 1
-        if not merged:
-            break
+    _merge_same_values(ents, same)
     for k in list(same):  # a surface curve's line may itself have merged into another
         v = same[k]
         while v in same:
