@@ -43,9 +43,11 @@ def face_colours(obj, up_threshold=0.3):
     wall = _rgb(obj, "BuildingColour", WALL)
     roof = _rgb(obj, "RoofColour", ROOF)
     out = []
+    from ..cad.brep.faces import outward_normal  # here: this module imports without Part
+
     for face in obj.Shape.Faces:
         try:
-            up = face.normalAt(*face.Surface.parameter(face.CenterOfMass)).z > up_threshold
+            up = outward_normal(face)[2] > up_threshold
         except Exception:  # degenerate or unusual surfaces: call it wall
             up = False
         out.append(roof if up else wall)
