@@ -71,9 +71,11 @@ def write_outputs(doc, city, outdir, stem, formats, report, nurbs=False, paralle
 
     parallel=True (a process that may start others, with cores to spare): a second process
     writes STEP beside this one, the two slowest writers side by side. Where processes fork
-    (Linux) it is a copy of this one, which has the document in memory already: it takes
-    STEP's chunks from the front while this one writes the other formats and then takes
-    them from the back (step_share), and whichever is free first saves the FCStd.
+    (Linux) it is a copy of this one, which has the document in memory already: it saves
+    the FCStd first (one long job that cannot be shared: FreeCAD 0.20's save of 12,500
+    buildings takes 40-90 s) and then takes STEP's chunks from the front, while this one
+    writes the other formats and then takes them from the back (step_share). With nothing
+    else to write, this one may take the FCStd first instead.
     Elsewhere it is a fresh process that reads the FCStd this one saved first."""
 
     buildings, roads = city_buildings(city), city_roads(city)
@@ -165,8 +167,9 @@ def _can_fork():
 def _side(doc_name, fcstd, city_name, jobs, nurbs, conn, order=None, share=None):
     """In the second process: the document (by name in a forked copy, which has it already;
     else opened from the FCStd the parent saved) written as {format: path}, FCStd and STEP.
-    With a share (forked): STEP first, its chunks shared with the parent, then the FCStd if
-    the parent has not taken it. Sends {format: seconds}, or the error."""
+    With a share (forked): the FCStd first unless the parent took it, then STEP, its chunks
+    shared with the parent (the long job first, the ones that share out after: neither
+    process waits on the other at the end). Sends {format: seconds}, or the error."""
     try:
         import FreeCAD
 
@@ -175,7 +178,7 @@ def _side(doc_name, fcstd, city_name, jobs, nurbs, conn, order=None, share=None)
         t0 = time.perf_counter()
         doc = FreeCAD.getDocument(doc_name) if doc_name else FreeCAD.openDocument(fcstd)
         seconds = {}
-        for fmt in sorted(jobs, key=lambda f: f != "step") if share is not None else jobs:
+        for fmt in sorted(jobs, key=lambda f: f != "fcstd") if share is not None else jobs:
             if fmt == "fcstd":
                 if share is not None and not share.take_fcstd():
                     continue
