@@ -44,7 +44,7 @@ debian13-root:
 	tools/debian13.sh root
 
 # The edit-run loop: ruff and every test not marked slow or gui (under 2 minutes).
-test-fast: venv lint
+test-fast: venv cjval webifc lint  # the validators too: some fast tests run them
 	$(PYTEST) -q -m "not slow and not gui" tests
 
 lint: venv
