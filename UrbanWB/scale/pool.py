@@ -64,6 +64,7 @@ def _serve(conn, func_path):
     def emit(kind, item_id=None, result=None):
         conn.send((kind, item_id, result))
 
+    emit("ready")  # booted: the parent sends its first job only now (see _Worker.give)
     while True:
         msg = conn.recv()
         if msg is None:
@@ -84,6 +85,10 @@ class _Worker:
         self.proc.start()
         child.close()
         self.job = None  # (key, payload)
+        # True once the worker said it booted: a job sent before would block the parent in
+        # the pipe's write (a chunk of specs is over its 64 KiB) while the new process
+        # starts FreeCAD, seconds in which a GUI's window froze
+        self.ready = False
         self.current = None  # building id being built, or None
         self.started = 0.0
         self.phase = None  # buildings the current non-building phase is for, or None
@@ -140,11 +145,32 @@ def run_jobs(func_path, jobs, workers, timeout=None, progress=None, recycle_mib=
     pool = [_Worker(ctx, func_path) for _ in range(max(1, min(workers, len(jobs))))]
     idle = list(pool)
 
+    boot_crashes = [0]
+
     def hand_out():
-        while idle and queue:
+        for w in [w for w in idle if w.ready]:
+            if not queue:
+                break
             job = queue.pop()
-            w = idle.pop()
+            idle.remove(w)
             w.give(job, failed_by_job.get(job[0], {}), done_by_job.get(job[0], set()))
+
+    def booted_or_replaced(w, kind):
+        """A message from a worker given nothing yet: "ready", or its death while booting."""
+        if kind == "ready":
+            w.ready = True
+            return
+        w.kill()
+        idle.remove(w)
+        boot_crashes[0] += 1
+        if boot_crashes[0] > CRASH_RETRIES * len(pool):  # no worker starts: fail the rest
+            while queue:
+                out.job_errors[queue.pop()[0]] = f"no worker started ({kind})"
+            pool.remove(w)
+            return
+        fresh = _Worker(ctx, func_path)
+        pool[pool.index(w)] = fresh
+        idle.append(fresh)
 
     def replace(w, reason_for_current, requeue=True):
         """Kill `w`, fail what it was on, start a fresh worker and requeue its job (or,
@@ -170,10 +196,17 @@ def run_jobs(func_path, jobs, workers, timeout=None, progress=None, recycle_mib=
 
     try:
         hand_out()
-        while any(w.job is not None for w in pool):
-            busy = {w.conn: w for w in pool if w.job is not None}
+        while any(w.job is not None for w in pool) or (queue and pool):
+            busy = {w.conn: w for w in pool if w.job is not None or not w.ready}
             for conn in wait(list(busy), timeout=POLL_S):
                 w = busy[conn]
+                if w.job is None:  # booting
+                    try:
+                        kind = conn.recv()[0]
+                    except (EOFError, OSError):
+                        kind = f"worker exit code {w.proc.exitcode}"
+                    booted_or_replaced(w, kind)
+                    continue
                 try:
                     kind, item_id, data = conn.recv()
                 except (EOFError, OSError):

@@ -51,3 +51,8 @@ def hog(payload, failed, done, emit):
 def priority(payload, failed, done, emit):
     """This worker's niceness."""
     return os.nice(0)
+
+
+def payload_size(payload, failed, done, emit):
+    """The bytes of the job's payload, as the worker received them."""
+    return len(payload["blob"])

@@ -97,6 +97,34 @@ def test_workers_yield_the_cpu_to_their_parent():
     assert set(out.results.values()) == {min(19, os.nice(0) + WORKER_NICE)}
 
 
+def test_a_job_goes_to_a_worker_only_once_it_booted(monkeypatch):
+    """A job bigger than a pipe's buffer (a chunk of specs is) sent to a worker still
+    starting FreeCAD blocked the parent in the write for those seconds: the GUI's window
+    froze. Each job is given to a worker that said it is ready, and the parent's progress
+    runs while the workers boot. A worker that cannot start fails the jobs, saying so."""
+    from UrbanWB.scale import pool
+
+    given_to = []
+    give = pool._Worker.give
+
+    def recording_give(self, job, failed, done):
+        given_to.append(self.ready)
+        give(self, job, failed, done)
+
+    monkeypatch.setattr(pool._Worker, "give", recording_give)
+    calls = []
+    jobs = [(k, {"blob": b"x" * (1 << 20)}) for k in range(3)]
+    out = run_jobs(
+        "faulty_jobs:payload_size", jobs, 2, progress=lambda o: calls.append(len(o.results))
+    )
+    assert out.results == {0: 1 << 20, 1: 1 << 20, 2: 1 << 20}
+    assert given_to == [True, True, True]
+    assert calls.count(0) >= 2  # called while the workers booted, before any result
+    bad = run_jobs("faulty_jobs:no_such_function", [(1, {}), (2, {})], 1)
+    assert set(bad.job_errors) == {1, 2}
+    assert all("no worker started" in r for r in bad.job_errors.values()), bad.job_errors
+
+
 def test_a_worker_that_grew_past_its_memory_is_replaced_between_jobs():
     """A worker holding 200 MiB after each job is replaced before its next one when the
     limit is 150 MiB; without a limit one worker runs them all. Every job completes."""
