@@ -41,8 +41,9 @@ def picture(name, doc):
     ) / max(1, len(bs))
 
 
-# The monastery's core (lon, lat), about 110 of the 556 buildings and most of the coloured
-# churches: level 3 of the whole city twice over held 12 GB in FreeCAD 1.0
+# The monastery's core (lon, lat): the test's sample is cut to it (clipped_sample.BOX), so
+# this is the whole of it, typed into the panel's box field as a user would (level 3 of the
+# whole of Lavra twice over held 12 GB in FreeCAD 1.0)
 CORE = "38.1265, 56.3078, 38.1345, 56.3128"
 
 

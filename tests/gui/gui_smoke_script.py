@@ -499,7 +499,7 @@ try:
     # Variants on the selected building, picking the second proposal (no dialog).
     from UrbanWB.gui.commands import Variants
 
-    target = next(o for o in objs if o.SourceId == "way/118694706")
+    target = next(o for o in objs if o.SourceId == os.environ["URBANWB_GUI_VARIANTS_ID"])
     FreeCADGui.Selection.clearSelection()
     FreeCADGui.Selection.addSelection(target)
     result["variants_active"] = Variants().IsActive()

@@ -9,6 +9,7 @@ import shutil
 
 import numpy as np
 import pytest
+from clipped_sample import clip
 from conftest import REPO
 from freecad_window import run_in_window
 
@@ -66,14 +67,15 @@ def test_grey_shows_no_building_colours(tmp_path):
 def test_every_path_shows_the_building_colours(tmp_path, artifacts):
     from UrbanWB import api
 
-    sample = os.path.join(REPO, "samples", "lavra-sp.osm")
+    sample = str(tmp_path / "lavra-centre.osm")  # the monastery and its streets
+    clip(os.path.join(REPO, "samples", "lavra-sp.osm"), sample)
     api.generate(sample, str(tmp_path / "batch"), formats=["fcstd"])
     env = dict(
         os.environ,
         URBANWB_GUI_RESULT=str(tmp_path / "colours.json"),
         URBANWB_GUI_SAMPLE=sample,
         URBANWB_GUI_SHOTS=str(artifacts),
-        URBANWB_GUI_BATCH_FCSTD=str(tmp_path / "batch" / "lavra-sp.FCStd"),
+        URBANWB_GUI_BATCH_FCSTD=str(tmp_path / "batch" / "lavra-centre.FCStd"),
     )
     result, _ = run_in_window(SCRIPT, env, tmp_path / "colours.json")
     assert set(result["shots"]) == set(PATHS)

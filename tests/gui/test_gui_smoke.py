@@ -4,6 +4,7 @@ import os
 import shutil
 
 import pytest
+from clipped_sample import clip
 from conftest import REPO
 from freecad_window import run_in_window
 
@@ -17,18 +18,20 @@ SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "gui_smoke_scr
 def test_import_command_in_a_real_window(tmp_path, artifacts):
     from UrbanWB import api
 
-    api.generate(
-        os.path.join(REPO, "samples", "lavra-sp.osm"), str(tmp_path / "batch"), formats=["fcstd"]
-    )
+    # the monastery and its streets (about a sixth of the sample: parts, domes, hipped roofs)
+    sample = str(tmp_path / "lavra-centre.osm")
+    clip(os.path.join(REPO, "samples", "lavra-sp.osm"), sample)
+    api.generate(sample, str(tmp_path / "batch"), formats=["fcstd"])
     shot = os.path.join(artifacts, "gui_import.png")
     if os.path.exists(shot):
         os.remove(shot)
     env = dict(
         os.environ,
         URBANWB_GUI_RESULT=str(tmp_path / "gui.json"),
-        URBANWB_GUI_SAMPLE=os.path.join(REPO, "samples", "lavra-sp.osm"),
+        URBANWB_GUI_SAMPLE=sample,
         URBANWB_GUI_SHOT=shot,
-        URBANWB_GUI_BATCH_FCSTD=str(tmp_path / "batch" / "lavra-sp.FCStd"),
+        URBANWB_GUI_BATCH_FCSTD=str(tmp_path / "batch" / "lavra-centre.FCStd"),
+        URBANWB_GUI_VARIANTS_ID="way/277555341",  # a hipped rectangle: its second is another set
         HOME=os.environ.get("HOME", "/root"),
     )
     result, r = run_in_window(SCRIPT, env, tmp_path / "gui.json", timeout=600)
@@ -56,7 +59,7 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
     assert result["import_options"]["lod"] == "2" and result["import_undoable"]
     # a city under the preference's threshold imports as CAD trees
     assert result["import_options"]["tree"] == "True"
-    assert result["tree_buildings"] > 500 and result["tree_wedges"] >= 2
+    assert result["tree_buildings"] >= 100 and result["tree_wedges"] >= 2
     for key in (
         "collapse_active",
         "expand_inactive",
@@ -106,7 +109,7 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
     # the toolbar's Export wrote the whole city; File > Export lists our four formats
     ex = result["exports"]
     assert result["export_active"] and ex[".ifc"] and ex[".glb"] and ex[".step"]
-    assert ex["ifc_buildings"] == result["top_buildings"] > 500
+    assert ex["ifc_buildings"] == result["top_buildings"] >= 50
     assert result["export_types"] == ["glb", "ifc", "json", "step", "stp"]
     assert result["variants_active"] and result["variant_applied"] and result["variants_removed"]
     assert result["variants_inactive_without_selection"]
@@ -117,8 +120,8 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
     assert first == [c0] and then == [c2], result["variants_highlight"]
     assert all(result["variants_cancel_clean"]), result["variants_cancel_clean"]
     assert result["deps"] and result["valid"] and result["visible"] and result["view_proxies"]
-    assert result["buildings"] > 500
-    assert result["roads"] > 100 and result["roads_visible"]
+    assert result["buildings"] >= 150  # buildings and parts
+    assert result["roads"] >= 80 and result["roads_visible"]
     assert result["batch_buildings"] == result["buildings"]
     assert result["batch_fitted"][0], result["batch_fitted"]  # opened: the view fits the city
     assert result["batch_visible"] and result["batch_view_proxies"] and result["batch_coloured"]
