@@ -25,7 +25,9 @@ back, so a long run of tiles would otherwise creep up by megabytes per tile.
 
 import importlib
 import os
+import sys
 import time
+import types
 from multiprocessing.connection import wait
 
 from ..interpreter import spawn_context
@@ -82,7 +84,18 @@ class _Worker:
     def __init__(self, ctx, func_path):
         self.conn, child = ctx.Pipe()
         self.proc = ctx.Process(target=_serve, args=(child, func_path), daemon=True)
-        self.proc.start()
+        # spawn runs the parent's main script again in each worker, so a batch script with no
+        # `if __name__ == "__main__"` guard started its whole run in every worker (and they
+        # died): the worker needs only _serve, which comes from this module
+        main = sys.modules.get("__main__")
+        sys.modules["__main__"] = types.ModuleType("__main__")
+        try:
+            self.proc.start()
+        finally:
+            if main is None:
+                del sys.modules["__main__"]
+            else:
+                sys.modules["__main__"] = main
         child.close()
         self.job = None  # (key, payload)
         # True once the worker said it booted: a job sent before would block the parent in

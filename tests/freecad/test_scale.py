@@ -125,6 +125,34 @@ def test_a_job_goes_to_a_worker_only_once_it_booted(monkeypatch):
     assert all("no worker started" in r for r in bad.job_errors.values()), bad.job_errors
 
 
+def test_workers_start_from_a_script_with_no_main_guard(tmp_path):
+    """A batch script that calls the pool at its top level, as a FreeCADCmd user writes one
+    (no `if __name__ == "__main__"`): spawn ran the whole script again in each worker, whose
+    own run could not start, so every job failed. The workers run only their job."""
+    script = tmp_path / "batch.py"
+    script.write_text(
+        "import sys\n"
+        f"sys.path[:0] = [{REPO!r}, {os.path.dirname(os.path.abspath(__file__))!r}]\n"
+        "from UrbanWB.scale.pool import run_jobs\n"
+        "jobs = [(k, {'blob': b'x' * k}) for k in range(4)]\n"
+        "out = run_jobs('faulty_jobs:payload_size', jobs, 2)\n"
+        "print('RESULTS', sorted(out.results.items()), out.job_errors)\n"
+    )
+    r = subprocess.run(
+        [sys.executable, "-m", "UrbanWB.interpreter", str(script)],
+        capture_output=True,
+        text=True,
+        cwd=str(tmp_path),
+        env=dict(os.environ, PYTHONPATH=REPO),
+        timeout=300,
+    )
+    lines = [ln for ln in r.stdout.splitlines() if ln.startswith("RESULTS")]
+    assert r.returncode == 0 and lines == ["RESULTS [(0, 0), (1, 1), (2, 2), (3, 3)] {}"], (
+        r.stdout[-2000:],
+        r.stderr[-2000:],
+    )
+
+
 def test_a_worker_that_grew_past_its_memory_is_replaced_between_jobs():
     """A worker holding 200 MiB after each job is replaced before its next one when the
     limit is 150 MiB; without a limit one worker runs them all. Every job completes."""
