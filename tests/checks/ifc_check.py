@@ -99,14 +99,17 @@ def check_ifc(path):
 logging.getLogger("ifcopenshell").setLevel(logging.ERROR)
 
 
-def _meshes(f):
+def _meshes(f, products=None):
     """(product, vertices (n, 3), triangles (m, 3)) of every shape ifcopenshell meshes in
-    world coordinates, openings cut."""
+    world coordinates, openings cut (of `products` only, if given)."""
     import numpy as np
 
+    if products is not None and not products:
+        return
     settings = ifcopenshell.geom.settings()
     settings.set("use-world-coords", True)
-    it = ifcopenshell.geom.iterator(settings, f, max(1, multiprocessing.cpu_count()))
+    only = {} if products is None else {"include": list(products)}
+    it = ifcopenshell.geom.iterator(settings, f, max(1, multiprocessing.cpu_count()), **only)
     if it.initialize():
         while True:
             sh = it.get()
@@ -117,37 +120,57 @@ def _meshes(f):
                 break
 
 
+def _signed_volume(v, t):
+    """The volume inside triangles `t` of vertices `v` (divergence theorem): negative when
+    the mesh is inside out."""
+    import numpy as np
+
+    a, b, c = v[t[:, 0]], v[t[:, 1]], v[t[:, 2]]
+    return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6)
+
+
+def _open_edges(v, t, weld_m):
+    """Edges not shared by exactly two triangles, vertices nearer than weld_m being one."""
+    from collections import Counter
+
+    import numpy as np
+
+    _, ids = np.unique(np.round(v / weld_m).astype(np.int64), axis=0, return_inverse=True)
+    tris = ids.reshape(-1)[t]
+    edges = Counter(tuple(sorted(e)) for a, b, c in tris for e in ((a, b), (b, c), (c, a)))
+    return sum(1 for n in edges.values() if n != 2)
+
+
+def mesh_faults(f, weld_m=1e-5):
+    """(inside_out(f), non_manifold_walls(f)) from one meshing of the file: meshing with
+    openings cut is the slow part (Lavra: 90 s a pass)."""
+    inside, walls = [], []
+    for p, v, t in _meshes(f):
+        if not len(t):
+            continue
+        vol = _signed_volume(v, t)
+        if vol < 0 and not p.is_a("IfcOpeningElement"):
+            inside.append((p.is_a(), p.Name, vol))
+        if p.is_a("IfcWall"):
+            bad = _open_edges(v, t, weld_m)
+            if bad:
+                walls.append((p.Name, bad))
+    return inside, walls
+
+
 def inside_out(f):
     """[(class, name, m3)] of the products ifcopenshell meshes inside out (openings cut):
     a negative volume by the divergence theorem over its triangles."""
-    import numpy as np
-
-    out = []
-    for p, v, t in _meshes(f):
-        if len(t):
-            a, b, c = v[t[:, 0]], v[t[:, 1]], v[t[:, 2]]
-            vol = float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6)
-            if vol < 0 and not p.is_a("IfcOpeningElement"):
-                out.append((p.is_a(), p.Name, vol))
-    return out
+    return mesh_faults(f)[0]
 
 
 def non_manifold_walls(f, weld_m=1e-5):
     """[(name, edges)] of the walls ifcopenshell meshes (openings cut) with edges not shared
     by exactly two triangles: a wall pinched at a corner (its ring touching the footprint)
-    or left with a gap. Vertices nearer than weld_m are one."""
-    from collections import Counter
-
-    import numpy as np
-
+    or left with a gap. Vertices nearer than weld_m are one. Only the walls are meshed."""
     out = []
-    for p, v, t in _meshes(f):
-        if not p.is_a("IfcWall"):
-            continue
-        _, ids = np.unique(np.round(v / weld_m).astype(np.int64), axis=0, return_inverse=True)
-        tris = ids.reshape(-1)[t]
-        edges = Counter(tuple(sorted(e)) for a, b, c in tris for e in ((a, b), (b, c), (c, a)))
-        bad = sum(1 for n in edges.values() if n != 2)
+    for p, v, t in _meshes(f, f.by_type("IfcWall")):
+        bad = _open_edges(v, t, weld_m) if len(t) else 0
         if bad:
             out.append((p.Name, bad))
     return out

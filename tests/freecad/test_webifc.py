@@ -63,13 +63,13 @@ def test_webifc_agrees_on_every_product_of_the_shared_datasets(rel, lod, tmp_pat
     # and no wall comes out inside out once its openings are cut (NRW had one: a spike of
     # 0.85 mm left by the union of its mitred pieces)
     import ifcopenshell
-    from checks.ifc_check import inside_out, non_manifold_walls
+    from checks.ifc_check import mesh_faults
 
-    f = ifcopenshell.open(str(path))
-    assert inside_out(f) == []
+    inside_out, non_manifold_walls = mesh_faults(ifcopenshell.open(str(path)))
+    assert inside_out == []
     # and every wall is a clean closed shell (NRW had 5 pinched at a corner, where the
     # union of the mitred pieces left a corner joint apart by nanometres)
-    assert non_manifold_walls(f) == []
+    assert non_manifold_walls == []
 
 
 def test_the_check_can_fail(tmp_path):
@@ -119,3 +119,16 @@ def test_points_nearer_than_half_a_millimetre_are_one():
     assert welded_faces(faces) == [[[(0, 0, 0), (1, 0, 0), (1, 1, 0)]]]
     far = [[[(0, 0, 0), (1, 0, 0), (1.001, 0, 0), (1, 1, 0)]]]
     assert welded_faces(far) == [[[(0, 0, 0), (1, 0, 0), (1.001, 0, 0), (1, 1, 0)]]]
+
+
+def test_the_mesh_checks_can_fail():
+    """A tetrahedron: closed and outward, it passes both; its triangles turned, it is inside
+    out; one left out, its three edges are open."""
+    import numpy as np
+    from checks.ifc_check import _open_edges, _signed_volume
+
+    v = np.array([(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)], dtype=float)
+    t = np.array([(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)])
+    assert _signed_volume(v, t) == pytest.approx(1 / 6) and _open_edges(v, t, 1e-5) == 0
+    assert _signed_volume(v, t[:, ::-1]) == pytest.approx(-1 / 6)
+    assert _open_edges(v, t[1:], 1e-5) == 3
