@@ -10,6 +10,7 @@ import subprocess
 import sys
 
 import pytest
+from clipped_sample import clip
 from conftest import REPO
 from freecad_window import run_in_window
 
@@ -21,7 +22,6 @@ pytestmark = [
     ),
 ]
 SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "addon_install_script.py")
-SAMPLE = os.path.join(REPO, "samples", "lavra-sp.osm")
 # what an OSM import needs; --no-deps: numpy comes with FreeCAD (pyproj's certifi is listed)
 PACKAGES = ("shapely", "pyproj", "certifi", "osmium")
 TAG = "py{}{}".format(*sys.version_info[:2])
@@ -51,6 +51,8 @@ def fresh_user(tmp_path_factory):
         ]
 
     shutil.copytree(REPO, data / "Mod" / "UrbanWB", ignore=ignore)
+    sample = home / "lavra-centre.osm"  # the monastery: the import's packages, not its scale
+    clip(os.path.join(REPO, "samples", "lavra-sp.osm"), sample)
     return home, data
 
 
@@ -62,7 +64,7 @@ def _run(home, phase, tmp_path):
         "LANG": "C.UTF-8",
         "URBANWB_ADDON_RESULT": str(result),
         "URBANWB_ADDON_PHASE": phase,
-        "URBANWB_ADDON_SAMPLE": SAMPLE,
+        "URBANWB_ADDON_SAMPLE": str(home / "lavra-centre.osm"),
         "URBANWB_ADDON_SHOT": str(tmp_path / "addon.png"),
     }
     out, _ = run_in_window(SCRIPT, env, result)
@@ -100,7 +102,7 @@ def test_with_its_packages_where_the_addon_manager_puts_them_the_import_builds(
     out = _run(home, "installed", tmp_path)
     assert out["message_boxes"] == [], out["message_boxes"]
     assert out["shapely_file"].startswith(str(target))
-    assert out["buildings"] > 500 and out["built"] > 500 and out["coloured"] > 500
+    assert out["buildings"] >= 150 and out["built"] >= 150 and out["coloured"] >= 150
     bad = [ln for ln in out["report_view"] if "Traceback" in ln or "Error" in ln]
     assert not bad, bad
     import matplotlib.image as mpimg
