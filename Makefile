@@ -26,10 +26,10 @@ test: venv mod cjval webifc lint
 
 # The suite and demo in a Debian 13 root with Debian's FreeCAD 1.0 (tools/debian13.sh:
 # debootstrap, cached in /var/cache/urbanwb/debian13; the clone's .venv there is the root's).
-# CI runs it without the whole-dataset builds (D13_MARK; the host runs those, and
-# compare-debian13 builds the demo on both): the two whole suites side by side took over 90
-# minutes on 2 cores. `make test-debian13 D13_MARK=` runs every test there.
-D13_MARK ?= not slow
+# CI splits the slow tests between its two lanes (the `lane13` ones here, the others on the
+# host: .ci/run), as the two whole suites side by side took over 90 minutes on 2 cores; every
+# other test runs in both. `make test-debian13 D13_MARK=` runs every test there.
+D13_MARK ?= not slow or lane13
 test-debian13: cjval webifc
 	tools/debian13.sh run make test MARK="$(D13_MARK)"
 

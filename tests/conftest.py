@@ -45,11 +45,28 @@ def pytest_sessionstart(session):
         )
 
 
+# Where CI runs the slow tests of these files: in its Debian 13 lane (FreeCAD 1.0), not on
+# the host; the other slow tests run on the host only and every other test in both. The two
+# lanes share 2 cores and the slow tests are most of the work: each running all of them,
+# CI ran past its 90 minutes. What goes here is chosen to even the lanes' times
+# (docs/testing.md); `make test` alone still runs every test.
+SLOW_IN_DEBIAN13_LANE = (
+    "tests/core/",
+    "tests/hostile/",
+    "tests/freecad/test_scale.py",
+    "tests/freecad/test_webifc.py",
+)
+
+
 def pytest_collection_modifyitems(config, items):
-    """Tests under tests/gui are marked `gui` (they start the FreeCAD window)."""
+    """Tests under tests/gui are marked `gui` (they start the FreeCAD window); slow tests of
+    SLOW_IN_DEBIAN13_LANE are marked `lane13`."""
     for item in items:
-        if f"{os.sep}tests{os.sep}gui{os.sep}" in str(item.fspath):
+        rel = os.path.relpath(str(item.fspath), REPO).replace(os.sep, "/")
+        if rel.startswith("tests/gui/"):
             item.add_marker(pytest.mark.gui)
+        if item.get_closest_marker("slow") and rel.startswith(SLOW_IN_DEBIAN13_LANE):
+            item.add_marker(pytest.mark.lane13)
 
 
 @pytest.fixture(scope="session")
