@@ -60,6 +60,8 @@ def test_webifc_agrees_on_every_product_of_the_shared_datasets(rel, lod, tmp_pat
     (path,) = [p for p in tmp_path.iterdir() if p.suffix == ".ifc"]
     bad, n = disagreements(path)
     assert n > 50 and bad == [], (len(bad), bad[:10])
+    if lod < 3:  # no walls and no openings to cut (and meshing Lavra takes 80 s)
+        return
     # and no wall comes out inside out once its openings are cut (NRW had one: a spike of
     # 0.85 mm left by the union of its mitred pieces)
     import ifcopenshell
