@@ -241,19 +241,20 @@ def report(tiles_rows, start, city, read, args):
         )
     lines += [
         "",
-        "Where the command's time goes (seconds, the 2-job run above). Start-up: a Python "
-        f"with FreeCAD and the pipeline imported, {start:.2f} s (best of 3). Solids include "
-        "the start of the two worker processes. Rest: the report, the preview's absence "
-        "checks, and exit.",
+        "Where the command's time goes (seconds, the 2-job run above): the stages as the "
+        "report times them; solids include the start of the two worker processes; the last "
+        "column is the rest of the process: Python's start with FreeCAD and the pipeline "
+        f"imported (a separate process doing only that takes {start:.2f} s, best of 3), the "
+        "report, the preview's absence checks, and exit.",
         "",
-        "| tile | whole | start-up | read + plan | solids | FCStd | rest |",
-        "|---|---|---|---|---|---|---|",
+        "| tile | whole | read + plan | solids | FCStd | start-up, report, exit |",
+        "|---|---|---|---|---|---|",
     ]
     for r in tiles_rows:
         t = r["timings"]
-        staged = start + sum(t.get(k, 0) for k in ("read_and_plan", "solids", "write_fcstd"))
+        staged = sum(t.get(k, 0) for k in ("read_and_plan", "solids", "write_fcstd"))
         lines.append(
-            f"| {r['tile']} | {r['ours_s']:.2f} | {start:.2f} | {t.get('read_and_plan', 0):.2f} "
+            f"| {r['tile']} | {r['ours_s']:.2f} | {t.get('read_and_plan', 0):.2f} "
             f"| {t.get('solids', 0):.2f} | {t.get('write_fcstd', 0):.2f} | "
             f"{r['ours_s'] - staged:.2f} |"
         )
