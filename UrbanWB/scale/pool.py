@@ -158,7 +158,13 @@ def run_jobs(func_path, jobs, workers, timeout=None, progress=None, recycle_mib=
     pool = [_Worker(ctx, func_path) for _ in range(max(1, min(workers, len(jobs))))]
     idle = list(pool)
 
-    boot_crashes = [0]
+    boot_crashes = 0
+
+    def renew(w):
+        """A fresh worker in `w`'s place in the pool, idle."""
+        fresh = _Worker(ctx, func_path)
+        pool[pool.index(w)] = fresh
+        idle.append(fresh)
 
     def hand_out():
         for w in [w for w in idle if w.ready]:
@@ -173,17 +179,16 @@ def run_jobs(func_path, jobs, workers, timeout=None, progress=None, recycle_mib=
         if kind == "ready":
             w.ready = True
             return
+        nonlocal boot_crashes
         w.kill()
         idle.remove(w)
-        boot_crashes[0] += 1
-        if boot_crashes[0] > CRASH_RETRIES * len(pool):  # no worker starts: fail the rest
+        boot_crashes += 1
+        if boot_crashes > CRASH_RETRIES * len(pool):  # no worker starts: fail the rest
             while queue:
                 out.job_errors[queue.pop()[0]] = f"no worker started ({kind})"
             pool.remove(w)
             return
-        fresh = _Worker(ctx, func_path)
-        pool[pool.index(w)] = fresh
-        idle.append(fresh)
+        renew(w)
 
     def replace(w, reason_for_current, requeue=True):
         """Kill `w`, fail what it was on, start a fresh worker and requeue its job (or,
@@ -203,9 +208,7 @@ def run_jobs(func_path, jobs, workers, timeout=None, progress=None, recycle_mib=
                 out.job_errors[key] = reason_for_current
             else:
                 queue.append(w.job)
-        fresh = _Worker(ctx, func_path)
-        pool[pool.index(w)] = fresh
-        idle.append(fresh)
+        renew(w)
 
     try:
         hand_out()
@@ -251,9 +254,9 @@ def run_jobs(func_path, jobs, workers, timeout=None, progress=None, recycle_mib=
                     if recycle_mib is not None and queue and rss_mib(w.proc.pid) > recycle_mib:
                         w.stop()
                         out.recycled += 1
-                        w = _Worker(ctx, func_path)
-                        pool[pool.index(busy[conn])] = w
-                    idle.append(w)
+                        renew(w)
+                    else:
+                        idle.append(w)
             if timeout is not None:
                 now = time.monotonic()
                 for w in list(pool):

@@ -142,8 +142,9 @@ def _open_edges(v, t, weld_m):
 
 
 def mesh_faults(f, weld_m=1e-5):
-    """(inside_out(f), non_manifold_walls(f)) from one meshing of the file: meshing with
-    openings cut is the slow part (Lavra: 90 s a pass)."""
+    """([(class, name, m3)] of the products meshed inside out (openings cut: a negative
+    volume by the divergence theorem), non_manifold_walls(f)) from one meshing of the file:
+    meshing with openings cut is the slow part (Lavra: 90 s a pass)."""
     inside, walls = [], []
     for p, v, t in _meshes(f):
         if not len(t):
@@ -156,12 +157,6 @@ def mesh_faults(f, weld_m=1e-5):
             if bad:
                 walls.append((p.Name, bad))
     return inside, walls
-
-
-def inside_out(f):
-    """[(class, name, m3)] of the products ifcopenshell meshes inside out (openings cut):
-    a negative volume by the divergence theorem over its triangles."""
-    return mesh_faults(f)[0]
 
 
 def non_manifold_walls(f, weld_m=1e-5):
