@@ -5,15 +5,22 @@ angle from the incoming to the outgoing edge (left positive); the interior angle
 180 - turn, so a flat vertex has turn ~ 0 and a spike has |turn| ~ 180.
 """
 
+import math
 from dataclasses import dataclass, field
 from typing import List, Tuple
 
 import numpy as np
 
 
+def _close(a, b, rtol=1e-5, atol=1e-8):
+    """np.allclose(a, b) of two 2-D points, without its array machinery (it was a tenth of
+    the GIS module's time, called on every ring)."""
+    return all(abs(u - v) <= atol + rtol * abs(v) for u, v in zip(a, b))
+
+
 def open_ring(ring):
     pts = np.asarray(ring, dtype=float).reshape(-1, 2)
-    if len(pts) > 1 and np.allclose(pts[0], pts[-1]):
+    if len(pts) > 1 and _close(pts[0].tolist(), pts[-1].tolist()):
         pts = pts[:-1]
     return pts
 
@@ -68,11 +75,16 @@ class FlatFilter:
 
 def remove_near_duplicates(pts, tol):
     """(open ring without points within `tol` of the previous kept one, number dropped)."""
+    xy = pts.tolist()  # plain floats: a norm of two numbers through numpy costs microseconds
+
+    def dist(i, j):
+        return math.sqrt((xy[i][0] - xy[j][0]) ** 2 + (xy[i][1] - xy[j][1]) ** 2)
+
     keep = [0]
     for i in range(1, len(pts)):
-        if np.linalg.norm(pts[i] - pts[keep[-1]]) > tol:
+        if dist(i, keep[-1]) > tol:
             keep.append(i)
-    if len(keep) > 1 and np.linalg.norm(pts[keep[-1]] - pts[keep[0]]) <= tol:
+    if len(keep) > 1 and dist(keep[-1], keep[0]) <= tol:
         keep.pop()
     return pts[keep], len(pts) - len(keep)
 

@@ -44,24 +44,35 @@ def offset_ring(ring, d, method="mitre", mitre_limit=4.0):
     e_out = _unit(np.roll(pts, -1, axis=0) - pts)
     n1 = np.column_stack([e_in[:, 1], -e_in[:, 0]])  # right normals
     n2 = np.column_stack([e_out[:, 1], -e_out[:, 0]])
-    out, bevelled = [], 0
+    if method != "method":
+        return _mitred(pts, d, n1, n2, mitre_limit)
+    out = []
     for i, p in enumerate(pts):
-        if method == "method":
-            b = _unit(-e_in[i] + e_out[i])
-            cross = e_in[i, 0] * e_out[i, 1] - e_in[i, 1] * e_out[i, 0]
-            if np.linalg.norm(b) < 1e-12:  # straight: the bisector is the normal
-                b = n1[i]
-            elif cross > 0:  # left turn: the inner bisector points into the material
-                b = -b
-            out.append(p + d * b)
-            continue
-        denom = 1.0 + float(n1[i] @ n2[i])
-        if denom < 2.0 / mitre_limit**2:  # mitre longer than mitre_limit * d: bevel
+        b = _unit(-e_in[i] + e_out[i])
+        cross = e_in[i, 0] * e_out[i, 1] - e_in[i, 1] * e_out[i, 0]
+        if np.linalg.norm(b) < 1e-12:  # straight: the bisector is the normal
+            b = n1[i]
+        elif cross > 0:  # left turn: the inner bisector points into the material
+            b = -b
+        out.append(p + d * b)
+    return np.array(out), 0
+
+
+def _mitred(pts, d, n1, n2, mitre_limit):
+    """The mitred offset of every vertex at once (a loop over vertices cost a fifth of the
+    GIS module's time): each vertex moves by d (n1 + n2) / (1 + n1.n2), or, past the mitre
+    limit, is bevelled into two points, p + d n1 and p + d n2, in ring order."""
+    denom = 1.0 + (n1[:, 0] * n2[:, 0] + n1[:, 1] * n2[:, 1])
+    bevel = denom < 2.0 / mitre_limit**2  # mitre longer than mitre_limit * d
+    if not bevel.any():
+        return pts + d * (n1 + n2) / denom[:, None], 0
+    out = []
+    for i, p in enumerate(pts):
+        if bevel[i]:
             out += [p + d * n1[i], p + d * n2[i]]
-            bevelled += 1
         else:
-            out.append(p + d * (n1[i] + n2[i]) / denom)
-    return np.array(out), bevelled
+            out.append(p + d * (n1[i] + n2[i]) / denom[i])
+    return np.array(out), int(bevel.sum())
 
 
 def _offset_polygon(poly, d, method, mitre_limit):

@@ -5,7 +5,8 @@ from dataclasses import dataclass
 from typing import Optional
 
 import numpy as np
-from shapely.geometry import LinearRing, Point
+import shapely
+from shapely.geometry import LinearRing
 
 
 def dominant_orientation(pts):
@@ -132,5 +133,5 @@ def snap_orthogonal(pts, max_dev_deg=5.0, angle=None, min_jog=0.1) -> Optional[S
     back = rotate(out, ang)
     # Movement: how far each original vertex lies from the snapped outline.
     outline = LinearRing(back)
-    moves = [outline.distance(Point(p)) for p in pts]
-    return Snapped(frame_points=out, points=back, angle=ang, max_move=float(max(moves)))
+    moves = shapely.distance(outline, shapely.points(np.asarray(pts, dtype=float)))
+    return Snapped(frame_points=out, points=back, angle=ang, max_move=float(np.max(moves)))
