@@ -21,7 +21,14 @@ from .make.names import bulk
 from .make.tree import expand
 from .objects.building import leaves_of
 from .preferences import tree_up_to
-from .scale.chunks import DEFAULT_TIMEOUT_S, build_in_workers, can_spawn, default_jobs
+from .scale.chunks import (
+    CHUNK_FUNC,
+    DEFAULT_TIMEOUT_S,
+    build_in_workers,
+    can_spawn,
+    default_jobs,
+)
+from .scale.pool import WarmWorkers
 from .scale.tiled import generate_tiled
 
 
@@ -68,34 +75,42 @@ def import_footprints(
     if overrides:  # before reading: a bad key should not cost a whole plan
         check_overrides(overrides)
     pooled = jobs > 1 and can_spawn()
-    plan = in_background(
-        progress,
-        plan_file,
-        path,
-        crs,
-        target_crs,
-        mapping,
-        layer,
-        storey_height,
-        gis_options,
-        analyse=not pooled,
-        params=params,
-        ids=ids,
-        bbox=bbox,
-        dem=dem,
-        vertical_crs=vertical_crs,
-    )
-    apply_overrides(plan, overrides)
-    t1 = time.perf_counter()
-    if doc is None:
-        doc = FreeCAD.ActiveDocument or FreeCAD.newDocument("City")
-    city = make_city(
-        doc,
-        plan.georeference,
-        os.path.abspath(path),
-        plan.report.format,
-        plan.report.georeference.get("mapping", ""),
-    )
+    # the workers boot their FreeCAD while this process reads the input; build_in_workers
+    # takes them (and kills any it has no job for)
+    warm = WarmWorkers(CHUNK_FUNC, jobs) if pooled else None
+    try:
+        plan = in_background(
+            progress,
+            plan_file,
+            path,
+            crs,
+            target_crs,
+            mapping,
+            layer,
+            storey_height,
+            gis_options,
+            analyse=not pooled,
+            params=params,
+            ids=ids,
+            bbox=bbox,
+            dem=dem,
+            vertical_crs=vertical_crs,
+        )
+        apply_overrides(plan, overrides)
+        t1 = time.perf_counter()
+        if doc is None:
+            doc = FreeCAD.ActiveDocument or FreeCAD.newDocument("City")
+        city = make_city(
+            doc,
+            plan.georeference,
+            os.path.abspath(path),
+            plan.report.format,
+            plan.report.georeference.get("mapping", ""),
+        )
+    except BaseException:
+        if warm is not None:
+            warm.close()
+        raise
     report = plan.report
     if jobs > 1 and not pooled:
         report.notes.append(f"--jobs {jobs} needs a Python executable; built in one process")
@@ -111,12 +126,22 @@ def import_footprints(
     streamed = trees if progress is None else None
     with bulk(doc):  # a city of objects: names and labels checked in constant time
         if pooled:
-            stream = Stream(
-                doc, plan.buildings, report, lod, gis_options, alive=steps.alive, then=streamed
-            )
-            results, failed, cancelled = build_in_workers(
-                plan.buildings, lod, jobs, gis_options, timeout, steps.phase(0), ready=stream.feed
-            )
+            try:
+                stream = Stream(
+                    doc, plan.buildings, report, lod, gis_options, alive=steps.alive, then=streamed
+                )
+                results, failed, cancelled = build_in_workers(
+                    plan.buildings,
+                    lod,
+                    jobs,
+                    gis_options,
+                    timeout,
+                    steps.phase(0),
+                    ready=stream.feed,
+                    warm=warm,
+                )
+            finally:
+                warm.close()  # none left once the pool took them: a no-op then
             built, rest = stream.built, plan.buildings[stream.done :]
         built += build_into(
             doc,

@@ -27,8 +27,11 @@ def can_spawn():
     return is_python(sys.executable) or freecadcmd() is not None
 
 
-def build_in_workers(specs, lod, jobs, gis_options, timeout, progress, chunk=32, ready=None):
-    """The GIS module and the solids of every building in `jobs` isolated workers.
+def build_in_workers(
+    specs, lod, jobs, gis_options, timeout, progress, chunk=32, ready=None, warm=None
+):
+    """The GIS module and the solids of every building in `jobs` isolated workers (taken
+    from `warm`, pool.WarmWorkers of CHUNK_FUNC, first).
     `ready(results, failed)` is called as results come in, `progress(done, total)` in solids
     (a building's parts, or the building) at least every pool.POLL_S. Returns ({id: result},
     {id: failure reason}, cancelled)."""
@@ -51,7 +54,7 @@ def build_in_workers(specs, lod, jobs, gis_options, timeout, progress, chunk=32,
         )
         return progress(done, total)
 
-    out = run_jobs(CHUNK_FUNC, jobs_list, jobs, timeout, tick)
+    out = run_jobs(CHUNK_FUNC, jobs_list, jobs, timeout, tick, warm=warm)
     failed = dict(out.failed)
     for key, reason in out.job_errors.items():  # a chunk lost as a whole: its unbuilt buildings
         for spec in dict(jobs_list)[key]["specs"]:

@@ -128,6 +128,30 @@ class _Worker:
             self.proc.join(5)
 
 
+class WarmWorkers:
+    """Workers started before their jobs are known: a one-document run starts them before it
+    reads its input, so that their FreeCAD boots beside the reading (half a second of a
+    small tile's 2-3 s). run_jobs takes what it needs; close() kills the rest (a worker
+    that is still booting holds nothing)."""
+
+    def __init__(self, func_path, count):
+        self.func_path = func_path
+        ctx = spawn_context()
+        self.workers = [_Worker(ctx, func_path) for _ in range(count)]
+
+    def take(self, func_path, count):
+        """Up to `count` of the started workers, no longer this object's to close."""
+        if func_path != self.func_path:
+            return []
+        taken, self.workers = self.workers[:count], self.workers[count:]
+        return taken
+
+    def close(self):
+        for w in self.workers:
+            w.kill()
+        self.workers = []
+
+
 class PoolResult:
     """What a run of the pool produced."""
 
@@ -142,12 +166,15 @@ class PoolResult:
         self.cancelled = False
 
 
-def run_jobs(func_path, jobs, workers, timeout=None, progress=None, recycle_mib=RECYCLE_MIB):
+def run_jobs(
+    func_path, jobs, workers, timeout=None, progress=None, recycle_mib=RECYCLE_MIB, warm=None
+):
     """Run [(key, payload)] on `workers` isolated processes. `timeout`: seconds one building
     may take, or one of its parts where it emits "step" (None: no limit). `progress(result)`
     is called after every event, and every POLL_S without one; returning False cancels the
     run (workers are killed; what finished is kept). `recycle_mib`: replace a worker that
-    has grown past this between jobs (None: never). Returns a PoolResult."""
+    has grown past this between jobs (None: never). `warm`: WarmWorkers to take the
+    workers from first. Returns a PoolResult."""
     ctx = spawn_context()  # a fresh FreeCAD per worker, no forked state
     out = PoolResult()
     queue = list(jobs)
@@ -155,7 +182,11 @@ def run_jobs(func_path, jobs, workers, timeout=None, progress=None, recycle_mib=
     failed_by_job = {}  # key -> {id: reason}
     done_by_job = {}  # key -> set of ids delivered
     crashes = {}
-    pool = [_Worker(ctx, func_path) for _ in range(max(1, min(workers, len(jobs))))]
+    count = max(1, min(workers, len(jobs)))
+    pool = warm.take(func_path, count) if warm is not None else []
+    pool += [_Worker(ctx, func_path) for _ in range(count - len(pool))]
+    if warm is not None:
+        warm.close()  # the ones this run has no job for
     idle = list(pool)
 
     boot_crashes = 0

@@ -125,6 +125,29 @@ def test_a_job_goes_to_a_worker_only_once_it_booted(monkeypatch):
     assert all("no worker started" in r for r in bad.job_errors.values()), bad.job_errors
 
 
+def test_workers_started_before_their_jobs_run_them_and_none_is_left_behind(tmp_path):
+    """A one-document run starts its workers before it reads its input, so that their
+    FreeCAD boots beside the reading: the pool runs the jobs on those very processes and
+    kills the ones it has no job for; a run that fails while reading leaves no worker."""
+    import multiprocessing
+
+    from UrbanWB.scale.pool import WarmWorkers
+
+    warm = WarmWorkers("faulty_jobs:hog", 3)
+    started = [w.proc for w in warm.workers]
+    out = run_jobs("faulty_jobs:hog", [(k, {"mib": 0}) for k in range(4)], 2, warm=warm)
+    assert len(out.results) == 4 and not out.job_errors
+    assert set(out.results.values()) <= {p.pid for p in started}  # no fresh worker
+    assert not any(p.is_alive() for p in started) and warm.workers == []
+    # two taken and stopped when the jobs ran out, the third killed: the run needs two
+    assert sorted(p.exitcode for p in started) == [-signal.SIGKILL, 0, 0]
+    bad = tmp_path / "broken.geojson"
+    bad.write_text("{ not json")
+    with pytest.raises(Exception):
+        api.import_footprints(str(bad), jobs=2)
+    assert multiprocessing.active_children() == []
+
+
 def test_workers_start_from_a_script_with_no_main_guard(tmp_path):
     """A batch script that calls the pool at its top level, as a FreeCADCmd user writes one
     (no `if __name__ == "__main__"`): spawn ran the whole script again in each worker, whose
