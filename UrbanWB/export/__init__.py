@@ -159,9 +159,19 @@ def _help_side(doc, jobs, order, nurbs, share, report):
 
 
 def _can_fork():
+    """Whether the STEP writer beside this process may be a forked copy of it: Linux, and
+    no other Python thread. A thread that holds a lock when the process forks leaves the
+    child waiting on it for ever (Python 3.13 warns of it), and the parent with it, in
+    `_finish_side`; with threads (a script's own, a Dask client's), the writer is a fresh
+    process that reads the saved FCStd instead."""
     import multiprocessing
+    import threading
 
-    return sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
+    return (
+        sys.platform.startswith("linux")
+        and "fork" in multiprocessing.get_all_start_methods()
+        and threading.active_count() == 1
+    )
 
 
 def _side(doc_name, fcstd, city_name, jobs, nurbs, conn, order=None, share=None):

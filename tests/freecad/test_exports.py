@@ -569,6 +569,26 @@ def test_parallel_writers_give_the_files_one_process_gives(tmp_path, monkeypatch
         FreeCAD.closeDocument(back.Name)
 
 
+def test_the_step_writer_is_not_forked_beside_a_python_thread():
+    """A forked copy of a process with other threads can deadlock on a lock one of them
+    held, and the parent would wait for it for ever: with a thread alive, the writer beside
+    this process is a fresh one instead."""
+    import threading
+
+    import UrbanWB.export as ex
+
+    alone = ex._can_fork()
+    stop = threading.Event()
+    t = threading.Thread(target=stop.wait, daemon=True)
+    t.start()
+    try:
+        assert ex._can_fork() is False
+    finally:
+        stop.set()
+        t.join()
+    assert ex._can_fork() == alone
+
+
 @pytest.mark.parametrize("helped", [0, 1, 3])
 def test_step_chunks_taken_from_both_ends_join_into_the_same_file(city, tmp_path, helped):
     """The forked writer's chunks from the front and the parent's from the back (here in
