@@ -1,14 +1,15 @@
 """What a level-3 STEP's read time depends on (a script, not a test): the first 100
-buildings of the synthetic city at level 3, written three ways from one FCStd, each read by
+buildings of the synthetic city at level 3, written four ways from one FCStd, each read by
 `Part.read` in a fresh freecadcmd.
 
-    .venv/bin/python bench/step_read.py [--work DIR] [--buildings 100] [--ways as,pcurves,flat]
+    .venv/bin/python bench/step_read.py [--work DIR] [--buildings N] [--ways as,pcurves,ap242,flat]
 
 FreeCAD 1.0: the same in the Debian 13 root, after `make venv mod` there
 (`tools/debian13.sh run bash -c "make venv mod && .venv/bin/python bench/step_read.py"`).
 
 - as written: repeated solids as instances of one product, no p-curves on planes;
 - with p-curves: the same, each edge again in its faces' parameters (OCC's default);
+- as AP242: the same model with OCC's AP242 schema (`write.step.schema` AP242DIS);
 - no instances: every solid written out in full.
 
 Prints MB, entities, faces (ADVANCED_FACE), seconds of `Part.read` and solids read."""
@@ -45,6 +46,11 @@ if way == "pcurves":  # OCC's switch on, and the planar p-curves left in
     S.StepWriter.write = with_pcurves
     share = G.share_geometry
     G.share_geometry = lambda body, drop_planar_pcurves=True: share(body, False)
+if way == "ap242":  # the same model under AP242's schema name
+    from OCP.Interface import Interface_Static
+    set_text = Interface_Static.SetCVal_s
+    Interface_Static.SetCVal_s = lambda name, value: set_text(
+        name, "AP242DIS" if name == "write.step.schema" else value)
 if way == "flat":  # every solid in full
     S.congruent_instances = lambda shape, tol=1e-4: None
     S.INSTANCED = ()
@@ -86,7 +92,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--work", default="/tmp/urbanwb-bench-step-read")
     ap.add_argument("--buildings", type=int, default=100)
-    ap.add_argument("--ways", default="as,pcurves,flat", help="which of the three to write")
+    ap.add_argument("--ways", default="as,pcurves,ap242,flat", help="which ways to write")
     args = ap.parse_args(argv)
     from bench.synthetic_city import city
 
@@ -103,6 +109,7 @@ def main(argv=None):
     for way, title in (
         ("as", "as written"),
         ("pcurves", "with p-curves"),
+        ("ap242", "as AP242"),
         ("flat", "no instances"),
     ):
         if way not in args.ways.split(","):
