@@ -141,7 +141,7 @@ def import_footprints(
                     warm=warm,
                 )
             finally:
-                warm.close()  # none left once the pool took them: a no-op then
+                warm.close()  # the pool has closed it, unless Stream or the pool raised first
             built, rest = stream.built, plan.buildings[stream.done :]
         built += build_into(
             doc,

@@ -130,19 +130,17 @@ class _Worker:
 
 class WarmWorkers:
     """Workers started before their jobs are known: a one-document run starts them before it
-    reads its input, so that their FreeCAD boots beside the reading (half a second of a
-    small tile's 2-3 s). run_jobs takes what it needs; close() kills the rest (a worker
-    that is still booting holds nothing)."""
+    reads its input, so that their FreeCAD boots beside the reading (Python, FreeCAD and
+    the pipeline take 0.4 s to start: bench/real_city.py). run_jobs takes what it needs;
+    close() kills the rest (a worker that is still booting holds nothing)."""
 
     def __init__(self, func_path, count):
         self.func_path = func_path
         ctx = spawn_context()
         self.workers = [_Worker(ctx, func_path) for _ in range(count)]
 
-    def take(self, func_path, count):
+    def take(self, count):
         """Up to `count` of the started workers, no longer this object's to close."""
-        if func_path != self.func_path:
-            return []
         taken, self.workers = self.workers[:count], self.workers[count:]
         return taken
 
@@ -183,7 +181,8 @@ def run_jobs(
     done_by_job = {}  # key -> set of ids delivered
     crashes = {}
     count = max(1, min(workers, len(jobs)))
-    pool = warm.take(func_path, count) if warm is not None else []
+    assert warm is None or warm.func_path == func_path, "warm workers run another function"
+    pool = warm.take(count) if warm is not None else []
     pool += [_Worker(ctx, func_path) for _ in range(count - len(pool))]
     if warm is not None:
         warm.close()  # the ones this run has no job for
