@@ -121,8 +121,9 @@ def _pierced(a, d, n, s0, s1, z0, z1, holes, depth, problems=None):
 
 
 def _walls(plan, base, top):
-    """(solids, problems): the wall slabs (pierced by their windows) and the corner joints
-    between them, each checked as planned and as made (_pierced, _corner)."""
+    """(solids, problems): the wall slabs, one per footprint edge and storey band (pierced by
+    that band's windows), and the corner joints between them, the walls' whole height;
+    each checked as planned and as made (_pierced, _corner)."""
     if not plan.pieces:  # no mitred joints here: the ring, with one multi-tool cut
         ring = prism(plan.walls, base, top)
         if plan.windows:
@@ -138,20 +139,25 @@ def _walls(plan, base, top):
         by_edge.setdefault(w.a, []).append((w.s0, w.s1, w.z0, w.z1))
     solids, problems = [], []
     for piece in plan.pieces:
-        solids.append(
-            _pierced(
-                piece.a,
-                piece.d,
-                piece.n,
-                piece.s_lo,
-                piece.s_hi,
-                base,
-                top,
-                by_edge.get(piece.a, []),
-                plan.wall_thickness,
-                problems,
+        holes = by_edge.get(piece.a, [])
+        banded = [[h for h in holes if z0 <= h[2] and h[3] <= z1] for z0, z1 in plan.bands]
+        if sum(map(len, banded)) != len(holes):
+            problems.append("an opening crosses a storey band's edge")
+        for (z0, z1), band_holes in zip(plan.bands, banded):
+            solids.append(
+                _pierced(
+                    piece.a,
+                    piece.d,
+                    piece.n,
+                    piece.s_lo,
+                    piece.s_hi,
+                    z0,
+                    z1,
+                    band_holes,
+                    plan.wall_thickness,
+                    problems,
+                )
             )
-        )
         solids += [_corner(Polygon(c), base, top, problems) for c in piece.corners]
     return solids, sorted(set(f"Walls: {m}" for m in problems))
 

@@ -612,9 +612,11 @@ def _level3(obj, p, holder):
 
 
 def _walls(obj, plan, holder, base, rise, openings):
-    """The walls: where the plan has mitred slabs, per footprint edge a Part::Extrusion of
-    its slab cut (Part::Cut) by its own openings, and the corner joints' extrusions (small
-    booleans: one ring cut by every opening took seconds); else each ring cut by all."""
+    """The walls: where the plan has mitred slabs, per footprint edge and storey band a
+    Part::Extrusion of its slab cut (Part::Cut) by the band's own openings (the top band
+    up to the holder's Eave), and the corner joints' extrusions, the walls' whole height
+    (small booleans: one ring cut by every opening took seconds); else each ring cut by
+    all."""
     if not plan.pieces:
         rings = [_ring_extrusion(obj, g, f"Wall{k}", base, rise) for k, g in _polygons(plan.walls)]
         ring, tool = _compound(obj, rings, "WallRings"), _compound(obj, openings, "Openings")
@@ -623,23 +625,33 @@ def _walls(obj, plan, holder, base, rise, openings):
         return walls
     by_edge = {}
     for w, link in zip(plan.windows, openings):
-        by_edge.setdefault(tuple(w.a), []).append(link)
+        by_edge.setdefault(tuple(w.a), []).append((w, link))
     solids = []
-    t = plan.wall_thickness
+    t, h, last = plan.wall_thickness, holder.Name, len(plan.bands) - 1
     for k, piece in enumerate(plan.pieces, 1):
         a, d, n = piece.a, piece.d, piece.n
         slab = [
             (a[0] + d[0] * s + n[0] * o, a[1] + d[1] * s + n[1] * o)
             for s, o in ((piece.s_lo, 0), (piece.s_hi, 0), (piece.s_hi, t), (piece.s_lo, t))
         ]
-        wall = _extruded(obj, slab + [slab[0]], f"Wall{k}_Profile", f"Wall{k}_Slab", holder, rise)
-        holes = by_edge.get(tuple(a), [])
-        if holes:
-            tool = _compound(obj, holes, f"Wall{k}_Openings")
-            cut = _feature(obj, "Part::Cut", f"Wall{k}")
-            cut.Base, cut.Tool = wall, tool
-            wall = cut
-        solids.append(wall)
+        for j, (z0, z1) in enumerate(plan.bands, 1):
+            name = f"Wall{k}" if last == 0 else f"Wall{k}_Storey{j}"
+            wall = _extruded(
+                obj,
+                slab + [slab[0]],
+                f"{name}_Profile",
+                f"{name}_Slab",
+                holder,
+                rise if last == 0 else f"{h}.Eave - {_mm(z0)}" if j > last else _mm(z1 - z0),
+                z=None if j == 1 else _mm(z0),
+            )
+            holes = [link for w, link in by_edge.get(tuple(a), []) if z0 <= w.z0 and w.z1 <= z1]
+            if holes:
+                tool = _compound(obj, holes, f"{name}_Openings")
+                cut = _feature(obj, "Part::Cut", name)
+                cut.Base, cut.Tool = wall, tool
+                wall = cut
+            solids.append(wall)
         for j, corner in enumerate(piece.corners, 1):
             pts = list(corner) + [corner[0]]
             solids.append(

@@ -690,6 +690,9 @@ def test_level_3_as_features(tmp_path):
             assert {o.LinkedObject.TypeId for o in part.Links} == {proto_type}
         cuts = [o for o in walls.Links if o.TypeId == "Part::Cut"]
         assert cuts and all(c.Base.TypeId == "Part::Extrusion" for c in cuts)
+        # a slab per storey, the top one up to the holder's Eave (what the roof stands on)
+        assert len({round(c.Base.Shape.BoundBox.ZMin) for c in cuts}) == b.Storeys
+        assert max(c.Shape.BoundBox.ZMax for c in cuts) == pytest.approx(b.TreeParams.Eave.Value)
         holes = [link for c in cuts for link in c.Tool.Links]
         assert len(holes) == len(glass.Links) == len(frames.Links) > 0
         assert {h.LinkedObject.TypeId for h in holes} == {"Part::Box"}

@@ -6,7 +6,7 @@ import json
 import pytest
 
 FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
-
+import Part  # noqa: E402
 from builds import built as _built  # noqa: E402
 from builds import parameter_values
 from shapely.geometry import Polygon, box  # noqa: E402
@@ -75,6 +75,42 @@ def test_flat_house_has_the_methods_windows_and_exact_part_volumes():
     # the glass layer lies inside the footprint, the walls outside it
     assert all(poly.buffer(1e-6).contains(_plan(p)) for p in glass)
     assert all(not poly.buffer(-1e-3).intersects(_plan(s)) for s in parts["Walls"].Solids)
+
+
+def test_walls_go_storey_by_storey_and_alike_storeys_are_congruent():
+    """The wall slabs break at the storey levels (the floor slabs'), the corner joints run
+    the walls' whole height; each storey's slab holds its own windows, so on a house of 4
+    storeys the lower three of a facade are the same solid moved up, and the top one (cut
+    by the roof slab) is lower."""
+    from UrbanWB.export.step import congruent_instances
+
+    ps = parameter_values()
+    poly = box(0, 0, 14, 8)
+    shape, problems, _ = _built(_params(poly, top=12.0, storeys=4, pset=ps))
+    assert problems == []
+    walls = _parts(shape)["Walls"].Solids
+    wall_top = 12.0 - ps["slab_thickness_m"]
+    assert 9.0 < wall_top < 12.0
+    slabs = [s for s in walls if len(s.Faces) > 5]  # corners are triangular prisms
+    corners = [s for s in walls if len(s.Faces) == 5]
+    assert len(slabs) == 4 * 4 and len(corners) == 8
+    for c in corners:
+        assert (c.BoundBox.ZMin, c.BoundBox.ZMax) == pytest.approx((0, wall_top * 1000))
+    heights = sorted({(round(s.BoundBox.ZMin), round(s.BoundBox.ZMax)) for s in slabs})
+    assert heights == [(0, 3000), (3000, 6000), (6000, 9000), (9000, round(wall_top * 1000))]
+    panes = _parts(shape)["Glass"].Solids
+    for s in slabs:  # each slab's holes (4 reveal faces each) are its storey's windows
+        near = s.BoundBox
+        near.enlarge(200)  # mm: the panes stand just inside the wall, off the other facades
+        mine = [p for p in panes if near.isInside(p.BoundBox.Center)]
+        assert mine and all(near.ZMin < p.BoundBox.ZMin < p.BoundBox.ZMax < near.ZMax for p in mine)
+        assert len(s.Faces) == 6 + 4 * len(mine)
+    # one prototype per facade and height: 2 facade lengths x (lower storeys, top) + corners
+    protos = []
+    for s in congruent_instances(Part.Compound(walls)).Solids:
+        if not any(s.isPartner(p) for p in protos):
+            protos.append(s)
+    assert len([p for p in protos if len(p.Faces) > 5]) == 2 * 2
 
 
 def test_the_methods_bisector_contours_give_thinner_walls_cut_as_one_ring():

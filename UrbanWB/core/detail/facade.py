@@ -113,6 +113,7 @@ class FacadePlan:
     slab_region: object  # inside contour
     slab_levels: List[float]
     windows: List[Window]
+    bands: List[Tuple[float, float]]  # (z0, z1) of the wall slabs, bottom up: storey_bands
     wall_thickness: float
     glass_thickness: float
     notes: List[str] = field(default_factory=list)
@@ -185,6 +186,26 @@ def opening_problems(s0, s1, z0, z1, holes, gap=1e-4):
     return problems
 
 
+BAND_GAP = 1e-3  # m a window keeps from a band's edge (opening_problems asks 1e-4)
+
+
+def storey_bands(base, wall_top, levels, windows, gap=BAND_GAP):
+    """[(z0, z1)] of the wall slabs, bottom up: a band per storey, broken at the storey
+    levels (the floor slabs'), as a BIM model has its walls storey by storey. Storeys that
+    look alike are then congruent solids, which the STEP writes once and a reader heals
+    once (a facade of one solid per height was healed face by face, storey by storey). A
+    level a window comes within `gap` of is no break: that window's band spans it, so
+    every opening lies inside one band and each band's face stays valid."""
+    breaks = [
+        z
+        for z in levels
+        if base + gap < z < wall_top - gap
+        and all(not (w.z0 - gap < z < w.z1 + gap) for w in windows)
+    ]
+    edges = [base] + sorted(breaks) + [wall_top]
+    return list(zip(edges[:-1], edges[1:]))
+
+
 def plan_facade(footprint, base, wall_top, storeys, storey_height, ps):
     """FacadePlan for a shapely (Multi)Polygon footprint whose walls rise from base to
     wall_top, with `storeys` storeys of `storey_height` (the top one may be cut by the roof)."""
@@ -239,6 +260,7 @@ def plan_facade(footprint, base, wall_top, storeys, storey_height, ps):
         slab_region=inner.inside,
         slab_levels=bottoms,
         windows=windows,
+        bands=storey_bands(base, wall_top, bottoms[1:], windows),
         wall_thickness=t,
         glass_thickness=g,
         notes=notes,
