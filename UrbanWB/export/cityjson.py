@@ -67,6 +67,30 @@ class CityJSONWriter:
                 values.append(surfaces[kind])
         return shell
 
+    @staticmethod
+    def _closures(boundaries, values, surfaces):
+        """Faces two solids of the building share (a storey's wall slab on the one below,
+        a corner joint against its slab) are inside it, where the solids meet: Closure
+        Surfaces, not the walls' outer ceilings or faces (CityJSON's type for a surface
+        that only closes a solid)."""
+        where = {}
+        for i, solid in enumerate(boundaries):
+            for j, face in enumerate(solid[0]):
+                where.setdefault(frozenset(face[0]), []).append((i, j))
+        shared = [ij for ijs in where.values() if len({i for i, _ in ijs}) > 1 for ij in ijs]
+        if not shared:
+            return
+        k = surfaces.setdefault("ClosureSurface", len(surfaces))
+        for i, j in shared:
+            values[i][0][j] = k
+        used = sorted({v for solid in values for v in solid[0]})  # types no face has left go
+        renumber = {old: new for new, old in enumerate(used)}
+        kinds = {v: t for t, v in surfaces.items()}
+        surfaces.clear()
+        surfaces.update({kinds[old]: new for old, new in renumber.items()})
+        for solid in values:
+            solid[0][:] = [renumber[v] for v in solid[0]]
+
     def _geometry(self, rec):
         ground = rec.base
         surfaces, boundaries, values = {}, [], []
@@ -79,6 +103,7 @@ class CityJSONWriter:
                     values.append([vals])
         if not boundaries:
             return []
+        self._closures(boundaries, values, surfaces)
         sem = {"surfaces": [{"type": t} for t in sorted(surfaces, key=surfaces.get)]}
         if rec.detail >= 3 or len(boundaries) > 1:
             return [

@@ -707,29 +707,34 @@ class IfcWriter:
         through = {}  # pane index -> (wall element, opening body)
         openings = []  # (wall element, prism, hole profile)
         if rings is not None:
-            for k, (g, z0, z1) in enumerate(rings):
+            for k, (g, z0, z1) in enumerate(rings):  # a wall a storey, in its storey
+                storey = storey_of(z0)
                 wall = self._element(
                     "IfcWall",
                     f"{rec.id} wall {k + 1}",
                     [],
                     walls.colour,
-                    storeys[0],
+                    storeys[storey],
                     predefined="SOLIDWALL",
                     items=[self.g.extrusion(polygon_prism(g, z0, z1))],
                 )
                 around = g.buffer(1e-3)
-                mine = [(p, h) for p, h in holes if around.contains(Point(hole_centre(p, h)[:2]))]
+
+                def inside(c, z0=z0, z1=z1, around=around):
+                    return z0 < c[2] < z1 and around.contains(Point(c[:2]))
+
+                mine = [(p, h) for p, h in holes if inside(hole_centre(p, h))]
                 self._quantities(
                     wall,
                     "Qto_WallBaseQuantities",
                     volume=g.area * (z1 - z0) - sum(p.depth * _profile_area(h) for p, h in mine),
                     extra={"Height": ("length", z1 - z0)},
                 )
-                contained[0].append(wall)
+                contained[storey].append(wall)
                 openings += [(wall, p, h) for p, h in mine]
                 near = g.buffer(rec.wall_thickness + 0.05)  # a pane may sit at the inner face
                 for i, (centre, body) in ring_cuts.items():
-                    if i not in through and near.contains(Point(centre[:2])):
+                    if i not in through and inside(centre, around=near):
                         through[i] = (wall, body)
         else:  # walls as they are, their openings already in them
             for k, (solid, prism) in enumerate(zip(walls.solids, prisms)):

@@ -134,34 +134,47 @@ def solid_roof_slabs(solid):
 
 
 def wall_rings(solids, rel_tol=1e-6):
-    """[(plan polygon, z0, z1)] of level-3 walls that all stand from z0 to z1: the union of
-    their ground faces (slabs and mitred corner pieces merge into one ring, so no sliver
-    corner survives into the IFC). None where the solids do not rise straight up."""
+    """[(plan polygon, z0, z1)] of level-3 walls that rise straight up, bottom up, band by
+    band: the heights where a solid starts or ends cut them into bands (a storey's wall
+    slabs; the corner joints run through them all), and a band's rings are the union of the
+    ground faces of the solids that span it (slabs and mitred corner pieces merge into one
+    ring, so no sliver corner survives into the IFC). None where there are no solids."""
     if not solids:
         return None
-    z0 = min(s.BoundBox.ZMin for s in solids)
-    z1 = max(s.BoundBox.ZMax for s in solids)
-    polys = []
+    plans = []  # (z0, z1, ground polygons) per solid
     for s in solids:
+        bb = s.BoundBox
+        polys = []
         for f in s.Faces:
-            if isinstance(f.Surface, Part.Plane) and f.BoundBox.ZMax - z0 < 1e-6:
+            if isinstance(f.Surface, Part.Plane) and f.BoundBox.ZMax - bb.ZMin < 1e-6:
                 n = outward_normal(f)
                 if n[2] < -1 + 1e-9 and straight(f):
                     loops = planar_loops(f, n)
                     polys.append(
                         Polygon([q[:2] for q in loops[0]], [[q[:2] for q in h] for h in loops[1:]])
                     )
-    ring = shapely.union_all(polys)
-    # closed by JOIN_M: pieces that meet along an edge, but nanometres apart after the
-    # millimetre B-rep, left a corner joint as a polygon of its own and pinched the ring at
-    # the footprint's corner (a non-manifold wall in the IFC). Not by a union on a grid of
-    # JOIN_M: its snap rounding split a round tower's ring at the joints of near-straight
-    # vertices, two walls each touching the other at a point
-    ring = ring.buffer(JOIN_M, join_style="mitre", mitre_limit=10.0).buffer(
-        -JOIN_M, join_style="mitre", mitre_limit=10.0
-    )
-    geoms = [g for g in getattr(ring, "geoms", [ring]) if g.area > 1e-9]
-    return [(g, z0 / MM, z1 / MM) for g in geoms]
+        plans.append((bb.ZMin, bb.ZMax, polys))
+    levels = []
+    for z in sorted(z for z0, z1, _ in plans for z in (z0, z1)):
+        if not levels or z - levels[-1] > 1e-6:  # mm: one level, whatever the rounding
+            levels.append(z)
+    out = []
+    for z0, z1 in zip(levels[:-1], levels[1:]):
+        polys = [g for a, b, ps in plans if a < z0 + 1e-6 and b > z1 - 1e-6 for g in ps]
+        if not polys:
+            continue
+        ring = shapely.union_all(polys)
+        # closed by JOIN_M: pieces that meet along an edge, but nanometres apart after the
+        # millimetre B-rep, left a corner joint as a polygon of its own and pinched the ring
+        # at the footprint's corner (a non-manifold wall in the IFC). Not by a union on a
+        # grid of JOIN_M: its snap rounding split a round tower's ring at the joints of
+        # near-straight vertices, two walls each touching the other at a point
+        ring = ring.buffer(JOIN_M, join_style="mitre", mitre_limit=10.0).buffer(
+            -JOIN_M, join_style="mitre", mitre_limit=10.0
+        )
+        geoms = [g for g in getattr(ring, "geoms", [ring]) if g.area > 1e-9]
+        out += [(g, z0 / MM, z1 / MM) for g in geoms]
+    return out
 
 
 def despiked(coords, tol=1e-6):

@@ -114,8 +114,21 @@ def test_ifc_structure_and_counts_match_the_report(city):
         assert len(filled) == windows  # walls cut as one ring as well (issue 21)
         for w in filled:
             opening = w.FillsVoids[0].RelatingOpeningElement
-            assert opening.VoidsElements[0].RelatingBuildingElement.is_a("IfcWall")
+            wall = opening.VoidsElements[0].RelatingBuildingElement
+            assert wall.is_a("IfcWall")
+            assert ue.get_container(wall) == ue.get_container(w)  # in the window's storey
         assert any(s.PredefinedType == "FLOOR" for s in f.by_type("IfcSlab"))
+        # the house's walls go storey by storey: a ring in each, as high as its storey
+        walls = {
+            ue.get_container(w): w for w in f.by_type("IfcWall") if w.Name.startswith("house ")
+        }
+        assert set(walls) == set(storeys)
+        for storey, w in walls.items():
+            (item,) = w.Representation.Representations[0].Items
+            low = item.Position.Location.Coordinates[2] if item.Position else 0.0
+            assert low == pytest.approx(storey.Elevation, abs=1e-6)
+            if storey.Elevation == 0:
+                assert item.Depth == pytest.approx(h)
     else:  # the bodies are the buildings' own representations: no proxies
         assert not f.by_type("IfcBuildingElementProxy")
         assert len([b for b in f.by_type("IfcBuilding") if b.Representation]) == 7
@@ -319,7 +332,25 @@ def test_cityjson_content(city):
     }
     assert {"GroundSurface", "WallSurface", "RoofSurface"} <= types
     if city["lod"] == 3:
-        assert "Window" in types
+        assert {"Window", "ClosureSurface"} <= types
+        # a face is a ClosureSurface exactly where two of the building's solids meet on it
+        # (a storey's wall slab on the one below, a corner joint on its slab)
+        for o in objs.values():
+            for g in o["geometry"]:
+                kinds = [s["type"] for s in g["semantics"]["surfaces"]]
+                faces = [
+                    (i, frozenset(face[0]), kinds[v])
+                    for i, (solid, vals) in enumerate(
+                        zip(g["boundaries"], g["semantics"]["values"])
+                    )
+                    for face, v in zip(solid[0], vals[0])
+                ]
+                solids_of = {}
+                for i, ring, _ in faces:
+                    solids_of.setdefault(ring, set()).add(i)
+                for i, ring, kind in faces:
+                    assert (kind == "ClosureSurface") == (len(solids_of[ring]) > 1)
+                assert len(set(kinds)) == len(kinds)
     # real coordinates: the house's lowest vertices are its footprint corners
     house = objs["house"]["geometry"][0]
     shells = (
@@ -883,9 +914,10 @@ def test_level3_storeys_go_into_the_step_once(city, tmp_path, monkeypatch):
     assert len(text) < 0.9 * len(each)
 
 
-def test_a_round_towers_walls_are_one_ring(tmp_path):
-    """The 144 slabs and 288 corner joints of a round tower's walls join into one ring of
-    their area (a union on a nanometre grid split it in two at near-straight joints)."""
+def test_a_round_towers_walls_are_one_ring_a_storey(tmp_path):
+    """The 144 slabs a storey and 288 corner joints of a round tower's walls join into one
+    ring of their area a storey (a union on a nanometre grid split it in two at
+    near-straight joints), the storeys one on the other up to the walls' top."""
     from UrbanWB.core.detail import PART_NAMES
     from UrbanWB.export.ifc_split import wall_rings
 
@@ -898,14 +930,17 @@ def test_a_round_towers_walls_are_one_ring(tmp_path):
         (b,) = api.city_buildings(city)
         walls = dict(zip(PART_NAMES, b.Shape.SubShapes))["Walls"].Solids
         assert len(walls) > 100
-        (ring,) = wall_rings(walls)
-        poly, z0, z1 = ring
-        assert poly.geom_type == "Polygon" and len(poly.interiors) == 1
+        rings = wall_rings(walls)
+        assert len(rings) == b.Storeys > 1
         bottom = min(s.BoundBox.ZMin for s in walls)
         ground = sum(
             f.Area for s in walls for f in s.Faces if f.BoundBox.ZMax - bottom < 1e-6
         )  # the pieces' ground faces, mm2: they do not overlap
-        assert poly.area == pytest.approx(ground / 1e6, rel=1e-9)
+        for (poly, z0, z1), above in zip(rings, rings[1:] + [None]):
+            assert poly.geom_type == "Polygon" and len(poly.interiors) == 1
+            assert poly.area == pytest.approx(ground / 1e6, rel=1e-9)
+            assert z1 == (above[1] if above else max(s.BoundBox.ZMax for s in walls) / 1000)
+        assert rings[0][1] == bottom / 1000
     finally:
         FreeCAD.closeDocument(doc.Name)
 
