@@ -123,6 +123,7 @@ def census(text):
             names[i] = re.match(r"\s*'((?:[^']|'')*)'", a).group(1)
     part_bytes = collections.Counter()
     part_count = collections.Counter()
+    part_faces = collections.Counter()  # a reader heals each face: its time goes with them
     owned = set()
     for i, (t, a, _) in ents.items():
         if t != "SHAPE_DEFINITION_REPRESENTATION":
@@ -140,6 +141,7 @@ def census(text):
                 continue
             owned.add(j)
             size += ents[j][2]
+            part_faces[kind] += ents[j][0] == "ADVANCED_FACE"
             stack.extend(_refs(ents[j][1]))
         part_bytes[kind] += size
         part_count[kind] += 1
@@ -152,6 +154,7 @@ def census(text):
         "repeated_points_bytes": repeated,
         "by_part": part_bytes,
         "part_count": part_count,
+        "part_faces": part_faces,
     }
 
 
@@ -165,9 +168,12 @@ def markdown(c, name):
     ]
     for k, b in c["by_kind"].most_common():
         lines.append(f"| {k} | {b / mb:.2f} | {b / c['bytes']:.0%} |")
-    lines += ["", "| part | products | MB | share |", "|---|---:|---:|---:|"]
+    lines += ["", "| part | products | faces | MB | share |", "|---|---:|---:|---:|---:|"]
     for k, b in c["by_part"].most_common():
-        lines.append(f"| {k} | {c['part_count'][k]} | {b / mb:.2f} | {b / c['bytes']:.0%} |")
+        lines.append(
+            f"| {k} | {c['part_count'][k]} | {c['part_faces'][k]:,} | {b / mb:.2f} "
+            f"| {b / c['bytes']:.0%} |"
+        )
     lines += ["", "| entity type | count | MB | share |", "|---|---:|---:|---:|"]
     for k, b in c["by_type"].most_common(12):
         lines.append(f"| {k} | {c['count'][k]:,} | {b / mb:.2f} | {b / c['bytes']:.0%} |")
@@ -193,7 +199,10 @@ def main(argv=None):
         for k, b in c["by_kind"].most_common():
             print(f"{k:12s} {b:12,d} {b / c['bytes']:.1%}")
         for k, b in c["by_part"].most_common():
-            print(f"{k:24s} {c['part_count'][k]:6d} {b:12,d} {b / c['bytes']:.1%}")
+            print(
+                f"{k:24s} {c['part_count'][k]:6d} {c['part_faces'][k]:8,d} {b:12,d} "
+                f"{b / c['bytes']:.1%}"
+            )
     return 0
 
 
