@@ -143,7 +143,16 @@ def _walls(plan, base, top):
         banded = [[h for h in holes if z0 <= h[2] and h[3] <= z1] for z0, z1 in plan.bands]
         if sum(map(len, banded)) != len(holes):
             problems.append("an opening crosses a storey band's edge")
+        made = {}  # a band as high as one below it, its holes as high in it: that one moved up
         for (z0, z1), band_holes in zip(plan.bands, banded):
+            key = (round(z1 - z0, 9),) + tuple(
+                (h0, h1, round(v0 - z0, 9), round(v1 - z0, 9)) for h0, h1, v0, v1 in band_holes
+            )
+            if key in made:
+                below, zb = made[key]
+                solids.append(below.translated(FreeCAD.Vector(0, 0, (z0 - zb) * MM_PER_M)))
+                remember_volume(solids[-1], solid_volume(below))
+                continue
             solids.append(
                 _pierced(
                     piece.a,
@@ -158,6 +167,7 @@ def _walls(plan, base, top):
                     problems,
                 )
             )
+            made[key] = (solids[-1], z0)
         solids += [_corner(Polygon(c), base, top, problems) for c in piece.corners]
     return solids, sorted(set(f"Walls: {m}" for m in problems))
 

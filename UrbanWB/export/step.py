@@ -146,6 +146,9 @@ def _placement(angle, low):
     return FreeCAD.Placement(rot.multVec(FreeCAD.Vector(*low)), rot)
 
 
+RECENT = 8  # solids congruent_instances asks a new one to be a copy of (isPartner)
+
+
 def congruent_instances(shape, tol=1e-4):
     """`shape`'s solids as placed copies of as few prototypes as there are different
     solids, as a compound whose copies share their prototype's geometry; None if no two
@@ -155,7 +158,18 @@ def congruent_instances(shape, tol=1e-4):
     vertices, laid in a frame along one of their longest horizontal edges, agree within
     `tol` mm; mirror images are not the same. Planar solids only (vertices say it all)."""
     groups, out = {}, []
+    recent = []  # (solid, how it went out, the matrix that placed it): the last few
     for s in shape.Solids:
+        # a copy of a recent solid (the storeys of a wall, the slabs: one solid moved up,
+        # the same geometry) is that one moved: no integrals and no vertex frames
+        twin = next(
+            (r for r in recent if s.isPartner(r[0]) and s.Orientation == r[0].Orientation), None
+        )
+        if twin is not None:
+            given, proto, placed = twin
+            moved = s.Placement.toMatrix() * given.Placement.toMatrix().inverse()
+            out.append(s if proto is None else proto.transformed(moved * placed))
+            continue
         key = (
             len(s.Faces),
             len(s.Edges),
@@ -171,13 +185,16 @@ def congruent_instances(shape, tol=1e-4):
                 # s = (its frame)^-1 . (proto's frame) . proto
                 there = _placement(match[0], match[1])
                 back = _placement(pframe[0], pframe[1]).inverse()
-                out.append(proto.transformed(there.multiply(back).toMatrix()))
+                placed = there.multiply(back).toMatrix()
+                out.append(proto.transformed(placed))
+                recent = [(s, proto, placed)] + recent[: RECENT - 1]
                 break
         else:
             frames = _frames(s, tol) if frames is None else frames
             if frames:
                 groups.setdefault(key, []).append((s, frames[0]))
             out.append(s)
+            recent = [(s, None, None)] + recent[: RECENT - 1]
     if sum(len(g) for g in groups.values()) == len(out):
         return None
     return Part.Compound(out)

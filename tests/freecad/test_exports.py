@@ -857,6 +857,32 @@ def test_congruent_solids_become_copies_of_one_prototype_and_mirror_images_do_no
     assert congruent_instances(Part.Compound([mirrored, other])) is None
 
 
+def test_copies_sharing_a_solids_geometry_land_where_they_were(monkeypatch):
+    """A solid that shares a recent one's geometry (a storey's wall moved up from the one
+    below) is taken as that one moved, without measuring it: it lands vertex by vertex
+    where it was, as a copy of the prototype the first one became, the integrals and
+    vertex frames asked of the first solid of each geometry only."""
+    from FreeCAD import Vector
+
+    from UrbanWB.export import step
+
+    base = Part.makeBox(4, 1, 3)
+    proto = base.copy()  # its own geometry
+    turned = base.copy().rotated(Vector(0, 0, 0), Vector(0, 0, 1), 90).translated(Vector(9, 2, 0))
+    given = [proto, proto.translated(Vector(0, 0, 3)), turned]
+    given += [turned.translated(Vector(0, 0, 3 * k)) for k in (1, 2)]  # turned's storeys
+    asked = []
+    frames = step._frames
+    monkeypatch.setattr(step, "_frames", lambda s, tol: asked.append(s) or frames(s, tol))
+    out = step.congruent_instances(Part.Compound(given)).Solids
+    assert len(asked) == 2  # the box and the turned box; its copies are not asked
+    assert all(o.isPartner(out[0]) for o in out)  # one B-rep, five places
+    for a, b in zip(out, given):
+        assert sorted((round(v.X, 6), round(v.Y, 6), round(v.Z, 6)) for v in a.Vertexes) == (
+            sorted((round(v.X, 6), round(v.Y, 6), round(v.Z, 6)) for v in b.Vertexes)
+        )
+
+
 def test_only_repeating_solids_become_step_instances():
     """Three storeys of one wall piece are one prototype placed three times; the two solids
     that occur once go together as one more part, not as a product and placement each."""
