@@ -145,8 +145,8 @@ def wall_rings(solids, rel_tol=1e-6):
     for s in solids:
         bb = s.BoundBox
         polys = []
-        for f in s.Faces:
-            if isinstance(f.Surface, Part.Plane) and f.BoundBox.ZMax - bb.ZMin < 1e-6:
+        for f in s.Faces:  # the box before the surface: most faces are not at the bottom
+            if f.BoundBox.ZMax - bb.ZMin < 1e-6 and isinstance(f.Surface, Part.Plane):
                 n = outward_normal(f)
                 if n[2] < -1 + 1e-9 and straight(f):
                     loops = planar_loops(f, n)
