@@ -14,7 +14,7 @@ import shapely
 from shapely.geometry import Polygon
 
 from ..core.detail import PART_NAMES
-from ..core.detail.facade import opening_problems, plan_facade
+from ..core.detail.facade import band_windows, opening_problems, plan_facade
 from ..core.roofs.flat import parapet_ring
 from ..units import MM_PER_M
 from .level1 import block
@@ -122,8 +122,8 @@ def _pierced(a, d, n, s0, s1, z0, z1, holes, depth, problems=None):
 
 def _walls(plan, base, top):
     """(solids, problems): the wall slabs, one per footprint edge and storey band (pierced by
-    that band's windows), and the corner joints between them, the walls' whole height;
-    each checked as planned and as made (_pierced, _corner)."""
+    that band's windows: core band_windows), and the corner joints between them, the walls'
+    whole height; each checked as planned and as made (_pierced, _corner)."""
     if not plan.pieces:  # no mitred joints here: the ring, with one multi-tool cut
         ring = prism(plan.walls, base, top)
         if plan.windows:
@@ -134,19 +134,17 @@ def _walls(plan, base, top):
                 )
             )
         return ring.Solids, [f"Walls: {m}" for m in solid_problems(ring)]
-    by_edge = {}
-    for w in plan.windows:
-        by_edge.setdefault(w.a, []).append((w.s0, w.s1, w.z0, w.z1))
-    solids, problems = [], []
+    cells, none = band_windows(plan), ([[] for _ in plan.bands], [])
+    t, solids, problems = plan.wall_thickness, [], []
     for piece in plan.pieces:
-        holes = by_edge.get(piece.a, [])
-        banded = [[h for h in holes if z0 <= h[2] and h[3] <= z1] for z0, z1 in plan.bands]
-        if sum(map(len, banded)) != len(holes):
+        per_band, stray = cells.get(tuple(piece.a), none)
+        if stray:
             problems.append("an opening crosses a storey band's edge")
         made = {}  # a band as high as one below it, its holes as high in it: that one moved up
-        for (z0, z1), band_holes in zip(plan.bands, banded):
+        for (z0, z1), band in zip(plan.bands, per_band):
+            holes = [(w.s0, w.s1, w.z0, w.z1) for w in (plan.windows[i] for i in band)]
             key = (round(z1 - z0, 9),) + tuple(
-                (h0, h1, round(v0 - z0, 9), round(v1 - z0, 9)) for h0, h1, v0, v1 in band_holes
+                (h0, h1, round(v0 - z0, 9), round(v1 - z0, 9)) for h0, h1, v0, v1 in holes
             )
             if key in made:
                 below, zb = made[key]
@@ -155,16 +153,7 @@ def _walls(plan, base, top):
                 continue
             solids.append(
                 _pierced(
-                    piece.a,
-                    piece.d,
-                    piece.n,
-                    piece.s_lo,
-                    piece.s_hi,
-                    z0,
-                    z1,
-                    band_holes,
-                    plan.wall_thickness,
-                    problems,
+                    piece.a, piece.d, piece.n, piece.s_lo, piece.s_hi, z0, z1, holes, t, problems
                 )
             )
             made[key] = (solids[-1], z0)

@@ -33,6 +33,7 @@ from ..cad.level2 import flat_plan, piece_plan, revolved_plan, skeleton_polyhedr
 from ..cad.polyhedra import polyhedron_solid
 from ..cad.roofs import roof_in_box, round_roof
 from ..cad.solids import shape_volume
+from ..core.detail.facade import band_windows
 from ..core.roofs import types as roof_types
 from ..core.roofs.boxes import (
     WEDGE_SHAPES,
@@ -623,29 +624,33 @@ def _walls(obj, plan, holder, base, rise, openings):
         walls = _feature(obj, "Part::Cut", "Walls")  # made after what it reads (_expand_one)
         walls.Base, walls.Tool = ring, tool
         return walls
-    by_edge = {}
-    for w, link in zip(plan.windows, openings):
-        by_edge.setdefault(tuple(w.a), []).append((w, link))
+    cells, none = band_windows(plan), ([[] for _ in plan.bands], [])
     solids = []
-    t, h, last = plan.wall_thickness, holder.Name, len(plan.bands) - 1
+    t, h, bands = plan.wall_thickness, holder.Name, len(plan.bands)
     for k, piece in enumerate(plan.pieces, 1):
         a, d, n = piece.a, piece.d, piece.n
         slab = [
             (a[0] + d[0] * s + n[0] * o, a[1] + d[1] * s + n[1] * o)
             for s, o in ((piece.s_lo, 0), (piece.s_hi, 0), (piece.s_hi, t), (piece.s_lo, t))
         ]
-        for j, (z0, z1) in enumerate(plan.bands, 1):
-            name = f"Wall{k}" if last == 0 else f"Wall{k}_Storey{j}"
+        per_band = cells.get(tuple(a), none)[0]
+        for j, ((z0, z1), band) in enumerate(zip(plan.bands, per_band), 1):
+            if bands == 1:  # one band: the whole wall, as documents before the storeys had
+                name, height = f"Wall{k}", rise
+            elif j == bands:  # the top storey follows the holder's Eave
+                name, height = f"Wall{k}_Storey{j}", f"{h}.Eave - {_mm(z0)}"
+            else:
+                name, height = f"Wall{k}_Storey{j}", _mm(z1 - z0)
             wall = _extruded(
                 obj,
                 slab + [slab[0]],
                 f"{name}_Profile",
                 f"{name}_Slab",
                 holder,
-                rise if last == 0 else f"{h}.Eave - {_mm(z0)}" if j > last else _mm(z1 - z0),
+                height,
                 z=None if j == 1 else _mm(z0),
             )
-            holes = [link for w, link in by_edge.get(tuple(a), []) if z0 <= w.z0 and w.z1 <= z1]
+            holes = [openings[i] for i in band]
             if holes:
                 tool = _compound(obj, holes, f"{name}_Openings")
                 cut = _feature(obj, "Part::Cut", name)

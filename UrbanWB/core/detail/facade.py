@@ -206,6 +206,19 @@ def storey_bands(base, wall_top, levels, windows, gap=BAND_GAP):
     return list(zip(edges[:-1], edges[1:]))
 
 
+def band_windows(plan):
+    """{edge start a: ([[window index] per band of plan.bands], stray)}: which of
+    plan.windows pierce the wall slab over each footprint edge in each storey band, and
+    those of an edge that lie in no band (none, as storey_bands plans them). The solids
+    (cad/level3) and the CAD tree (make/tree) both cut their slabs by it."""
+    out = {}
+    for i, w in enumerate(plan.windows):
+        per_band, stray = out.setdefault(tuple(w.a), ([[] for _ in plan.bands], []))
+        j = next((j for j, (z0, z1) in enumerate(plan.bands) if z0 <= w.z0 and w.z1 <= z1), None)
+        (stray if j is None else per_band[j]).append(i)
+    return out
+
+
 def plan_facade(footprint, base, wall_top, storeys, storey_height, ps):
     """FacadePlan for a shapely (Multi)Polygon footprint whose walls rise from base to
     wall_top, with `storeys` storeys of `storey_height` (the top one may be cut by the roof)."""
