@@ -2,7 +2,9 @@
 source id, attributes in extras) with a child node per solid, one primitive per colour.
 Meshes come from the B-rep (exact planar faces keep their vertices; curved faces at
 faces.DEFLECTION_MM); each solid has its own vertices, shared between its faces, so a
-closed solid gives a closed mesh. glTF is y-up: (x, y, z) local becomes (x, z, -y)."""
+closed solid gives a closed mesh. A solid that is another of its part moved (a window, a
+storey's wall, a slab: one B-rep placed again) shows that one's mesh under its own
+matrix. glTF is y-up: (x, y, z) local becomes (x, z, -y)."""
 
 import json
 import struct
@@ -10,6 +12,7 @@ import struct
 import numpy as np
 
 from ..cad.brep.faces import DEFLECTION_MM, solid_faces, weld
+from ..units import MM_PER_M
 from .collect import records
 from .semantics import surface_type
 
@@ -101,7 +104,33 @@ class GlbWriter:
         self.g["accessors"].append(acc)
         return len(self.g["accessors"]) - 1
 
-    def _solid_node(self, name, solid, part, rec):
+    def _copy_node(self, name, solid, made):
+        """A node showing an earlier solid's mesh where `solid` is that solid moved (the
+        same B-rep under another placement: a window, a storey's wall, a slab), else None.
+        The mesh is written once; the node's matrix is the move in glTF's frame."""
+        for proto, mesh, origin in made:
+            if solid.isPartner(proto) and solid.Orientation == proto.Orientation:
+                m = solid.Placement.toMatrix() * proto.Placement.toMatrix().inverse()
+                r = [[m.A11, m.A12, m.A13], [m.A21, m.A22, m.A23], [m.A31, m.A32, m.A33]]
+                t = (m.A14 / MM_PER_M, m.A24 / MM_PER_M, m.A34 / MM_PER_M)
+                # glTF (x, y, z) = local (x, z, -y): the move conjugated by that swap
+                swap = ((0, 1), (2, 1), (1, -1))  # glTF axis i is local axis j times sign
+                rows = [[r[j][jj] * si * sj for jj, sj in swap] for j, si in swap]
+                move = [
+                    t[j] * si + sum(rows[j2][k] * origin[k] for k in range(3))
+                    for j2, (j, si) in enumerate(swap)
+                ]
+                cols = [rows[i][k] for k in range(3) for i in range(3)]
+                matrix = cols[0:3] + [0.0] + cols[3:6] + [0.0] + cols[6:9] + [0.0] + move + [1.0]
+                self.g["nodes"].append({"name": name, "mesh": mesh, "matrix": matrix})
+                return len(self.g["nodes"]) - 1
+        return None
+
+    def _solid_node(self, name, solid, part, rec, made=None):
+        if made is not None:
+            copy = self._copy_node(name, solid, made)
+            if copy is not None:
+                return copy
         alpha = GLASS_ALPHA if part.name == "Glass" else 1.0
 
         def colour_of(fp):
@@ -114,7 +143,11 @@ class GlbWriter:
         if not pts:
             return None
         p = np.asarray(pts, float)
-        pos = self._accessor(np.column_stack([p[:, 0], p[:, 2], -p[:, 1]]), "VEC3")
+        p = np.column_stack([p[:, 0], p[:, 2], -p[:, 1]])
+        # the mesh about its own corner and the node moved there: float32 keeps its
+        # precision near the origin (a millimetre's worth at 4 km of it)
+        origin = p.min(axis=0)
+        pos = self._accessor(p - origin, "VEC3")
         prims = [
             {
                 "attributes": {"POSITION": pos},
@@ -126,14 +159,18 @@ class GlbWriter:
             if t
         ]
         self.g["meshes"].append({"name": name, "primitives": prims})
-        self.g["nodes"].append({"name": name, "mesh": len(self.g["meshes"]) - 1})
+        mesh = len(self.g["meshes"]) - 1
+        self.g["nodes"].append({"name": name, "mesh": mesh, "translation": origin.tolist()})
+        if made is not None:
+            made.append((solid, mesh, origin.tolist()))
         return len(self.g["nodes"]) - 1
 
     def add(self, rec):
         children = []
         for part in rec.parts:
+            made = [] if part.name != "Building" else None  # one colour: copies may share
             for k, solid in enumerate(part.solids):
-                n = self._solid_node(f"{rec.id} {part.name} {k + 1}", solid, part, rec)
+                n = self._solid_node(f"{rec.id} {part.name} {k + 1}", solid, part, rec, made)
                 if n is not None:
                     children.append(n)
         for c in rec.children:

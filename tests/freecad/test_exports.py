@@ -6,6 +6,7 @@ import json
 import math
 import os
 import shutil
+import struct
 import subprocess
 
 import pytest
@@ -415,6 +416,37 @@ def test_glb_meshes_are_closed_with_the_solids_volumes_and_colours(city):
         max(abs(a - b) for a, b in zip(m, [c * 255 for c in house.RoofColour[:3]])) <= 1
         for m in mats
     )
+
+
+def test_glb_copies_show_one_mesh_where_their_solids_are(city):
+    """A solid that is another moved (a window, a storey's wall, a slab) shows that one's
+    mesh under its own matrix: level 3 writes fewer meshes than solids, and every copy's
+    mesh, placed by its node, lies where its own solid's bounding box is."""
+    from checks.glb_check import solid_meshes
+
+    from UrbanWB.export.collect import records
+
+    with open(city["files"]["glb"], "rb") as fh:
+        fh.seek(12)
+        size, _ = struct.unpack("<II", fh.read(8))
+        gltf = json.loads(fh.read(size))
+    copies = {n["name"] for n in gltf["nodes"] if "matrix" in n}
+    with_mesh = [n for n in gltf["nodes"] if "mesh" in n]
+    assert len(gltf["meshes"]) == len(with_mesh) - len(copies)
+    if city["lod"] == 3:
+        assert len(copies) > len(with_mesh) / 2  # the windows at least
+    meshes = solid_meshes(city["files"]["glb"])
+    solids, todo = {}, list(records(city["buildings"]))
+    while todo:  # a building and its parts' records
+        rec = todo.pop()
+        todo += rec.children
+        for part in rec.parts:
+            solids.update({f"{rec.id} {part.name} {k + 1}": s for k, s in enumerate(part.solids)})
+    for name in copies:
+        bb = solids[name].BoundBox  # mm, z up; glTF: metres, (x, z, -y)
+        want = [[bb.XMin, bb.ZMin, -bb.YMax], [bb.XMax, bb.ZMax, -bb.YMin]]
+        got = meshes[name].bounds.tolist()
+        assert max(abs(g - w / 1000) for gs, ws in zip(got, want) for g, w in zip(gs, ws)) < 1e-3
 
 
 # ---- entry points --------------------------------------------------------------------
