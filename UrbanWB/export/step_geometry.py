@@ -24,6 +24,20 @@ SHARED_TYPES = frozenset(
         "TOROIDAL_SURFACE",
     )
 )
+# the styles OCC writes afresh for every styled item (the same colour's seven entities a
+# solid): one chain a colour, which any number of STYLED_ITEMs may share
+SHARED_TYPES |= {
+    "PRESENTATION_STYLE_ASSIGNMENT",
+    "SURFACE_STYLE_USAGE",
+    "SURFACE_SIDE_STYLE",
+    "SURFACE_STYLE_FILL_AREA",
+    "FILL_AREA_STYLE",
+    "FILL_AREA_STYLE_COLOUR",
+    "COLOUR_RGB",
+    "DRAUGHTING_PRE_DEFINED_COLOUR",
+}
+PRESENTATION = "MECHANICAL_DESIGN_GEOMETRIC_PRESENTATION_REPRESENTATION"
+STYLES = SHARED_TYPES | {"STYLED_ITEM", "OVER_RIDING_STYLED_ITEM"}
 # and the per-representation contexts and units OCC repeats (one 3-D context a shape, one
 # 2-D context a p-curve): complex entities named by their first part, and their measures
 SHARED_TYPES |= {"UNCERTAINTY_MEASURE_WITH_UNIT", "DIMENSIONAL_EXPONENTS"}
@@ -138,13 +152,57 @@ def _merge_same_values(ents, same):
                 same[e[0]] = rep
 
 
+def canonical_styles(records):
+    """`records` with each run of presentation blocks (a MECHANICAL_DESIGN_GEOMETRIC_
+    PRESENTATION_REPRESENTATION, the styled items and the styles after it) in the order of
+    the entities they colour, each block's records in the order its references reach
+    them. OCC walks a pointer-keyed map there, so one model came out with its colours in
+    another order, and so other numbers, each run; the rest of the file is in the model's
+    order."""
+    parsed = [_match(r) for r in records]
+    types = [m.group(2) if m else None for m in parsed]
+    out, i = [], 0
+    while i < len(records):
+        if types[i] != PRESENTATION:
+            out.append(records[i])
+            i += 1
+            continue
+        j = i
+        while j < len(records) and (types[j] == PRESENTATION or types[j] in STYLES):
+            j += 1
+        run = {int(parsed[k].group(1)): k for k in range(i, j)}
+        refs = {n: _refs(parsed[k].group(3)) for n, k in run.items()}
+        roots = [n for n, k in run.items() if types[k] == PRESENTATION]
+        coloured = {
+            n: [refs[r][-1:] for r in refs[n] if r in run and types[run[r]] != PRESENTATION]
+            for n in roots
+        }
+        done = set()
+        for root in sorted(roots, key=lambda n: (coloured[n], n)):
+            todo = [root]
+            while todo:  # depth first, each record before what it refers to, as OCC has it
+                n = todo.pop()
+                if n in done:
+                    continue
+                done.add(n)
+                out.append(records[run[n]])
+                todo += [r for r in reversed(refs[n]) if r in run and r not in done]
+        out += [records[k] for n, k in sorted(run.items(), key=lambda x: x[1]) if n not in done]
+        i = j
+    return out
+
+
+def _match(rec):
+    return ENTITY.match(rec.strip())
+
+
 def share_geometry(body, drop_planar_pcurves=True):
     """A DATA section body (OCC's: one entity a record, `;` and a newline after each) with
     repeated geometry merged, the p-curves on planes left out (planar_pcurves), and the
     entities renumbered 1..N in their order."""
     body = body.rstrip()
     body = body[:-1] if body.endswith(";") else body
-    records = body.split(";\n")
+    records = canonical_styles(body.split(";\n"))
     ents = []  # [id, type, args] in file order; None for text that is no entity
     for rec in records:
         m = ENTITY.match(rec.strip())

@@ -137,3 +137,48 @@ def test_pcurves_on_planes_go_and_those_on_curved_surfaces_stay():
     assert set(re.findall(r"#(\d+)", unquoted)) <= set(ents)  # no reference left dangling
     kept = share_geometry(PCURVES, drop_planar_pcurves=False)
     assert kept.count("PCURVE(") == 4 and kept.count("SURFACE_CURVE(") == 2
+
+
+def _styled(first, item, rgb, colour_id=None):
+    """A presentation block as OCC writes it, numbered from `first`: the styled item of
+    entity `item`, its style chain, and a colour of its own or, given `colour_id`, an
+    earlier block's."""
+    n = first
+    colour = colour_id or n + 9
+    lines = [
+        f"#{n}=MECHANICAL_DESIGN_GEOMETRIC_PRESENTATION_REPRESENTATION('',(#{n + 1}),#1);",
+        f"#{n + 1}=STYLED_ITEM('color',(#{n + 2}),#{item});",
+        f"#{n + 2}=PRESENTATION_STYLE_ASSIGNMENT((#{n + 3}));",
+        f"#{n + 3}=SURFACE_STYLE_USAGE(.BOTH.,#{n + 4});",
+        f"#{n + 4}=SURFACE_SIDE_STYLE('',(#{n + 5}));",
+        f"#{n + 5}=SURFACE_STYLE_FILL_AREA(#{n + 6});",
+        f"#{n + 6}=FILL_AREA_STYLE('',(#{n + 7}));",
+        f"#{n + 7}=FILL_AREA_STYLE_COLOUR('',#{colour});",
+    ]
+    if colour_id is None:
+        lines.append(f"#{n + 9}=COLOUR_RGB('',{rgb});")
+    return "\n".join(lines)
+
+
+def test_colours_come_out_once_a_colour_and_in_one_order_whatever_order_occ_wrote():
+    """OCC writes a style chain per styled item, and its blocks in an order that changes
+    from run to run (a pointer-keyed map): the same model must give the same text, with
+    one chain per colour that every item of that colour shares."""
+    head = "#1=( GEOMETRIC_REPRESENTATION_CONTEXT(3) REPRESENTATION_CONTEXT('','') );\n"
+    head += "#2=MANIFOLD_SOLID_BREP('a',#4);\n#3=MANIFOLD_SOLID_BREP('b',#4);\n"
+    head += "#4=CLOSED_SHELL('',());\n#5=MANIFOLD_SOLID_BREP('c',#4);\n"
+    red, grey = "0.8,0.1,0.1", "0.5,0.5,0.5"
+    # item 2 red, 3 grey, 5 red; the red colour defined in whichever block OCC put first
+    one = [_styled(10, 2, red), _styled(20, 3, grey), _styled(30, 5, red, colour_id=19)]
+    two = [_styled(10, 5, red), _styled(20, 3, grey), _styled(30, 2, red, colour_id=19)]
+    three = [_styled(10, 3, grey), _styled(20, 5, red), _styled(30, 2, red, colour_id=29)]
+    outs = [share_geometry(head + "\n".join(blocks)) for blocks in (one, two, three)]
+    assert outs[0] == outs[1] == outs[2]
+    ents = _entities(outs[0])
+    types = [v.split("(")[0] for v in ents.values()]
+    assert types.count("STYLED_ITEM") == 3  # an item's style is its own
+    assert types.count("COLOUR_RGB") == 2 and types.count("PRESENTATION_STYLE_ASSIGNMENT") == 2
+    styled = [v for v in ents.values() if v.startswith("STYLED_ITEM")]
+    assert [re.findall(r"#(\d+)", v)[-1] for v in styled] == ["2", "3", "5"]  # items' order
+    unquoted = re.sub(r"'(?:[^']|'')*'", "''", outs[0])
+    assert set(re.findall(r"#(\d+)", unquoted)) <= set(ents)

@@ -518,6 +518,21 @@ def _generate(*args):
     return subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=REPO)
 
 
+def test_a_citys_step_is_the_same_every_run(tmp_path):
+    """Two runs of one city write the same STEP, but for the header's time stamp: OCC
+    orders its colours by pointer (step_geometry.canonical_styles sorts them)."""
+    data = []
+    for k in (1, 2):
+        out = tmp_path / f"o{k}"
+        args = [_small_city(tmp_path), "-o", str(out), "--crs", "EPSG:25832", "--lod", "3"]
+        r = _generate(*args, "--format", "step")
+        assert r.returncode == 0, r.stderr[-2000:]
+        text = (out / "small.step").read_text()
+        assert text.count("STYLED_ITEM(") > 3
+        data.append(text.split("\nDATA;\n", 1)[1])
+    assert data[0] == data[1]
+
+
 def test_batch_sets_parameters_the_methods_contours_into_a_clean_ifc(tmp_path):
     """`--params` and `--set KEY=VALUE` reach every building's set from the batch (issue 18:
     the paper's bisector contours could not be chosen); its walls go to the IFC whole."""
