@@ -36,6 +36,8 @@ SHARED_TYPES |= {
     "COLOUR_RGB",
     "DRAUGHTING_PRE_DEFINED_COLOUR",
 }
+# and the product contexts OCC writes one a product (all alike)
+SHARED_TYPES |= {"PRODUCT_CONTEXT", "PRODUCT_DEFINITION_CONTEXT"}
 PRESENTATION = "MECHANICAL_DESIGN_GEOMETRIC_PRESENTATION_REPRESENTATION"
 STYLES = SHARED_TYPES | {"STYLED_ITEM", "OVER_RIDING_STYLED_ITEM"}
 # and the per-representation contexts and units OCC repeats (one 3-D context a shape, one
@@ -196,6 +198,104 @@ def _match(rec):
     return ENTITY.match(rec.strip())
 
 
+NAME = re.compile(r"\(\s*'((?:[^']|'')*)'")
+ITEMS = re.compile(r"^\(\s*('(?:[^']|'')*')\s*,\s*\((.*?)\)\s*,\s*(#\d+)\s*\)$", re.S)
+
+
+def mapped_instances(ents):
+    """(dropped ids, {id: new args}, new entities): every placed copy of a prototype
+    (step.StepWriter._instanced: a product named as the part it is a component of, with no
+    components of its own) as a MAPPED_ITEM of the prototype's representation in the part's,
+    and the prototype products gone. OCC writes a copy as an assembly occurrence: five
+    entities, some 0.4 KB, which a reader takes for a product usage each; a mapped item is
+    one entity, its placement the same (ISO 10303-43 representation maps)."""
+    of = {}
+    for e in ents:
+        if e is not None and e[1] in _ASSEMBLY:
+            of.setdefault(e[1], []).append(e)
+    args = {e[0]: e[2] for es in of.values() for e in es}
+    first_ref = {e[0]: _refs(e[2]) for es in of.values() for e in es}
+    pdf = {i: first_ref[i][0] for i in (e[0] for e in of.get("PRODUCT_DEFINITION", ()))}
+    product = {
+        i: first_ref[i][0] for i in (e[0] for e in of.get("PRODUCT_DEFINITION_FORMATION", ()))
+    }
+
+    def name(pd):
+        m = NAME.match(args.get(product.get(pdf.get(pd)), ""))
+        return m.group(1) if m else None
+
+    usages = of.get("NEXT_ASSEMBLY_USAGE_OCCURRENCE", ())
+    parents = {first_ref[e[0]][0] for e in usages}
+    shape_of = {}  # what a PRODUCT_DEFINITION_SHAPE is of -> it
+    for e in of.get("PRODUCT_DEFINITION_SHAPE", ()):
+        shape_of[first_ref[e[0]][-1]] = e[0]
+    placed = {first_ref[e[0]][1]: (e[0], first_ref[e[0]][0]) for e in of.get(_CDSR, ())}
+    defined = {first_ref[e[0]][0]: e[0] for e in of.get("SHAPE_DEFINITION_REPRESENTATION", ())}
+    relation = {
+        e[0]: _refs(e[2]) for e in ents if e is not None and e[1] == "" and _TRANSFORMED in e[2]
+    }
+    drop, maps, new, items = set(), {}, [], {}
+    next_id = max(e[0] for e in ents if e is not None) + 1
+    protos = set()
+    for e in usages:
+        parent, child = first_ref[e[0]][:2]
+        if child in parents or name(child) is None or name(child) != name(parent):
+            continue
+        pds = shape_of.get(e[0])
+        cdsr, rr = placed.get(pds, (None, None))
+        if rr not in relation or len(relation[rr]) != 3:
+            continue
+        rep_child, rep_parent, idt = relation[rr]
+        axes = _refs(args.get(idt, "")) if idt in args else []
+        if len(axes) != 2:
+            continue
+        if rep_child not in maps:
+            maps[rep_child] = next_id
+            new.append([next_id, "REPRESENTATION_MAP", f"(#{axes[0]},#{rep_child})"])
+            next_id += 1
+        new.append([next_id, "MAPPED_ITEM", f"('',#{maps[rep_child]},#{axes[1]})"])
+        items.setdefault(rep_parent, []).append(next_id)
+        next_id += 1
+        drop |= {e[0], pds, cdsr, rr, idt}
+        protos.add(child)
+    gone = set()
+    for pd in protos:  # the prototype product: its definition, formation, product, shape
+        pds = shape_of.get(pd)
+        drop |= {pd, pdf[pd], product[pdf[pd]], pds, defined.get(pds)}
+        gone.add(product[pdf[pd]])
+    edits = {}
+    for e in of.get("PRODUCT_RELATED_PRODUCT_CATEGORY", ()):
+        if first_ref[e[0]] and set(first_ref[e[0]]) <= gone:
+            drop.add(e[0])
+    reps = {e[0]: e for e in ents if e is not None and e[0] in items}
+    for rep, added in items.items():
+        m = ITEMS.match(reps[rep][2].strip())
+        if m is None:  # not a plain representation: leave this part as OCC wrote it
+            return set(), {}, []
+        listed = m.group(2).strip()
+        refs = (listed + "," if listed else "") + ",".join(f"#{i}" for i in added)
+        edits[rep] = f"({m.group(1)},({refs}),{m.group(3)})"
+    drop.discard(None)
+    return drop, edits, new
+
+
+_CDSR = "CONTEXT_DEPENDENT_SHAPE_REPRESENTATION"
+_TRANSFORMED = "REPRESENTATION_RELATIONSHIP_WITH_TRANSFORMATION"
+_ASSEMBLY = frozenset(
+    (
+        "NEXT_ASSEMBLY_USAGE_OCCURRENCE",
+        "PRODUCT_DEFINITION",
+        "PRODUCT_DEFINITION_FORMATION",
+        "PRODUCT",
+        "PRODUCT_DEFINITION_SHAPE",
+        _CDSR,
+        "SHAPE_DEFINITION_REPRESENTATION",
+        "ITEM_DEFINED_TRANSFORMATION",
+        "PRODUCT_RELATED_PRODUCT_CATEGORY",
+    )
+)
+
+
 def share_geometry(body, drop_planar_pcurves=True):
     """A DATA section body (OCC's: one entity a record, `;` and a newline after each) with
     repeated geometry merged, the p-curves on planes left out (planar_pcurves), and the
@@ -212,6 +312,14 @@ def share_geometry(body, drop_planar_pcurves=True):
             ents.append([int(m.group(1)), kind, m.group(3)])
             continue
         ents.append([int(m.group(1)), m.group(2), m.group(3)] if m else None)
+    drop, edits, added = mapped_instances(ents)
+    if drop or added:
+        kept = [(r, e) for r, e in zip(records, ents) if e is None or e[0] not in drop]
+        records = [r for r, _ in kept] + [f"#{i}={t}{a}" for i, t, a in added]
+        ents = [e for _, e in kept] + added
+        for e in ents:
+            if e is not None and e[0] in edits:
+                e[2] = edits[e[0]]
     same = planar_pcurves(ents) if drop_planar_pcurves else {}
     _merge_same_values(ents, same)
     for k in list(same):  # a surface curve's line may itself have merged into another

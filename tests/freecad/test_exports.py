@@ -418,6 +418,38 @@ def test_glb_meshes_are_closed_with_the_solids_volumes_and_colours(city):
     )
 
 
+def test_step_copies_are_mapped_items_not_products(city):
+    """A placed copy (a window, a storey's wall) is a MAPPED_ITEM of its prototype's
+    representation inside its part's, not a product and an assembly occurrence: the
+    products are the buildings and their parts, each named once; the round trips above
+    read the same solids, names and colours back."""
+    import re
+
+    with open(city["files"]["step"], encoding="utf-8") as fh:
+        text = fh.read()
+    names = re.findall(r"=\s*PRODUCT\('((?:[^']|'')*)'", text)
+    assert len(names) == len(set(names))
+    if city["lod"] == 3:  # a product a building (and building part) and one a part of it
+        recs = _records(city)
+        assert len(names) == len(recs) + sum(len(p.solids) > 0 for r in recs for p in r.parts)
+    mapped = len(re.findall(r"=\s*MAPPED_ITEM\(", text))
+    assert (mapped > len(_solids(city["buildings"])) / 2) == (city["lod"] == 3)
+    usages = len(re.findall(r"=\s*NEXT_ASSEMBLY_USAGE_OCCURRENCE\(", text))
+    assert usages == len(names) - len([b for b in city["buildings"]])  # a part, a usage
+
+
+def _records(city):
+    """Every building's and building part's export record."""
+    from UrbanWB.export.collect import records
+
+    out, todo = [], list(records(city["buildings"]))
+    while todo:
+        rec = todo.pop()
+        todo += rec.children
+        out.append(rec)
+    return out
+
+
 def test_glb_copies_show_one_mesh_where_their_solids_are(city):
     """A solid that is another moved (a window, a storey's wall, a slab) shows that one's
     mesh under its own matrix: level 3 writes fewer meshes than solids, and every copy's
