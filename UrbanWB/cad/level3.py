@@ -14,7 +14,7 @@ import shapely
 from shapely.geometry import Polygon
 
 from ..core.detail import PART_NAMES
-from ..core.detail.facade import band_windows, opening_problems, plan_facade
+from ..core.detail.facade import band_windows, bay_cuts, opening_problems, plan_facade
 from ..core.roofs.flat import parapet_ring
 from ..units import MM_PER_M
 from .level1 import block
@@ -140,23 +140,33 @@ def _walls(plan, base, top):
         per_band, stray = cells.get(tuple(piece.a), none)
         if stray:
             problems.append("an opening crosses a storey band's edge")
-        made = {}  # a band as high as one below it, its holes as high in it: that one moved up
-        for (z0, z1), band in zip(plan.bands, per_band):
-            holes = [(w.s0, w.s1, w.z0, w.z1) for w in (plan.windows[i] for i in band)]
-            key = (round(z1 - z0, 9),) + tuple(
-                (h0, h1, round(v0 - z0, 9), round(v1 - z0, 9)) for h0, h1, v0, v1 in holes
-            )
-            if key in made:
-                below, zb = made[key]
-                solids.append(below.translated(FreeCAD.Vector(0, 0, (z0 - zb) * MM_PER_M)))
-                remember_volume(solids[-1], solid_volume(below))
-                continue
-            solids.append(
-                _pierced(
-                    piece.a, piece.d, piece.n, piece.s_lo, piece.s_hi, z0, z1, holes, t, problems
+        windows = [[plan.windows[i] for i in band] for band in per_band]
+        cuts = bay_cuts(piece.s_lo, piece.s_hi, {(w.s0, w.s1) for ws in windows for w in ws})
+        made = {}  # a bay like one made before on this wall (size, holes): that one moved
+        for (z0, z1), band in zip(plan.bands, windows):
+            placed = 0
+            for s0, s1 in zip(cuts, cuts[1:]):
+                holes = [(w.s0, w.s1, w.z0, w.z1) for w in band if s0 <= w.s0 and w.s1 <= s1]
+                placed += len(holes)
+                key = (round(s1 - s0, 9), round(z1 - z0, 9)) + tuple(
+                    sorted(
+                        (round(h0 - s0, 9), round(h1 - s0, 9), round(v0 - z0, 9), round(v1 - z0, 9))
+                        for h0, h1, v0, v1 in holes
+                    )
                 )
-            )
-            made[key] = (solids[-1], z0)
+                if key in made:
+                    like, sb, zb = made[key]
+                    ds = (s0 - sb) * MM_PER_M
+                    move = FreeCAD.Vector(piece.d[0] * ds, piece.d[1] * ds, (z0 - zb) * MM_PER_M)
+                    solids.append(like.translated(move))
+                    remember_volume(solids[-1], solid_volume(like))
+                    continue
+                solids.append(
+                    _pierced(piece.a, piece.d, piece.n, s0, s1, z0, z1, holes, t, problems)
+                )
+                made[key] = (solids[-1], s0, z0)
+            if placed != len(band):
+                problems.append("an opening crosses a window bay's edge")
         solids += [_corner(Polygon(c), base, top, problems) for c in piece.corners]
     return solids, sorted(set(f"Walls: {m}" for m in problems))
 

@@ -2,8 +2,8 @@
 was written by commit 9da251f (before the layers were reorganised) with 12 Lavra buildings
 at level 2, one of them at level 3, and 6 roads. Its objects name UrbanWB.objects.* and
 UrbanWB.gui.view_providers; opened now, every object recomputes to the solid it was saved
-with (the level-3 one's walls now cut storey by storey: the same volume, and the faces where
-the storeys meet)."""
+with (the level-3 one's walls now cut storey by storey and bay by bay: the same volume, and
+the faces where the storeys and bays meet)."""
 
 import os
 import shutil
@@ -15,6 +15,7 @@ FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
 from conftest import REPO  # noqa: E402
 
 from UrbanWB.cad.level3 import level3_parts  # noqa: E402
+from UrbanWB.core.detail.facade import bay_cuts  # noqa: E402
 from UrbanWB.objects.building import params_of  # noqa: E402
 
 SAVED = os.path.join(REPO, "tests", "data", "lavra-9da251f.FCStd")
@@ -44,9 +45,12 @@ def test_a_document_saved_by_an_earlier_version_opens_and_recomputes_the_same(tm
             assert o.Shape.isValid() and o.Shape.Volume == pytest.approx(volume, rel=1e-6), (
                 o.SourceId
             )
-            if o.Detail == 3:  # since then the walls go storey by storey: each storey more
-                plan = level3_parts(params_of(o)).plan  # is a slab more, of six faces
-                faces += 6 * len(plan.pieces) * (len(plan.bands) - 1)
+            if o.Detail == 3:  # since then the walls go storey by storey and bay by bay:
+                plan = level3_parts(params_of(o)).plan  # each is a slab more, of six faces
+                for piece in plan.pieces:
+                    spans = {(w.s0, w.s1) for w in plan.windows if w.a == piece.a}
+                    bays = len(bay_cuts(piece.s_lo, piece.s_hi, spans)) - 1
+                    faces += 6 * (len(plan.bands) * bays - 1)
                 assert len(plan.bands) > 1
             assert len(o.Shape.Faces) == faces, o.SourceId
         for r in roads:

@@ -77,40 +77,60 @@ def test_flat_house_has_the_methods_windows_and_exact_part_volumes():
     assert all(not poly.buffer(-1e-3).intersects(_plan(s)) for s in parts["Walls"].Solids)
 
 
-def test_walls_go_storey_by_storey_and_alike_storeys_are_congruent():
-    """The wall slabs break at the storey levels (the floor slabs'), the corner joints run
-    the walls' whole height; each storey's slab holds its own windows, so on a house of 4
-    storeys the lower three of a facade are the same solid moved up, and the top one (cut
-    by the roof slab) is lower."""
+def test_walls_go_storey_by_storey_and_bay_by_bay_and_alike_bays_are_congruent():
+    """The wall slabs break at the storey levels (the floor slabs'), and along a facade
+    between its windows (core bay_cuts); the corner joints run the walls' whole height.
+    Each bay holds its own window, so on a house of 4 storeys a facade's bays of the lower
+    three storeys are one solid moved along and up, the top storey's (cut by the roof slab)
+    another, and the plain ends by the corners are alike all round."""
+    from UrbanWB.core.detail.facade import band_windows, bay_cuts, plan_facade
     from UrbanWB.export.step import congruent_instances
 
     ps = parameter_values()
     poly = box(0, 0, 14, 8)
-    shape, problems, _ = _built(_params(poly, top=12.0, storeys=4, pset=ps))
+    p = _params(poly, top=12.0, storeys=4, pset=ps)
+    shape, problems, _ = _built(p)
     assert problems == []
     walls = _parts(shape)["Walls"].Solids
     wall_top = 12.0 - ps["slab_thickness_m"]
     assert 9.0 < wall_top < 12.0
+    plan = plan_facade(poly, 0.0, wall_top, 4, p.storey_height, ps)
+    cells = band_windows(plan)
+    bays = {
+        piece.a: len(
+            bay_cuts(piece.s_lo, piece.s_hi, {(w.s0, w.s1) for w in plan.windows if w.a == piece.a})
+        )
+        - 1
+        for piece in plan.pieces
+    }
+    # 4 windows along the long facades, 2 along the short: a bay each, a plain end by each corner
+    assert sorted(bays.values()) == [4, 4, 6, 6]
     slabs = [s for s in walls if len(s.Faces) > 5]  # corners are triangular prisms
     corners = [s for s in walls if len(s.Faces) == 5]
-    assert len(slabs) == 4 * 4 and len(corners) == 8
+    assert len(slabs) == 4 * sum(bays.values()) and len(corners) == 8
     for c in corners:
         assert (c.BoundBox.ZMin, c.BoundBox.ZMax) == pytest.approx((0, wall_top * 1000))
     heights = sorted({(round(s.BoundBox.ZMin), round(s.BoundBox.ZMax)) for s in slabs})
     assert heights == [(0, 3000), (3000, 6000), (6000, 9000), (9000, round(wall_top * 1000))]
     panes = _parts(shape)["Glass"].Solids
-    for s in slabs:  # each slab's holes (4 reveal faces each) are its storey's windows
+    assert len(panes) == sum(len(b) for per_band, _ in cells.values() for b in per_band)
+    holed = 0
+    for s in slabs:  # each bay's holes (4 reveal faces each) are its own storey's window
         near = s.BoundBox
-        near.enlarge(200)  # mm: the panes stand just inside the wall, off the other facades
-        mine = [p for p in panes if near.isInside(p.BoundBox.Center)]
-        assert mine and all(near.ZMin < p.BoundBox.ZMin < p.BoundBox.ZMax < near.ZMax for p in mine)
+        near.enlarge(100)  # mm: the panes stand just inside the wall, off the other facades
+        mine = [q for q in panes if near.isInside(q.BoundBox.Center)]
+        assert all(near.ZMin < q.BoundBox.ZMin < q.BoundBox.ZMax < near.ZMax for q in mine)
         assert len(s.Faces) == 6 + 4 * len(mine)
-    # one prototype per facade and height: 2 facade lengths x (lower storeys, top) + corners
+        holed += len(mine)
+    assert holed == len(panes)  # every window in one bay
+    # prototypes: a window bay per facade length and height (lower storeys, top), and the
+    # plain ends by the corners, one per height
     protos = []
     for s in congruent_instances(Part.Compound(walls)).Solids:
-        if not any(s.isPartner(p) for p in protos):
+        if not any(s.isPartner(q) for q in protos):
             protos.append(s)
-    assert len([p for p in protos if len(p.Faces) > 5]) == 2 * 2
+    assert len([q for q in protos if len(q.Faces) > 6]) == 2 * 2
+    assert len([q for q in protos if len(q.Faces) == 6]) == 2
 
 
 def test_the_methods_bisector_contours_give_thinner_walls_cut_as_one_ring():

@@ -206,6 +206,34 @@ def storey_bands(base, wall_top, levels, windows, gap=BAND_GAP):
     return list(zip(edges[:-1], edges[1:]))
 
 
+def bay_cuts(s_lo, s_hi, spans, gap=BAND_GAP):
+    """[s_lo, ..., s_hi]: where a wall slab over [s_lo, s_hi] along its edge is cut into
+    window bays, given its openings' spans [(s0, s1)] along the edge (any storey). A cut
+    lies halfway between two neighbouring openings, and one before the first and after the
+    last as far out as half their gap to the next: equally spaced windows (edge_windows)
+    then give equal bays, each a window in its middle, and a plain end piece at each
+    corner; a reader heals one bay for the whole facade, where a slab of n windows had
+    4n reveal faces of its own. Fewer than two openings: no cut. A cut that would come
+    within `gap` of an opening or of the slab's ends is left out (the bay reaches over)."""
+    merged = []
+    for s0, s1 in sorted(spans):
+        if merged and s0 <= merged[-1][1] + gap:
+            merged[-1][1] = max(merged[-1][1], s1)
+        else:
+            merged.append([s0, s1])
+    if len(merged) < 2:
+        return [s_lo, s_hi]
+    mids = [(p[1] + q[0]) / 2 for p, q in zip(merged, merged[1:])]
+    first = merged[0][0] - (merged[1][0] - merged[0][1]) / 2
+    last = merged[-1][1] + (merged[-1][0] - merged[-2][1]) / 2
+    cuts = [
+        c
+        for c in [first] + mids + [last]
+        if s_lo + gap < c < s_hi - gap and all(c <= s0 - gap or c >= s1 + gap for s0, s1 in merged)
+    ]
+    return [s_lo] + cuts + [s_hi]
+
+
 def band_windows(plan):
     """{edge start a: ([[window index] per band of plan.bands], stray)}: which of
     plan.windows pierce the wall slab over each footprint edge in each storey band, and
