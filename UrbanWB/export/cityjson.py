@@ -67,6 +67,63 @@ class CityJSONWriter:
                 values.append(surfaces[kind])
         return shell
 
+    def _side_by_side(self, boundaries, values, parts):
+        """Solids of one part that meet on a whole vertical face (a storey's wall bays,
+        core bay_cuts) become one solid: the faces they share go, the rest is its shell.
+        Merged only where that shell is closed and manifold, each edge of its rings used
+        once each way; else the solids stay apart (their shared faces are then Closure
+        Surfaces, as where a storey stands on the one below). In place."""
+        where = {}
+        for i, solid in enumerate(boundaries):
+            for j, face in enumerate(solid[0]):
+                zs = {self.vertices[v][2] for v in face[0]}
+                if len(face) == 1 and len(zs) > 1:
+                    where.setdefault(frozenset(face[0]), []).append((i, j))
+        up = list(range(len(boundaries)))
+
+        def root(i):
+            while up[i] != i:
+                up[i] = up[up[i]]
+                i = up[i]
+            return i
+
+        gone = set()
+        for ijs in where.values():
+            if len(ijs) == 2 and ijs[0][0] != ijs[1][0] and parts[ijs[0][0]] == parts[ijs[1][0]]:
+                gone |= set(ijs)
+                up[root(ijs[0][0])] = root(ijs[1][0])
+        groups = {}
+        for i in range(len(boundaries)):
+            groups.setdefault(root(i), []).append(i)
+        merged = {}
+        for members in groups.values():
+            if len(members) < 2:
+                continue
+            shell, vals, edges = [], [], {}
+            for i in members:
+                for j, (face, v) in enumerate(zip(boundaries[i][0], values[i][0])):
+                    if (i, j) in gone:
+                        continue
+                    shell.append(face)
+                    vals.append(v)
+                    for ring in face:
+                        for a, b in zip(ring, ring[1:] + ring[:1]):
+                            edges[a, b] = edges.get((a, b), 0) + 1
+            if all(n == 1 and edges.get((b, a)) == 1 for (a, b), n in edges.items()):
+                merged[members[0]] = ([shell], [vals], members)
+        if not merged:
+            return
+        skip = {i for _, _, members in merged.values() for i in members[1:]}
+        out_b, out_v = [], []
+        for i in range(len(boundaries)):
+            if i in skip:
+                continue
+            b, v, _ = merged.get(i, (boundaries[i], values[i], None))
+            out_b.append(b)
+            out_v.append(v)
+        boundaries[:] = out_b
+        values[:] = out_v
+
     @staticmethod
     def _closures(boundaries, values, surfaces):
         """Faces two solids of the building share (a storey's wall slab on the one below,
@@ -93,7 +150,7 @@ class CityJSONWriter:
 
     def _geometry(self, rec):
         ground = rec.base
-        surfaces, boundaries, values = {}, [], []
+        surfaces, boundaries, values, parts = {}, [], [], []
         for part in rec.parts:
             for solid in part.solids:
                 vals = []
@@ -101,8 +158,10 @@ class CityJSONWriter:
                 if shell:
                     boundaries.append([shell])
                     values.append([vals])
+                    parts.append(part.name)
         if not boundaries:
             return []
+        self._side_by_side(boundaries, values, parts)
         self._closures(boundaries, values, surfaces)
         sem = {"surfaces": [{"type": t} for t in sorted(surfaces, key=surfaces.get)]}
         if rec.detail >= 3 or len(boundaries) > 1:

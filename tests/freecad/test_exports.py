@@ -335,7 +335,8 @@ def test_cityjson_content(city):
     if city["lod"] == 3:
         assert {"Window", "ClosureSurface"} <= types
         # a face is a ClosureSurface exactly where two of the building's solids meet on it
-        # (a storey's wall slab on the one below, a corner joint on its slab)
+        # (a storey's wall slab on the one below, a frame in its opening)
+        merged = 0  # wall solids of two window bays or more
         for o in objs.values():
             for g in o["geometry"]:
                 kinds = [s["type"] for s in g["semantics"]["surfaces"]]
@@ -352,6 +353,11 @@ def test_cityjson_content(city):
                 for i, ring, kind in faces:
                     assert (kind == "ClosureSurface") == (len(solids_of[ring]) > 1)
                 assert len(set(kinds)) == len(kinds)
+                # bays merged: a solid with more than a slab's two faces with openings
+                merged += sum(
+                    sum(len(face) > 1 for face in solid[0]) > 2 for solid in g["boundaries"]
+                )
+        assert merged > 0
     # real coordinates: the house's lowest vertices are its footprint corners
     house = objs["house"]["geometry"][0]
     shells = (
