@@ -493,10 +493,25 @@ def test_the_tree_command_line_writes_the_same_files(tmp_path, lod):
         n for n, _ in step_products(files["solid"]["step"])
     ]
     glb = {m: check_glb(files[m]["glb"]) for m in files}
-    assert glb["tree"].keys() == glb["solid"].keys()
-    for name, (closed, v) in glb["solid"].items():
-        assert glb["tree"][name][0] == closed
-        assert glb["tree"][name][1] == pytest.approx(v, rel=1e-3), name
+    # level 3's walls are a slab a storey in the tree and window bays in solid mode (the
+    # tree stays one feature a storey to edit): the walls compared part by part, the other
+    # parts solid by solid
+    walls = {m: {} for m in glb}
+    for m, r in glb.items():
+        for name, (closed, v) in r.items():
+            if " Walls " in name:
+                part = name.rsplit(" ", 1)[0]
+                was = walls[m].get(part, (True, 0.0))
+                walls[m][part] = (was[0] and closed, was[1] + v)
+    assert walls["tree"].keys() == walls["solid"].keys()
+    assert all(closed for m in walls for closed, _ in walls[m].values())
+    for part, (_, v) in walls["solid"].items():
+        assert walls["tree"][part][1] == pytest.approx(v, rel=1e-3), part
+    others = {m: {k: x for k, x in r.items() if " Walls " not in k} for m, r in glb.items()}
+    assert others["tree"].keys() == others["solid"].keys()
+    for name, (closed, v) in others["solid"].items():
+        assert others["tree"][name][0] == closed
+        assert others["tree"][name][1] == pytest.approx(v, rel=1e-3), name
     cj = {m: json.loads(open(files[m]["cityjson"]).read())["CityObjects"] for m in files}
     assert cj["tree"].keys() == cj["solid"].keys()
 
