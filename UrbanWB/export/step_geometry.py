@@ -26,20 +26,23 @@ SHARED_TYPES = frozenset(
 )
 # the styles OCC writes afresh for every styled item (the same colour's seven entities a
 # solid): one chain a colour, which any number of STYLED_ITEMs may share
-SHARED_TYPES |= {
-    "PRESENTATION_STYLE_ASSIGNMENT",
-    "SURFACE_STYLE_USAGE",
-    "SURFACE_SIDE_STYLE",
-    "SURFACE_STYLE_FILL_AREA",
-    "FILL_AREA_STYLE",
-    "FILL_AREA_STYLE_COLOUR",
-    "COLOUR_RGB",
-    "DRAUGHTING_PRE_DEFINED_COLOUR",
-}
+STYLE_TYPES = frozenset(
+    (
+        "PRESENTATION_STYLE_ASSIGNMENT",
+        "SURFACE_STYLE_USAGE",
+        "SURFACE_SIDE_STYLE",
+        "SURFACE_STYLE_FILL_AREA",
+        "FILL_AREA_STYLE",
+        "FILL_AREA_STYLE_COLOUR",
+        "COLOUR_RGB",
+        "DRAUGHTING_PRE_DEFINED_COLOUR",
+    )
+)
+SHARED_TYPES |= STYLE_TYPES
 # and the product contexts OCC writes one a product (all alike)
 SHARED_TYPES |= {"PRODUCT_CONTEXT", "PRODUCT_DEFINITION_CONTEXT"}
 PRESENTATION = "MECHANICAL_DESIGN_GEOMETRIC_PRESENTATION_REPRESENTATION"
-STYLES = SHARED_TYPES | {"STYLED_ITEM", "OVER_RIDING_STYLED_ITEM"}
+STYLES = STYLE_TYPES | {"STYLED_ITEM", "OVER_RIDING_STYLED_ITEM"}
 # and the per-representation contexts and units OCC repeats (one 3-D context a shape, one
 # 2-D context a p-curve): complex entities named by their first part, and their measures
 SHARED_TYPES |= {"UNCERTAINTY_MEASURE_WITH_UNIT", "DIMENSIONAL_EXPONENTS"}
@@ -161,7 +164,9 @@ def canonical_styles(records):
     them. OCC walks a pointer-keyed map there, so one model came out with its colours in
     another order, and so other numbers, each run; the rest of the file is in the model's
     order."""
-    parsed = [_match(r) for r in records]
+    # parsed from the first presentation on: OCC writes them after the model
+    start = next((k for k, r in enumerate(records) if PRESENTATION in r), len(records))
+    parsed = [None] * start + [_match(r) for r in records[start:]]
     types = [m.group(2) if m else None for m in parsed]
     out, i = [], 0
     while i < len(records):
