@@ -52,7 +52,7 @@ if way == "ap242":  # the same model under AP242's schema name
     Interface_Static.SetCVal_s = lambda name, value: set_text(
         name, "AP242DIS" if name == "write.step.schema" else value)
 if way == "flat":  # every solid in full
-    S.congruent_instances = lambda shape, tol=1e-4: None
+    S.CONGRUENT = ()
     S.INSTANCED = ()
 S.export_step(city_buildings(city), os.environ["STEP"])
 """

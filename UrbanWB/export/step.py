@@ -16,7 +16,7 @@ import Part
 
 from ..cad.solids import is_planar as _planar
 from ..objects.colours import face_colours, part_colours
-from .step_geometry import renumbered, share_geometry_in_file
+from .step_geometry import CONGRUENT, INSTANCED, renumbered, share_geometry_in_file
 
 
 def _revolved(shape):
@@ -86,10 +86,6 @@ def _faces(occ):
     return out
 
 
-INSTANCED = ("Glass", "WindowFrames")  # level-3 parts made of placed copies of prototypes
-CONGRUENT = ("Walls", "Slabs")  # level-3 parts whose storeys repeat: found congruent here
-
-
 def _frames(solid, tol):
     """Candidate canonical frames of a planar solid: for each of its longest horizontal
     edges, both ways, the rotation about z that lays the edge along +x. Each is (angle,
@@ -149,17 +145,22 @@ def _placement(angle, low):
 RECENT = 8  # solids congruent_instances asks a new one to be a copy of (isPartner)
 
 
-def congruent_instances(shape, tol=1e-4):
-    """`shape`'s solids as placed copies of as few prototypes as there are different
-    solids, as a compound whose copies share their prototype's geometry; None if no two
-    solids are the same up to a translation and a turn about the vertical (a wall piece
-    repeats on every storey, on the opposite facade, and all round a round tower). Two
+def congruent_copies(solids, groups=None, tol=1e-4, compare=True):
+    """[(solid, prototype)]: each of `solids` as a placed copy of a prototype, sharing its
+    geometry (the prototype is the solid itself where it is the first of its kind). Two
     solids are the same when their counts, volume, height and face areas agree and their
     vertices, laid in a frame along one of their longest horizontal edges, agree within
-    `tol` mm; mirror images are not the same. Planar solids only (vertices say it all)."""
-    groups, out = {}, []
-    recent = []  # (solid, how it went out, the matrix that placed it): the last few
-    for s in shape.Solids:
+    `tol` mm, up to a translation and a turn about the vertical (a wall piece repeats on
+    every storey, on the opposite facade, all round a round tower, and in the next
+    building); mirror images are not the same. Planar solids only (vertices say it all):
+    compare=False takes only solids that share a recent one's geometry as copies.
+
+    groups: {key: [(prototype, frame)]}, kept by the caller across calls to find copies in
+    other buildings (one STEP model's); a new prototype is added to it."""
+    groups = {} if groups is None else groups
+    out = []
+    recent = []  # (solid, its prototype, the matrix that places the prototype): the last few
+    for s in solids:
         # a copy of a recent solid (the storeys of a wall, the slabs: one solid moved up,
         # the same geometry) is that one moved: no integrals and no vertex frames
         twin = next(
@@ -167,8 +168,15 @@ def congruent_instances(shape, tol=1e-4):
         )
         if twin is not None:
             given, proto, placed = twin
-            moved = s.Placement.toMatrix() * given.Placement.toMatrix().inverse()
-            out.append(s if proto is None else proto.transformed(moved * placed))
+            if given is proto:
+                out.append((s, proto))
+            else:
+                moved = s.Placement.toMatrix() * given.Placement.toMatrix().inverse()
+                out.append((proto.transformed(moved * placed), proto))
+            continue
+        if not compare:
+            out.append((s, s))
+            recent = [(s, s, None)] + recent[: RECENT - 1]
             continue
         key = (
             len(s.Faces),
@@ -186,18 +194,35 @@ def congruent_instances(shape, tol=1e-4):
                 there = _placement(match[0], match[1])
                 back = _placement(pframe[0], pframe[1]).inverse()
                 placed = there.multiply(back).toMatrix()
-                out.append(proto.transformed(placed))
+                out.append((proto.transformed(placed), proto))
                 recent = [(s, proto, placed)] + recent[: RECENT - 1]
                 break
         else:
             frames = _frames(s, tol) if frames is None else frames
             if frames:
                 groups.setdefault(key, []).append((s, frames[0]))
-            out.append(s)
-            recent = [(s, None, None)] + recent[: RECENT - 1]
-    if sum(len(g) for g in groups.values()) == len(out):
+            out.append((s, s))
+            recent = [(s, s, None)] + recent[: RECENT - 1]
+    return out
+
+
+def congruent_instances(shape, tol=1e-4):
+    """`shape`'s solids as placed copies of as few prototypes as there are different
+    solids (congruent_copies), as a compound whose copies share their prototype's
+    geometry; None if no two solids are the same."""
+    pairs = congruent_copies(shape.Solids, tol=tol)
+    if len({id(p) for _, p in pairs}) == len(pairs):
         return None
-    return Part.Compound(out)
+    return Part.Compound([s for s, _ in pairs])
+
+
+class _Prototype:
+    """A solid others in the model are placed copies of: how often it is placed, by which
+    parts, and its label once made."""
+
+    def __init__(self, solid, kind):
+        self.solid, self.kind = solid, kind  # the solid kept: ids stay unique while it lives
+        self.uses, self.owners, self.label = 0, set(), None
 
 
 class StepWriter:
@@ -213,6 +238,9 @@ class StepWriter:
         self.colours = XCAFDoc_DocumentTool.ColorTool_s(self.doc.Main())
         self.curved = False  # any face not planar: then the file keeps its p-curves
         self.planar = False  # the building being added is known to be planar
+        self.groups = {}  # (kind of part, colour) -> congruent_copies' prototypes
+        self.entries = {}  # id(prototype solid) -> _Prototype
+        self.roots = []  # what makes each building's label, in the order added
 
     def _note_surfaces(self, shape):
         if not self.curved and not self.planar:
@@ -257,46 +285,42 @@ class StepWriter:
                     self._colour(sub, rgb)
         return label
 
-    def _instanced(self, shape, name, rgb):
-        """A compound of placed copies of a few solids (a building's window panes or frames:
-        one prototype per window size; the walls of repeating storeys) as an assembly: each
-        prototype that repeats is one B-rep with a placement per copy, and the solids that
-        occur once are one more part of the assembly (an instance of each would cost a
-        product and a placement for nothing). Colour goes on the prototypes."""
+    def _instanced(self, pairs, name, rgb):
+        """A part given as placed copies of prototypes (congruent_copies: a building's
+        window panes or frames, one prototype a window size; the walls of repeating
+        storeys), as an assembly: a prototype placed more than once in this model, here or
+        in another building, is one B-rep with a placement a copy; the solids that occur
+        once are one more part of the assembly (an instance of each would cost a product
+        and a placement for nothing). Colour goes on the prototypes."""
         from OCP.BRep import BRep_Builder
         from OCP.TopLoc import TopLoc_Location
         from OCP.TopoDS import TopoDS_Compound, TopoDS_Iterator
 
+        shape = Part.Compound([s for s, _ in pairs])
         self._note_surfaces(shape)
-        groups = {}  # the prototypes in order, each with the locations of its copies
         occ = occ_shape(shape, instances=True)  # named: the iterator does not keep it alive
-        it = TopoDS_Iterator(occ)
+        children, it = [], TopoDS_Iterator(occ)
         while it.More():
-            child = it.Value()
-            proto = child.Located(TopLoc_Location())
-            same = groups.setdefault(hash(proto), [])
-            for entry in same:
-                if entry[0].IsPartner(proto):
-                    entry[1].append(child.Location())
-                    break
-            else:
-                same.append((proto, [child.Location()]))
+            children.append(it.Value())
             it.Next()
         label = self.shapes.NewShape()
         self._name(label, name)
         once, builder = TopoDS_Compound(), BRep_Builder()
         builder.MakeCompound(once)
         singles = 0
-        for proto, locations in (e for same in groups.values() for e in same):
-            if len(locations) == 1:
-                builder.Add(once, proto.Located(locations[0]))
+        for (_, proto), child in zip(pairs, children):
+            entry = self.entries[id(proto)]
+            if entry.uses == 1:
+                builder.Add(once, child)
                 singles += 1
                 continue
-            part = self.shapes.AddShape(proto, False)
-            self._name(part, name)
-            self._colour(part, rgb)
-            for loc in locations:
-                self.shapes.AddComponent(label, part, loc)
+            if entry.label is None:  # the prototype's geometry, where it is not moved
+                entry.label = self.shapes.AddShape(child.Located(TopLoc_Location()), False)
+                # named as the part it is in (the text pass takes it for a copy by that),
+                # or as the kind of part where buildings share it
+                self._name(entry.label, name if len(entry.owners) == 1 else entry.kind)
+                self._colour(entry.label, rgb)
+            self.shapes.AddComponent(label, entry.label, child.Location())
         if singles:
             part = self.shapes.AddShape(once, False)
             self._name(part, name)
@@ -304,23 +328,49 @@ class StepWriter:
             self.shapes.AddComponent(label, part, TopLoc_Location())
         return label
 
+    def _copies(self, sub, kind, label, rgb, compare):
+        """The part's solids as congruent_copies against this model's prototypes of that
+        kind and colour, each use counted (a prototype's label is made once the whole
+        model's uses are known: write)."""
+        pairs = congruent_copies(
+            sub.Solids, self.groups.setdefault((kind, rgb), {}), compare=compare
+        )
+        for _, proto in pairs:
+            entry = self.entries.get(id(proto))
+            if entry is None:
+                entry = self.entries[id(proto)] = _Prototype(proto, kind)
+            entry.uses += 1
+            entry.owners.add(label)
+        return pairs
+
     def _assembly(self, name, children):
         from OCP.TopLoc import TopLoc_Location
 
         label = self.shapes.NewShape()
         self._name(label, name)
         for child in children:
-            self.shapes.AddComponent(label, child, TopLoc_Location())
+            self.shapes.AddComponent(label, child(), TopLoc_Location())
         return label
 
     def add(self, obj, nurbs=False, planar=False):
         """A Building object (and its parts) as one top-level product. planar=True: the
-        caller knows all its faces are planar (the checks per part are skipped)."""
-        self.planar = planar and not nurbs
+        caller knows all its faces are planar (the checks per part are skipped). The
+        labels are made by write(), once every building's copies are known."""
+        node = self._node(obj, nurbs, planar and not nurbs)
+
+        def made(planar=planar and not nurbs):
+            self.planar = planar
+            return node()
+
+        self.roots.append(made)
+
+    def _node(self, obj, nurbs, planar):
+        """What makes obj's label (a callable: labels wait for write)."""
+        self.planar = planar
         if obj.Parts:
-            kids = [self.add(p, nurbs, planar) for p in obj.Parts if not p.Shape.isNull()]
-            return self._assembly(obj.SourceId, kids)
-        for_step = (lambda shape, nurbs: shape) if self.planar else _for_step
+            kids = [self._node(p, nurbs, planar) for p in obj.Parts if not p.Shape.isNull()]
+            return lambda: self._assembly(obj.SourceId, kids)
+        for_step = (lambda shape, nurbs: shape) if planar else _for_step
         parts = part_colours(obj)
         if parts:
             kids = []
@@ -328,23 +378,31 @@ class StepWriter:
                 if not sub.Solids:
                     continue
                 label = f"{obj.SourceId} {name}"
-                copies = (
-                    congruent_instances(sub)
-                    if name in CONGRUENT and not nurbs and (self.planar or _planar(sub))
-                    else None
+                if name in CONGRUENT + INSTANCED and not nurbs:
+                    compare = planar or _planar(sub)
+                    if name in INSTANCED or compare:
+                        pairs = self._copies(sub, name, label, rgb, compare)
+                        kids.append(self._part(pairs, sub, label, rgb, for_step, nurbs))
+                        continue
+                kids.append(
+                    lambda sub=sub, label=label, rgb=rgb: self._simple(
+                        for_step(sub, nurbs), label, [rgb]
+                    )
                 )
-                if copies is not None:
-                    kids.append(self._instanced(copies, label, rgb))
-                elif name in INSTANCED and not nurbs and len(sub.Solids) > 1:
-                    kids.append(self._instanced(sub, label, rgb))
-                else:
-                    kids.append(self._simple(for_step(sub, nurbs), label, [rgb]))
-            return self._assembly(obj.SourceId, kids)
+            return lambda: self._assembly(obj.SourceId, kids)
         rgbs = [tuple(round(c, 4) for c in rgb) for rgb in face_colours(obj)]
         shape = for_step(obj.Shape, nurbs)
         if len(shape.Faces) != len(rgbs):
             rgbs = rgbs[:1]
-        return self._simple(shape, obj.SourceId, rgbs)
+        return lambda: self._simple(shape, obj.SourceId, rgbs)
+
+    def _part(self, pairs, sub, label, rgb, for_step, nurbs):
+        def make():
+            if all(self.entries[id(p)].uses == 1 for _, p in pairs):  # nothing placed twice
+                return self._simple(for_step(sub, nurbs), label, [rgb])
+            return self._instanced(pairs, label, rgb)
+
+        return make
 
     def write(self, path):
         from OCP.IFSelect import IFSelect_ReturnStatus
@@ -352,6 +410,9 @@ class StepWriter:
         from OCP.STEPCAFControl import STEPCAFControl_Writer
         from OCP.STEPControl import STEPControl_Controller, STEPControl_StepModelType
 
+        for made in self.roots:
+            made()
+        self.roots = []
         self.shapes.UpdateAssemblies()
         # the STEP statics exist only once the controller has defined them: before that
         # every SetXVal below fails, silently (and the p-curves were always written)
@@ -400,7 +461,11 @@ def _built(objects):
     return objs
 
 
-CHUNK = 20  # buildings per STEP model: OCC holds a whole model in memory, so go in parts
+# buildings per STEP model: OCC holds a whole model in memory, so go in parts; buildings alike
+# share prototypes within a model, so not too small (100 level-3 buildings' faces: 14,750 in
+# one model a building, 11,735 in models of 20, 11,075 of 50, 10,817 of 100, which wrote 20 %
+# slower)
+CHUNK = 50
 
 
 def _renumber(text, offset):

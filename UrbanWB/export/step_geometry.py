@@ -209,9 +209,9 @@ ITEMS = re.compile(r"^\(\s*('(?:[^']|'')*')\s*,\s*\((.*?)\)\s*,\s*(#\d+)\s*\)$",
 
 def mapped_instances(ents):
     """(dropped ids, {id: new args}, new entities): every placed copy of a prototype
-    (step.StepWriter._instanced: a product named as the part it is a component of, with no
-    components of its own) as a MAPPED_ITEM of the prototype's representation in the part's,
-    and the prototype products gone. OCC writes a copy as an assembly occurrence: five
+    (step.StepWriter._instanced: a product with no components of its own, named as the
+    part it is a component of or as that part's kind, _copy_of) as a MAPPED_ITEM of the
+    prototype's representation in the part's, and the prototype products gone. OCC writes a copy as an assembly occurrence: five
     entities, some 0.4 KB, which a reader takes for a product usage each; a mapped item is
     one entity, its placement the same (ISO 10303-43 representation maps)."""
     of = {}
@@ -244,7 +244,7 @@ def mapped_instances(ents):
     protos = set()
     for e in usages:
         parent, child = first_ref[e[0]][:2]
-        if child in parents or name(child) is None or name(child) != name(parent):
+        if child in parents or not _copy_of(name(child), name(parent)):
             continue
         pds = shape_of.get(e[0])
         cdsr, rr = placed.get(pds, (None, None))
@@ -284,6 +284,18 @@ def mapped_instances(ents):
     return drop, edits, new
 
 
+def _copy_of(child, parent):
+    """Whether a leaf product of that name under a product of this one is a prototype's
+    placed copy (step.StepWriter._instanced): named as its part, or, shared by the parts
+    of several buildings, as their kind ("b7 Walls" over "Walls")."""
+    if child is None or parent is None:
+        return False
+    return child == parent or (child in SHARED_KINDS and parent.endswith(" " + child))
+
+
+INSTANCED = ("Glass", "WindowFrames")  # level-3 parts made of placed copies of prototypes
+CONGRUENT = ("Walls", "Slabs")  # level-3 parts whose storeys repeat: found congruent (step)
+SHARED_KINDS = frozenset(CONGRUENT + INSTANCED)
 _CDSR = "CONTEXT_DEPENDENT_SHAPE_REPRESENTATION"
 _TRANSFORMED = "REPRESENTATION_RELATIONSHIP_WITH_TRANSFORMATION"
 _ASSEMBLY = frozenset(

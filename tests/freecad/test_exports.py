@@ -444,6 +444,54 @@ def test_step_copies_are_mapped_items_not_products(city):
     assert usages == len(names) - len([b for b in city["buildings"]])  # a part, a usage
 
 
+def test_buildings_alike_share_their_prototypes_in_one_step_model(tmp_path):
+    """The walls, slabs, panes and frames of a building that is another moved and turned
+    (a row of houses from one plan) are copies of the first one's prototypes in the same
+    STEP model: the second house adds its roof's geometry and no other, and the file
+    reads back with both houses' solids and volumes."""
+    import re
+
+    from UrbanWB.core.detail import PART_NAMES
+    from UrbanWB.export.step import export_step
+
+    house = [(0, 0), (14, 0), (14, 9), (0, 9)]
+    turned = [(60 - y, 40 + x) for x, y in house]  # 90 degrees about the vertical, moved
+
+    def feature(i, ring):
+        pts = [[362000 + x, 5621000 + y] for x, y in ring + ring[:1]]
+        return {
+            "type": "Feature",
+            "id": f"h{i}",
+            "geometry": {"type": "Polygon", "coordinates": [pts]},
+            "properties": {"building": "house", "building:levels": 2, "roof:shape": "gabled"},
+        }
+
+    src = tmp_path / "row.geojson"
+    src.write_text(
+        json.dumps(
+            {"type": "FeatureCollection", "features": [feature(0, house), feature(1, turned)]}
+        )
+    )
+    doc = FreeCAD.newDocument("Row")
+    try:
+        city, _ = api.import_footprints(str(src), doc, crs="EPSG:25832", lod=3)
+        both = api.city_buildings(city)
+        assert len(both) == 2
+        breps = {}
+        for key, objs in (("one", both[:1]), ("two", both)):
+            path = str(tmp_path / f"{key}.step")
+            export_step(objs, path)
+            text = open(path, encoding="utf-8").read()
+            breps[key] = len(re.findall(r"=\s*MANIFOLD_SOLID_BREP\(", text))
+            back, ours = Part.read(path), _solids(objs)
+            assert len(back.Solids) == len(ours) and all(s.isValid() for s in back.Solids)
+            assert back.Volume == pytest.approx(sum(s.Volume for s in ours), rel=1e-9)
+        roof = dict(zip(PART_NAMES, both[1].Shape.SubShapes))["Roof"]
+        assert breps["two"] == breps["one"] + len(roof.Solids)
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+
+
 def _records(city):
     """Every building's and building part's export record."""
     from UrbanWB.export.collect import records
@@ -977,14 +1025,13 @@ def test_only_repeating_solids_become_step_instances():
     from OCP.TopAbs import TopAbs_SOLID
     from OCP.TopExp import TopExp_Explorer
 
-    from UrbanWB.export.step import StepWriter, congruent_instances
+    from UrbanWB.export.step import StepWriter
 
     storeys = [Part.makeBox(4, 1, 3, Vector(0, 0, 3 * k)) for k in range(3)]
     others = [Part.makeBox(2, 2, 3, Vector(20, 0, 0)), Part.makeBox(1, 5, 3, Vector(30, 0, 0))]
     w = StepWriter()
-    label = w._instanced(
-        congruent_instances(Part.Compound(storeys + others)), "b1 Walls", (1, 0, 0)
-    )
+    pairs = w._copies(Part.Compound(storeys + others), "Walls", "b1 Walls", (1, 0, 0), True)
+    label = w._instanced(pairs, "b1 Walls", (1, 0, 0))
     comps = Sequence_TDF_Label()
     w.shapes.GetComponents_s(label, comps)
     solids_of = []
