@@ -211,9 +211,10 @@ def mapped_instances(ents):
     """(dropped ids, {id: new args}, new entities): every placed copy of a prototype
     (step.StepWriter._instanced: a product with no components of its own, named as the
     part it is a component of or as that part's kind, _copy_of) as a MAPPED_ITEM of the
-    prototype's representation in the part's, and the prototype products gone. OCC writes a copy as an assembly occurrence: five
-    entities, some 0.4 KB, which a reader takes for a product usage each; a mapped item is
-    one entity, its placement the same (ISO 10303-43 representation maps)."""
+    prototype's representation in the part's, and the prototype products gone. OCC writes
+    a copy as an assembly occurrence: five entities, some 0.4 KB, which a reader takes for
+    a product usage each; a mapped item is one entity, its placement the same (ISO 10303-43
+    representation maps)."""
     of = {}
     for e in ents:
         if e is not None and e[1] in _ASSEMBLY:
