@@ -123,14 +123,24 @@ def test_walls_go_storey_by_storey_and_bay_by_bay_and_alike_bays_are_congruent()
         assert len(s.Faces) == 6 + 4 * len(mine)
         holed += len(mine)
     assert holed == len(panes)  # every window in one bay
-    # prototypes: a window bay per facade length and height (lower storeys, top), and the
-    # plain ends by the corners, one per height
+    # windows at one interval (3 m on every facade here): every facade's window bays are
+    # one prototype a height (lower storeys, top); the plain ends by the corners (what is
+    # left over: 13.28 - 4 x 3 and 7.28 - 2 x 3, alike here) one a height too
     protos = []
     for s in congruent_instances(Part.Compound(walls)).Solids:
         if not any(s.isPartner(q) for q in protos):
             protos.append(s)
-    assert len([q for q in protos if len(q.Faces) > 6]) == 2 * 2
+    assert len([q for q in protos if len(q.Faces) > 6]) == 2
     assert len([q for q in protos if len(q.Faces) == 6]) == 2
+    # the corner joints: the halves of a right-angled joint (isosceles triangles, each its
+    # own mirror image) on every corner, the walls' whole height: one
+    assert len([q for q in protos if len(q.Faces) == 5]) == 1
+    for piece in plan.pieces:  # the row of windows centred, an interval apart
+        mine = sorted({(w.s0, w.s1) for w in plan.windows if w.a == piece.a})
+        gaps = [q[0] - p[0] for p, q in zip(mine, mine[1:])]
+        assert gaps and all(g == pytest.approx(3.0, abs=1e-9) for g in gaps)
+        length = 14.0 if abs(piece.d[0]) > 0.5 else 8.0
+        assert (mine[0][0] + mine[-1][1]) / 2 == pytest.approx(length / 2, abs=1e-9)
 
 
 def test_the_methods_bisector_contours_give_thinner_walls_cut_as_one_ring():

@@ -130,8 +130,11 @@ def main_axis(geom):
 
 
 def edge_windows(a, b, storey_bottoms, storey_height, wall_top, ps, long_edge, margin):
-    """Windows over one straight edge: n = floor(usable length / interval) per storey, centred
-    in equal bays; none where the edge is shorter than one interval after the corner margins."""
+    """Windows over one straight edge: n = floor(usable length / interval) per storey, one
+    an interval, the row centred between the corner margins (what is left over goes to the
+    plain wall at each end); none where the edge is shorter than one interval after the
+    margins. At one interval, the window bays of every facade of a parameter set and
+    storey height are alike (core bay_cuts), so a STEP writes one for all of them."""
     length = math.dist(a, b)
     d = ((b[0] - a[0]) / length, (b[1] - a[1]) / length)
     n_out = (d[1], -d[0])  # material on the left of a -> b (outer rings run counter-clockwise)
@@ -142,7 +145,7 @@ def edge_windows(a, b, storey_bottoms, storey_height, wall_top, ps, long_edge, m
     width = ratio * interval
     if count == 0 or width <= 0:
         return []
-    bay = usable / count
+    bay, start = interval, margin + (usable - count * interval) / 2
     out = []
     for z in storey_bottoms:
         z0 = z + ps["window_sill_ratio"] * storey_height
@@ -150,7 +153,7 @@ def edge_windows(a, b, storey_bottoms, storey_height, wall_top, ps, long_edge, m
         if z1 > min(z + storey_height, wall_top) - 0.05 or z1 - z0 < 0.2:
             continue  # the window would not fit in its storey under the roof
         for k in range(count):
-            c = margin + (k + 0.5) * bay
+            c = start + (k + 0.5) * bay
             out.append(
                 Window(
                     a=a,
