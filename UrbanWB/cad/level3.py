@@ -141,11 +141,24 @@ def _walls(plan, base, top):
         if stray:
             problems.append("an opening crosses a storey band's edge")
         windows = [[plan.windows[i] for i in band] for band in per_band]
-        cuts = bay_cuts(piece.s_lo, piece.s_hi, {(w.s0, w.s1) for ws in windows for w in ws})
+        spans = {(w.s0, w.s1) for ws in windows for w in ws}
+        cuts = bay_cuts(piece.s_lo, piece.s_hi, spans)
+        # the plain ends by the corners of a facade cut into window bays run the walls' whole
+        # height, as the corner joints do: one solid, where a piece a storey was one more
+        # prototype for the top storey's height (a blind facade stays a slab a storey)
+        plain = [
+            (s0, s1)
+            for s0, s1 in zip(cuts, cuts[1:])
+            if len(cuts) > 2 and not any(s0 < b and a < s1 for a, b in spans)
+        ]
+        passes = [((plan.bands[0][0], plan.bands[-1][1]), [], True)] if plain else []
+        passes += [(zs, band, False) for zs, band in zip(plan.bands, windows)]
         made = {}  # a bay like one made before on this wall (size, holes): that one moved
-        for (z0, z1), band in zip(plan.bands, windows):
+        for (z0, z1), band, whole in passes:
             placed = 0
             for s0, s1 in zip(cuts, cuts[1:]):
+                if ((s0, s1) in plain) != whole:
+                    continue  # the plain pieces in the first pass, whole height; bays after
                 holes = [(w.s0, w.s1, w.z0, w.z1) for w in band if s0 <= w.s0 and w.s1 <= s1]
                 placed += len(holes)
                 key = (round(s1 - s0, 9), round(z1 - z0, 9)) + tuple(

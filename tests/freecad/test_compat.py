@@ -45,12 +45,17 @@ def test_a_document_saved_by_an_earlier_version_opens_and_recomputes_the_same(tm
             assert o.Shape.isValid() and o.Shape.Volume == pytest.approx(volume, rel=1e-6), (
                 o.SourceId
             )
-            if o.Detail == 3:  # since then the walls go storey by storey and bay by bay:
-                plan = level3_parts(params_of(o)).plan  # each is a slab more, of six faces
-                for piece in plan.pieces:
+            if o.Detail == 3:  # since then the walls go storey by storey and bay by bay
+                plan = level3_parts(params_of(o)).plan  # (but for the plain ends of a
+                for piece in plan.pieces:  # facade of bays): each is a slab more, of 6 faces
                     spans = {(w.s0, w.s1) for w in plan.windows if w.a == piece.a}
-                    bays = len(bay_cuts(piece.s_lo, piece.s_hi, spans)) - 1
-                    faces += 6 * (len(plan.bands) * bays - 1)
+                    cuts = bay_cuts(piece.s_lo, piece.s_hi, spans)
+                    plain = sum(
+                        len(cuts) > 2 and not any(a < s1 and s0 < b for s0, s1 in spans)
+                        for a, b in zip(cuts, cuts[1:])
+                    )
+                    pieces = len(plan.bands) * (len(cuts) - 1 - plain) + plain
+                    faces += 6 * (pieces - 1)
                 assert len(plan.bands) > 1
             assert len(o.Shape.Faces) == faces, o.SourceId
         for r in roads:

@@ -79,7 +79,8 @@ def test_flat_house_has_the_methods_windows_and_exact_part_volumes():
 
 def test_walls_go_storey_by_storey_and_bay_by_bay_and_alike_bays_are_congruent():
     """The wall slabs break at the storey levels (the floor slabs'), and along a facade
-    between its windows (core bay_cuts); the corner joints run the walls' whole height.
+    between its windows (core bay_cuts); the corner joints and the plain ends by them
+    (no storey's window) run the walls' whole height.
     Each bay holds its own window, so on a house of 4 storeys a facade's bays of the lower
     three storeys are one solid moved along and up, the top storey's (cut by the roof slab)
     another, and the plain ends by the corners are alike all round."""
@@ -107,11 +108,14 @@ def test_walls_go_storey_by_storey_and_bay_by_bay_and_alike_bays_are_congruent()
     assert sorted(bays.values()) == [4, 4, 6, 6]
     slabs = [s for s in walls if len(s.Faces) > 5]  # corners are triangular prisms
     corners = [s for s in walls if len(s.Faces) == 5]
-    assert len(slabs) == 4 * sum(bays.values()) and len(corners) == 8
+    # the bays a storey each, the plain ends the walls' whole height (no storey's window)
+    assert len(slabs) == sum(4 * (n - 2) + 2 for n in bays.values()) and len(corners) == 8
     for c in corners:
         assert (c.BoundBox.ZMin, c.BoundBox.ZMax) == pytest.approx((0, wall_top * 1000))
+    top = round(wall_top * 1000)
     heights = sorted({(round(s.BoundBox.ZMin), round(s.BoundBox.ZMax)) for s in slabs})
-    assert heights == [(0, 3000), (3000, 6000), (6000, 9000), (9000, round(wall_top * 1000))]
+    assert heights == [(0, 3000), (0, top), (3000, 6000), (6000, 9000), (9000, top)]
+    assert len([s for s in slabs if round(s.BoundBox.ZLength) == top]) == 2 * 4
     panes = _parts(shape)["Glass"].Solids
     assert len(panes) == sum(len(b) for per_band, _ in cells.values() for b in per_band)
     holed = 0
@@ -125,13 +129,13 @@ def test_walls_go_storey_by_storey_and_bay_by_bay_and_alike_bays_are_congruent()
     assert holed == len(panes)  # every window in one bay
     # windows at one interval (3 m on every facade here): every facade's window bays are
     # one prototype a height (lower storeys, top); the plain ends by the corners (what is
-    # left over: 13.28 - 4 x 3 and 7.28 - 2 x 3, alike here) one a height too
+    # left over: 13.28 - 4 x 3 and 7.28 - 2 x 3, alike here) one
     protos = []
     for s in congruent_instances(Part.Compound(walls)).Solids:
         if not any(s.isPartner(q) for q in protos):
             protos.append(s)
     assert len([q for q in protos if len(q.Faces) > 6]) == 2
-    assert len([q for q in protos if len(q.Faces) == 6]) == 2
+    assert len([q for q in protos if len(q.Faces) == 6]) == 1
     # the corner joints: the halves of a right-angled joint (isosceles triangles, each its
     # own mirror image) on every corner, the walls' whole height: one
     assert len([q for q in protos if len(q.Faces) == 5]) == 1
