@@ -9,9 +9,23 @@ instanced prototype counts once, for the product that holds it)."""
 
 import argparse
 import collections
+import importlib.util
+import os
 import re
 import sys
 
+
+def _step_geometry():
+    """export/step_geometry.py by its path: plain Python, where the package's __init__
+    would import FreeCAD (the census runs without it)."""
+    path = os.path.join(os.path.dirname(__file__), "..", "UrbanWB", "export", "step_geometry.py")
+    spec = importlib.util.spec_from_file_location("step_geometry", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+_geometry = _step_geometry()
 ENTITY = re.compile(r"#(\d+)\s*=\s*([A-Z_0-9]*)\s*\((.*)\)\s*$", re.S)
 REF = re.compile(r"#(\d+)")
 
@@ -45,19 +59,7 @@ KINDS = {
         "B_SPLINE_CURVE_WITH_KNOTS",
         "B_SPLINE_SURFACE_WITH_KNOTS",
     },
-    "colours": {
-        "STYLED_ITEM",
-        "PRESENTATION_STYLE_ASSIGNMENT",
-        "SURFACE_STYLE_USAGE",
-        "SURFACE_SIDE_STYLE",
-        "SURFACE_STYLE_FILL_AREA",
-        "FILL_AREA_STYLE",
-        "FILL_AREA_STYLE_COLOUR",
-        "COLOUR_RGB",
-        "DRAUGHTING_PRE_DEFINED_COLOUR",
-        "MECHANICAL_DESIGN_GEOMETRIC_PRESENTATION_REPRESENTATION",
-        "OVER_RIDING_STYLED_ITEM",
-    },
+    "colours": set(_geometry.STYLES) | {_geometry.PRESENTATION},  # the writer's own sets
     "assembly": {
         "NEXT_ASSEMBLY_USAGE_OCCURRENCE",
         "CONTEXT_DEPENDENT_SHAPE_REPRESENTATION",

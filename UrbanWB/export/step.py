@@ -366,7 +366,6 @@ class StepWriter:
 
     def _node(self, obj, nurbs, planar):
         """What makes obj's label (a callable: labels wait for write)."""
-        self.planar = planar
         if obj.Parts:
             kids = [self._node(p, nurbs, planar) for p in obj.Parts if not p.Shape.isNull()]
             return lambda: self._assembly(obj.SourceId, kids)
