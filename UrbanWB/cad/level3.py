@@ -136,6 +136,12 @@ def _walls(plan, base, top):
         return ring.Solids, [f"Walls: {m}" for m in solid_problems(ring)]
     cells, none = band_windows(plan), ([[] for _ in plan.bands], [])
     t, solids, problems = plan.wall_thickness, [], []
+    # a bay like one made before in this building (its size and holes): that one placed,
+    # sharing its geometry, so the exports work each out once (one for all four facades of
+    # a house). Not the corner joints: the two halves of a mitred joint meet in one face,
+    # and a turned copy's, a nanometre's billionth off its partner's, made OCC's common of
+    # a round tower's glass band with its walls (a compound) give the joints' volume
+    made = {}
     for piece in plan.pieces:
         per_band, stray = cells.get(tuple(piece.a), none)
         if stray:
@@ -153,7 +159,6 @@ def _walls(plan, base, top):
         ]
         passes = [((plan.bands[0][0], plan.bands[-1][1]), [], True)] if plain else []
         passes += [(zs, band, False) for zs, band in zip(plan.bands, windows)]
-        made = {}  # a bay like one made before on this wall (size, holes): that one moved
         for (z0, z1), band, whole in passes:
             placed = 0
             for s0, s1 in zip(cuts, cuts[1:]):
@@ -167,21 +172,44 @@ def _walls(plan, base, top):
                         for h0, h1, v0, v1 in holes
                     )
                 )
+                at = (piece.a[0] + piece.d[0] * s0, piece.a[1] + piece.d[1] * s0, z0)
                 if key in made:
-                    like, sb, zb = made[key]
-                    ds = (s0 - sb) * MM_PER_M
-                    move = FreeCAD.Vector(piece.d[0] * ds, piece.d[1] * ds, (z0 - zb) * MM_PER_M)
-                    solids.append(like.translated(move))
-                    remember_volume(solids[-1], solid_volume(like))
+                    solids.append(_placed(made[key], at, piece.d))
                     continue
                 solids.append(
                     _pierced(piece.a, piece.d, piece.n, s0, s1, z0, z1, holes, t, problems)
                 )
-                made[key] = (solids[-1], s0, z0)
+                made[key] = (solids[-1], at, piece.d)
             if placed != len(band):
                 problems.append("an opening crosses a window bay's edge")
         solids += [_corner(Polygon(c), base, top, problems) for c in piece.corners]
     return solids, sorted(set(f"Walls: {m}" for m in problems))
+
+
+def _placed(made, at, d):
+    """A placed copy of the solid `made` = (solid, its frame's origin (x, y, z) m, its
+    wall's direction d) in the frame at `at` along d: moved, and turned about the vertical
+    from the one wall's direction to the other's (every wall's normal is its direction
+    turned clockwise, so the turn never mirrors). The copy shares the solid's geometry, so
+    its checks and volume hold for it."""
+    like, (x0, y0, z0), d0 = made
+    if d == d0:  # the same wall, or one parallel: a move along it and up
+        m = FreeCAD.Matrix()
+        c, s = 1.0, 0.0
+    else:
+        c, s = d0[0] * d[0] + d0[1] * d[1], d0[0] * d[1] - d0[1] * d[0]
+        m = FreeCAD.Matrix(c, -s, 0, 0, s, c, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1)
+    x, y, z = at
+    m.move(
+        FreeCAD.Vector(
+            (x - (c * x0 - s * y0)) * MM_PER_M,
+            (y - (s * x0 + c * y0)) * MM_PER_M,
+            (z - z0) * MM_PER_M,
+        )
+    )
+    out = like.transformed(m, False)
+    remember_volume(out, solid_volume(like))
+    return out
 
 
 def _corner(polygon, base, top, problems):

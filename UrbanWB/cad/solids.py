@@ -160,28 +160,41 @@ def solid_volume(solid):
     return volume
 
 
+def geometry_key(shape):
+    """A hash of the shape's geometry whatever its placement: its first child's (a solid's
+    shell, taken with its own location, not the solid's). Placed copies (isPartner: one
+    TShape) have the same key; OCC's hashCode takes the placement in."""
+    kids = shape.childShapes(False, False)
+    return kids[0].hashCode() if kids else shape.hashCode()
+
+
 class SharedMemo:
-    """The last `size` shapes met, each with a value, found again by shared geometry
+    """The last `size` geometries met, each with its values, found again by shared geometry
     (isPartner: the same TShape under any placement), most recent first: placed copies of a
-    prototype (level-3 window panes and frames) are worked out once."""
+    prototype (level-3 window panes, frames and wall bays) are worked out once. Looked up by
+    geometry_key, so a memo of thousands costs what one of a few does."""
 
     def __init__(self, size=32):
-        self.size, self._items = size, []
+        self.size, self._items, self._count = size, OrderedDict(), 0
 
     def __len__(self):
-        return len(self._items)
+        return self._count
 
     def find(self, shape, accept=None):
-        """The value of the first shape met that shares shape's geometry (and that `accept`
+        """The value of the last shape met that shares shape's geometry (and that `accept`
         takes), or None."""
-        for known, value in self._items:
+        for known, value in self._items.get(geometry_key(shape), ()):
             if shape.isPartner(known) and (accept is None or accept(value)):
                 return value
         return None
 
     def add(self, shape, value):
-        self._items.insert(0, (shape, value))
-        del self._items[self.size :]
+        key = geometry_key(shape)
+        self._items.setdefault(key, []).insert(0, (shape, value))
+        self._items.move_to_end(key)
+        self._count += 1
+        while len(self._items) > self.size:
+            self._count -= len(self._items.popitem(last=False)[1])
         return value
 
 
@@ -189,7 +202,7 @@ def is_planar(shape):
     """Every face of the shape is planar. Placed copies of a solid already looked at (a
     level-3 building's window panes and frames share a few prototypes) are not looked at
     again: they held two thirds of the faces."""
-    seen = SharedMemo()
+    seen = SharedMemo(1024)
 
     def planar(s):
         if s.ShapeType in ("Compound", "CompSolid"):

@@ -12,7 +12,7 @@ from ..cad.brep.faces import Prism, prism_of, solid_faces, weld
 from ..cad.brep.revolved import revolution_of
 from ..cad.solids import SharedMemo
 
-PROTOTYPES = 32  # shared solids whose prisms GeometryWriter remembers
+PROTOTYPES = 1024  # shared geometries whose prisms GeometryWriter remembers
 
 
 WELD_M = 5e-4  # vertices nearer than this are one (web-ifc cannot triangulate a face

@@ -9,6 +9,7 @@ from typing import List
 import FreeCAD
 import Part
 import shapely
+from shapely.affinity import affine_transform
 from shapely.geometry import Polygon
 from shapely.geometry.polygon import orient
 
@@ -22,6 +23,7 @@ from ..cad.brep.faces import (
     prism_from_face,
     straight,
 )
+from ..cad.solids import SharedMemo
 from .ifc_geometry import WELD_M
 from .roof_slabs import roof_slabs
 
@@ -141,19 +143,16 @@ def wall_rings(solids, rel_tol=1e-6):
     ring, so no sliver corner survives into the IFC). None where there are no solids."""
     if not solids:
         return None
+    seen = SharedMemo(1024)  # placed copies (a building's wall bays): their prototype's plan moved
     plans = []  # (z0, z1, ground polygons) per solid
     for s in solids:
-        bb = s.BoundBox
-        polys = []
-        for f in s.Faces:  # the box before the surface: most faces are not at the bottom
-            if f.BoundBox.ZMax - bb.ZMin < 1e-6 and isinstance(f.Surface, Part.Plane):
-                n = outward_normal(f)
-                if n[2] < -1 + 1e-9 and straight(f):
-                    loops = planar_loops(f, n)
-                    polys.append(
-                        Polygon([q[:2] for q in loops[0]], [[q[:2] for q in h] for h in loops[1:]])
-                    )
-        plans.append((bb.ZMin, bb.ZMax, polys))
+        known = seen.find(s, lambda v, o=s.Orientation: v[1] == o)  # reversed: inside out
+        if known is not None:
+            moved = _plan_moved(known, s.Placement)
+            if moved is not None:
+                plans.append(moved)
+                continue
+        plans.append(seen.add(s, (s.Placement, s.Orientation) + _ground_plan(s))[2:])
     levels = []
     for z in sorted(z for z0, z1, _ in plans for z in (z0, z1)):
         if not levels or z - levels[-1] > 1e-6:  # mm: one level, whatever the rounding
@@ -175,6 +174,34 @@ def wall_rings(solids, rel_tol=1e-6):
         geoms = [g for g in getattr(ring, "geoms", [ring]) if g.area > 1e-9]
         out += [(g, z0 / MM, z1 / MM) for g in geoms]
     return out
+
+
+def _ground_plan(s):
+    """(z0 mm, z1 mm, [plan polygons m]) of a solid: its height span and its ground faces."""
+    bb = s.BoundBox
+    polys = []
+    for f in s.Faces:  # the box before the surface: most faces are not at the bottom
+        if f.BoundBox.ZMax - bb.ZMin < 1e-6 and isinstance(f.Surface, Part.Plane):
+            n = outward_normal(f)
+            if n[2] < -1 + 1e-9 and straight(f):
+                loops = planar_loops(f, n)
+                polys.append(
+                    Polygon([q[:2] for q in loops[0]], [[q[:2] for q in h] for h in loops[1:]])
+                )
+    return bb.ZMin, bb.ZMax, polys
+
+
+def _plan_moved(known, placement):
+    """_ground_plan of a placed copy from its prototype's (known: its placement, then its
+    plan): moved and turned in plan, or None where the copy is turned off the vertical."""
+    place, _, z0, z1, polys = known
+    t = placement.multiply(place.inverse())  # the copy = t x the prototype
+    m = t.toMatrix()
+    if abs(m.A33 - 1) > 1e-12 or abs(m.A13) > 1e-12 or abs(m.A23) > 1e-12:
+        return None
+    dz = m.A34
+    coefs = [m.A11, m.A12, m.A21, m.A22, m.A14 / MM, m.A24 / MM]
+    return z0 + dz, z1 + dz, [affine_transform(g, coefs) for g in polys]
 
 
 def despiked(coords, tol=1e-6):

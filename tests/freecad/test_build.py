@@ -389,6 +389,31 @@ def test_building_carries_the_gis_results_and_shows_its_pieces(tmp_path, doc):
     )
 
 
+def test_a_shared_memo_finds_placed_copies_of_any_of_its_geometries_and_only_those():
+    """SharedMemo looks shapes up by their geometry (geometry_key, then isPartner): every
+    placed copy of each of a thousand solids finds its own value, a congruent solid made
+    afresh (other geometry) finds none, and the oldest geometries go past `size`."""
+    from UrbanWB.cad.solids import SharedMemo, geometry_key
+
+    memo = SharedMemo(2000)
+    boxes = [Part.makeBox(1000 + k, 2000, 3000) for k in range(1000)]
+    for k, b in enumerate(boxes):
+        memo.add(b.translated(FreeCAD.Vector(0, 0, 10000)), k)
+    assert len(memo) == 1000
+    turn = FreeCAD.Placement(
+        FreeCAD.Vector(7000, -3000, 0), FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1), 33)
+    )
+    for k, b in enumerate(boxes):
+        copy = b.transformed(turn.toMatrix(), False)
+        assert geometry_key(copy) == geometry_key(b) and memo.find(copy) == k
+    assert memo.find(Part.makeBox(1000, 2000, 3000)) is None  # alike, not the same B-rep
+    small = SharedMemo(3)
+    for k, b in enumerate(boxes[:5]):
+        small.add(b, k)
+    assert len(small) == 3 and small.find(boxes[0]) is None and small.find(boxes[4]) == 4
+    assert small.find(boxes[2], accept=lambda v: v != 2) is None
+
+
 def test_a_volume_is_integrated_once_per_solid_and_never_lent_to_another():
     """solid_volume remembers what it integrated, for exactly that solid: a reversed one
     (same geometry, other orientation) or a moved copy (same geometry, other placement)

@@ -1098,7 +1098,7 @@ def test_a_round_towers_walls_are_one_ring_a_storey(tmp_path):
             assert poly.geom_type == "Polygon" and len(poly.interiors) == 1
             assert poly.area == pytest.approx(ground / 1e6, rel=1e-9)
             assert z1 == (above[1] if above else max(s.BoundBox.ZMax for s in walls) / 1000)
-        assert rings[0][1] == bottom / 1000
+        assert rings[0][1] == pytest.approx(bottom / 1000, abs=1e-9)  # turned copies: 1e-13 off
     finally:
         FreeCAD.closeDocument(doc.Name)
 
@@ -1115,6 +1115,39 @@ def test_wall_pieces_nanometres_apart_join_into_one_ring():
     poly, z0, z1 = ring
     assert poly.geom_type == "Polygon" and abs(poly.area - 1.2 * 0.2) < 1e-9
     assert (z0, z1) == (0.0, 3.0)
+
+
+def test_a_placed_copys_ground_plan_is_its_prototypes_moved_in_plan():
+    """wall_rings takes a placed copy's ground faces (level-3 bays turned to their walls)
+    from its prototype's, moved: the same polygon and heights as worked out from the copy
+    itself; a copy turned off the vertical is worked out afresh, and rings of copies are
+    the rings of the same solids made each on its own."""
+    from UrbanWB.export.ifc_split import _ground_plan, _plan_moved, wall_rings
+
+    V = FreeCAD.Vector
+    outer = Part.makePolygon(
+        [V(0, 0, 0), V(3000, 0, 0), V(3000, 200, 0), V(1000, 900, 0), V(0, 0, 0)]
+    )
+    hole = Part.makePolygon([V(900, 100, 0), V(1100, 300, 0), V(1200, 100, 0), V(900, 100, 0)])
+    face = Part.Face(outer)
+    face.cutHoles([hole])
+    proto = face.extrude(V(0, 0, 3000))
+    known = (proto.Placement, proto.Orientation) + _ground_plan(proto)
+    turn = FreeCAD.Placement(V(5000, 2000, 3000), FreeCAD.Rotation(V(0, 0, 1), 37))
+    copy = proto.transformed(turn.toMatrix(), False)
+    assert copy.isPartner(proto)
+    z0, z1, (poly,) = _plan_moved(known, copy.Placement)
+    d0, d1, (direct,) = _ground_plan(copy)
+    assert (z0, z1) == pytest.approx((d0, d1)) == (3000, 6000)
+    assert len(poly.interiors) == 1 and poly.symmetric_difference(direct).area < 1e-12
+    assert poly.area == pytest.approx(face.Area / 1e6, rel=1e-12)
+    tilt = FreeCAD.Placement(V(), FreeCAD.Rotation(V(1, 0, 0), 90))
+    assert _plan_moved(known, proto.transformed(tilt.toMatrix(), False).Placement) is None
+    fresh = face.transformed(turn.toMatrix(), True).extrude(V(0, 0, 3000))
+    assert not fresh.isPartner(proto)
+    ((a, a0, a1),) = wall_rings([proto, proto.transformed(turn.toMatrix(), False)])[1:]
+    ((b, b0, b1),) = wall_rings([proto, fresh])[1:]
+    assert (a0, a1) == (b0, b1) and a.symmetric_difference(b).area < 1e-12
 
 
 def test_the_methods_glass_band_goes_to_the_ifc_as_plates_behind_framed_openings(tmp_path):

@@ -139,6 +139,18 @@ def test_walls_go_storey_by_storey_and_bay_by_bay_and_alike_bays_are_congruent()
     # the corner joints: the halves of a right-angled joint (isosceles triangles, each its
     # own mirror image) on every corner, the walls' whole height: one
     assert len([q for q in protos if len(q.Faces) == 5]) == 1
+    # and the bays are made so: alike bays of any facade are placed copies of one solid
+    # (one B-rep each, turned to its wall), not found alike afterwards; the corner joints
+    # are each made where they stand (cad/level3._walls says why)
+    made = []
+    for s in walls:
+        if not any(s.isPartner(q) for q in made):
+            made.append(s)
+    assert len([q for q in made if len(q.Faces) >= 6]) == 3
+    assert len([q for q in made if len(q.Faces) == 5]) == len(corners) == 8
+    for s in walls:  # each copy where it belongs: its own facade's plan, outside the house
+        assert not poly.buffer(-1e-3).intersects(_plan(s))
+        assert poly.buffer(ps["wall_thickness_m"] + 1e-6, join_style="mitre").contains(_plan(s))
     for piece in plan.pieces:  # the row of windows centred, an interval apart
         mine = sorted({(w.s0, w.s1) for w in plan.windows if w.a == piece.a})
         gaps = [q[0] - p[0] for p, q in zip(mine, mine[1:])]
