@@ -139,8 +139,8 @@ def _walls(plan, base, top):
     # a bay like one made before in this building (its size and holes): that one placed,
     # sharing its geometry, so the exports work each out once (one for all four facades of
     # a house). Not the corner joints: the two halves of a mitred joint meet in one face,
-    # and a turned copy's, a nanometre's billionth off its partner's, made OCC's common of
-    # a round tower's glass band with its walls (a compound) give the joints' volume
+    # and a turned copy's, 1e-12 mm off its partner's, made OCC's common of a round tower's
+    # glass band with its walls (a compound) give the joints' volume
     made = {}
     for piece in plan.pieces:
         per_band, stray = cells.get(tuple(piece.a), none)

@@ -50,7 +50,7 @@ COMMON_FLAGS = {
     ("IfcWindow", None): {"IsExternal": True},
     ("IfcPlate", None): {"IsExternal": True},
 }
-MAPS_KEPT = 1024  # window prototypes remembered (a building has a few sizes)
+MAPS_KEPT = 1024  # window prototypes remembered (looked up by geometry_key: any number)
 
 
 # GlobalIds are name-based UUIDs (uuid5) under this namespace of the source's identity and
