@@ -36,6 +36,7 @@ class Watch:
 
     def __init__(self, on_tick=None):
         self.ticks, self.values, self.texts, self.on_tick = [], [], [], on_tick
+        self.ranges = []  # the maximum of the bar whose value is read
         self.timer = QtCore.QTimer()
         self.timer.timeout.connect(self.tick)
         self.timer.start(20)
@@ -44,6 +45,9 @@ class Watch:
         self.ticks.append(now())
         bars = [b for b in mw.statusBar().findChildren(QtGui.QProgressBar) if b.isVisible()]
         self.values.append(max((b.value() for b in bars), default=None))
+        self.ranges.append(
+            max((b.maximum() for b in bars if b.value() == self.values[-1]), default=None)
+        )
         self.texts.append(max((b.text() for b in bars), default=""))
         self.maximum = max((b.maximum() for b in bars), default=getattr(self, "maximum", 0))
         if self.on_tick is not None:
@@ -69,6 +73,7 @@ class Watch:
         for g, b in zip(gaps, ms[1:]):
             g["bar"] = after.get(b)
         shown = [v for v in self.values if v is not None]
+        ranged = [(v, m) for v, m in zip(self.values, self.ranges) if v is not None]
         rises = sum(1 for a, b in zip(shown, shown[1:]) if b > a)
         return {
             "seconds": round(m1[0] - m0[0], 2),
@@ -80,6 +85,9 @@ class Watch:
             "longest_wall_gaps": sorted(gaps, key=lambda g: -g["wall_s"])[:5],
             "progress_rises": rises,
             "progress_values": [v for i, v in enumerate(shown) if i == 0 or v != shown[i - 1]],
+            "progress_ranges": [  # (value, its bar's maximum) where either changes
+                r for i, r in enumerate(ranged) if i == 0 or r != ranged[i - 1]
+            ],
             "progress_max_seen": max(shown, default=None),
             "progress_maximum": self.maximum,
         }

@@ -42,8 +42,14 @@ def test_import_keeps_the_window_live_and_esc_cancels(tmp_path, artifacts):
     assert whole["progress_rises"] >= 10, whole
     # one run, one bar that never goes back, though FreeCAD 0.20's Start page (a web view)
     # sets the shared widget to its own loading when it reloads mid-import
-    v = whole["progress_values"]
-    assert [i for i in range(1, len(v)) if v[i] < v[i - 1]] == [], whole
+    # (all but what follows the run's bar at the end: once it is done, the document's
+    # recompute shows its own bar of 0 to 100 on the widget, which CI read as 100 after
+    # 1,017 of 1,036)
+    v = whole["progress_ranges"]
+    while v and v[-1][1] != whole["progress_maximum"]:
+        v = v[:-1]
+    v = [value for value, _ in v]
+    assert len(v) >= 10 and [i for i in range(1, len(v)) if v[i] < v[i - 1]] == [], whole
     cancelled = result["cancelled"]
     assert cancelled["answered"] and "abort" in cancelled["answered"].lower()
     assert cancelled["before_esc"]["longest_gap_s"] <= 0.5, cancelled
