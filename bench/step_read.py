@@ -1,13 +1,16 @@
 """What a level-3 STEP's read time depends on (a script, not a test): the first 100
-buildings of the synthetic city at level 3, written four ways from one FCStd, each read by
+buildings of the synthetic city at level 3, written five ways from one FCStd, each read by
 `Part.read` in a fresh freecadcmd.
 
-    .venv/bin/python bench/step_read.py [--work DIR] [--buildings N] [--ways as,pcurves,ap242,flat]
+    .venv/bin/python bench/step_read.py [--work DIR] [--buildings N] [--ways as,occ,pcurves,ap242,flat]
 
 FreeCAD 1.0: the same in the Debian 13 root, after `make venv mod` there
 (`tools/debian13.sh run bash -c "make venv mod && .venv/bin/python bench/step_read.py"`).
 
-- as written: repeated solids as instances of one product, no p-curves on planes;
+- as written: repeated solids as instances of one product, no p-curves on planes (planar
+  chunks written as text by step_direct);
+- through OCC: the same model through OCC's XCAF writer and the text pass (as every
+  chunk was before session 25); the ways below go through OCC too:
 - with p-curves: the same, each edge again in its faces' parameters (OCC's default);
 - as AP242: the same model with OCC's AP242 schema (`write.step.schema` AP242DIS);
 - no instances: every solid written out in full.
@@ -34,10 +37,15 @@ import FreeCAD
 import Part
 from UrbanWB.export import step as S
 from UrbanWB.export import step_geometry as G
+from UrbanWB.export import step_plan as P
 from UrbanWB.objects.queries import city_buildings
 doc = FreeCAD.openDocument(os.environ["FCSTD"])
 city = [o for o in doc.Objects if o.Name.startswith("City")][0]
 way = os.environ["WAY"]
+if way != "as":  # every chunk through OCC's XCAF writer
+    def occ_only():
+        raise S.NotPlain("bench: through OCC")
+    S.DirectStepWriter = occ_only
 if way == "pcurves":  # OCC's switch on, and the planar p-curves left in
     write = S.StepWriter.write
     def with_pcurves(self, path):
@@ -52,8 +60,8 @@ if way == "ap242":  # the same model under AP242's schema name
     Interface_Static.SetCVal_s = lambda name, value: set_text(
         name, "AP242DIS" if name == "write.step.schema" else value)
 if way == "flat":  # every solid in full
-    S.CONGRUENT = ()
-    S.INSTANCED = ()
+    P.CONGRUENT = ()
+    P.INSTANCED = ()
 S.export_step(city_buildings(city), os.environ["STEP"])
 """
 
@@ -92,7 +100,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--work", default="/tmp/urbanwb-bench-step-read")
     ap.add_argument("--buildings", type=int, default=100)
-    ap.add_argument("--ways", default="as,pcurves,ap242,flat", help="which ways to write")
+    ap.add_argument("--ways", default="as,occ,pcurves,ap242,flat", help="which ways to write")
     args = ap.parse_args(argv)
     from bench.synthetic_city import city
 
@@ -108,6 +116,7 @@ def main(argv=None):
     print("| STEP | MB | entities | faces | Part.read s | solids |\n|---|---|---|---|---|---|")
     for way, title in (
         ("as", "as written"),
+        ("occ", "through OCC"),
         ("pcurves", "with p-curves"),
         ("ap242", "as AP242"),
         ("flat", "no instances"),

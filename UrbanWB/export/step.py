@@ -15,23 +15,17 @@ import FreeCAD  # noqa: F401  (before Part)
 import Part
 
 from ..cad.solids import is_planar as _planar
-from ..objects.colours import face_colours, part_colours
-from .step_geometry import CONGRUENT, INSTANCED, renumbered, share_geometry_in_file
-
-
-def _revolved(shape):
-    return any(f.Surface.__class__.__name__ == "SurfaceOfRevolution" for f in shape.Faces)
+from .step_congruent import (  # noqa: F401  (here since before they had a module of their own)
+    congruent_copies,
+    congruent_instances,
+)
+from .step_direct import DirectStepWriter, NotPlain
+from .step_geometry import renumbered, share_geometry_in_file
+from .step_plan import StepPlan
 
 
 def _nurbs(shape, nurbs):
     return shape.toNurbs() if nurbs else shape
-
-
-def _for_step(shape, nurbs):
-    """The shape as STEP gets it. Revolved faces trimmed by a drum's walls (domes, onions)
-    come back from STEP as unorientable shells (OCC 7.6 and 7.8 alike), so solids with them
-    go as exact rational B-splines instead."""
-    return shape.toNurbs() if nurbs or _revolved(shape) else shape
 
 
 def occ_shape(shape, instances=False):
@@ -86,146 +80,10 @@ def _faces(occ):
     return out
 
 
-def _frames(solid, tol):
-    """Candidate canonical frames of a planar solid: for each of its longest horizontal
-    edges, both ways, the rotation about z that lays the edge along +x. Each is (angle,
-    vertices turned by it, less their lowest corner, sorted)."""
-    import math
+class StepWriter(StepPlan):
+    """The model through OCC's XCAF document: labels, names and colours, written by
+    STEPCAFControl_Writer (then step_geometry's text pass shares what it repeats)."""
 
-    edges = [
-        (e.Length, e.Vertexes[0].Point, e.Vertexes[-1].Point)
-        for e in solid.Edges
-        if len(e.Vertexes) == 2 and abs(e.Vertexes[0].Point.z - e.Vertexes[-1].Point.z) <= tol
-    ]
-    if not edges:
-        return []
-    longest = max(length for length, _, _ in edges)
-    pts = [v.Point for v in solid.Vertexes]
-    out, seen = [], set()
-    for length, a, b in edges:
-        if length < longest - tol:
-            continue
-        for d in (b - a, a - b):
-            angle = math.atan2(d.y, d.x)
-            key = round(angle, 9)
-            if key in seen:
-                continue
-            seen.add(key)
-            c, s = math.cos(-angle), math.sin(-angle)
-            turned = [(c * p.x - s * p.y, s * p.x + c * p.y, p.z) for p in pts]
-            low = [min(t[i] for t in turned) for i in range(3)]
-            rel = sorted(
-                (
-                    (round(x - low[0], 3), round(y - low[1], 3), round(z - low[2], 3)),
-                    (x - low[0], y - low[1], z - low[2]),
-                )
-                for x, y, z in turned
-            )
-            out.append((angle, low, rel))
-        if len(out) >= 8:  # a regular polygon's many equal edges: enough to find a match
-            break
-    return out
-
-
-def _same_points(a, b, tol):
-    return len(a) == len(b) and all(
-        p[0] == q[0] and max(abs(u - v) for u, v in zip(p[1], q[1])) <= tol for p, q in zip(a, b)
-    )
-
-
-def _placement(angle, low):
-    """The motion that takes a canonical solid back to where its frame came from: the
-    lowest corner back, then the rotation by `angle` about z."""
-    import math
-
-    rot = FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1), math.degrees(angle))
-    return FreeCAD.Placement(rot.multVec(FreeCAD.Vector(*low)), rot)
-
-
-RECENT = 8  # solids congruent_instances asks a new one to be a copy of (isPartner)
-
-
-def congruent_copies(solids, groups=None, tol=1e-4, compare=True):
-    """[(solid, prototype)]: each of `solids` as a placed copy of a prototype, sharing its
-    geometry (the prototype is the solid itself where it is the first of its kind). Two
-    solids are the same when their counts, volume, height and face areas agree and their
-    vertices, laid in a frame along one of their longest horizontal edges, agree within
-    `tol` mm, up to a translation and a turn about the vertical (a wall piece repeats on
-    every storey, on the opposite facade, all round a round tower, and in the next
-    building); mirror images are not the same. Planar solids only (vertices say it all):
-    compare=False takes only solids that share a recent one's geometry as copies.
-
-    groups: {key: [(prototype, frame)]}, kept by the caller across calls to find copies in
-    other buildings (one STEP model's); a new prototype is added to it."""
-    groups = {} if groups is None else groups
-    out = []
-    recent = []  # (solid, its prototype, the matrix that places the prototype): the last few
-    for s in solids:
-        # a copy of a recent solid (the storeys of a wall, the slabs: one solid moved up,
-        # the same geometry) is that one moved: no integrals and no vertex frames
-        twin = next(
-            (r for r in recent if s.isPartner(r[0]) and s.Orientation == r[0].Orientation), None
-        )
-        if twin is not None:
-            given, proto, placed = twin
-            if given is proto:
-                out.append((s, proto))
-            else:
-                moved = s.Placement.toMatrix() * given.Placement.toMatrix().inverse()
-                out.append((proto.transformed(moved * placed), proto))
-            continue
-        if not compare:
-            out.append((s, s))
-            recent = [(s, s, None)] + recent[: RECENT - 1]
-            continue
-        key = (
-            len(s.Faces),
-            len(s.Edges),
-            round(s.Volume, 1),
-            round(s.BoundBox.ZLength, 3),
-            tuple(sorted(round(f.Area, 1) for f in s.Faces)),
-        )
-        frames = None
-        for proto, pframe in groups.get(key, ()):
-            frames = _frames(s, tol) if frames is None else frames
-            match = next((f for f in frames if _same_points(f[2], pframe[2], tol)), None)
-            if match is not None:
-                # s = (its frame)^-1 . (proto's frame) . proto
-                there = _placement(match[0], match[1])
-                back = _placement(pframe[0], pframe[1]).inverse()
-                placed = there.multiply(back).toMatrix()
-                out.append((proto.transformed(placed), proto))
-                recent = [(s, proto, placed)] + recent[: RECENT - 1]
-                break
-        else:
-            frames = _frames(s, tol) if frames is None else frames
-            if frames:
-                groups.setdefault(key, []).append((s, frames[0]))
-            out.append((s, s))
-            recent = [(s, s, None)] + recent[: RECENT - 1]
-    return out
-
-
-def congruent_instances(shape, tol=1e-4):
-    """`shape`'s solids as placed copies of as few prototypes as there are different
-    solids (congruent_copies), as a compound whose copies share their prototype's
-    geometry; None if no two solids are the same."""
-    pairs = congruent_copies(shape.Solids, tol=tol)
-    if len({id(p) for _, p in pairs}) == len(pairs):
-        return None
-    return Part.Compound([s for s, _ in pairs])
-
-
-class _Prototype:
-    """A solid others in the model are placed copies of: how often it is placed, by which
-    parts, and its label once made."""
-
-    def __init__(self, solid, kind):
-        self.solid, self.kind = solid, kind  # the solid kept: ids stay unique while it lives
-        self.uses, self.owners, self.label = 0, set(), None
-
-
-class StepWriter:
     def __init__(self, name="City"):
         from OCP.TCollection import TCollection_ExtendedString
         from OCP.TDocStd import TDocStd_Document
@@ -236,11 +94,7 @@ class StepWriter:
         XCAFApp_Application.GetApplication_s().InitDocument(self.doc)
         self.shapes = XCAFDoc_DocumentTool.ShapeTool_s(self.doc.Main())
         self.colours = XCAFDoc_DocumentTool.ColorTool_s(self.doc.Main())
-        self.curved = False  # any face not planar: then the file keeps its p-curves
-        self.planar = False  # the building being added is known to be planar
-        self.groups = {}  # (kind of part, colour) -> congruent_copies' prototypes
-        self.entries = {}  # id(prototype solid) -> _Prototype
-        self.roots = []  # what makes each building's label, in the order added
+        super().__init__()
 
     def _note_surfaces(self, shape):
         if not self.curved and not self.planar:
@@ -328,21 +182,6 @@ class StepWriter:
             self.shapes.AddComponent(label, part, TopLoc_Location())
         return label
 
-    def _copies(self, sub, kind, label, rgb, compare):
-        """The part's solids as congruent_copies against this model's prototypes of that
-        kind and colour, each use counted (a prototype's label is made once the whole
-        model's uses are known: write)."""
-        pairs = congruent_copies(
-            sub.Solids, self.groups.setdefault((kind, rgb), {}), compare=compare
-        )
-        for _, proto in pairs:
-            entry = self.entries.get(id(proto))
-            if entry is None:
-                entry = self.entries[id(proto)] = _Prototype(proto, kind)
-            entry.uses += 1
-            entry.owners.add(label)
-        return pairs
-
     def _assembly(self, name, children):
         from OCP.TopLoc import TopLoc_Location
 
@@ -351,57 +190,6 @@ class StepWriter:
         for child in children:
             self.shapes.AddComponent(label, child(), TopLoc_Location())
         return label
-
-    def add(self, obj, nurbs=False, planar=False):
-        """A Building object (and its parts) as one top-level product. planar=True: the
-        caller knows all its faces are planar (the checks per part are skipped). The
-        labels are made by write(), once every building's copies are known."""
-        node = self._node(obj, nurbs, planar and not nurbs)
-
-        def made(planar=planar and not nurbs):
-            self.planar = planar
-            return node()
-
-        self.roots.append(made)
-
-    def _node(self, obj, nurbs, planar):
-        """What makes obj's label (a callable: labels wait for write)."""
-        if obj.Parts:
-            kids = [self._node(p, nurbs, planar) for p in obj.Parts if not p.Shape.isNull()]
-            return lambda: self._assembly(obj.SourceId, kids)
-        for_step = (lambda shape, nurbs: shape) if planar else _for_step
-        parts = part_colours(obj)
-        if parts:
-            kids = []
-            for name, rgb, sub in parts:
-                if not sub.Solids:
-                    continue
-                label = f"{obj.SourceId} {name}"
-                if name in CONGRUENT + INSTANCED and not nurbs:
-                    compare = planar or _planar(sub)
-                    if name in INSTANCED or compare:
-                        pairs = self._copies(sub, name, label, rgb, compare)
-                        kids.append(self._part(pairs, sub, label, rgb, for_step, nurbs))
-                        continue
-                kids.append(
-                    lambda sub=sub, label=label, rgb=rgb: self._simple(
-                        for_step(sub, nurbs), label, [rgb]
-                    )
-                )
-            return lambda: self._assembly(obj.SourceId, kids)
-        rgbs = [tuple(round(c, 4) for c in rgb) for rgb in face_colours(obj)]
-        shape = for_step(obj.Shape, nurbs)
-        if len(shape.Faces) != len(rgbs):
-            rgbs = rgbs[:1]
-        return lambda: self._simple(shape, obj.SourceId, rgbs)
-
-    def _part(self, pairs, sub, label, rgb, for_step, nurbs):
-        def make():
-            if all(self.entries[id(p)].uses == 1 for _, p in pairs):  # nothing placed twice
-                return self._simple(for_step(sub, nurbs), label, [rgb])
-            return self._instanced(pairs, label, rgb)
-
-        return make
 
     def write(self, path):
         from OCP.IFSelect import IFSelect_ReturnStatus
@@ -510,8 +298,26 @@ def chunk_ranges(order, chunk=CHUNK):
     ]
 
 
+# why planar chunks went through OCC after all (NotPlain's message -> count): read by tests
+# and the bench; a planar building the direct writer cannot write is a bug to look at
+FELL_BACK = {}
+
+
 def write_chunk(objs, planar, nurbs, path, progress=None):
-    """One STEP model of a few buildings, through its own XCAF document."""
+    """One STEP model of a few buildings: written as text where every building is planar
+    (step_direct), else through its own XCAF document and the text pass."""
+    if not nurbs and all(id(o) in planar for o in objs):
+        try:
+            w = DirectStepWriter()
+            for obj in objs:
+                w.add(obj, nurbs, True)
+            w.write(path)
+        except NotPlain as e:
+            FELL_BACK[str(e)] = FELL_BACK.get(str(e), 0) + 1
+        else:
+            if progress:
+                progress(len(objs))
+            return path
     w = StepWriter()
     for obj in objs:
         w.add(obj, nurbs, id(obj) in planar)

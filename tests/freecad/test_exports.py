@@ -564,7 +564,8 @@ def test_step_round_trips_the_lavra_domes_and_onions_on_drums(tmp_path):
     from checks.step_check import exact_volume
     from conftest import REPO as repo
 
-    from UrbanWB.export.step import _revolved, export_step
+    from UrbanWB.export.step import export_step
+    from UrbanWB.export.step_plan import _revolved
 
     def spherical(shape):
         return any(isinstance(f.Surface, Part.Sphere) for f in shape.Faces)
@@ -997,7 +998,7 @@ def test_copies_sharing_a_solids_geometry_land_where_they_were(monkeypatch):
     vertex frames asked of the first solid of each geometry only."""
     from FreeCAD import Vector
 
-    from UrbanWB.export import step
+    from UrbanWB.export import step, step_congruent
 
     base = Part.makeBox(4, 1, 3)
     proto = base.copy()  # its own geometry
@@ -1005,8 +1006,10 @@ def test_copies_sharing_a_solids_geometry_land_where_they_were(monkeypatch):
     given = [proto, proto.translated(Vector(0, 0, 3)), turned]
     given += [turned.translated(Vector(0, 0, 3 * k)) for k in (1, 2)]  # turned's storeys
     asked = []
-    frames = step._frames
-    monkeypatch.setattr(step, "_frames", lambda s, tol: asked.append(s) or frames(s, tol))
+    frames = step_congruent._frames
+    monkeypatch.setattr(
+        step_congruent, "_frames", lambda s, tol: asked.append(s) or frames(s, tol)
+    )
     out = step.congruent_instances(Part.Compound(given)).Solids
     assert len(asked) == 2  # the box and the turned box; its copies are not asked
     assert all(o.isPartner(out[0]) for o in out)  # one B-rep, five places
@@ -1051,7 +1054,7 @@ def test_level3_storeys_go_into_the_step_once(city, tmp_path, monkeypatch):
     bytes than with every solid written out, and the same solids and volume read back."""
     if city["lod"] != 3:
         pytest.skip("level 3")
-    from UrbanWB.export import step
+    from UrbanWB.export import step_plan
     from UrbanWB.export.step import export_step
 
     planar = [
@@ -1065,7 +1068,7 @@ def test_level3_storeys_go_into_the_step_once(city, tmp_path, monkeypatch):
     back, ours = Part.read(path), _solids(planar)
     assert len(back.Solids) == len(ours) and all(s.isValid() for s in back.Solids)
     assert back.Volume == pytest.approx(sum(s.Volume for s in ours), rel=1e-9)
-    monkeypatch.setattr(step, "CONGRUENT", ())
+    monkeypatch.setattr(step_plan, "CONGRUENT", ())
     export_step(planar, path + ".each")
     each = open(path + ".each", encoding="utf-8").read()
     assert text.count("MANIFOLD_SOLID_BREP(") < 0.7 * each.count("MANIFOLD_SOLID_BREP(")

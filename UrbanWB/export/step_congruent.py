@@ -1,0 +1,136 @@
+"""Solids found alike for STEP: each solid of a part as a placed copy of a prototype (a
+wall piece repeats on every storey, on the opposite facade, round a round tower and in the
+next building), so that the file keeps one B-rep a kind."""
+
+import FreeCAD  # noqa: F401  (before Part)
+import Part
+
+
+def _frames(solid, tol):
+    """Candidate canonical frames of a planar solid: for each of its longest horizontal
+    edges, both ways, the rotation about z that lays the edge along +x. Each is (angle,
+    vertices turned by it, less their lowest corner, sorted)."""
+    import math
+
+    edges = [
+        (e.Length, e.Vertexes[0].Point, e.Vertexes[-1].Point)
+        for e in solid.Edges
+        if len(e.Vertexes) == 2 and abs(e.Vertexes[0].Point.z - e.Vertexes[-1].Point.z) <= tol
+    ]
+    if not edges:
+        return []
+    longest = max(length for length, _, _ in edges)
+    pts = [v.Point for v in solid.Vertexes]
+    out, seen = [], set()
+    for length, a, b in edges:
+        if length < longest - tol:
+            continue
+        for d in (b - a, a - b):
+            angle = math.atan2(d.y, d.x)
+            key = round(angle, 9)
+            if key in seen:
+                continue
+            seen.add(key)
+            c, s = math.cos(-angle), math.sin(-angle)
+            turned = [(c * p.x - s * p.y, s * p.x + c * p.y, p.z) for p in pts]
+            low = [min(t[i] for t in turned) for i in range(3)]
+            rel = sorted(
+                (
+                    (round(x - low[0], 3), round(y - low[1], 3), round(z - low[2], 3)),
+                    (x - low[0], y - low[1], z - low[2]),
+                )
+                for x, y, z in turned
+            )
+            out.append((angle, low, rel))
+        if len(out) >= 8:  # a regular polygon's many equal edges: enough to find a match
+            break
+    return out
+
+
+def _same_points(a, b, tol):
+    return len(a) == len(b) and all(
+        p[0] == q[0] and max(abs(u - v) for u, v in zip(p[1], q[1])) <= tol for p, q in zip(a, b)
+    )
+
+
+def _placement(angle, low):
+    """The motion that takes a canonical solid back to where its frame came from: the
+    lowest corner back, then the rotation by `angle` about z."""
+    import math
+
+    rot = FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1), math.degrees(angle))
+    return FreeCAD.Placement(rot.multVec(FreeCAD.Vector(*low)), rot)
+
+
+RECENT = 8  # solids congruent_instances asks a new one to be a copy of (isPartner)
+
+
+def congruent_copies(solids, groups=None, tol=1e-4, compare=True):
+    """[(solid, prototype)]: each of `solids` as a placed copy of a prototype, sharing its
+    geometry (the prototype is the solid itself where it is the first of its kind). Two
+    solids are the same when their counts, volume, height and face areas agree and their
+    vertices, laid in a frame along one of their longest horizontal edges, agree within
+    `tol` mm, up to a translation and a turn about the vertical (a wall piece repeats on
+    every storey, on the opposite facade, all round a round tower, and in the next
+    building); mirror images are not the same. Planar solids only (vertices say it all):
+    compare=False takes only solids that share a recent one's geometry as copies.
+
+    groups: {key: [(prototype, frame)]}, kept by the caller across calls to find copies in
+    other buildings (one STEP model's); a new prototype is added to it."""
+    groups = {} if groups is None else groups
+    out = []
+    recent = []  # (solid, its prototype, the matrix that places the prototype): the last few
+    for s in solids:
+        # a copy of a recent solid (the storeys of a wall, the slabs: one solid moved up,
+        # the same geometry) is that one moved: no integrals and no vertex frames
+        twin = next(
+            (r for r in recent if s.isPartner(r[0]) and s.Orientation == r[0].Orientation), None
+        )
+        if twin is not None:
+            given, proto, placed = twin
+            if given is proto:
+                out.append((s, proto))
+            else:
+                moved = s.Placement.toMatrix() * given.Placement.toMatrix().inverse()
+                out.append((proto.transformed(moved * placed), proto))
+            continue
+        if not compare:
+            out.append((s, s))
+            recent = [(s, s, None)] + recent[: RECENT - 1]
+            continue
+        key = (
+            len(s.Faces),
+            len(s.Edges),
+            round(s.Volume, 1),
+            round(s.BoundBox.ZLength, 3),
+            tuple(sorted(round(f.Area, 1) for f in s.Faces)),
+        )
+        frames = None
+        for proto, pframe in groups.get(key, ()):
+            frames = _frames(s, tol) if frames is None else frames
+            match = next((f for f in frames if _same_points(f[2], pframe[2], tol)), None)
+            if match is not None:
+                # s = (its frame)^-1 . (proto's frame) . proto
+                there = _placement(match[0], match[1])
+                back = _placement(pframe[0], pframe[1]).inverse()
+                placed = there.multiply(back).toMatrix()
+                out.append((proto.transformed(placed), proto))
+                recent = [(s, proto, placed)] + recent[: RECENT - 1]
+                break
+        else:
+            frames = _frames(s, tol) if frames is None else frames
+            if frames:
+                groups.setdefault(key, []).append((s, frames[0]))
+            out.append((s, s))
+            recent = [(s, s, None)] + recent[: RECENT - 1]
+    return out
+
+
+def congruent_instances(shape, tol=1e-4):
+    """`shape`'s solids as placed copies of as few prototypes as there are different
+    solids (congruent_copies), as a compound whose copies share their prototype's
+    geometry; None if no two solids are the same."""
+    pairs = congruent_copies(shape.Solids, tol=tol)
+    if len({id(p) for _, p in pairs}) == len(pairs):
+        return None
+    return Part.Compound([s for s, _ in pairs])
