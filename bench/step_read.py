@@ -2,7 +2,7 @@
 buildings of the synthetic city at level 3, written five ways from one FCStd, each read by
 `Part.read` in a fresh freecadcmd.
 
-    .venv/bin/python bench/step_read.py [--work DIR] [--buildings N] [--ways as,occ,pcurves,ap242,flat]
+    .venv/bin/python bench/step_read.py [--work DIR] [--buildings N] [--ways as,occ,flat]
 
 FreeCAD 1.0: the same in the Debian 13 root, after `make venv mod` there
 (`tools/debian13.sh run bash -c "make venv mod && .venv/bin/python bench/step_read.py"`).
