@@ -1007,9 +1007,7 @@ def test_copies_sharing_a_solids_geometry_land_where_they_were(monkeypatch):
     given += [turned.translated(Vector(0, 0, 3 * k)) for k in (1, 2)]  # turned's storeys
     asked = []
     frames = step_congruent._frames
-    monkeypatch.setattr(
-        step_congruent, "_frames", lambda s, tol: asked.append(s) or frames(s, tol)
-    )
+    monkeypatch.setattr(step_congruent, "_frames", lambda s, tol: asked.append(s) or frames(s, tol))
     out = step.congruent_instances(Part.Compound(given)).Solids
     assert len(asked) == 2  # the box and the turned box; its copies are not asked
     assert all(o.isPartner(out[0]) for o in out)  # one B-rep, five places
