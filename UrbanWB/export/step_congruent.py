@@ -5,6 +5,8 @@ next building), so that the file keeps one B-rep a kind."""
 import FreeCAD  # noqa: F401  (before Part)
 import Part
 
+from ..cad.solids import SharedMemo
+
 
 def _frames(solid, tol):
     """Candidate canonical frames of a planar solid: for each of its longest horizontal
@@ -62,7 +64,7 @@ def _placement(angle, low):
     return FreeCAD.Placement(rot.multVec(FreeCAD.Vector(*low)), rot)
 
 
-RECENT = 8  # solids congruent_instances asks a new one to be a copy of (isPartner)
+SEEN = 1024  # geometries a part's solids are looked up among (SharedMemo: by geometry_key)
 
 
 def congruent_copies(solids, groups=None, tol=1e-4, compare=True):
@@ -73,19 +75,19 @@ def congruent_copies(solids, groups=None, tol=1e-4, compare=True):
     `tol` mm, up to a translation and a turn about the vertical (a wall piece repeats on
     every storey, on the opposite facade, all round a round tower, and in the next
     building); mirror images are not the same. Planar solids only (vertices say it all):
-    compare=False takes only solids that share a recent one's geometry as copies.
+    compare=False takes only solids that share an earlier one's geometry as copies.
 
     groups: {key: [(prototype, frame)]}, kept by the caller across calls to find copies in
     other buildings (one STEP model's); a new prototype is added to it."""
     groups = {} if groups is None else groups
     out = []
-    recent = []  # (solid, its prototype, the matrix that places the prototype): the last few
+    # (solid, its prototype, the matrix that places the prototype) by the solid's geometry
+    seen = SharedMemo(SEEN)
     for s in solids:
-        # a copy of a recent solid (the storeys of a wall, the slabs: one solid moved up,
-        # the same geometry) is that one moved: no integrals and no vertex frames
-        twin = next(
-            (r for r in recent if s.isPartner(r[0]) and s.Orientation == r[0].Orientation), None
-        )
+        # a copy of an earlier solid (the storeys of a wall, the slabs: one solid moved up;
+        # a level-3 building's alike bays: one solid turned to each facade) is that one
+        # moved: no integrals and no vertex frames
+        twin = seen.find(s, accept=lambda r, s=s: s.Orientation == r[0].Orientation)
         if twin is not None:
             given, proto, placed = twin
             if given is proto:
@@ -96,7 +98,7 @@ def congruent_copies(solids, groups=None, tol=1e-4, compare=True):
             continue
         if not compare:
             out.append((s, s))
-            recent = [(s, s, None)] + recent[: RECENT - 1]
+            seen.add(s, (s, s, None))
             continue
         key = (
             len(s.Faces),
@@ -115,14 +117,14 @@ def congruent_copies(solids, groups=None, tol=1e-4, compare=True):
                 back = _placement(pframe[0], pframe[1]).inverse()
                 placed = there.multiply(back).toMatrix()
                 out.append((proto.transformed(placed), proto))
-                recent = [(s, proto, placed)] + recent[: RECENT - 1]
+                seen.add(s, (s, proto, placed))
                 break
         else:
             frames = _frames(s, tol) if frames is None else frames
             if frames:
                 groups.setdefault(key, []).append((s, frames[0]))
             out.append((s, s))
-            recent = [(s, s, None)] + recent[: RECENT - 1]
+            seen.add(s, (s, s, None))
     return out
 
 
