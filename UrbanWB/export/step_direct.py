@@ -143,8 +143,9 @@ class DirectStepWriter(StepPlan):
         anticlockwise, holes clockwise, seen from outside)."""
         if solid.ShapeType != "Solid" or len(solid.Shells) != 1:
             raise NotPlain("not a solid of one shell")
-        pts, vps = {}, {}
+        pts, vps, tol = {}, {}, 0.0
         for v in solid.Vertexes:
+            tol = max(tol, v.Tolerance)
             h = v.hashCode()
             p = v.Point
             pts[h] = (p.x, p.y, p.z)
@@ -153,7 +154,7 @@ class DirectStepWriter(StepPlan):
             raise NotPlain("two vertices with one hash")
         edges = {}  # edge hash -> (start, end, EDGE_CURVE)
         balance = {}  # EDGE_CURVE -> [uses forward, uses backward]
-        faces, volume6 = [], 0.0
+        faces, volume6, area = [], 0.0, 0.0
         for f in solid.Faces:
             if f.Surface.__class__.__name__ != "Plane":
                 raise NotPlain("a face that is not planar")
@@ -203,10 +204,15 @@ class DirectStepWriter(StepPlan):
             listed = ",".join(f"#{b}" for b in bounds)
             faces.append(self._add("ADVANCED_FACE", f"'',({listed}),#{plane},.T."))
             volume6 += _dot(anchor, area2)
+            area += _dot(area2, area2) ** 0.5 / 2
         if len(edges) != len(solid.Edges) or any(u != [1, 1] for u in balance.values()):
             raise NotPlain("not closed: an edge not used once each way")
+        # a face turned the wrong way is off by twice its share; vertices within their
+        # tolerance of the plane, off by up to that times the area (a sliver of Zurich's)
         volume = volume6 / 6
-        if abs(volume - solid.Volume) > 1e-6 * max(abs(solid.Volume), 1.0):
+        if volume <= 0:
+            raise NotPlain("inside out: its faces enclose no volume")
+        if abs(volume - solid.Volume) > 1e-6 * abs(solid.Volume) + 10 * tol * area:
             raise NotPlain(f"faces enclose {volume} mm3, the solid {solid.Volume}")
         shell = self._add("CLOSED_SHELL", "'',(" + ",".join(f"#{f}" for f in faces) + ")")
         return self._add("MANIFOLD_SOLID_BREP", f"'',#{shell}"), faces

@@ -172,5 +172,12 @@ def test_what_is_not_a_closed_planar_solid_is_refused():
     hollow = Part.makeBox(10, 10, 10).cut(Part.makeBox(4, 4, 4, Vector(3, 3, 3)))
     with pytest.raises(NotPlain, match="one shell"):
         w._brep(hollow.Solids[0])
+    box = Part.makeBox(10, 20, 30)
+    with pytest.raises(NotPlain, match="inside out"):
+        w._brep(box.reversed())
+    faces = box.Faces
+    turned = Part.Solid(Part.Shell(faces[:2] + [faces[2].reversed()] + faces[3:]))
+    with pytest.raises(NotPlain, match="not closed"):
+        w._brep(turned)
     with pytest.raises(NotPlain, match="faces outside"):
         w._breps(Part.Compound([Part.makeBox(1, 1, 1), Part.makePlane(2, 2)]), [])
