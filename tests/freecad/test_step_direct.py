@@ -181,3 +181,20 @@ def test_what_is_not_a_closed_planar_solid_is_refused():
         w._brep(turned)
     with pytest.raises(NotPlain, match="faces outside"):
         w._breps(Part.Compound([Part.makeBox(1, 1, 1), Part.makePlane(2, 2)]), [])
+
+
+def test_reals_and_strings_are_written_as_iso_10303_21_has_them():
+    from UrbanWB.export.step_direct import real, text
+
+    assert [real(x) for x in (0.0, -0.0, 5980.0, 1e-7, -2.5e20, 0.1)] == [
+        "0.",
+        "-0.",
+        "5980.",
+        "1.E-07",
+        "-2.5E+20",
+        "0.1",
+    ]
+    # 13 significant digits, as OCC writes: a tenth of a micrometre at a kilometre in mm
+    assert float(real(1234567.891234567)) == pytest.approx(1234567.891234567, rel=5e-13)
+    assert text("b'1\\x") == "'b''1\\\\x'"
+    assert text("日本 Дом") == "'\\X2\\65E5672C\\X0\\ \\X2\\0414043E043C\\X0\\'"
