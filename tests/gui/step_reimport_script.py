@@ -28,7 +28,12 @@ try:
     settle()
     doc = FreeCAD.newDocument("StepBack")
     t = time.perf_counter()
-    ImportGui.insert(os.environ["URBANWB_GUI_STEP"], doc.Name)
+    if os.environ.get("URBANWB_GUI_NO_MERGE"):
+        # FreeCAD 0.20 with Preferences > Import-Export > STEP > "Enable STEP Compound
+        # merge" and "Use LinkGroup" unticked (its default merges a file into one object)
+        ImportGui.insert(os.environ["URBANWB_GUI_STEP"], doc.Name, merge=False, useLinkGroup=False)
+    else:
+        ImportGui.insert(os.environ["URBANWB_GUI_STEP"], doc.Name)
     result["import_s"] = round(time.perf_counter() - t, 2)
     settle()
     shaped = [o for o in doc.Objects if hasattr(o, "Shape") and not o.Shape.isNull()]

@@ -4,10 +4,11 @@ its domes through OCC) and a small town at level 3 (walls, glass, frames, slabs,
 parts, their copies mapped items). Every building by name, the solids valid with the
 document's volume, their colours on screen, nothing in the Report view.
 
-FreeCAD 0.20's importer (ImportOCAF2, its OCC 7.6) shows these files as one grey object,
-OCC's own file of the same buildings as well (tried: Lavra's centre at level 2, 176 free
-shapes, grey; one level-3 house, grey): on 0.20 the test checks the solids and their
-volume. FreeCAD 1.0 shows each building and part by name, in its colours."""
+FreeCAD 0.20's importer, as it comes (Preferences > Import-Export > STEP: "Enable STEP
+Compound merge" ticked), merges a file into one grey object, OCC's own files of the same
+buildings as well (tried: Lavra's centre at level 2, one level-3 house); with that and "Use
+LinkGroup" unticked it shows every building and part by name in its colours, as FreeCAD 1.0
+does as it comes. On 0.20 the test imports so."""
 
 import json
 import os
@@ -77,17 +78,15 @@ def test_the_batchs_step_opens_in_freecad_named_and_coloured(tmp_path, artifacts
         URBANWB_GUI_SHOT=shot,
         HOME=os.environ.get("HOME", "/root"),
     )
+    old = int(FreeCAD.Version()[0]) < 1
+    if old:
+        env["URBANWB_GUI_NO_MERGE"] = "1"
     result, _ = run_in_window(SCRIPT, env, tmp_path / "gui.json", timeout=600)
     assert result["report_view_errors"] == []
-    old = int(FreeCAD.Version()[0]) < 1
     ids = {e["id"] for e in report["buildings"] if e["status"] in ("built", "fallback")}
-    assert ids
-    if not old:
-        assert ids <= set(result["labels"])  # every building and part by its source id
+    assert ids and ids <= set(result["labels"])  # every building and part by its source id
     assert result["solids"] == len(ours) and result["valid"] == len(ours)
     assert result["volume_mm3"] == pytest.approx(ours_mm3, rel=1e-3)
-    if old:
-        return  # FreeCAD 0.20: one grey object (above)
     # walls and roofs; at level 3 walls, glass, frames and roofs
     assert len(result["colours"]) >= (2 if lod == 2 else 4)
     distinct, share = colours_in(shot)
