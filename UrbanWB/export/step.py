@@ -19,7 +19,7 @@ from .step_congruent import (  # noqa: F401  (here since before they had a modul
     congruent_copies,
     congruent_instances,
 )
-from .step_direct import DirectStepWriter, NotPlain
+from .step_direct import DirectStepWriter, NotPlain, _x2
 from .step_geometry import renumbered, share_geometry_in_file
 from .step_plan import StepPlan
 
@@ -218,15 +218,6 @@ class StepWriter(StepPlan):
             raise RuntimeError(f"could not write {path}")
         encode_non_ascii(path)
         return path
-
-
-def _x2(match):
-    """A run of non-ASCII characters as ISO 10303-21 control directives: \\X2\\ with four hex
-    digits a character (\\X4\\ with eight beyond the basic plane), closed by \\X0\\."""
-    run = match.group(0)
-    if all(ord(c) < 0x10000 for c in run):
-        return "\\X2\\" + "".join(f"{ord(c):04X}" for c in run) + "\\X0\\"
-    return "\\X4\\" + "".join(f"{ord(c):08X}" for c in run) + "\\X0\\"
 
 
 def encode_non_ascii(path):

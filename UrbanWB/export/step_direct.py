@@ -8,6 +8,7 @@ that is no line, a void) raises NotPlain, and the chunk goes through OCC instead
 import re
 import time
 
+from ..cad.brep.faces import _cross, _dot, _newell
 from .step_plan import StepPlan
 
 
@@ -25,6 +26,8 @@ def real(x):
 
 
 def _x2(match):
+    """A run of non-ASCII characters as ISO 10303-21 control directives: \\X2\\ with four hex
+    digits a character (\\X4\\ with eight beyond the basic plane), closed by \\X0\\."""
     run = match.group(0)
     if all(ord(c) < 0x10000 for c in run):
         return "\\X2\\" + "".join(f"{ord(c):04X}" for c in run) + "\\X0\\"
@@ -37,29 +40,12 @@ def text(s):
     return "'" + re.sub(r"[^\x00-\x7f]+", _x2, s) + "'"
 
 
-def _cross(a, b):
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-def _dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
 def _unit(v):
+    """v of length 1; a zero vector is refused (faces._unit would return it unchanged)."""
     n = _dot(v, v) ** 0.5
     if n == 0:
         raise NotPlain("a zero-length direction")
     return (v[0] / n, v[1] / n, v[2] / n)
-
-
-def _newell(pts):
-    """Twice the area vector of a closed polygon (its normal by the right hand)."""
-    sx = sy = sz = 0.0
-    for (x0, y0, z0), (x1, y1, z1) in zip(pts, pts[1:] + pts[:1]):
-        sx += (y0 - y1) * (z0 + z1)
-        sy += (z0 - z1) * (x0 + x1)
-        sz += (x0 - x1) * (y0 + y1)
-    return (sx, sy, sz)
 
 
 STRAIGHT = ("Line", "LineSegment")
@@ -67,7 +53,7 @@ PRESENTATION = "MECHANICAL_DESIGN_GEOMETRIC_PRESENTATION_REPRESENTATION"
 
 
 class DirectStepWriter(StepPlan):
-    def __init__(self, name="City"):
+    def __init__(self):
         super().__init__()
         self.records = []
         self.values = {}  # (type, args) -> id: geometry and styles, written once
@@ -170,14 +156,15 @@ class DirectStepWriter(StepPlan):
                     raise NotPlain("a loop of fewer than three edges")
                 loop = []
                 for i, e in enumerate(es):
-                    rec = edges.get(e.hashCode())
+                    eh = e.hashCode()
+                    rec = edges.get(eh)
                     if rec is None:
                         if e.Curve.__class__.__name__ not in STRAIGHT or len(e.Vertexes) != 2:
                             raise NotPlain("an edge that is not a line")
                         a, b = (x.hashCode() for x in e.Vertexes)
                         curve = self._line(pts[a], pts[b])
                         ec = self._add("EDGE_CURVE", f"'',#{vps[a]},#{vps[b]},#{curve},.T.")
-                        rec = edges[e.hashCode()] = (a, b, ec)
+                        rec = edges[eh] = (a, b, ec)
                         balance[ec] = [0, 0]
                     a, b, ec = rec
                     p, q = vs[i], vs[(i + 1) % len(vs)]
