@@ -15,7 +15,8 @@ FreeCAD 1.0: the same in the Debian 13 root, after `make venv mod` there
 - as AP242: the same model with OCC's AP242 schema (`write.step.schema` AP242DIS);
 - no instances: every solid written out in full.
 
-Prints MB, entities, faces (ADVANCED_FACE), seconds of `Part.read` and solids read."""
+Prints MB, entities, faces (ADVANCED_FACE), seconds of writing (one process, from the
+FCStd), seconds of `Part.read` and solids read."""
 
 import argparse
 import json
@@ -62,7 +63,10 @@ if way == "ap242":  # the same model under AP242's schema name
 if way == "flat":  # every solid in full
     P.CONGRUENT = ()
     P.INSTANCED = ()
+import json, time
+t = time.perf_counter()
 S.export_step(city_buildings(city), os.environ["STEP"])
+json.dump({"write_s": time.perf_counter() - t}, open(os.environ["STEP"] + ".json", "w"))
 """
 
 READ = """
@@ -113,7 +117,10 @@ def main(argv=None):
     assert measure(generate_cmd(src, out, 3, "fcstd", 2, CRS))[2] == 0, "generate failed"
     fcstd = os.path.join(out, f"synthetic-{args.buildings}.FCStd")
     env = {"WORK": args.work, "REPO": os.path.dirname(HERE), "FCSTD": fcstd}
-    print("| STEP | MB | entities | faces | Part.read s | solids |\n|---|---|---|---|---|---|")
+    print(
+        "| STEP | MB | entities | faces | write s | Part.read s | solids |\n"
+        "|---|---|---|---|---|---|---|"
+    )
     for way, title in (
         ("as", "as written"),
         ("occ", "through OCC"),
@@ -129,10 +136,12 @@ def main(argv=None):
         freecadcmd(READ, dict(env, STEP=step, OUT=res))
         with open(res) as f:
             got = json.load(f)
+        with open(step + ".json") as f:
+            wrote = json.load(f)
         c = census(step)
         print(
             f"| {title} | {c['mb']:.1f} | {c['entities']:,} | {c['faces']:,} | "
-            f"{got['read_s']:.1f} | {got['solids']:,} |",
+            f"{wrote['write_s']:.1f} | {got['read_s']:.1f} | {got['solids']:,} |",
             flush=True,
         )
 
