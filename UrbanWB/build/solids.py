@@ -8,6 +8,7 @@ import threading
 import FreeCAD
 
 from ..cad.build import build_shape
+from ..cad.known import notes_of, remember_notes
 from ..cad.result import BuildResult, SolidResult
 from ..cad.solids import shape_volume, top_z
 from ..core.build_params import from_spec
@@ -39,13 +40,15 @@ def as_solid_result(r, lod):
     """A BuildResult as a worker sends it: BREP text, and the volume and top measured here
     (for a large building each is a tenth of a second the parent, a GUI, need not spend)."""
     shape = r.shape
+    names = part_names(lod, shape)
     return SolidResult(
         shape.exportBrepToString() if shape is not None else None,
         r.problems,
         r.note,
         shape_volume(shape) if shape is not None else 0.0,
         r.enclosed,
-        solid_top(shape, part_names(lod, shape)) if shape is not None else None,
+        solid_top(shape, names) if shape is not None else None,
+        notes_of(shape.SubShapes) if names else None,
     )
 
 
@@ -69,6 +72,8 @@ def live_shape(result):
     shape = Part.Shape()
     # False: no progress bar of its own (in the GUI it would reset the run's bar to 0)
     shape.importBrepFromString(result.brep, False)
+    if result.notes:
+        remember_notes(shape.SubShapes, result.notes)
     return shape, result.volume
 
 

@@ -12,11 +12,15 @@ import FreeCAD
 import Part
 import shapely
 from shapely.geometry import Polygon
+from shapely.geometry.polygon import orient
 
 from ..core.detail import PART_NAMES
 from ..core.detail.facade import band_windows, bay_cuts, opening_problems, plan_facade
+from ..core.detail.rings import rings_of
 from ..core.roofs.flat import parapet_ring
 from ..units import MM_PER_M
+from .brep.faces import Prism, Profile, Segment
+from .known import remember_prism, remember_rings
 from .level1 import block
 from .level2 import box3_of, roofed
 from .result import BuildResult
@@ -91,6 +95,32 @@ def _rect_wire(a, d, n, s0, s1, z0, z1, o=0.0, clockwise=False):
     return Part.makePolygon(pts + [pts[0]])
 
 
+def _loop(pts):
+    return Profile("segments", segments=[Segment([p, q]) for p, q in zip(pts, pts[1:] + pts[:1])])
+
+
+def _bay_prism(a, d, n, s0, s1, z0, z1, holes, depth):
+    """The Prism _pierced makes, as planned: the facade rectangle at the wall's face (x along
+    the wall, y up: the outward normal is the wall's direction turned clockwise) with its
+    holes wound the other way, extruded `depth` metres outwards."""
+    if n[0] * d[1] - n[1] * d[0] < 0.5:  # not turned clockwise: y would point down
+        return None
+    w, h = s1 - s0, z1 - z0
+    outer = _loop([(0.0, 0.0), (w, 0.0), (w, h), (0.0, h)])
+    rects = [(h0 - s0, h1 - s0, v0 - z0, v1 - z0) for h0, h1, v0, v1 in holes]
+    cut = [_loop([(u0, v0), (u0, v1), (u1, v1), (u1, v0)]) for u0, u1, v0, v1 in rects]
+    area = w * h - sum((u1 - u0) * (v1 - v0) for u0, u1, v0, v1 in rects)
+    origin = (a[0] + d[0] * s0, a[1] + d[1] * s0, z0)
+    return Prism(origin, (d[0], d[1], 0.0), (n[0], n[1], 0.0), depth, outer, cut, area)
+
+
+def _bay_plan(a, d, n, s0, s1, z0, z1, depth):
+    """(z0, z1, [ground polygon]) of a wall bay: its rectangle in plan (core rings_of)."""
+    p, q = (a[0] + d[0] * s0, a[1] + d[1] * s0), (a[0] + d[0] * s1, a[1] + d[1] * s1)
+    out = (n[0] * depth, n[1] * depth)
+    return z0, z1, [Polygon([p, q, (q[0] + out[0], q[1] + out[1]), (p[0] + out[0], p[1] + out[1])])]
+
+
 def _pierced(a, d, n, s0, s1, z0, z1, holes, depth, problems=None):
     """A facade rectangle with rectangular holes, extruded `depth` metres outwards: a wall
     slab with its window openings, made without a boolean. Its checks go to `problems`
@@ -136,6 +166,7 @@ def _walls(plan, base, top):
         return ring.Solids, [f"Walls: {m}" for m in solid_problems(ring)]
     cells, none = band_windows(plan), ([[] for _ in plan.bands], [])
     t, solids, problems = plan.wall_thickness, [], []
+    plans = []  # (z0, z1, [ground polygon]) per solid (core rings_of)
     # a bay like one made before in this building (its size and holes): that one placed,
     # sharing its geometry, so the exports work each out once (one for all four facades of
     # a house). Not the corner joints: the two halves of a mitred joint meet in one face,
@@ -173,6 +204,7 @@ def _walls(plan, base, top):
                     )
                 )
                 at = (piece.a[0] + piece.d[0] * s0, piece.a[1] + piece.d[1] * s0, z0)
+                plans.append(_bay_plan(piece.a, piece.d, piece.n, s0, s1, z0, z1, t))
                 if key in made:
                     solids.append(_placed(made[key], at, piece.d))
                     continue
@@ -180,9 +212,16 @@ def _walls(plan, base, top):
                     _pierced(piece.a, piece.d, piece.n, s0, s1, z0, z1, holes, t, problems)
                 )
                 made[key] = (solids[-1], at, piece.d)
+                bay = _bay_prism(piece.a, piece.d, piece.n, s0, s1, z0, z1, holes, t)
+                if bay is not None:
+                    remember_prism(solids[-1], bay)
             if placed != len(band):
                 problems.append("an opening crosses a window bay's edge")
-        solids += [_corner(Polygon(c), base, top, problems) for c in piece.corners]
+        for c in piece.corners:
+            solids.append(_corner(Polygon(c), base, top, problems))
+            plans.append((base, top, [Polygon(c)]))
+    # what the exports would work out again from the B-rep (cad/known)
+    remember_rings(solids, rings_of(plans))
     return solids, sorted(set(f"Walls: {m}" for m in problems))
 
 
@@ -226,6 +265,12 @@ def _corner(polygon, base, top, problems):
     solid = face.extrude(FreeCAD.Vector(0, 0, (top - base) * MM_PER_M))
     area = face.Area
     remember_volume(solid, area * (top - base) * MM_PER_M)
+    ccw = list(orient(polygon, 1.0).exterior.coords)[:-1]  # a prism's outer loop runs so
+    up = (0.0, 0.0, 1.0)
+    remember_prism(
+        solid,
+        Prism((0.0, 0.0, base), (1.0, 0.0, 0.0), up, top - base, _loop(ccw), [], polygon.area),
+    )
     if abs(area / MM_PER_M**2 - polygon.area) > 1e-9 * max(polygon.area, 1.0):
         problems.append(
             f"corner face area {area / MM_PER_M**2:g} m2 is not the plan's {polygon.area:g}"

@@ -3,13 +3,11 @@ ellipse profiles for round buildings, arcs kept as IfcArcIndex), IfcRevolvedArea
 it is a solid of revolution (domes and cones over circles), IfcFacetedBrep otherwise (exact
 polygons for planar faces, fine triangles for curved ones). Metres, local frame."""
 
-import dataclasses
 import math
-
-import FreeCAD
 
 from ..cad.brep.faces import Prism, prism_of, solid_faces, weld
 from ..cad.brep.revolved import revolution_of
+from ..cad.known import known_prism, moved_prism
 from ..cad.solids import SharedMemo
 
 PROTOTYPES = 1024  # shared geometries whose prisms GeometryWriter remembers
@@ -54,16 +52,6 @@ def welded_faces(faces, tol=WELD_M):
             continue
         result.append([outer] + [h for h in map(loop, poly[1:]) if h is not None])
     return result
-
-
-def _moved(prism, place):
-    """The prism under a placement (mm): origin and axes move, the profile stays."""
-    o = place.multVec(FreeCAD.Vector(*prism.origin) * 1000.0) / 1000.0
-    x = place.Rotation.multVec(FreeCAD.Vector(*prism.x_axis))
-    z = place.Rotation.multVec(FreeCAD.Vector(*prism.z_axis))
-    return dataclasses.replace(
-        prism, origin=(o.x, o.y, o.z), x_axis=(x.x, x.y, x.z), z_axis=(z.x, z.y, z.z)
-    )
 
 
 IFC_DEFLECTION_MM = 1.0  # curved faces: fine enough for the 0.1 % volume check
@@ -231,13 +219,13 @@ class GeometryWriter:
         """prism_of(solid), worked out once per shared geometry: level-3 window panes and
         frames are placed copies of one prototype per size (the same TShape), so a copy's
         prism is the prototype's moved by the copy's placement."""
-        known = self._protos.find(solid)
+        known = self._protos.find(solid) or known_prism(solid)  # or as the builder made it
         if known is None:
             return self._protos.add(solid, (solid.Placement, prism_of(solid)))[1]
         place, prism = known
         if prism is None:
             return None
-        return _moved(prism, solid.Placement.multiply(place.inverse()))
+        return moved_prism(prism, solid.Placement.multiply(place.inverse()))
 
     def solid(self, solid):
         """(item, prism or None) for a Part solid."""

@@ -8,7 +8,6 @@ from typing import List
 
 import FreeCAD
 import Part
-import shapely
 from shapely.affinity import affine_transform
 from shapely.geometry import Polygon
 from shapely.geometry.polygon import orient
@@ -23,11 +22,11 @@ from ..cad.brep.faces import (
     prism_from_face,
     straight,
 )
+from ..cad.known import known_rings
 from ..cad.solids import SharedMemo
+from ..core.detail.rings import rings_of
 from .ifc_geometry import WELD_M
 from .roof_slabs import roof_slabs
-
-JOIN_M = 1e-9  # wall pieces nearer than this are one ring
 
 
 @dataclass
@@ -135,14 +134,18 @@ def solid_roof_slabs(solid):
     return roof_slabs(ups, solid.BoundBox.ZMin / MM, solid.Volume / MM**3)
 
 
-def wall_rings(solids, rel_tol=1e-6):
+def wall_rings(solids):
     """[(plan polygon, z0, z1)] of level-3 walls that rise straight up, bottom up, band by
-    band: the heights where a solid starts or ends cut them into bands (a storey's wall
-    slabs; the corner joints run through them all), and a band's rings are the union of the
-    ground faces of the solids that span it (slabs and mitred corner pieces merge into one
-    ring, so no sliver corner survives into the IFC). None where there are no solids."""
+    band (core rings_of), from their ground faces; as the builder planned them where it made
+    these very solids (cad/known). None where there are no solids."""
     if not solids:
         return None
+    rings = known_rings(solids)
+    return rings if rings is not None else brep_rings(solids)
+
+
+def brep_rings(solids):
+    """wall_rings worked out from the solids' ground faces."""
     seen = SharedMemo(1024)  # placed copies (a building's wall bays): their prototype's plan moved
     plans = []  # (z0, z1, ground polygons) per solid
     for s in solids:
@@ -153,27 +156,7 @@ def wall_rings(solids, rel_tol=1e-6):
                 plans.append(moved)
                 continue
         plans.append(seen.add(s, (s.Placement, s.Orientation) + _ground_plan(s))[2:])
-    levels = []
-    for z in sorted(z for z0, z1, _ in plans for z in (z0, z1)):
-        if not levels or z - levels[-1] > 1e-6:  # mm: one level, whatever the rounding
-            levels.append(z)
-    out = []
-    for z0, z1 in zip(levels[:-1], levels[1:]):
-        polys = [g for a, b, ps in plans if a < z0 + 1e-6 and b > z1 - 1e-6 for g in ps]
-        if not polys:
-            continue
-        ring = shapely.union_all(polys)
-        # closed by JOIN_M: pieces that meet along an edge, but nanometres apart after the
-        # millimetre B-rep, left a corner joint as a polygon of its own and pinched the ring
-        # at the footprint's corner (a non-manifold wall in the IFC). Not by a union on a
-        # grid of JOIN_M: its snap rounding split a round tower's ring at the joints of
-        # near-straight vertices, two walls each touching the other at a point
-        ring = ring.buffer(JOIN_M, join_style="mitre", mitre_limit=10.0).buffer(
-            -JOIN_M, join_style="mitre", mitre_limit=10.0
-        )
-        geoms = [g for g in getattr(ring, "geoms", [ring]) if g.area > 1e-9]
-        out += [(g, z0 / MM, z1 / MM) for g in geoms]
-    return out
+    return rings_of([(z0 / MM, z1 / MM, polys) for z0, z1, polys in plans])
 
 
 def _ground_plan(s):
