@@ -84,10 +84,14 @@ def known_rings(solids):
 def notes_of(parts):
     """What a worker sends of its notes on a compound's solids, by part and solid index:
     {"prisms": [(part, solid, prism in that solid's frame)], one per shared geometry,
-    "rings": [(part, rings)]}, or None where nothing is noted."""
+    "rings": [(part, rings)]}, or None where nothing is noted. A part whose first solid has
+    no note is taken to have none (the builder notes walls, which start with a noted bay or
+    joint; the panes and frames, a building's most solids, need not each be looked up)."""
     prisms, rings, sent = [], [], SharedMemo(1024)
     for pi, part in enumerate(parts):
         solids = part.Solids
+        if not solids or known_prism(solids[0]) is None:
+            continue
         for si, s in enumerate(solids):
             if sent.find(s) is None and known_prism(s) is not None:
                 sent.add(s, True)

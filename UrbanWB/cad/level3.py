@@ -221,7 +221,7 @@ def _walls(plan, base, top):
             solids.append(_corner(Polygon(c), base, top, problems))
             plans.append((base, top, [Polygon(c)]))
     # what the exports would work out again from the B-rep (cad/known)
-    remember_rings(solids, rings_of(plans))
+    remember_rings(solids, rings_of(plans, plan.walls))
     return solids, sorted(set(f"Walls: {m}" for m in problems))
 
 

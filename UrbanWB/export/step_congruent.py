@@ -5,7 +5,9 @@ next building), so that the file keeps one B-rep a kind."""
 import FreeCAD  # noqa: F401  (before Part)
 import Part
 
+from ..cad.known import prism_now
 from ..cad.solids import SharedMemo
+from ..units import MM_PER_M as MM
 
 
 def _frames(solid, tol):
@@ -64,6 +66,57 @@ def _placement(angle, low):
     return FreeCAD.Placement(rot.multVec(FreeCAD.Vector(*low)), rot)
 
 
+def _noted(solid):
+    """(key, frame matrix) of a wall bay pierced by windows whose prism the builder noted
+    (cad/known), or None. Its profile is drawn from the bay's lower corner along the wall
+    and up, so two bays are alike when their depths and profiles are, or when one is the
+    other turned round (the profile mirrored across its width, the extrusion the other
+    way): no integrals (a facade's hundreds of face areas, its volume) and no vertex
+    frames. The frame (mm) takes the profile's plane to the bay's place. Rectangles only
+    (a bay and its windows): their corners say what they are."""
+    p = prism_now(solid)
+    if p is None or not p.holes or p.outer.kind != "segments":
+        return None
+    loops = [p.outer] + p.holes
+    if any(h.kind != "segments" or len(h.segments) != 4 for h in loops):
+        return None
+    pts = [[seg.points[0] for seg in h.segments] for h in loops]
+    us = [u for u, _ in pts[0]]
+    span = min(us) + max(us)
+    x, z, o = p.x_axis, p.z_axis, p.origin
+    ways = []
+    for turned in (False, True):
+        q = [[(span - u, v) if turned else (u, v) for u, v in h] for h in pts]
+        key = tuple(sorted(tuple(round(c, 7) for c in uv) for uv in q[0]))
+        holes = tuple(
+            sorted(tuple(sorted(tuple(round(c, 7) for c in uv) for uv in h)) for h in q[1:])
+        )
+        ways.append(((round(p.depth, 7), key, holes), turned))
+    (key, turned) = min(ways)
+    if turned:  # the same points seen from the wall's other face
+        o = tuple(o[i] + x[i] * span + z[i] * p.depth for i in range(3))
+        x, z = tuple(-c for c in x), tuple(-c for c in z)
+    y = (z[1] * x[2] - z[2] * x[1], z[2] * x[0] - z[0] * x[2], z[0] * x[1] - z[1] * x[0])
+    frame = FreeCAD.Matrix(
+        x[0], y[0], z[0], o[0] * MM, x[1], y[1], z[1], o[1] * MM, x[2], y[2], z[2], o[2] * MM,
+        0, 0, 0, 1,
+    )  # fmt: skip
+    return ("prism",) + key, frame
+
+
+def _rigid_inverse(m):
+    """The inverse of a rotation and a move: the rotation transposed (a general inverse
+    left 1e-16 where the product should be 0 or 1, and each such real cost a new
+    direction in the file)."""
+    r = [[m.A11, m.A12, m.A13], [m.A21, m.A22, m.A23], [m.A31, m.A32, m.A33]]
+    t = (m.A14, m.A24, m.A34)
+    back = [-sum(r[k][i] * t[k] for k in range(3)) for i in range(3)]
+    return FreeCAD.Matrix(
+        r[0][0], r[1][0], r[2][0], back[0], r[0][1], r[1][1], r[2][1], back[1],
+        r[0][2], r[1][2], r[2][2], back[2], 0, 0, 0, 1,
+    )  # fmt: skip
+
+
 SEEN = 1024  # geometries a part's solids are looked up among (SharedMemo: by geometry_key)
 
 
@@ -99,6 +152,19 @@ def congruent_copies(solids, groups=None, tol=1e-4, compare=True):
         if not compare:
             out.append((s, s))
             seen.add(s, (s, s, None))
+            continue
+        noted = _noted(s)
+        if noted is not None:  # a facade bay as the builder planned it: alike by its plan
+            key, frame = noted
+            for proto, pframe in groups.get(key, ()):
+                placed = frame * _rigid_inverse(pframe)  # the prototype's frame onto this
+                out.append((proto.transformed(placed), proto))
+                seen.add(s, (s, proto, placed))
+                break
+            else:
+                groups.setdefault(key, []).append((s, frame))
+                out.append((s, s))
+                seen.add(s, (s, s, None))
             continue
         key = (
             len(s.Faces),

@@ -261,7 +261,7 @@ def test_level3_step_writes_each_window_prototype_once_and_places_every_window(c
     import numpy as np
 
     text = open(city["files"]["step"]).read()
-    breps = len(re.findall(r"= MANIFOLD_SOLID_BREP\(", text))
+    breps = len(re.findall(r"=\s*MANIFOLD_SOLID_BREP\(", text))
     ours = _solids(city["buildings"])
     windows = sum(
         len(b.Shape.SubShapes[b.PartNames.index(n)].Solids)
@@ -271,7 +271,7 @@ def test_level3_step_writes_each_window_prototype_once_and_places_every_window(c
         if n in b.PartNames
     )
     assert windows > 50
-    assert breps < len(ours) - windows // 2  # the panes and frames are instances
+    assert 0 < breps < len(ours) - windows // 2  # the panes and frames are instances
     back = Part.read(city["files"]["step"]).Solids
 
     def key(s):

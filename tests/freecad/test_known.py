@@ -175,3 +175,52 @@ def test_a_solid_changed_after_the_build_is_not_the_one_noted(built):
     assert known.known_rings(list(solids)[:-1]) is None  # not these walls: one is missing
     edited = [solids[0].translated(FreeCAD.Vector(0, 0, 1))] + list(solids[1:])
     assert known.known_rings(edited) is None
+
+
+@pytest.mark.slow
+def test_the_step_finds_bays_alike_by_their_notes_and_places_each_right(built, monkeypatch):
+    """Bays alike by their noted prisms (step_congruent._noted: no integrals) are as many
+    prototypes as found from their vertices with the notes cleared, and every solid read
+    back sits where the document's is, with its volume."""
+    import re
+
+    def written(name):
+        path = str(built["tmp"] / name)
+        export_file("step", built["buildings"], built["city"], path)
+        return path, len(re.findall(r"=\s*MANIFOLD_SOLID_BREP\(", open(path).read()))
+
+    noted, breps = written("noted.step")
+    monkeypatch.setattr(known, "_PRISMS", SharedMemo(known.KEPT))
+    _, brep_breps = written("brep.step")
+    assert breps <= brep_breps, (breps, brep_breps)
+    print(f"prototypes: {breps} with the notes, {brep_breps} found from the vertices")
+
+    ours = [s for b in built["buildings"] for s in b.Shape.Solids]
+    back = Part.read(noted).Solids
+    assert len(back) == len(ours) > 2000 and 0 < breps < len(ours) // 4
+
+    def key(s):
+        c = s.CenterOfMass
+        return [c.x, c.y, c.z, s.Volume / 1e6]
+
+    def planar(solids):  # domes come back as B-splines, integrated coarsely by FreeCAD
+        return [s for s in solids if all(isinstance(f.Surface, Part.Plane) for f in s.Faces)]
+
+    a, b = [key(s) for s in planar(back)], [key(s) for s in planar(ours)]
+    assert len(a) == len(b)
+    cells = {}  # ours by 10 mm cell of their centre
+    for k in b:
+        cells.setdefault(tuple(int(c // 10) for c in k[:3]), []).append(k)
+
+    def gap(k):  # to the nearest of ours, centre (mm) and volume (cm3)
+        i, j, m = (int(c // 10) for c in k[:3])
+        near = [
+            q
+            for di in (-1, 0, 1)
+            for dj in (-1, 0, 1)
+            for dm in (-1, 0, 1)
+            for q in cells.get((i + di, j + dj, m + dm), ())
+        ]
+        return min((max(abs(u - v) for u, v in zip(k, q)) for q in near), default=1e9)
+
+    assert max(gap(k) for k in a) < 1e-3
