@@ -55,6 +55,18 @@ def prism_now(solid):
     return moved_prism(prism, solid.Placement.multiply(place.inverse()))
 
 
+def planar_by_note(solid):
+    """The solid is noted as a prism of straight edges: all its faces are planes."""
+    known = known_prism(solid)
+    if known is None:
+        return False
+    p = known[1]
+    return all(
+        h.kind == "segments" and all(len(g.points) == 2 for g in h.segments)
+        for h in [p.outer] + p.holes
+    )
+
+
 def _rings_key(solids):
     return solids[0].hashCode(), len(solids)
 

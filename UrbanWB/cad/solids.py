@@ -198,17 +198,18 @@ class SharedMemo:
         return value
 
 
-def is_planar(shape):
+def is_planar(shape, known=None):
     """Every face of the shape is planar. Placed copies of a solid already looked at (a
     level-3 building's window panes and frames share a few prototypes) are not looked at
-    again: they held two thirds of the faces."""
+    again: they held two thirds of the faces. known(solid): True where the solid is known
+    to be planar without looking (cad/known: a wall bay the builder noted)."""
     seen = SharedMemo(1024)
 
     def planar(s):
         if s.ShapeType in ("Compound", "CompSolid"):
             return all(planar(c) for c in s.childShapes())
         solid = s.ShapeType == "Solid"
-        if solid and seen.find(s):
+        if solid and (seen.find(s) or (known is not None and known(s))):
             return True
         if not all(isinstance(f.Surface, Part.Plane) for f in s.Faces):
             return False

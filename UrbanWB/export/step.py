@@ -14,7 +14,8 @@ import tempfile
 import FreeCAD  # noqa: F401  (before Part)
 import Part
 
-from ..cad.solids import is_planar as _planar
+from ..cad.known import planar_by_note
+from ..cad.solids import is_planar
 from .step_congruent import (  # noqa: F401  (here since before they had a module of their own)
     congruent_copies,
     congruent_instances,
@@ -263,6 +264,10 @@ def _data(text):
     head, rest = text.split("\nDATA;\n", 1)
     body = rest.rsplit("\nENDSEC;", 1)[0]
     return head, body
+
+
+def _planar(shape):
+    return is_planar(shape, planar_by_note)
 
 
 def step_order(objects):

@@ -2,6 +2,8 @@
 wall piece repeats on every storey, on the opposite facade, round a round tower and in the
 next building), so that the file keeps one B-rep a kind."""
 
+import math
+
 import FreeCAD  # noqa: F401  (before Part)
 import Part
 
@@ -14,7 +16,6 @@ def _frames(solid, tol):
     """Candidate canonical frames of a planar solid: for each of its longest horizontal
     edges, both ways, the rotation about z that lays the edge along +x. Each is (angle,
     vertices turned by it, less their lowest corner, sorted)."""
-    import math
 
     edges = [
         (e.Length, e.Vertexes[0].Point, e.Vertexes[-1].Point)
@@ -60,7 +61,6 @@ def _same_points(a, b, tol):
 def _placement(angle, low):
     """The motion that takes a canonical solid back to where its frame came from: the
     lowest corner back, then the rotation by `angle` about z."""
-    import math
 
     rot = FreeCAD.Rotation(FreeCAD.Vector(0, 0, 1), math.degrees(angle))
     return FreeCAD.Placement(rot.multVec(FreeCAD.Vector(*low)), rot)
@@ -102,6 +102,32 @@ def _noted(solid):
         0, 0, 0, 1,
     )  # fmt: skip
     return ("prism",) + key, frame
+
+
+def _measured(s):
+    """What two alike solids share: counts, volume, height, face areas. The volume and
+    areas of a solid the builder noted as a prism without holes (a plain bay, a corner
+    joint) come from its profile: no integrals."""
+    faces = s.Faces
+    p = prism_now(s)
+    if p is not None and not p.holes and p.outer.kind == "segments":
+        segs = p.outer.segments
+        if len(faces) == len(segs) + 2 and all(len(g.points) == 2 for g in segs):
+            sides = [math.dist(*g.points) * p.depth * MM**2 for g in segs]
+            return (
+                len(faces),
+                len(s.Edges),
+                round(p.depth * p.area * MM**3, 1),
+                round(s.BoundBox.ZLength, 3),
+                tuple(sorted(round(a, 1) for a in sides + [p.area * MM**2] * 2)),
+            )
+    return (
+        len(faces),
+        len(s.Edges),
+        round(s.Volume, 1),
+        round(s.BoundBox.ZLength, 3),
+        tuple(sorted(round(f.Area, 1) for f in faces)),
+    )
 
 
 def _rigid_inverse(m):
@@ -166,13 +192,7 @@ def congruent_copies(solids, groups=None, tol=1e-4, compare=True):
                 out.append((s, s))
                 seen.add(s, (s, s, None))
             continue
-        key = (
-            len(s.Faces),
-            len(s.Edges),
-            round(s.Volume, 1),
-            round(s.BoundBox.ZLength, 3),
-            tuple(sorted(round(f.Area, 1) for f in s.Faces)),
-        )
+        key = _measured(s)
         frames = None
         for proto, pframe in groups.get(key, ()):
             frames = _frames(s, tol) if frames is None else frames
