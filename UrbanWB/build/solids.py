@@ -8,7 +8,7 @@ import threading
 import FreeCAD
 
 from ..cad.build import build_shape
-from ..cad.known import notes_of, remember_notes
+from ..cad.known import forget_notes, notes_of, remember_notes
 from ..cad.result import BuildResult, SolidResult
 from ..cad.solids import shape_volume, top_z
 from ..core.build_params import from_spec
@@ -41,6 +41,9 @@ def as_solid_result(r, lod):
     (for a large building each is a tenth of a second the parent, a GUI, need not spend)."""
     shape = r.shape
     names = part_names(lod, shape)
+    notes = notes_of(shape.SubShapes) if names else None
+    if notes:  # they leave with the BREP: a worker's memo would only grow
+        forget_notes(shape.SubShapes)
     return SolidResult(
         shape.exportBrepToString() if shape is not None else None,
         r.problems,
@@ -48,7 +51,7 @@ def as_solid_result(r, lod):
         shape_volume(shape) if shape is not None else 0.0,
         r.enclosed,
         solid_top(shape, names) if shape is not None else None,
-        notes_of(shape.SubShapes) if names else None,
+        notes,
     )
 
 

@@ -33,8 +33,30 @@ def moved_prism(prism, place):
     )
 
 
+class _Forget:
+    """Drops every note when a document closes: the notes pin their solids, which a GUI
+    session that opens and closes cities would otherwise keep (up to KEPT of them). The
+    documents still open lose theirs too; their exports then work from the B-rep."""
+
+    def slotDeletedDocument(self, doc):  # noqa: N802 - FreeCAD's observer protocol
+        clear()
+
+
+_forget = None
+
+
+def clear():
+    global _PRISMS
+    _PRISMS = SharedMemo(KEPT)
+    _RINGS.clear()
+
+
 def remember_prism(solid, prism):
     """Note that `solid` (as it is placed now) is `prism` (faces.Prism, metres)."""
+    global _forget
+    if _forget is None:
+        _forget = _Forget()
+        FreeCAD.addDocumentObserver(_forget)
     _PRISMS.add(solid, (solid.Placement, solid.Orientation, prism))
 
 
@@ -112,6 +134,16 @@ def notes_of(parts):
         if r is not None:
             rings.append((pi, r))
     return {"prisms": prisms, "rings": rings} if prisms or rings else None
+
+
+def forget_notes(parts):
+    """Drop the notes on a compound's solids (a worker's, once they are sent)."""
+    for part in parts:
+        solids = part.Solids
+        if solids and known_prism(solids[0]) is not None:
+            for s in solids:
+                _PRISMS.discard(s)
+            _RINGS.pop(_rings_key(solids), None)
 
 
 def remember_notes(parts, notes):

@@ -188,6 +188,16 @@ class SharedMemo:
                 return value
         return None
 
+    def discard(self, shape):
+        """Forget the shape and what shares its geometry."""
+        key = geometry_key(shape)
+        items = [(k, v) for k, v in self._items.get(key, ()) if not shape.isPartner(k)]
+        self._count -= len(self._items.get(key, ())) - len(items)
+        if items:
+            self._items[key] = items
+        else:
+            self._items.pop(key, None)
+
     def add(self, shape, value):
         key = geometry_key(shape)
         self._items.setdefault(key, []).insert(0, (shape, value))

@@ -224,3 +224,40 @@ def test_the_step_finds_bays_alike_by_their_notes_and_places_each_right(built, m
         return min((max(abs(u - v) for u, v in zip(k, q)) for q in near), default=1e9)
 
     assert max(gap(k) for k in a) < 1e-3
+
+
+def test_a_worker_sends_its_notes_and_keeps_none_and_a_closed_document_drops_them(
+    tmp_path, monkeypatch
+):
+    """A worker's notes leave with its BREP (its memo would only grow) and are put on the
+    solids read back; closing a document drops every note (they pin their solids)."""
+    from UrbanWB.build.plan import plan_file
+    from UrbanWB.build.solids import live_shape, solids_of
+
+    monkeypatch.setattr(known, "_PRISMS", SharedMemo(known.KEPT))
+    monkeypatch.setattr(known, "_RINGS", OrderedDict())
+    src = tmp_path / "house.geojson"
+    house = next(f for f in CITY if f["id"] == "house")
+    src.write_text(json.dumps({"type": "FeatureCollection", "features": [house]}))
+    (spec,) = plan_file(str(src), crs="EPSG:25832").buildings
+    built = solids_of(spec, 3)["shapes"][spec.id]  # as in one process: noted
+    walls = built.shape.SubShapes[0].Solids
+    assert all(known.prism_now(s) is not None for s in walls)
+    assert known.known_rings(walls) is not None
+    noted, ring_sets = len(known._PRISMS), len(known._RINGS)
+
+    sent = solids_of(spec, 3, as_brep=True)["shapes"][spec.id]  # as a worker sends it
+    assert len(sent.notes["prisms"]) >= 4 and len(sent.notes["rings"]) == 1
+    assert (len(known._PRISMS), len(known._RINGS)) == (noted, ring_sets)  # its own, dropped
+    shape, _ = live_shape(sent)
+    back = shape.SubShapes[0].Solids
+    assert len(back) == len(walls)
+    for s in back:
+        p = known.prism_now(s)
+        assert p is not None and p.depth * p.area == pytest.approx(s.Volume / 1e9, rel=1e-7)
+    assert known.known_rings(back) is not None
+
+    doc = FreeCAD.newDocument("KnownClosed")
+    FreeCAD.closeDocument(doc.Name)
+    assert len(known._PRISMS) == 0 and not known._RINGS
+    assert known.prism_now(back[0]) is None
