@@ -265,7 +265,7 @@ def _corner(polygon, base, top, problems):
     solid = face.extrude(FreeCAD.Vector(0, 0, (top - base) * MM_PER_M))
     area = face.Area
     remember_volume(solid, area * (top - base) * MM_PER_M)
-    ccw = list(orient(polygon, 1.0).exterior.coords)[:-1]  # a prism's outer loop runs so
+    ccw = list(orient(polygon, 1.0).exterior.coords)[:-1]  # a prism's outer loop: anticlockwise
     up = (0.0, 0.0, 1.0)
     remember_prism(
         solid,
