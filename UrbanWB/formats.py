@@ -17,6 +17,7 @@ class Format:
     export_suffixes: Tuple[str, ...] = ()  # file names the exporter takes for it
     surfaces: bool = False  # B-rep formats: exact or NURBS (--nurbs)
     file_menu: bool = False  # registered in File > Export (IGES and BREP: FreeCAD's own serve)
+    writer: Optional[str] = None  # "module:function" in export/, given an ExportJob
 
 
 FORMATS = {
@@ -31,9 +32,26 @@ FORMATS = {
             (".step", ".stp"),
             surfaces=True,
             file_menu=True,
+            writer="step:write_step",
         ),
-        Format("iges", ".iges", "IGES solids", "IGES", (".iges", ".igs"), surfaces=True),
-        Format("brep", ".brep", "OCC BREP solids", "OCC BREP", (".brep",), surfaces=True),
+        Format(
+            "iges",
+            ".iges",
+            "IGES solids",
+            "IGES",
+            (".iges", ".igs"),
+            surfaces=True,
+            writer="step:write_iges",
+        ),
+        Format(
+            "brep",
+            ".brep",
+            "OCC BREP solids",
+            "OCC BREP",
+            (".brep",),
+            surfaces=True,
+            writer="step:write_brep",
+        ),
         Format(
             "ifc",
             ".ifc",
@@ -41,6 +59,7 @@ FORMATS = {
             "IFC4, georeferenced",
             (".ifc",),
             file_menu=True,
+            writer="ifc:write_ifc",
         ),
         Format(
             "cityjson",
@@ -49,6 +68,7 @@ FORMATS = {
             "CityJSON 2.0",
             (".city.json", ".json"),
             file_menu=True,
+            writer="cityjson:write_cityjson",
         ),
         Format(
             "glb",
@@ -57,6 +77,7 @@ FORMATS = {
             "binary glTF",
             (".glb",),
             file_menu=True,
+            writer="gltf:write_glb",
         ),
         Format("png", ".png", "headless preview picture"),
     )

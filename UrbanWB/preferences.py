@@ -78,7 +78,7 @@ def overrides(prefs=None):
 def workers(prefs=None):
     """Worker processes an import from the GUI builds in: in them, not in FreeCAD's own
     process, the window stays live and Esc is answered while the geometry kernel works."""
-    from .scale.chunks import can_spawn, default_jobs
+    from .run.chunks import can_spawn, default_jobs
 
     n = (get() if prefs is None else prefs)["Workers"] or default_jobs()
     return max(1, n) if can_spawn() else 1

@@ -11,8 +11,6 @@ from dataclasses import dataclass
 import FreeCAD
 from shapely import affinity, wkt
 
-from .build.document import doc_name
-from .build.plan import plan_file
 from .core.gis.classify import GisOptions
 from .core.gis.summary import analyse_spec, divides_differently
 from .core.model import BuildingSpec, Heights
@@ -21,6 +19,8 @@ from .errors import UrbanError
 from .export import outdir as outdir_
 from .make import make_building, make_city
 from .objects.building import division_of, elevation_of
+from .run.document import doc_name
+from .run.plan import plan_file
 
 # Roof shapes tried after the footprint's own, in this order.
 ALTERNATIVE_ROOFS = ("gabled", "hipped", "half-hipped", "flat", "mansard", "gambrel")

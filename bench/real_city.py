@@ -50,7 +50,7 @@ def report_of(out):
 
 def start_up_s():
     """A Python with FreeCAD and UrbanWB's pipeline imported, and nothing done."""
-    cmd = [sys.executable, "-c", "import UrbanWB.deps, FreeCAD, Part, UrbanWB.pipeline"]
+    cmd = [sys.executable, "-c", "import UrbanWB.deps, FreeCAD, Part, UrbanWB.run.pipeline"]
     return min(measure(cmd)[0] for _ in range(3))
 
 

@@ -29,5 +29,5 @@ class SolidResult:
     note: Optional[str] = None
     volume: float = 0.0  # mm3 of its solids, as measured when they were checked
     enclosed: float = 0.0  # as BuildResult.enclosed
-    top: Optional[float] = None  # mm: build/solids.solid_top, measured by the worker
+    top: Optional[float] = None  # mm: run/solids.solid_top, measured by the worker
     notes: Optional[dict] = None  # level 3: what the builder knew of the solids (cad/known)

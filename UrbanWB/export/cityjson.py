@@ -255,3 +255,8 @@ def export_cityjson(buildings, georeference, path, progress=None):
                 progress(1)
         w.close()
     return path, w.count
+
+
+def write_cityjson(job):
+    """formats.FORMATS' CityJSON writer: an ExportJob's buildings (export/job.py)."""
+    return export_cityjson(job.buildings, job.georeference, job.path, progress=job.progress)

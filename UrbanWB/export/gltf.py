@@ -217,3 +217,8 @@ def export_glb(buildings, georeference, path, deflection=DEFLECTION_MM, progress
             progress(1)
     w.write(path)
     return path, w.buildings
+
+
+def write_glb(job):
+    """formats.FORMATS' glTF writer: an ExportJob's buildings (export/job.py)."""
+    return export_glb(job.buildings, job.georeference, job.path, progress=job.progress)

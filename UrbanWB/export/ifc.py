@@ -978,3 +978,15 @@ def export_ifc(buildings, georeference, path, progress=None, source=None, mappin
             progress(1)
     w.write(path)
     return path, w.counts
+
+
+def write_ifc(job):
+    """formats.FORMATS' IFC writer: an ExportJob's buildings (export/job.py)."""
+    return export_ifc(
+        job.buildings,
+        job.georeference,
+        job.path,
+        progress=job.progress,
+        source=job.source,
+        mapping=job.mapping,
+    )

@@ -406,3 +406,16 @@ def export_brep(objects, path, nurbs=False):
     shape = Part.makeCompound([_nurbs(o.Shape, nurbs) for o in _built(objects)])
     shape.exportBrep(path)
     return path
+
+
+def write_step(job):
+    """formats.FORMATS' STEP writer: an ExportJob's buildings (export/job.py)."""
+    return export_step(job.buildings, job.path, nurbs=job.nurbs, progress=job.progress)
+
+
+def write_iges(job):
+    return export_iges(job.buildings, job.path, nurbs=job.nurbs)
+
+
+def write_brep(job):
+    return export_brep(job.buildings, job.path, nurbs=job.nurbs)

@@ -1,2 +1,2 @@
-"""Whole cities: isolated worker processes (pool.py), spatial tiles (tiles.py, tiled.py),
-the job functions the workers run (work.py), and the same tiles on Dask (distributed.py)."""
+"""The machinery of big runs: an isolated pool of FreeCAD worker processes (pool.py) and the
+square tiles a city is cut into (tiles.py). What runs on them is in run/."""

@@ -13,15 +13,19 @@ PKG = os.path.join(REPO, "UrbanWB")
 
 
 def _modules(sub):
-    base = os.path.join(PKG, sub)
-    for name in sorted(os.listdir(base)):
-        if name.endswith(".py"):
-            mod = name[:-3]
-            yield f"UrbanWB.{sub}" + ("" if mod == "__init__" else f".{mod}")
+    """Every module under UrbanWB/<sub>, its subpackages too."""
+    for root, _, files in sorted(os.walk(os.path.join(PKG, sub))):
+        for name in sorted(files):
+            if name.endswith(".py"):
+                rel = os.path.relpath(os.path.join(root, name[:-3]), REPO).replace(os.sep, ".")
+                yield rel[: -len(".__init__")] if rel.endswith(".__init__") else rel
 
 
 def test_core_and_readers_import_with_freecad_blocked():
     mods = list(_modules("core")) + list(_modules("readers"))
+    assert {"UrbanWB.core.roofs.skeleton", "UrbanWB.core.detail", "UrbanWB.core.gis.plot"} <= set(
+        mods
+    )  # the subpackages are walked
     code = (
         "import sys\n"
         "for m in ('FreeCAD', 'FreeCADGui', 'Part', 'Import', 'PySide', 'PySide2'):\n"
@@ -94,15 +98,13 @@ LAYERS = [
     ("UrbanWB.cad",),
     ("UrbanWB.objects",),
     ("UrbanWB.make",),
-    ("UrbanWB.build",),
     ("UrbanWB.export",),
     ("UrbanWB.scale",),
+    ("UrbanWB.run", "UrbanWB.preferences"),
     (
-        "UrbanWB.pipeline",
         "UrbanWB.editing",
         "UrbanWB.variants",
         "UrbanWB.import_preview",
-        "UrbanWB.preferences",
         "UrbanWB.exporter",
     ),
     ("UrbanWB.api",),

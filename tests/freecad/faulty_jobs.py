@@ -8,7 +8,7 @@ import os
 import signal
 import time
 
-from UrbanWB.scale import work
+from UrbanWB.run import work
 
 
 def _faulty(emit, faults):

@@ -692,7 +692,7 @@ def test_batch_writes_every_format_and_times_them(tmp_path):
 
 
 def test_a_failed_side_step_writer_is_an_error_not_a_missing_file(tmp_path):
-    from UrbanWB.export import _finish_side, _start_side_step
+    from UrbanWB.run.outputs import _finish_side, _start_side_step
 
     side = _start_side_step(str(tmp_path / "none.FCStd"), "City", str(tmp_path / "x.step"), False)
     with pytest.raises(RuntimeError, match="x.step failed"):
@@ -706,7 +706,7 @@ def test_parallel_writers_give_the_files_one_process_gives(tmp_path, monkeypatch
     process."""
     from checks.step_check import step_products
 
-    import UrbanWB.export as ex
+    import UrbanWB.run.outputs as ex
 
     monkeypatch.setattr(ex, "_can_fork", lambda: fork)
     doc = FreeCAD.newDocument("Par")
@@ -740,7 +740,7 @@ def test_the_step_writer_is_not_forked_beside_a_python_thread():
     this process is a fresh one instead."""
     import threading
 
-    import UrbanWB.export as ex
+    import UrbanWB.run.outputs as ex
 
     alone = ex._can_fork()
     stop = threading.Event()

@@ -231,8 +231,8 @@ def test_a_worker_sends_its_notes_and_keeps_none_and_a_closed_document_drops_the
 ):
     """A worker's notes leave with its BREP (its memo would only grow) and are put on the
     solids read back; closing a document drops every note (they pin their solids)."""
-    from UrbanWB.build.plan import plan_file
-    from UrbanWB.build.solids import live_shape, solids_of
+    from UrbanWB.run.plan import plan_file
+    from UrbanWB.run.solids import live_shape, solids_of
 
     monkeypatch.setattr(known, "_PRISMS", SharedMemo(known.KEPT))
     monkeypatch.setattr(known, "_RINGS", OrderedDict())

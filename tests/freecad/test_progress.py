@@ -7,7 +7,7 @@ import pytest
 from cities import write_city
 
 from UrbanWB import api
-from UrbanWB.build.document import CANCELLED
+from UrbanWB.run.document import CANCELLED
 
 
 @pytest.fixture(scope="module")

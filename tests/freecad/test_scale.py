@@ -19,8 +19,8 @@ from conftest import REPO  # noqa: E402
 from bench.synthetic_city import city as synthetic_city  # noqa: E402
 from UrbanWB import api  # noqa: E402
 from UrbanWB.core.report import Report  # noqa: E402
+from UrbanWB.run.tiled import generate_tiled, tile_jobs  # noqa: E402
 from UrbanWB.scale.pool import WORKER_NICE, run_jobs  # noqa: E402
-from UrbanWB.scale.tiled import generate_tiled, tile_jobs  # noqa: E402
 
 CRS = "EPSG:25832"
 

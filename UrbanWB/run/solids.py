@@ -1,6 +1,6 @@
 """A building's GIS analysis and solids, apart from its document objects: the workers send
-them back as BREP (scale/work.build_chunk), a one-process batch puts them on its objects
-as they are (build/document.build_into). One path, so the two give the same solids."""
+them back as BREP (run/work.build_chunk), a one-process batch puts them on its objects
+as they are (run/document.build_into). One path, so the two give the same solids."""
 
 import signal
 import threading

@@ -11,11 +11,11 @@ import json
 import os
 import time
 
-from ..build.plan import apply_overrides, gis_options_of, plan_file
 from ..core.report import ReportEntry
 from ..export import outdir as outdir_
-from .pool import run_jobs
-from .tiles import assign_roads, assign_tiles, file_digest, inputs_digest, tile_bbox
+from ..scale.pool import run_jobs
+from ..scale.tiles import assign_roads, assign_tiles, file_digest, inputs_digest, tile_bbox
+from .plan import apply_overrides, gis_options_of, plan_file
 from .work import TILE_FUNC, tile_dir
 
 

@@ -8,14 +8,14 @@ timeout and costs only its building. Dask's worker processes must be allowed chi
     from dask.distributed import Client, LocalCluster
     dask.config.set({"distributed.worker.daemon": False})
     client = Client(LocalCluster(n_workers=2, threads_per_worker=1))   # or Client("tcp://...")
-    report = UrbanWB.scale.tiled.generate_tiled("city.gpkg", "out/", 500, lod=2,
-                                                dask_client=client)
+    report = UrbanWB.api.generate("city.gpkg", "out/", tile_size=500, lod=2,
+                                  dask_client=client)
 
 Every Dask worker needs this repository and FreeCAD importable, and OUTDIR on a file system
 they all share (the parent reads the tiles' report.json files from there).
 """
 
-from .pool import run_jobs
+from ..scale.pool import run_jobs
 from .work import TILE_FUNC
 
 

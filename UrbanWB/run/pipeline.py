@@ -9,27 +9,27 @@ import time
 
 import FreeCAD
 
-from .build.document import Stream, build_into, doc_name, store_report
-from .build.plan import apply_overrides, check_overrides, gis_options_of, plan_file
-from .build.solids import units_of
-from .errors import UrbanError
-from .export import outdir as outdir_
-from .export import write_outputs
-from .formats import DEFAULT_FORMATS, check_formats
-from .make import make_city, make_pieces, make_roads
-from .make.names import bulk
-from .make.tree import expand
-from .objects.building import leaves_of
-from .preferences import tree_up_to
-from .scale.chunks import (
+from ..errors import UrbanError
+from ..export import outdir as outdir_
+from ..formats import DEFAULT_FORMATS, check_formats
+from ..make import make_city, make_pieces, make_roads
+from ..make.names import bulk
+from ..make.tree import expand
+from ..objects.building import leaves_of
+from ..preferences import tree_up_to
+from ..scale.pool import WarmWorkers
+from .chunks import (
     CHUNK_FUNC,
     DEFAULT_TIMEOUT_S,
     build_in_workers,
     can_spawn,
     default_jobs,
 )
-from .scale.pool import WarmWorkers
-from .scale.tiled import generate_tiled
+from .document import Stream, build_into, doc_name, store_report
+from .outputs import write_outputs
+from .plan import apply_overrides, check_overrides, gis_options_of, plan_file
+from .solids import units_of
+from .tiled import generate_tiled
 
 
 def import_footprints(
@@ -208,7 +208,7 @@ def generate(
 
     `jobs`: worker processes (default: every CPU). `timeout`: seconds one building may
     spend in the geometry kernel before it is reported failed. `tile_size` (metres): build
-    and write the city tile by tile (OUTDIR/tiles/, OUTDIR/index.json; see scale/tiled.py),
+    and write the city tile by tile (OUTDIR/tiles/, OUTDIR/index.json; see run/tiled.py),
     in bounded memory; `resume` keeps the tiles a killed run finished; `dask_client` runs
     the tiles on a Dask cluster. `params`: the parameter-set table (a name in
     templates/params or a JSON file); `overrides`: {key: value} over every building's set."""

@@ -4,9 +4,9 @@ chunk by chunk; the parent puts each result into its document as it comes."""
 import os
 import sys
 
-from ..build.solids import units_of
 from ..interpreter import freecadcmd, is_python
-from .pool import run_jobs
+from ..scale.pool import run_jobs
+from .solids import units_of
 from .work import CHUNK_FUNC
 
 

@@ -12,19 +12,19 @@ import time
 
 import FreeCAD
 
-from ..build.document import build_into, doc_name, store_report
-from ..build.solids import solids_of
 from ..core.report import Report
 from ..export import outdir as outdir_
-from ..export import write_outputs
 from ..interpreter import fault_point
 from ..make import make_city, make_roads
 from ..make.names import bulk
-from .tiles import file_digest
+from ..scale.tiles import file_digest
+from .document import build_into, doc_name, store_report
+from .outputs import write_outputs
+from .solids import solids_of
 
 # the job functions by dotted path, as workers load them (keep: running pools name them)
-CHUNK_FUNC = "UrbanWB.scale.work:build_chunk"
-TILE_FUNC = "UrbanWB.scale.work:run_tile"
+CHUNK_FUNC = "UrbanWB.run.work:build_chunk"
+TILE_FUNC = "UrbanWB.run.work:run_tile"
 
 
 def build_chunk(payload, failed, done, emit):

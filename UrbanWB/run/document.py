@@ -55,12 +55,12 @@ def build_into(
 ):
     """Make a Building object per top-level spec in `doc`; returns those that built.
 
-    `results`: {id: worker result (see scale/work.build_chunk)} whose GIS fields and solids are
+    `results`: {id: worker result (see run/work.build_chunk)} whose GIS fields and solids are
     used as they are; other buildings are analysed and built here. `failed`: {id: reason}
     for buildings that must not be tried again (a worker timed out or crashed on them).
     `emit("start", id)` announces each building (the tile worker's clock). `clock_s`: the
     buildings without a worker result are built here apart from their objects
-    (build/solids.py), each on a clock of that many seconds (the timeout of a one-process
+    (run/solids.py), each on a clock of that many seconds (the timeout of a one-process
     run). `alive()` after each object made: a GUI stays painted through a building of
     many parts. Every spec ends in the report: built, fallback, or failed with a reason."""
     results, failed = results or {}, failed or {}
