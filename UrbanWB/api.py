@@ -8,14 +8,15 @@ all call these functions. Works headless; view providers are added only when the
 A facade (as Draft.py is): the functions live in the modules named below.
 """
 
+from .core.options import DEFAULT_TIMEOUT_S, RunOptions
 from .errors import UrbanError
 from .formats import DEFAULT_FORMATS, FORMATS
 from .make import make_building, make_city, make_piece_boxes, make_pieces, make_roads
 from .objects.queries import city_buildings, city_roads, is_building
-from .run.chunks import DEFAULT_TIMEOUT_S, default_jobs
-from .run.document import build_into, doc_name, store_report
+from .run.chunks import default_jobs
+from .run.document import Hooks, Outcomes, build_into, doc_name, store_report
 from .run.pipeline import generate, import_footprints
-from .run.plan import gis_options_of, plan_file
+from .run.plan import plan_file
 
 KNOWN_FORMATS = tuple(FORMATS)
 
@@ -30,11 +31,13 @@ __all__ = [
     "make_pieces",
     "make_piece_boxes",
     "build_into",
+    "Outcomes",
+    "Hooks",
     "store_report",
     "city_buildings",
     "city_roads",
     "is_building",
-    "gis_options_of",
+    "RunOptions",
     "doc_name",
     "default_jobs",
     "DEFAULT_FORMATS",

@@ -243,6 +243,33 @@ def _key_values(items, flag):
     return out or None
 
 
+def run_options(args):
+    """The RunOptions of a `generate` command line (UrbanError for a bad value)."""
+    from .core.options import RunOptions
+
+    return RunOptions(
+        crs=args.crs,
+        target_crs=args.target_crs,
+        lod=args.lod,
+        formats=tuple(args.format.split(",")),
+        jobs=args.jobs,
+        mapping=args.mapping,
+        layer=args.layer,
+        storey_height=args.storey_height,
+        pieces=args.pieces,
+        tree=args.tree,
+        gis_options=args.gis,
+        nurbs=args.nurbs,
+        timeout=args.timeout,
+        tile_size=args.tile_size,
+        resume=args.resume,
+        dem=args.dem,
+        vertical_crs=args.vertical_crs,
+        params=args.params,
+        overrides=_key_values(args.overrides, "--set"),
+    )
+
+
 def _dask_client(address):
     if not address:
         return None
@@ -343,27 +370,9 @@ def _main(argv=None):
         report = generate(
             args.input,
             args.output,
-            crs=args.crs,
-            target_crs=args.target_crs,
-            lod=args.lod,
-            formats=args.format.split(","),
-            jobs=args.jobs,
-            mapping=args.mapping,
-            layer=args.layer,
-            storey_height=args.storey_height,
+            run_options(args),
             progress=progress,
-            pieces=args.pieces,
-            tree=args.tree,
-            gis_options=args.gis,
-            nurbs=args.nurbs,
-            timeout=args.timeout,
-            tile_size=args.tile_size,
-            resume=args.resume,
             dask_client=_dask_client(args.dask),
-            dem=args.dem,
-            vertical_crs=args.vertical_crs,
-            params=args.params,
-            overrides=_key_values(args.overrides, "--set"),
         )
     except UrbanError as e:
         if bar is not None:

@@ -78,7 +78,7 @@ def _shifted(spec, dx, variant, own):
 def make_variants(path, fid, n, outdir, crs=None, target_crs=None, lod=3, mapping=None):
     """Build n variants of feature `fid` of a file side by side: writes OUTDIR/<id>-variants
     .FCStd, .png and .json. Returns the list of dicts written to the JSON."""
-    plan = plan_file(path, crs, target_crs, mapping)
+    plan = plan_file(path, crs=crs, target_crs=target_crs, mapping=mapping)
     spec = plan.specs_by_id.get(fid)
     if spec is None:
         raise UrbanError(f"no footprint with id {fid!r} in {path}")

@@ -68,6 +68,16 @@ class RunOptions:
         base = options if options is not None else cls()
         return base.but(**changes) if changes else base
 
+    def changes(self):
+        """{name: value} of the options that differ from the defaults: a console line's
+        `RunOptions(**changes)`."""
+        default = RunOptions()
+        return {
+            f.name: getattr(self, f.name)
+            for f in fields(self)
+            if getattr(self, f.name) != getattr(default, f.name)
+        }
+
     def _check_numbers(self):
         if isinstance(self.lod, bool) or self.lod not in (1, 2, 3):
             raise UrbanError(f"level of detail must be 1, 2 or 3, not {self.lod}")

@@ -4,6 +4,7 @@ No FreeCAD here. The FreeCAD layer turns each BuildingSpec into a Building objec
 """
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Dict, List
 
 import numpy as np
@@ -15,6 +16,7 @@ from .crs import CRSError, Frame, looks_geographic, vertical_of
 from .gis.summary import analyse_spec
 from .mapping import load_mapping
 from .model import ROLE_BUILDING, ROLE_PART, BuildingSpec, Georeference
+from .options import RunOptions
 from .params import load_table
 from .repair import MIN_AREA_M2, MIN_PART_AREA_M2, repair_footprint
 from .report import Report, ReportEntry
@@ -147,32 +149,57 @@ class FeatureFilter:
         return None
 
 
-def plan_city(
-    read_result,
-    source_name="",
-    target_crs=None,
-    mapping=None,
-    storey_height=None,
-    gis_options=None,
-    params=None,
-    analyse=True,
-    select=None,
-    dem=None,
-    vertical_crs=None,
-):
-    """Plan every feature of a ReadResult. Per-feature problems go to the report.
-    `gis_options` (a GisOptions) tunes the GIS module's tolerances; `params` names the
-    parameter table (else the mapping's, else templates/params/default.json).
-    analyse=False leaves the GIS module (most of the planning time) to the caller, which
-    runs `analyse_building` on each top-level spec, in worker processes for a big city.
-    `select`: a FeatureFilter; features it leaves out are reported skipped.
-    `dem`: a GeoTIFF (path) of ground heights for the buildings the source gives none;
-    `vertical_crs` ('EPSG:N') names the heights' datum where neither the file nor the DEM do."""
-    frame = make_frame(read_result, target_crs)
-    mp = mapping if mapping is not None else load_mapping(read_result.mapping)
-    if isinstance(mp, str):
-        mp = load_mapping(mp)
-    table = load_table(params or mp.parameter_table)
+def plan_city(read_result, source_name="", options=None, analyse=True, **changes):
+    """Plan every feature of a ReadResult by its RunOptions (or `changes` to the defaults).
+    Per-feature problems go to the report. The parameter table is `options.params`, else
+    the mapping's, else templates/params/default.json. analyse=False leaves the GIS module
+    (most of the planning time) to the caller, which runs `analyse_building` on each
+    top-level spec, in worker processes for a big city. Features `options.ids` and
+    `options.bbox` leave out are reported skipped. Buildings the source gives no ground
+    stand on `options.dem`, in `options.vertical_crs` where neither file nor DEM say."""
+    options = RunOptions.of(options, **changes)
+    frame = make_frame(read_result, options.target_crs)
+    mp = load_mapping(options.mapping or read_result.mapping)
+    at = _Planning(frame, mp, load_table(options.params or mp.parameter_table), options)
+    at.report = report = _report_of(read_result, source_name, frame, mp)
+    specs, entries = at.specs, at.entries
+    for f, fid in zip(read_result.features, _unique_ids([f.id for f in read_result.features])):
+        try:
+            _plan_feature(f, fid, at)
+        except Exception as e:  # one malformed feature costs its own line, not the file
+            _unplanned(at, f, fid, e)
+    _attach_parts(specs, entries)
+    top = _top_level(specs, entries)
+    _neighbour_roofs(specs, entries)
+    for spec in top:
+        if analyse:
+            analyse_building(spec, options.gis_options)
+        fill_entries(report, spec)
+    geo = _seat(top, frame, read_result, report, options.dem, options.vertical_crs)
+    roads = _plan_roads(frame, read_result.roads, report, at.select)
+    return CityPlan(georeference=geo, buildings=top, report=report, specs_by_id=specs, roads=roads)
+
+
+@dataclass
+class _Planning:
+    """What every feature of one plan is planned with, and what it adds to."""
+
+    frame: Frame
+    mapping: object  # core.mapping.Mapping
+    table: object  # core.params.ParameterTable
+    options: RunOptions
+    report: Report = None
+    specs: Dict[str, BuildingSpec] = field(default_factory=dict)
+    entries: Dict[str, ReportEntry] = field(default_factory=dict)
+
+    @cached_property
+    def select(self):
+        o = self.options
+        return FeatureFilter(o.ids, o.bbox) if o.ids or o.bbox else None
+
+
+def _report_of(read_result, source_name, frame, mp):
+    """The plan's Report, before its features: the reader's notes and the georeference."""
     report = Report(
         source=source_name,
         format=read_result.format,
@@ -188,24 +215,12 @@ def plan_city(
         "origin_n": geo.origin_n,
         "mapping": mp.name,
     }
-    specs, entries = {}, {}
-    unique = _unique_ids([f.id for f in read_result.features])
-    for f, fid in zip(read_result.features, unique):
-        try:
-            _plan_feature(
-                f, fid, frame, mp, table, params, storey_height, select, specs, entries, report
-            )
-        except Exception as e:  # one malformed feature costs its own line, not the file
-            entry = entries.get(fid)
-            if entry is None:
-                entry = ReportEntry(id=fid, status="failed", role=f.role)
-                entries[fid] = entry
-                report.entries.append(entry)
-            entry.status = "failed"
-            entry.reason = f"could not be planned ({type(e).__name__}: {e})"
-            specs.pop(fid, None)
+    return report
 
-    _attach_parts(specs, entries)
+
+def _top_level(specs, entries):
+    """The specs that stand on their own (parts hang below them), each with a footprint: a
+    building made only of parts stands on their union."""
     top = []
     for fid, spec in specs.items():
         entry = entries[fid]
@@ -218,6 +233,11 @@ def plan_city(
             union = shapely.union_all([shapely.from_wkt(p.footprint_wkt) for p in spec.parts])
             spec.footprint_wkt, spec.area_m2 = union.wkt, union.area
         top.append(spec)
+    return top
+
+
+def _neighbour_roofs(specs, entries):
+    """Roof directions the data leave open, from the neighbours (in place)."""
     # lean-to roofs without a direction fall away from the wall they share
     for fid, bearing in lean_to_bearings(list(specs.values())).items():
         specs[fid].roof_direction = bearing
@@ -233,13 +253,18 @@ def plan_city(
             entries[fid].warnings.append(
                 "ridge runs across the walls it shares with its neighbours (a row of houses)"
             )
-    for spec in top:
-        if analyse:
-            analyse_building(spec, gis_options)
-        fill_entries(report, spec)
-    geo = _seat(top, frame, read_result, report, dem, vertical_crs)
-    roads = _plan_roads(frame, read_result.roads, report, select)
-    return CityPlan(georeference=geo, buildings=top, report=report, specs_by_id=specs, roads=roads)
+
+
+def _unplanned(at, f, fid, e):
+    """A feature whose planning raised: failed, with the error, and no spec."""
+    entry = at.entries.get(fid)
+    if entry is None:
+        entry = ReportEntry(id=fid, status="failed", role=f.role)
+        at.entries[fid] = entry
+        at.report.entries.append(entry)
+    entry.status = "failed"
+    entry.reason = f"could not be planned ({type(e).__name__}: {e})"
+    at.specs.pop(fid, None)
 
 
 def _seat(top, frame, read_result, report, dem, vertical_crs):
@@ -373,13 +398,16 @@ def _fill_entry(entry, spec):
     entry.storeys = spec.heights.storeys
 
 
-def _plan_feature(f, fid, frame, mp, table, params, storey_height, select, specs, entries, report):
-    """One feature's report entry and (where it can be built) its BuildingSpec."""
+def _plan_feature(f, fid, at):
+    """One feature's report entry and (where it can be built) its BuildingSpec, planned
+    with `at` (a _Planning)."""
+    frame, mp, table, specs = at.frame, at.mapping, at.table, at.specs
+    storey_height, select = at.options.storey_height, at.select
     entry = ReportEntry(
         id=fid, status="built", role=f.role, parent=f.parent_id, warnings=list(f.warnings)
     )
-    entries[fid] = entry
-    report.entries.append(entry)
+    at.entries[fid] = entry
+    at.report.entries.append(entry)
     if f.skip_reason:
         entry.status, entry.reason = "skipped", f.skip_reason
         return
@@ -432,7 +460,7 @@ def _plan_feature(f, fid, frame, mp, table, params, storey_height, select, specs
         repairs=entry.repairs,
         defaulted=entry.defaulted,
         parameter_set=set_name,
-        parameter_table=params or mp.parameter_table,
+        parameter_table=at.options.params or mp.parameter_table,
     )
     if resolved.name:
         specs[fid].attrs.setdefault("name", resolved.name)

@@ -45,9 +45,10 @@ class ImportFootprints:
 
         if not panel:
             from .. import preferences
+            from ..core.options import RunOptions
 
             opts = {k: v for k, v in preferences.import_options().items() if v is not None}
-            run_import(path, opts)
+            run_import(path, RunOptions.of(**opts))
             return None
         p = ImportPanel(path)
         FreeCADGui.Control.showDialog(p)

@@ -12,6 +12,8 @@ from PySide import QtGui
 
 from .. import preferences
 from ..core.mapping import TEMPLATES_DIR
+from ..core.options import RunOptions
+from ..errors import UrbanError
 
 PARAMS_DIR = os.path.join(os.path.dirname(TEMPLATES_DIR), "params")
 
@@ -130,7 +132,7 @@ class ImportPanel:
                 self.table.setItem(r, c + 1, QtGui.QTableWidgetItem(row[f]))
 
     def options(self):
-        """The import_footprints keyword arguments the panel stands for."""
+        """The RunOptions the panel stands for (UrbanError or ValueError for a bad value)."""
         opts = {"lod": self.lod.currentIndex() + 1}
         if self.tree.isChecked():
             opts["tree"] = True
@@ -156,12 +158,12 @@ class ImportPanel:
                 opts[k] = prefs[k]
         if prefs["jobs"] > 1:
             opts["jobs"] = prefs["jobs"]
-        return opts
+        return RunOptions.of(**opts)
 
     def accept(self):
         try:
             opts = self.options()
-        except ValueError as e:
+        except (ValueError, UrbanError) as e:
             QtGui.QMessageBox.warning(self.form, "Import footprints", str(e))
             return False
         FreeCADGui.Control.closeDialog()
@@ -176,12 +178,14 @@ class ImportPanel:
         return int(QtGui.QDialogButtonBox.Ok | QtGui.QDialogButtonBox.Cancel)
 
 
-def run_import(path, opts):
-    """The import as a replayable console line, in one transaction, with a progress bar."""
+def run_import(path, options):
+    """The import as a replayable console line, in one transaction, with a progress bar.
+    `options`: a RunOptions (the toolbar's, the panel's)."""
     if FreeCAD.ActiveDocument is None:
         FreeCAD.newDocument("City")
     doc = FreeCAD.ActiveDocument
-    args = "".join(f", {k}={v!r}" for k, v in opts.items())
+    made = ", ".join(f"{k}={v!r}" for k, v in options.changes().items())
+    args = f", UrbanWB.api.RunOptions({made})"
     doc.openTransaction("Import footprints")
     try:
         FreeCADGui.doCommand("import UrbanWB.api, UrbanWB.gui.progress")

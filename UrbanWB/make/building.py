@@ -47,7 +47,8 @@ def make_building(doc, spec, detail=1):
     obj.BuildingType = spec.building_type
     obj.ParameterTable = spec.parameter_table
     obj.ParameterSet = spec.parameter_set
-    pset = load_table(spec.parameter_table).values(spec.parameter_set)
+    # the set's values with the run's --set over them (a colour among them)
+    pset = load_table(spec.parameter_table).values(spec.parameter_set, spec.overrides)
     # the attributes' colours win; the parameter set fills in the rest
     obj.BuildingColour = colour_to_rgb(spec.building_colour or pset["wall_colour"])
     obj.RoofColour = colour_to_rgb(spec.roof_colour or pset["roof_colour"])

@@ -18,25 +18,24 @@ def default_jobs():
         return max(1, os.cpu_count() or 1)
 
 
-DEFAULT_TIMEOUT_S = 120.0  # one building in the geometry kernel, in worker processes
-
-
 def can_spawn():
     """Whether this process can start FreeCAD workers: a Python can; the FreeCAD application
     and FreeCADCmd can where a freecadcmd runs them (interpreter.worker_executable)."""
     return is_python(sys.executable) or freecadcmd() is not None
 
 
-def build_in_workers(
-    specs, lod, jobs, gis_options, timeout, progress, chunk=32, ready=None, warm=None
-):
-    """The GIS module and the solids of every building in `jobs` isolated workers (taken
-    from `warm`, pool.WarmWorkers of CHUNK_FUNC, first).
+def build_in_workers(specs, options, progress, ready=None, warm=None, chunk=32):
+    """The GIS module and the solids of every building in `options.jobs` isolated workers
+    (taken from `warm`, pool.WarmWorkers of CHUNK_FUNC, first), each building on a clock of
+    `options.timeout` seconds.
     `ready(results, failed)` is called as results come in, `progress(done, total)` in solids
     (a building's parts, or the building) at least every pool.POLL_S. Returns ({id: result},
     {id: failure reason}, cancelled)."""
     jobs_list = [
-        (i, {"specs": specs[i : i + chunk], "lod": lod, "gis_options": gis_options})
+        (
+            i,
+            {"specs": specs[i : i + chunk], "lod": options.lod, "gis_options": options.gis_options},
+        )
         for i in range(0, len(specs), chunk)
     ]
     units = {s.id: units_of(s) for s in specs}
@@ -54,7 +53,7 @@ def build_in_workers(
         )
         return progress(done, total)
 
-    out = run_jobs(CHUNK_FUNC, jobs_list, jobs, timeout, tick, warm=warm)
+    out = run_jobs(CHUNK_FUNC, jobs_list, options.jobs, options.timeout, tick, warm=warm)
     failed = dict(out.failed)
     for key, reason in out.job_errors.items():  # a chunk lost as a whole: its unbuilt buildings
         for spec in dict(jobs_list)[key]["specs"]:

@@ -3,7 +3,8 @@ worker's solid, and every spec accounted for in the report."""
 
 import json
 import time
-from dataclasses import asdict
+from dataclasses import asdict, dataclass, field
+from typing import Callable, Optional
 
 from ..cad.solids import shape_volume
 from ..core.detail import part_names
@@ -39,93 +40,125 @@ def store_report(city, report):
 CANCELLED = "run cancelled before this building"
 
 
-def build_into(
-    doc,
-    specs,
-    report,
-    lod,
-    results=None,
-    failed=None,
-    progress=None,
-    gis_options=None,
-    emit=None,
-    cancelled=False,
-    clock_s=None,
-    alive=None,
-):
-    """Make a Building object per top-level spec in `doc`; returns those that built.
+@dataclass
+class Outcomes:
+    """What a run knows of its buildings before they are made here: `results` {id: worker
+    result (see run/work.build_chunk)} whose GIS fields and solids are used as they are;
+    `failed` {id: reason} for buildings not to be tried again (a worker timed out or
+    crashed on them); `cancelled`: the user stopped the run."""
 
-    `results`: {id: worker result (see run/work.build_chunk)} whose GIS fields and solids are
-    used as they are; other buildings are analysed and built here. `failed`: {id: reason}
-    for buildings that must not be tried again (a worker timed out or crashed on them).
-    `emit("start", id)` announces each building (the tile worker's clock). `clock_s`: the
-    buildings without a worker result are built here apart from their objects
-    (run/solids.py), each on a clock of that many seconds (the timeout of a one-process
-    run). `alive()` after each object made: a GUI stays painted through a building of
-    many parts. Every spec ends in the report: built, fallback, or failed with a reason."""
-    results, failed = results or {}, failed or {}
+    results: dict = field(default_factory=dict)
+    failed: dict = field(default_factory=dict)
+    cancelled: bool = False
+
+
+@dataclass(frozen=True)
+class Hooks:
+    """Calls out of a build: `progress(done, total)` in solids (False: stop);
+    `emit("start", id)` announces each building (the tile worker's clock); `alive()` after
+    each object made, so a GUI stays painted through a building of many parts."""
+
+    progress: Optional[Callable] = None
+    emit: Optional[Callable] = None
+    alive: Optional[Callable] = None
+
+
+class _Steps:
+    """The solids counted against `progress`; `cancelled` once it returned False (the
+    building on hand is finished, and the calls go on: they keep a GUI painted while the
+    run winds up)."""
+
+    def __init__(self, progress, total, cancelled):
+        self.progress, self.total, self.cancelled, self.done = progress, total, cancelled, 0
+
+    def __call__(self, *_):
+        self.done += 1
+        if self.progress is not None and self.progress(self.done, self.total) is False:
+            self.cancelled = True
+
+    def up_to(self, n):
+        while self.done < n:
+            self()
+
+
+def build_into(doc, specs, report, options, outcomes=None, hooks=Hooks(), clock_s=None):
+    """Make a Building object per top-level spec in `doc` at `options.lod`; returns those
+    that built. Buildings without a worker result (`outcomes`) are analysed and built
+    here, apart from their objects (run/solids.py) on a clock of `clock_s` seconds where it
+    is given (the timeout of a one-process run). Every spec ends in the report: built,
+    fallback, or failed with a reason."""
+    outcomes = outcomes or Outcomes()
+    steps = _Steps(hooks.progress, sum(units_of(s) for s in specs), outcomes.cancelled)
     built = []
-    total = sum(units_of(s) for s in specs)
-    done = 0
-
-    def step(*_):
-        """One solid more; False once the user cancelled (the building on hand is finished,
-        and the calls go on: they keep a GUI painted while the run winds up)."""
-        nonlocal done, cancelled
-        done += 1
-        if progress is not None and progress(done, total) is False:
-            cancelled = True
-
     for spec in specs:
-        item = results.get(spec.id)
-        reason = failed.get(spec.id) or (CANCELLED if cancelled and item is None else None)
-        if not reason:
-            trail(f"building {spec.id}")  # what a crash of FreeCAD itself was on
-        start = done
-        if not reason and item is None and clock_s:
-            try:
-                with Clock(clock_s):
-                    item = solids_of(spec, lod, gis_options, step=step)
-            except BuildTimeout as e:
-                reason = str(e)
+        start = steps.done
+        item, reason = _solids_for(spec, options, outcomes, steps, clock_s)
         if reason:
-            fill_entries(report, spec)
-            for s in [spec] + spec.parts:
-                e = report.entry(s.id)
-                if e is not None:
-                    e.status, e.reason = "failed", reason
-            while done < start + units_of(spec):
-                step()
-            continue
-        if emit is not None:
-            emit("start", spec.id)
-        if item is not None:
-            set_gis_results(spec, item["gis"])
+            _failed(report, spec, reason)
         else:
-            analyse_building(spec, gis_options)
-        fill_entries(report, spec)
-        obj = make_building(doc, spec, lod)
-        tops = {}  # measured by the worker
-        for o in list(obj.Parts) + [obj]:
-            if item is not None and o.SourceId in item["shapes"]:
-                set_shape(o, item["shapes"][o.SourceId])
-                tops[o.SourceId] = getattr(item["shapes"][o.SourceId], "top", None)
+            obj = _make(doc, spec, report, options, item, steps, hooks)
+            if obj.BuildStatus in ("built", "fallback"):
+                built.append(obj)
             else:
-                o.recompute()
-                # recompute() leaves it touched: doc.recompute() would build it again
-                o.purgeTouched()
-            if item is None and done < start + units_of(spec):
-                step()  # a part's solid built here
-            elif alive is not None:
-                alive()
-        record(report, obj, tops)
-        if obj.BuildStatus in ("built", "fallback"):
-            built.append(obj)
-        else:
-            remove(doc, obj)
-        while done < start + units_of(spec):  # results from elsewhere, or the outline
-            step()
+                remove(doc, obj)
+        steps.up_to(start + units_of(spec))  # results from elsewhere, or the outline
     return built
+
+
+def _solids_for(spec, options, outcomes, steps, clock_s):
+    """(a worker's or this process's result for `spec`, or None to build it on its object;
+    why it must not be built, or None)."""
+    item = outcomes.results.get(spec.id)
+    reason = outcomes.failed.get(spec.id) or (
+        CANCELLED if steps.cancelled and item is None else None
+    )
+    if reason:
+        return None, reason
+    trail(f"building {spec.id}")  # what a crash of FreeCAD itself was on
+    if item is None and clock_s:
+        try:
+            with Clock(clock_s):
+                item = solids_of(spec, options.lod, options.gis_options, step=steps)
+        except BuildTimeout as e:
+            return None, str(e)
+    return item, None
+
+
+def _failed(report, spec, reason):
+    fill_entries(report, spec)
+    for s in [spec] + spec.parts:
+        e = report.entry(s.id)
+        if e is not None:
+            e.status, e.reason = "failed", reason
+
+
+def _make(doc, spec, report, options, item, steps, hooks):
+    """The Building object of `spec`, its solids from `item` or built on it; its report
+    lines filled."""
+    if hooks.emit is not None:
+        hooks.emit("start", spec.id)
+    if item is not None:
+        set_gis_results(spec, item["gis"])
+    else:
+        analyse_building(spec, options.gis_options)
+    fill_entries(report, spec)
+    obj = make_building(doc, spec, options.lod)
+    start = steps.done
+    tops = {}  # measured by the worker
+    for o in list(obj.Parts) + [obj]:
+        if item is not None and o.SourceId in item["shapes"]:
+            set_shape(o, item["shapes"][o.SourceId])
+            tops[o.SourceId] = getattr(item["shapes"][o.SourceId], "top", None)
+        else:
+            o.recompute()
+            # recompute() leaves it touched: doc.recompute() would build it again
+            o.purgeTouched()
+        if item is None and steps.done < start + units_of(spec):
+            steps()  # a part's solid built here
+        elif hooks.alive is not None:
+            hooks.alive()
+    record(report, obj, tops)
+    return obj
 
 
 class Stream:
@@ -136,9 +169,9 @@ class Stream:
 
     PER_CALL_S = 0.05
 
-    def __init__(self, doc, specs, report, lod, gis_options, alive=None, then=None):
+    def __init__(self, doc, specs, report, options, alive=None, then=None):
         self.doc, self.specs, self.report = doc, specs, report
-        self.lod, self.gis_options, self.alive = lod, gis_options, alive
+        self.options, self.alive = options, alive
         self.built, self.done = [], 0
         # then(objects): more work on each new object while the workers go on (CAD-tree
         # mode expands it: one process alone took as long again as the solids)
@@ -155,11 +188,9 @@ class Stream:
                 self.doc,
                 self.specs[self.done : self.done + 1],
                 self.report,
-                self.lod,
-                items,
-                failed,
-                gis_options=self.gis_options,
-                alive=self.alive,
+                self.options,
+                Outcomes(items, failed),
+                Hooks(alive=self.alive),
             )
             self.done += 1
             if self.then is not None and self.handed < len(self.built):

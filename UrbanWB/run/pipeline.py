@@ -9,9 +9,9 @@ import time
 
 import FreeCAD
 
+from ..core.options import RunOptions
 from ..errors import UrbanError
 from ..export import outdir as outdir_
-from ..formats import DEFAULT_FORMATS, check_formats
 from ..make import make_city, make_pieces, make_roads
 from ..make.names import bulk
 from ..make.tree import expand
@@ -20,86 +20,43 @@ from ..preferences import tree_up_to
 from ..scale.pool import WarmWorkers
 from .chunks import (
     CHUNK_FUNC,
-    DEFAULT_TIMEOUT_S,
     build_in_workers,
     can_spawn,
     default_jobs,
 )
-from .document import Stream, build_into, doc_name, store_report
+from .document import Hooks, Outcomes, Stream, build_into, doc_name, store_report
 from .outputs import write_outputs
-from .plan import apply_overrides, check_overrides, gis_options_of, plan_file
+from .plan import apply_overrides, plan_file
 from .solids import units_of
 from .tiled import generate_tiled
 
 
-def import_footprints(
-    path,
-    doc=None,
-    crs=None,
-    target_crs=None,
-    lod=1,
-    mapping=None,
-    layer=None,
-    storey_height=None,
-    progress=None,
-    jobs=1,
-    pieces=False,
-    gis_options=None,
-    timeout=DEFAULT_TIMEOUT_S,
-    params=None,
-    tree=False,
-    ids=None,
-    bbox=None,
-    overrides=None,
-    dem=None,
-    vertical_crs=None,
-):
-    """Read a GIS file and build its buildings in `doc` (the active or a new document).
+def import_footprints(path, doc=None, options=None, progress=None, **changes):
+    """Read a GIS file and build its buildings in `doc` (the active or a new document), by
+    its RunOptions (or `changes` to the defaults: `import_footprints(path, doc, lod=2)`).
 
     Returns (city object, Report). `progress(done, total)` is called while building; it may
     return False to stop, keeping the buildings made so far (the rest are reported failed).
-    With jobs > 1 the GIS module and the solids run in that many worker processes, where a
-    building that takes longer than `timeout` seconds, or crashes its worker, is reported
-    failed and the rest still build. With pieces=True a "Pieces" group shows how each
-    right-angled footprint divides (see make_pieces). With tree=True each building becomes
-    a CAD tree of FreeCAD's own features (make/tree.py), and with tree=N when the file has
-    at most N buildings (the GUI's default; at level 3 N / LEVEL3_TREE_SHARE); the report's
-    `cad_tree` says which did and why the others stay solids. Buildings stand on their
-    ground (core/ground.py): the source's, else the DEM `dem`'s; `vertical_crs` names the
-    heights' datum where the data do not.
-    """
-    if lod not in (1, 2, 3):
-        raise UrbanError(f"level of detail must be 1, 2 or 3, not {lod}")
+    With options.jobs > 1 the GIS module and the solids run in that many worker processes,
+    where a building that takes longer than options.timeout seconds, or crashes its
+    worker, is reported failed and the rest still build. options.pieces adds a "Pieces"
+    group of how each right-angled footprint divides (see make_pieces). options.tree=True
+    makes each building a CAD tree of FreeCAD's own features (make/tree.py), tree=N where
+    the file has at most N buildings (the GUI's default; at level 3 N / LEVEL3_TREE_SHARE);
+    the report's `cad_tree` says which did and why the others stay solids. Buildings
+    stand on their ground (core/ground.py): the source's, else options.dem's."""
+    options = RunOptions.of(options, **changes)
+    options = options.but(jobs=options.jobs or 1)
     t0 = time.perf_counter()
-    gis_options = gis_options_of(gis_options)
-    if overrides:  # before reading: a bad key should not cost a whole plan
-        check_overrides(overrides)
-    pooled = jobs > 1 and can_spawn()
+    pooled = options.jobs > 1 and can_spawn()
     # the workers boot their FreeCAD while this process reads the input; build_in_workers
     # takes them (and kills any it has no job for)
-    warm = WarmWorkers(CHUNK_FUNC, jobs) if pooled else None
+    warm = WarmWorkers(CHUNK_FUNC, options.jobs) if pooled else None
     try:
-        plan = in_background(
-            progress,
-            plan_file,
-            path,
-            crs,
-            target_crs,
-            mapping,
-            layer,
-            storey_height,
-            gis_options,
-            analyse=not pooled,
-            params=params,
-            ids=ids,
-            bbox=bbox,
-            dem=dem,
-            vertical_crs=vertical_crs,
-        )
-        apply_overrides(plan, overrides)
+        plan = in_background(progress, plan_file, path, options, analyse=not pooled)
+        apply_overrides(plan, options.overrides)
         t1 = time.perf_counter()
-        if doc is None:
-            doc = FreeCAD.ActiveDocument or FreeCAD.newDocument("City")
+        doc = doc if doc is not None else FreeCAD.ActiveDocument or FreeCAD.newDocument("City")
         city = make_city(
             doc,
             plan.georeference,
@@ -112,188 +69,128 @@ def import_footprints(
             warm.close()
         raise
     report = plan.report
-    if jobs > 1 and not pooled:
-        report.notes.append(f"--jobs {jobs} needs a Python executable; built in one process")
-    results, failed, cancelled = {}, {}, False
-    built, rest = [], plan.buildings
-    as_tree = tree is True or (tree and len(plan.buildings) <= tree_up_to(tree, lod))
-    solids = sum(units_of(s) for s in plan.buildings)
-    # one bar: the solids, their CAD trees (about as long), the roads (a few ms each)
-    steps = Phases(progress, [solids, solids if as_tree else 0, len(plan.roads) // 8])
-    trees = Trees(report, steps) if as_tree else None
-    # a batch makes the trees while the workers build; a window waits for the solids, as a
-    # tree step between two events held it 2.2 s (a Lavra roof mid-stream, in the GUI test)
-    streamed = trees if progress is None else None
-    with bulk(doc):  # a city of objects: names and labels checked in constant time
-        if pooled:
-            try:
-                stream = Stream(
-                    doc, plan.buildings, report, lod, gis_options, alive=steps.alive, then=streamed
-                )
-                results, failed, cancelled = build_in_workers(
-                    plan.buildings,
-                    lod,
-                    jobs,
-                    gis_options,
-                    timeout,
-                    steps.phase(0),
-                    ready=stream.feed,
-                    warm=warm,
-                )
-            finally:
-                warm.close()  # the pool has closed it, unless Stream or the pool raised first
-            built, rest = stream.built, plan.buildings[stream.done :]
-        built += build_into(
-            doc,
-            rest,
-            report,
-            lod,
-            results,
-            failed,
-            # pooled: the bar has counted these; its calls only keep a GUI painted
-            steps.phase(0),
-            gis_options,
-            cancelled=cancelled,
-            clock_s=None if pooled else timeout,  # the workers' pool keeps its own clock
+    if options.jobs > 1 and not pooled:
+        report.notes.append(
+            f"--jobs {options.jobs} needs a Python executable; built in one process"
         )
-        if as_tree:  # after Esc the buildings stay solids: the user asked to stop
-            trees(built[trees.done :], cancelled=cancelled, last=True)
-        roads = make_roads(doc, plan.roads, steps.phase(2))
+    run = _Build(doc, plan, options, progress, warm if pooled else None)
+    with bulk(doc):  # a city of objects: names and labels checked in constant time
+        built, roads = run.everything()
     city.Group = built + ([roads] if roads is not None else [])
-    if pieces:
-        group = doc.addObject("App::DocumentObjectGroup", "Pieces")
-        group.Group = [
-            p
-            for b in built
-            for o in (list(b.Parts) or [b])
-            if o.Pieces
-            for p in [make_pieces(doc, o)]
-            if p is not None
-        ]
+    if options.pieces:
+        _pieces_group(doc, built)
     doc.recompute()
-    steps.end()
+    run.steps.end()
     t2 = time.perf_counter()
     report.timings_s.update({"read_and_plan": round(t1 - t0, 3), "solids": round(t2 - t1, 3)})
     store_report(city, report)
     return city, report
 
 
-def generate(
-    input_path,
-    outdir,
-    crs=None,
-    target_crs=None,
-    lod=1,
-    formats=DEFAULT_FORMATS,
-    jobs=None,
-    mapping=None,
-    layer=None,
-    storey_height=None,
-    progress=None,
-    pieces=False,
-    gis_options=None,
-    nurbs=False,
-    tree=False,
-    timeout=DEFAULT_TIMEOUT_S,
-    tile_size=None,
-    resume=False,
-    dask_client=None,
-    dem=None,
-    vertical_crs=None,
-    params=None,
-    overrides=None,
-):
-    """The batch job: build a file's city and write OUTDIR/<stem>.FCStd, .step, .png (and
-    any of .iges, .brep, .ifc, .city.json, .glb) and report.json. Returns the Report.
+class _Build:
+    """The buildings of a plan into a document: in workers (`warm`, WarmWorkers) or here,
+    their CAD trees where the options ask for them, then the roads; on one progress bar."""
 
-    `jobs`: worker processes (default: every CPU). `timeout`: seconds one building may
-    spend in the geometry kernel before it is reported failed. `tile_size` (metres): build
-    and write the city tile by tile (OUTDIR/tiles/, OUTDIR/index.json; see run/tiled.py),
-    in bounded memory; `resume` keeps the tiles a killed run finished; `dask_client` runs
-    the tiles on a Dask cluster. `params`: the parameter-set table (a name in
-    templates/params or a JSON file); `overrides`: {key: value} over every building's set."""
-    formats = check_formats(formats)
-    if overrides:
-        check_overrides(overrides)
-    if jobs is None:  # where no worker can be started (no freecadcmd): in this process
-        jobs = default_jobs() if can_spawn() else 1
-    if jobs < 1:
-        raise UrbanError("--jobs must be at least 1")
-    if timeout is not None and timeout <= 0:
-        raise UrbanError("--timeout must be a positive number of seconds")
-    if (resume or dask_client is not None) and not tile_size:
+    def __init__(self, doc, plan, options, progress, warm):
+        self.doc, self.plan, self.options, self.warm = doc, plan, options, warm
+        lod, tree = options.lod, options.tree
+        self.as_tree = tree is True or (tree and len(plan.buildings) <= tree_up_to(tree, lod))
+        solids = sum(units_of(s) for s in plan.buildings)
+        # one bar: the solids, their CAD trees (about as long), the roads (a few ms each)
+        sizes = [solids, solids if self.as_tree else 0, len(plan.roads) // 8]
+        self.steps = Phases(progress, sizes)
+        self.trees = Trees(plan.report, self.steps) if self.as_tree else None
+        # a batch makes the trees while the workers build; a window waits for the solids, as
+        # a tree step between two events held it 2.2 s (a Lavra roof mid-stream, GUI test)
+        self.streamed = self.trees if progress is None else None
+
+    def everything(self):
+        """(the Building objects that built, the Roads group or None)."""
+        outcomes, built, rest = Outcomes(), [], self.plan.buildings
+        if self.warm is not None:
+            outcomes, built, rest = self._in_workers()
+        steps, options = self.steps, self.options
+        hooks = Hooks(progress=steps.phase(0))  # pooled: counted; the calls keep a GUI painted
+        clock = None if self.warm is not None else options.timeout  # the pool keeps its own
+        built += build_into(
+            self.doc, rest, self.plan.report, options, outcomes, hooks, clock_s=clock
+        )
+        if self.as_tree:  # after Esc the buildings stay solids: the user asked to stop
+            self.trees(built[self.trees.done :], cancelled=outcomes.cancelled, last=True)
+        return built, make_roads(self.doc, self.plan.roads, steps.phase(2))
+
+    def _in_workers(self):
+        """(Outcomes, the objects made as results came in, the specs left to make)."""
+        plan, steps = self.plan, self.steps
+        try:
+            stream = Stream(
+                self.doc, plan.buildings, plan.report, self.options, steps.alive, self.streamed
+            )
+            results, failed, cancelled = build_in_workers(
+                plan.buildings, self.options, steps.phase(0), ready=stream.feed, warm=self.warm
+            )
+        finally:
+            self.warm.close()  # the pool has closed it, unless Stream or the pool raised first
+        return Outcomes(results, failed, cancelled), stream.built, plan.buildings[stream.done :]
+
+
+def _pieces_group(doc, built):
+    """A "Pieces" group: how each right-angled footprint of `built` divides."""
+    group = doc.addObject("App::DocumentObjectGroup", "Pieces")
+    group.Group = [
+        p
+        for b in built
+        for o in (list(b.Parts) or [b])
+        if o.Pieces
+        for p in [make_pieces(doc, o)]
+        if p is not None
+    ]
+
+
+def generate(input_path, outdir, options=None, progress=None, dask_client=None, **changes):
+    """The batch job: build a file's city by its RunOptions (or `changes` to the defaults)
+    and write OUTDIR/<stem>.FCStd, .step, .png (and any of .iges, .brep, .ifc, .city.json,
+    .glb) and report.json. Returns the Report.
+
+    options.jobs: worker processes (default: every CPU). options.timeout: seconds one
+    building may spend in the geometry kernel before it is reported failed.
+    options.tile_size (metres): build and write the city tile by tile (OUTDIR/tiles/,
+    OUTDIR/index.json; see run/tiled.py), in bounded memory; options.resume keeps the
+    tiles a killed run finished; `dask_client` runs the tiles on a Dask cluster."""
+    options = RunOptions.of(options, **changes)
+    if options.jobs is None:  # where no worker can be started (no freecadcmd): in this process
+        options = options.but(jobs=default_jobs() if can_spawn() else 1)
+    if dask_client is not None and not options.tile_size:
         raise UrbanError("--resume and Dask runs work tile by tile: give --tile-size METRES")
-    if tile_size:
-        if tile_size <= 0:
-            raise UrbanError("--tile-size must be a positive number of metres")
-        if pieces or tree:
-            raise UrbanError("--pieces and --tree are not available in a tiled run")
+    if options.tile_size:
         if not can_spawn():
             raise UrbanError(
                 "a tiled run starts worker processes, and none can be started here (no "
                 "freecadcmd found): run it with `python -m UrbanWB`"
             )
-        return generate_tiled(
-            input_path,
-            outdir,
-            tile_size,
-            crs,
-            target_crs,
-            lod,
-            formats,
-            jobs,
-            mapping,
-            layer,
-            storey_height,
-            progress,
-            gis_options,
-            nurbs,
-            resume,
-            timeout,
-            dask_client,
-            dem=dem,
-            vertical_crs=vertical_crs,
-            params=params,
-            overrides=overrides,
-        )
+        return generate_tiled(input_path, outdir, options, progress, dask_client)
     outdir = outdir_.prepare(outdir)
     stem = os.path.basename(input_path).split(".")[0] or "city"
-    imports = dict(
-        crs=crs,
-        target_crs=target_crs,
-        lod=lod,
-        mapping=mapping,
-        layer=layer,
-        storey_height=storey_height,
-        progress=progress,
-        jobs=jobs,
-        pieces=pieces,
-        gis_options=gis_options,
-        timeout=timeout,
-        tree=tree,
-        dem=dem,
-        vertical_crs=vertical_crs,
-        params=params,
-        overrides=overrides,
-    )
     with outdir_.Lock(outdir):
         doc = FreeCAD.newDocument(doc_name(stem))
         try:
-            return _write_city(doc, input_path, outdir, stem, formats, nurbs, imports)
+            return _write_city(doc, input_path, outdir, stem, options, progress)
         finally:
             FreeCAD.closeDocument(doc.Name)
 
 
-def _write_city(doc, input_path, outdir, stem, formats, nurbs, imports):
+def _write_city(doc, input_path, outdir, stem, options, progress):
     """The city built into `doc` and its files written into OUTDIR; returns the Report."""
-    city, report = import_footprints(input_path, doc, **imports)
+    city, report = import_footprints(input_path, doc, options, progress)
     report_path = os.path.join(outdir, "report.json")
     city.ReportFile = report_path
     nothing_built(report, input_path, report_path)
-    parallel = imports["jobs"] > 1 and can_spawn()
+    parallel = options.jobs > 1 and can_spawn()
     try:
         with outdir_.Staging(outdir) as stage:  # complete files only, under final names
-            staged = write_outputs(doc, city, stage.dir, stem, formats, report, nurbs, parallel)
+            staged = write_outputs(
+                doc, city, stage.dir, stem, options.formats, report, options.nurbs, parallel
+            )
             report.outputs = {f: stage.publish(p) for f, p in staged.items()}
         report.write(report_path)
     except (OSError, RuntimeError) as e:  # ifcopenshell reports a full disk as RuntimeError

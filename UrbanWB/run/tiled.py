@@ -15,13 +15,16 @@ from ..core.report import ReportEntry
 from ..export import outdir as outdir_
 from ..scale.pool import run_jobs
 from ..scale.tiles import assign_roads, assign_tiles, file_digest, inputs_digest, tile_bbox
-from .plan import apply_overrides, gis_options_of, plan_file
+from .plan import apply_overrides, plan_file
 from .work import TILE_FUNC, tile_dir
 
 
-def tile_jobs(plan, outdir, stem, lod, formats, tile_size, gis_options=None, nurbs=False):
-    """[(key, payload)] for every tile of a planned city (see work.run_tile)."""
+def tile_jobs(plan, outdir, stem, options):
+    """[(key, payload)] for every tile of a planned city (see work.run_tile), tiles of
+    `options.tile_size` metres."""
     report = plan.report
+    lod, formats, tile_size = options.lod, options.formats, options.tile_size
+    gis_options, nurbs = options.gis_options, options.nurbs
     roads = assign_roads(plan.roads, tile_size)
     options = {
         "lod": lod,
@@ -104,100 +107,77 @@ def run_local(jobs, workers, timeout, progress=None):
     return out.results, errors
 
 
-def generate_tiled(
-    input_path,
-    outdir,
-    tile_size,
-    crs=None,
-    target_crs=None,
-    lod=1,
-    formats=("fcstd", "step"),
-    jobs=1,
-    mapping=None,
-    layer=None,
-    storey_height=None,
-    progress=None,
-    gis_options=None,
-    nurbs=False,
-    resume=False,
-    timeout=None,
-    dask_client=None,
-    dem=None,
-    vertical_crs=None,
-    params=None,
-    overrides=None,
-):
-    """The batch job over spatial tiles of `tile_size` metres; returns the merged Report.
-    With `dask_client` (a dask.distributed Client) the tiles run on its cluster instead."""
+def generate_tiled(input_path, outdir, options, progress=None, dask_client=None):
+    """The batch job over spatial tiles of `options.tile_size` metres; returns the merged
+    Report. With `dask_client` (a dask.distributed Client) the tiles run on its cluster."""
     outdir = outdir_.prepare(outdir)
     with outdir_.Lock(outdir):  # one run at a time writes into OUTDIR
         t0 = time.perf_counter()
         stem = os.path.basename(input_path).split(".")[0] or "city"
-        gis_options = gis_options_of(gis_options)
-        plan = plan_file(
-            input_path,
-            crs,
-            target_crs,
-            mapping,
-            layer,
-            storey_height,
-            gis_options,
-            analyse=False,
-            params=params,
-            dem=dem,
-            vertical_crs=vertical_crs,
-        )
-        apply_overrides(plan, overrides)
-        report = plan.report
-        all_jobs = tile_jobs(plan, outdir, stem, lod, formats, tile_size, gis_options, nurbs)
+        plan = plan_file(input_path, options, analyse=False)
+        apply_overrides(plan, options.overrides)
+        all_jobs = tile_jobs(plan, outdir, stem, options)
         t1 = time.perf_counter()
-        done = {}
-        if resume:
-            for key, payload in all_jobs:
-                data = finished_tile(outdir, key, payload["inputs"])
-                if data is not None:
-                    done[key] = data
+        done = _resumed(outdir, all_jobs) if options.resume else {}
         todo = [(k, p) for k, p in all_jobs if k not in done]
         if dask_client is not None:
             from .distributed import run_on_dask
 
-            results, errors = run_on_dask(dask_client, todo, timeout)
+            results, errors = run_on_dask(dask_client, todo, options.timeout)
         else:
-            results, errors = run_local(todo, jobs, timeout, progress)
+            results, errors = run_local(todo, options.jobs, options.timeout, progress)
         t2 = time.perf_counter()
-        tiles = []
-        index = {e.id: i for i, e in enumerate(report.entries)}  # one index for every tile's merge
-        for key, payload in all_jobs:
-            data = done.get(key) or results.get(key)
-            if data is None:
-                reason = f"tile {key} failed: {errors.get(key, 'no result')}"
-                for e in payload["entries"]:
-                    if e.status in ("built", "fallback"):
-                        e.status, e.reason = "failed", reason
-                tiles.append(
-                    {
-                        "key": key,
-                        "status": "failed",
-                        "reason": reason,
-                        "bbox": payload["bbox"],
-                        "buildings": len(payload["specs"]),
-                    }
-                )
-                continue
-            _merge_tile_report(report, index, outdir, data)
-            tiles.append({**data, "status": "resumed" if key in done else "built"})
+        report = plan.report
+        tiles = _merged(report, outdir, all_jobs, done, results, errors)
         report.timings_s.update({"read_and_plan": round(t1 - t0, 3), "tiles": round(t2 - t1, 3)})
         if done:
             report.notes.append(
                 f"--resume: {len(done)} of {len(all_jobs)} tiles were finished and kept"
             )
         index_path = os.path.join(outdir, "index.json")
-        _write_index(index_path, plan.georeference, tile_size, lod, tiles)
+        _write_index(index_path, plan.georeference, options.tile_size, options.lod, tiles)
         report.outputs = {"index": index_path, "tiles": len(tiles)}
         report_path = os.path.join(outdir, "report.json")
         report.write(report_path)
         report.outputs["report"] = report_path
         return report
+
+
+def _resumed(outdir, all_jobs):
+    """{key: tile.json} of the tiles an earlier run finished from the same inputs."""
+    done = {}
+    for key, payload in all_jobs:
+        data = finished_tile(outdir, key, payload["inputs"])
+        if data is not None:
+            done[key] = data
+    return done
+
+
+def _merged(report, outdir, all_jobs, done, results, errors):
+    """The index's rows of every tile, its report merged into `report`; a failed tile's
+    buildings failed with its reason."""
+    tiles = []
+    index = {e.id: i for i, e in enumerate(report.entries)}  # one index for every tile's merge
+    for key, payload in all_jobs:
+        data = done.get(key) or results.get(key)
+        if data is not None:
+            _merge_tile_report(report, index, outdir, data)
+            tiles.append({**data, "status": "resumed" if key in done else "built"})
+            continue
+        reason = f"tile {key} failed: {errors.get(key, 'no result')}"
+        for e in payload["entries"]:
+            if e.status in ("built", "fallback"):
+                e.status, e.reason = "failed", reason
+        tiles.append(
+            {
+                "key": key,
+                "status": "failed",
+                "reason": reason,
+                "bbox": payload["bbox"],
+                "buildings": len(payload["specs"]),
+            }
+        )
+    return tiles
 
 
 def _merge_tile_report(report, index, outdir, tile):

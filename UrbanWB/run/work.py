@@ -12,13 +12,14 @@ import time
 
 import FreeCAD
 
+from ..core.options import RunOptions
 from ..core.report import Report
 from ..export import outdir as outdir_
 from ..interpreter import fault_point
 from ..make import make_city, make_roads
 from ..make.names import bulk
 from ..scale.tiles import file_digest
-from .document import build_into, doc_name, store_report
+from .document import Hooks, Outcomes, build_into, doc_name, store_report
 from .outputs import write_outputs
 from .solids import solids_of
 
@@ -86,10 +87,9 @@ def run_tile(payload, failed, done, emit):
                 doc,
                 payload["specs"],
                 report,
-                payload["lod"],
-                failed=failed,
-                gis_options=payload.get("gis_options"),
-                emit=emit,
+                RunOptions(lod=payload["lod"], gis_options=payload.get("gis_options")),
+                Outcomes(failed=failed),
+                Hooks(emit=emit),
             )
             roads = make_roads(doc, payload.get("roads", []))
         city.Group = built + ([roads] if roads is not None else [])

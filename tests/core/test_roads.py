@@ -83,7 +83,6 @@ def test_the_imports_box_leaves_roads_out_as_it_leaves_buildings():
     """A road whose centre line's middle is outside the Import panel's box is reported
     `skipped` with the reason, as a building is, and counted apart from the failed ones."""
     from UrbanWB.core.model import ReadResult, SourceFeature
-    from UrbanWB.core.plan import FeatureFilter
 
     read = ReadResult(
         features=[
@@ -98,7 +97,7 @@ def test_the_imports_box_leaves_roads_out_as_it_leaves_buildings():
             RoadSource("way/bad", [(10, 10)], {"highway": "path"}),
         ],
     )
-    report = plan_city(read, select=FeatureFilter(bbox=(-10, -10, 100, 100))).report
+    report = plan_city(read, bbox=(-10, -10, 100, 100)).report
     status = {r["id"]: (r["status"], r.get("reason")) for r in report.roads}
     assert status["way/in"] == ("built", None)
     assert status["way/out"] == ("skipped", "outside the import's bounding box")

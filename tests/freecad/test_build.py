@@ -492,3 +492,31 @@ def test_planarity_looks_through_compounds_and_copies_but_misses_no_face():
     assert not is_planar(Part.makeCompound(copies + [Part.makeCompound([box.copy(), cyl])]))
     assert not is_planar(Part.makeCompound([box, sphere_face]))  # a loose face beside a solid
     assert is_planar(Part.makeCompound([box, box.Faces[0]]))
+
+
+def test_set_colours_reach_the_buildings_and_tagged_colours_still_win(tmp_path, doc):
+    """`--set wall_colour=... --set roof_colour=...` replace the set's colours: a building
+    without colour tags takes them, one with `building:colour` keeps its own walls."""
+    square = [(0, 0), (10, 0), (10, 8), (0, 8)]
+    overrides = {"wall_colour": "#ff0000", "roof_colour": "#0000ff"}
+    city, _ = api.import_footprints(
+        _local_geojson(tmp_path, square, building="house"), doc, overrides=overrides
+    )
+    (b,) = api.city_buildings(city)
+    assert b.BuildingColour[:3] == pytest.approx((1.0, 0.0, 0.0), abs=1e-3)
+    assert b.RoofColour[:3] == pytest.approx((0.0, 0.0, 1.0), abs=1e-3)
+    tagged = _local_geojson(tmp_path, square, building="house", **{"building:colour": "#00ff00"})
+    city, _ = api.import_footprints(tagged, doc, overrides=overrides)
+    (b,) = api.city_buildings(city)
+    assert b.BuildingColour[:3] == pytest.approx((0.0, 1.0, 0.0), abs=1e-3)
+    assert b.RoofColour[:3] == pytest.approx((0.0, 0.0, 1.0), abs=1e-3)
+
+
+@pytest.mark.parametrize("lod", [0, 4])
+def test_a_tiled_run_refuses_a_level_the_one_document_run_refuses(tmp_path, lod):
+    """Both paths check one RunOptions: a tiled run once built lod 0 as 1 and 4 as 3."""
+    path = _local_geojson(tmp_path, [(0, 0), (10, 0), (10, 8), (0, 8)], building="yes")
+    for extra in ({}, {"tile_size": 100.0}):
+        with pytest.raises(api.UrbanError, match="level of detail must be 1, 2 or 3"):
+            api.generate(path, str(tmp_path / "out"), lod=lod, **extra)
+    assert not (tmp_path / "out").exists()

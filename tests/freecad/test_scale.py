@@ -18,8 +18,9 @@ from conftest import REPO  # noqa: E402
 
 from bench.synthetic_city import city as synthetic_city  # noqa: E402
 from UrbanWB import api  # noqa: E402
+from UrbanWB.core.options import RunOptions  # noqa: E402
 from UrbanWB.core.report import Report  # noqa: E402
-from UrbanWB.run.tiled import generate_tiled, tile_jobs  # noqa: E402
+from UrbanWB.run.tiled import tile_jobs  # noqa: E402
 from UrbanWB.scale.pool import WORKER_NICE, run_jobs  # noqa: E402
 
 CRS = "EPSG:25832"
@@ -71,7 +72,9 @@ def test_a_hang_and_a_crash_cost_only_their_buildings(city_file, one_document):
     doc = FreeCAD.newDocument("faults")
     try:
         report = plan.report
-        built = api.build_into(doc, specs, report, 2, out.items, out.failed)
+        built = api.build_into(
+            doc, specs, report, api.RunOptions(lod=2), api.Outcomes(out.items, out.failed)
+        )
         assert len(built) == len(specs) - 2
         got = _by_id(report)
         for fid, reason in out.failed.items():
@@ -190,7 +193,9 @@ def test_a_worker_that_grew_past_its_memory_is_replaced_between_jobs():
 
 def test_a_hanging_building_in_a_tile_is_failed_and_the_tile_still_writes(city_file, tmp_path):
     plan = api.plan_file(city_file, crs=CRS, analyse=False)
-    jobs = tile_jobs(plan, str(tmp_path), "synth", 2, ["fcstd"], 150)
+    jobs = tile_jobs(
+        plan, str(tmp_path), "synth", RunOptions(lod=2, formats=["fcstd"], tile_size=150)
+    )
     key, payload = jobs[0]
     victim = payload["specs"][1].id
     payload["faults"] = {victim: "hang"}
@@ -214,7 +219,9 @@ def test_a_tile_that_hangs_writing_its_files_fails_as_a_whole_after_its_own_cloc
     """Writing has no building to blame: past timeout x (1 + buildings / 20) the tile fails
     as one, with the reason, and is not handed out again (it would hang again)."""
     plan = api.plan_file(city_file, crs=CRS, analyse=False)
-    key, payload = tile_jobs(plan, str(tmp_path), "synth", 1, ["fcstd"], 150)[0]
+    key, payload = tile_jobs(
+        plan, str(tmp_path), "synth", RunOptions(formats=["fcstd"], tile_size=150)
+    )[0]
     payload["faults"] = {"writing": True}
     n = len(payload["specs"])
     t0 = time.monotonic()
@@ -328,8 +335,14 @@ def test_tiles_on_a_local_dask_cluster_match_the_single_machine_run(
             ) as cluster,
             Client(cluster) as client,
         ):
-            report = generate_tiled(
-                city_file, str(tmp_path), 150, crs=CRS, lod=2, formats=["fcstd"], dask_client=client
+            report = api.generate(
+                city_file,
+                str(tmp_path),
+                tile_size=150,
+                crs=CRS,
+                lod=2,
+                formats=["fcstd"],
+                dask_client=client,
             )
             workers = {w["id"] for w in client.scheduler_info()["workers"].values()}
     assert len(workers) == 2

@@ -476,7 +476,7 @@ try:
         "dialog": bool(FreeCADGui.Control.activeDialog()),
     }
     panel.lod.setCurrentIndex(1)
-    result["import_options"] = {k: repr(v) for k, v in panel.options().items()}
+    result["import_options"] = {k: repr(v) for k, v in panel.options().changes().items()}
     panel.accept()
     FreeCADGui.updateGui()
     result["import_undoable"] = "Import footprints" in doc.UndoNames

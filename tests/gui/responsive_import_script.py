@@ -99,7 +99,7 @@ def import_level_2(tree):
     panel = ImportFootprints().Activated(sample)
     panel.lod.setCurrentIndex(1)
     panel.tree.setChecked(tree)
-    result.setdefault("panel_jobs", panel.options().get("jobs", 1))
+    result.setdefault("panel_jobs", panel.options().jobs or 1)
     m0 = now()
     panel.accept()
     return m0, now()
