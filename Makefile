@@ -8,11 +8,16 @@ APT_PKGS := freecad-python3 freecad xvfb xauth python3-venv python3-pip python3-
 SAMPLE := samples/lavra-sp.osm
 OUT := out
 
+# The tests' own FreeCAD user home (tools/freecad_home.sh): its Mod/ links this clone, so the
+# tests never touch the user's Mod folder or settings.
+TEST_HOME := $(CURDIR)/.tools/freecad-home
+
 # pytest inside an interpreter where FreeCAD is safe: this Python, or freecadcmd where FreeCAD
 # crashes in a plain python3 (FreeCAD 1.0 on Debian 13; UrbanWB/interpreter.py)
-PYTEST := $(PY) -m UrbanWB.interpreter -m pytest --durations=30
+PYTEST := FREECAD_USER_HOME=$(TEST_HOME) $(PY) -m UrbanWB.interpreter -m pytest --durations=30
 
-.PHONY: demo test test-fast test-core lint fidelity bench system venv mod clean cjval webifc \
+.PHONY: demo test test-fast test-core lint fidelity bench system venv mod test-home clean \
+	cjval webifc \
 	test-debian13 demo-debian13 compare-debian13 debian13-root
 
 demo: venv mod
@@ -21,7 +26,7 @@ demo: venv mod
 
 # MARK: a pytest marker expression (MARK="not slow": all but the whole-dataset builds)
 MARK ?=
-test: venv mod cjval webifc lint
+test: venv test-home cjval webifc lint
 	$(PYTEST) -q $(if $(MARK),-m "$(MARK)") tests
 
 # The suite and demo in a Debian 13 root with Debian's FreeCAD 1.0 (tools/debian13.sh:
@@ -44,12 +49,14 @@ debian13-root:
 	tools/debian13.sh root
 
 # The edit-run loop: ruff and every test not marked slow or gui (under 2 minutes).
-test-fast: venv cjval webifc lint  # the validators too: some fast tests run them
+test-fast: venv test-home cjval webifc lint  # the validators too: some fast tests run them
 	$(PYTEST) -q -m "not slow and not gui" tests
 
+# ruff, and the package's shape: layers, and functions of at most 8 parameters and 80 lines
 lint: venv
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/ruff format --check .
+	$(PY) -m pytest -q tests/core/test_code_shape.py tests/core/test_layering.py
 
 # Level 2 against the official NRW LoD2 tile (volume IoU per roof type).
 fidelity: venv
@@ -62,7 +69,7 @@ bench: venv mod
 	$(PY) bench/tree_cost.py
 	$(PY) bench/real_city.py
 
-test-core: venv
+test-core: venv test-home
 	$(PYTEST) -q tests/core
 
 # Debian packages: installed only when one is missing (needs root, or sudo).
@@ -106,6 +113,9 @@ $(WEBIFC):
 	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -q --no-install-recommends nodejs npm; }
 	mkdir -p .tools
 	npm install -q --no-audit --no-fund --prefix .tools web-ifc@0.0.78
+
+test-home: system
+	tools/freecad_home.sh $(TEST_HOME)
 
 # Link the repository into FreeCAD's user Mod folder so `freecad` shows the Urban workbench.
 mod: system

@@ -17,7 +17,9 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
-SHARED = os.path.join(os.path.dirname(os.path.dirname(HERE)), "shared", "data")
+SHARED = os.environ.get(
+    "URBANWB_SHARED_DATA", os.path.join(os.path.dirname(HERE), "tests", "data", "shared")
+)
 
 
 def inputs():

@@ -31,8 +31,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 sys.path.insert(0, REPO)
 SHARED = os.environ.get(
-    "URBANWB_SHARED_DATA", os.path.join(os.path.dirname(REPO), "shared", "data")
-)
+    "URBANWB_SHARED_DATA", os.path.join(REPO, "tests", "data", "shared")
+)  # the datasets the repository carries (tests/data/shared/README.md)
 REAL = [
     ("Lavra (OSM)", "osm/lavra-sp.osm", None),
     ("NRW LoD2 tile (CityGML)", "nrw-lod2/LoD2_32_326_5727_1_NW.gml", None),

@@ -19,8 +19,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 sys.path.insert(0, REPO)
 SHARED = os.environ.get(
-    "URBANWB_SHARED_DATA", os.path.join(os.path.dirname(REPO), "shared", "data")
-)
+    "URBANWB_SHARED_DATA", os.path.join(REPO, "tests", "data", "shared")
+)  # the datasets the repository carries (tests/data/shared/README.md)
 
 OPEN_SCRIPT = """
 import json, os, time

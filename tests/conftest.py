@@ -8,8 +8,8 @@ if REPO not in sys.path:
     sys.path.insert(0, REPO)
 
 SHARED = os.environ.get(
-    "URBANWB_SHARED_DATA", os.path.join(os.path.dirname(REPO), "shared", "data")
-)
+    "URBANWB_SHARED_DATA", os.path.join(REPO, "tests", "data", "shared")
+)  # the datasets the repository carries (tests/data/shared/README.md)
 ARTIFACTS = os.path.join(REPO, "tests", "artifacts")
 
 # Every shared dataset, with the CRS a user must give where the file states none.

@@ -16,8 +16,8 @@ import sys
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHARED = os.environ.get(
-    "URBANWB_SHARED_DATA", os.path.join(os.path.dirname(REPO), "shared", "data")
-)
+    "URBANWB_SHARED_DATA", os.path.join(REPO, "tests", "data", "shared")
+)  # the datasets the repository carries (tests/data/shared/README.md)
 DATASETS = {
     "osm/lavra-sp.osm": None,
     "osm/MID_building.osm": None,

@@ -2,11 +2,12 @@
 in FreeCADGui, Qt or pivy, and a saved city opens and recomputes there."""
 
 import json
+import os
 import subprocess
 
 import pytest
 
-pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
+FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
 
 from conftest import REPO  # noqa: E402
 
@@ -50,3 +51,15 @@ json.dump({{"names": names, "errors": errors, "gui": gui, "guiup": FreeCAD.GuiUp
         "UrbanWB.exporter",
     ):
         assert must in data["names"]
+
+
+def test_the_tests_run_freecad_in_their_own_user_home():
+    """`make test` gives FreeCAD a user home of its own (tools/freecad_home.sh), whose Mod/
+    links this clone: the user's Mod folder and preferences are never touched."""
+    home = os.environ.get("FREECAD_USER_HOME")
+    if not home:
+        pytest.skip("not run by `make test` (FREECAD_USER_HOME unset)")
+    data = FreeCAD.getUserAppDataDir()
+    assert os.path.realpath(data).startswith(os.path.realpath(home)), data
+    link = os.path.join(data, "Mod", "UrbanWB")
+    assert os.path.realpath(link) == os.path.realpath(REPO)
