@@ -41,6 +41,32 @@ def _parser():
     )
     sub = p.add_subparsers(dest="command", required=True)
     g = sub.add_parser("generate", help="build a city from a GIS file and write its files")
+    _reading_arguments(g)
+    _building_arguments(g)
+    _running_arguments(g)
+    _planning_arguments(g)
+    pl = sub.add_parser("plan", help="draw one footprint's GIS analysis as a picture")
+    pl.add_argument("input")
+    pl.add_argument("--id", required=True, help="source id of the footprint (e.g. way/123)")
+    pl.add_argument("--png", required=True, help="picture to write")
+    pl.add_argument("--crs", help="CRS of the input, overriding the file's")
+    pl.add_argument("--target-crs", help="metric CRS to work in")
+    pl.add_argument("--wall", type=float, default=0.3, help="wall thickness for the contours, m")
+    pl.add_argument("--gis", action="append", metavar="NAME=VALUE", help="a GIS module tolerance")
+    va = sub.add_parser("variants", help="build several variants of one footprint side by side")
+    va.add_argument("input")
+    va.add_argument("--id", required=True, help="source id of the footprint (e.g. way/123)")
+    va.add_argument("-n", type=int, default=6, help="number of variants")
+    va.add_argument("-o", "--output", required=True, help="output folder")
+    va.add_argument("--lod", type=int, default=3, choices=(2, 3), help="level of detail")
+    va.add_argument("--crs", help="CRS of the input, overriding the file's")
+    va.add_argument("--target-crs", help="metric CRS to work in")
+    va.add_argument("--mapping", help="attribute mapping: a name in templates/mapping or a file")
+    return p
+
+
+def _reading_arguments(g):
+    """`generate`'s input, output folder and CRSs."""
     g.add_argument(
         "input",
         help="GeoJSON, GeoPackage, Shapefile, OSM XML/PBF, CityGML, FG-GML or CityJSON file",
@@ -64,6 +90,10 @@ def _parser():
         help="vertical datum of the ground heights, where neither the input nor the DEM say "
         "(e.g. EPSG:7837 DHHN2016, EPSG:5773 EGM96)",
     )
+
+
+def _building_arguments(g):
+    """`generate`'s level of detail and formats."""
     g.add_argument(
         "--lod",
         type=int,
@@ -80,6 +110,10 @@ def _parser():
         action="store_true",
         help="convert the shapes to B-spline surfaces (toNurbs) for STEP, IGES, BREP",
     )
+
+
+def _running_arguments(g):
+    """`generate`'s workers, clocks and tiles."""
     g.add_argument(
         "--jobs",
         type=int,
@@ -111,6 +145,10 @@ def _parser():
         help="with --tile-size: run the tiles on a Dask scheduler (tcp://host:8786), "
         "or 'local:N' for a local cluster of N workers",
     )
+
+
+def _planning_arguments(g):
+    """`generate`'s mapping, parameter sets, GIS options and modes."""
     g.add_argument(
         "--mapping", help="attribute mapping: a name in templates/mapping or a JSON file"
     )
@@ -150,24 +188,6 @@ def _parser():
         "features joined by Part::MultiFuse, editable in FreeCAD (see docs/cad-tree.md)",
     )
     g.add_argument("--quiet", action="store_true", help="no progress bar")
-    pl = sub.add_parser("plan", help="draw one footprint's GIS analysis as a picture")
-    pl.add_argument("input")
-    pl.add_argument("--id", required=True, help="source id of the footprint (e.g. way/123)")
-    pl.add_argument("--png", required=True, help="picture to write")
-    pl.add_argument("--crs", help="CRS of the input, overriding the file's")
-    pl.add_argument("--target-crs", help="metric CRS to work in")
-    pl.add_argument("--wall", type=float, default=0.3, help="wall thickness for the contours, m")
-    pl.add_argument("--gis", action="append", metavar="NAME=VALUE", help="a GIS module tolerance")
-    va = sub.add_parser("variants", help="build several variants of one footprint side by side")
-    va.add_argument("input")
-    va.add_argument("--id", required=True, help="source id of the footprint (e.g. way/123)")
-    va.add_argument("-n", type=int, default=6, help="number of variants")
-    va.add_argument("-o", "--output", required=True, help="output folder")
-    va.add_argument("--lod", type=int, default=3, choices=(2, 3), help="level of detail")
-    va.add_argument("--crs", help="CRS of the input, overriding the file's")
-    va.add_argument("--target-crs", help="metric CRS to work in")
-    va.add_argument("--mapping", help="attribute mapping: a name in templates/mapping or a file")
-    return p
 
 
 def plan_command(args):

@@ -13,7 +13,7 @@ from ..core.gis.classify import GisOptions, analyse
 from ..core.model import Heights
 from ..core.roofs import types as roof_types
 from ..core.roofs.flat import box3_rect, parapet_ring, wants_box3
-from ..core.roofs.plan import plan_roofs
+from ..core.roofs.plan import RoofAsk, plan_roofs
 from ..core.roofs.polyhedra import RoofError, general_building, roof_split
 from ..units import MM_PER_M
 from .domes import drum_building, drum_radius, natural_rise, round_building
@@ -108,11 +108,8 @@ def piece_plan(p, rt=None):
         storey_height=p.storey_height,
     )
     try:
-        plan = plan_roofs(
-            analysis.pieces,
-            heights,
+        ask = RoofAsk(
             rt.name,
-            analysis.frame_angle_deg,
             pitch_of(p, rt),
             p.orientation,
             p.direction,
@@ -120,6 +117,7 @@ def piece_plan(p, rt=None):
             hip_ratio=p.pset["hip_top_ratio"],
             boxes=p.pset.get("boxes"),
         )
+        plan = plan_roofs(analysis.pieces, heights, ask, analysis.frame_angle_deg)
     except ValueError as e:  # a box's own eave under its base
         return None, BoxesRefused(e)
     if plan.eave < p.base - 1e-9:

@@ -89,7 +89,10 @@ def _facade_point(a, d, n, s, z, o=0.0):
     )
 
 
-def _rect_wire(a, d, n, s0, s1, z0, z1, o=0.0, clockwise=False):
+def _rect_wire(frame, rect, o=0.0, clockwise=False):
+    """The closed wire of facade rectangle `rect` (s0, s1, z0, z1: along the wall, up) in
+    the wall's `frame` (a, d, n: its start, direction and outward normal)."""
+    (a, d, n), (s0, s1, z0, z1) = frame, rect
     corners = ((s0, z0), (s1, z0), (s1, z1), (s0, z1))
     pts = [_facade_point(a, d, n, s, z, o) for s, z in (corners[::-1] if clockwise else corners)]
     return Part.makePolygon(pts + [pts[0]])
@@ -99,10 +102,11 @@ def _loop(pts):
     return Profile("segments", segments=[Segment([p, q]) for p, q in zip(pts, pts[1:] + pts[:1])])
 
 
-def _bay_prism(a, d, n, s0, s1, z0, z1, holes, depth):
+def _bay_prism(frame, rect, holes, depth):
     """The Prism _pierced makes, as planned: the facade rectangle at the wall's face (x along
     the wall, y up: the outward normal is the wall's direction turned clockwise) with its
     holes wound the other way, extruded `depth` metres outwards."""
+    (a, d, n), (s0, s1, z0, z1) = frame, rect
     if n[0] * d[1] - n[1] * d[0] < 0.5:  # not turned clockwise: y would point down
         return None
     w, h = s1 - s0, z1 - z0
@@ -114,14 +118,15 @@ def _bay_prism(a, d, n, s0, s1, z0, z1, holes, depth):
     return Prism(origin, (d[0], d[1], 0.0), (n[0], n[1], 0.0), depth, outer, cut, area)
 
 
-def _bay_plan(a, d, n, s0, s1, z0, z1, depth):
+def _bay_plan(frame, rect, depth):
     """(z0, z1, [ground polygon]) of a wall bay: its rectangle in plan (core rings_of)."""
+    (a, d, n), (s0, s1, z0, z1) = frame, rect
     p, q = (a[0] + d[0] * s0, a[1] + d[1] * s0), (a[0] + d[0] * s1, a[1] + d[1] * s1)
     out = (n[0] * depth, n[1] * depth)
     return z0, z1, [Polygon([p, q, (q[0] + out[0], q[1] + out[1]), (p[0] + out[0], p[1] + out[1])])]
 
 
-def _pierced(a, d, n, s0, s1, z0, z1, holes, depth, problems=None):
+def _pierced(frame, rect, holes, depth, problems=None):
     """A facade rectangle with rectangular holes, extruded `depth` metres outwards: a wall
     slab with its window openings, made without a boolean. Its checks go to `problems`
     when given.
@@ -132,11 +137,10 @@ def _pierced(a, d, n, s0, s1, z0, z1, holes, depth, problems=None):
     (core opening_problems: holes inside and apart, so the face and its prism are valid)
     and as made: its area is the rectangle's less the holes', and the prism one closed
     shell. BRepCheck on such a face took 16 ms, and integrating the solid's volume 8."""
-    face = Part.Face(_rect_wire(a, d, n, s0, s1, z0, z1))
+    (_, _, n), (s0, s1, z0, z1) = frame, rect
+    face = Part.Face(_rect_wire(frame, rect))
     if holes:
-        face.cutHoles(
-            [_rect_wire(a, d, n, h0, h1, v0, v1, clockwise=True) for h0, h1, v0, v1 in holes]
-        )
+        face.cutHoles([_rect_wire(frame, hole, clockwise=True) for hole in holes])
     solid = face.extrude(FreeCAD.Vector(n[0] * depth * MM_PER_M, n[1] * depth * MM_PER_M, 0))
     area = face.Area  # mm2; the extrusion runs along the face's normal
     remember_volume(solid, area * depth * MM_PER_M)
@@ -204,15 +208,14 @@ def _walls(plan, base, top):
                     )
                 )
                 at = (piece.a[0] + piece.d[0] * s0, piece.a[1] + piece.d[1] * s0, z0)
-                plans.append(_bay_plan(piece.a, piece.d, piece.n, s0, s1, z0, z1, t))
+                frame, rect = (piece.a, piece.d, piece.n), (s0, s1, z0, z1)
+                plans.append(_bay_plan(frame, rect, t))
                 if key in made:
                     solids.append(_placed(made[key], at, piece.d))
                     continue
-                solids.append(
-                    _pierced(piece.a, piece.d, piece.n, s0, s1, z0, z1, holes, t, problems)
-                )
+                solids.append(_pierced(frame, rect, holes, t, problems))
                 made[key] = (solids[-1], at, piece.d)
-                bay = _bay_prism(piece.a, piece.d, piece.n, s0, s1, z0, z1, holes, t)
+                bay = _bay_prism(frame, rect, holes, t)
                 if bay is not None:
                     remember_prism(solids[-1], bay)
             if placed != len(band):

@@ -27,7 +27,7 @@ def write_outputs(doc, city, outdir, stem, formats, report, nurbs=False, paralle
     else to write, this one may take the FCStd first instead.
     Elsewhere it is a fresh process that reads the FCStd this one saved first."""
 
-    buildings, roads = city_buildings(city), city_roads(city)
+    buildings = city_buildings(city)
     if not buildings:  # roads alone (a tile of streets): the formats of buildings wait
         left = [f for f in formats if f not in ROADS_FORMATS]
         if left:
@@ -61,7 +61,7 @@ def write_outputs(doc, city, outdir, stem, formats, report, nurbs=False, paralle
                 side = _start_side_step(written["fcstd"], city.Name, path, nurbs)
                 written[fmt] = path
                 continue
-            _write_one(fmt, doc, city, buildings, roads, path, stem, report, nurbs)
+            _write_one(fmt, doc, city, path, stem, report, nurbs)
             written[fmt] = path
             report.timings_s[f"write_{fmt}"] = round(time.perf_counter() - t0, 3)
         if share is not None:
@@ -195,12 +195,15 @@ def save_fcstd(doc, path):
         raise OSError(errno.EIO, f"FreeCAD wrote an incomplete FCStd {path} (disk full?): {e}")
 
 
-def _write_one(fmt, doc, city, buildings, roads, path, stem, report, nurbs):
+def _write_one(fmt, doc, city, path, stem, report, nurbs):
+    """One format's file: the FCStd and the preview here, the rest by their writers."""
+    buildings = city_buildings(city)
     if fmt == "fcstd":
         save_fcstd(doc, path)
     elif fmt == "png":
         from ..export.preview import render_preview
 
+        roads = city_roads(city)
         title = f"{stem}: {counted(len(buildings), 'building')}" + (
             f", {counted(len(roads), 'road')}" if roads else ""
         )

@@ -111,11 +111,17 @@ def run_tile(payload, failed, done, emit):
             outputs = {f: stage.publish(p) for f, p in staged.items()}
     finally:
         FreeCAD.closeDocument(doc.Name)
+    return _finish_tile(payload, out, report, outputs)
+
+
+def _finish_tile(payload, out, report, outputs):
+    """The tile's report.json and, last and atomically, its tile.json: what --resume looks
+    for (each file's size and digest). Returns the tile.json's dict."""
     report_path = os.path.join(out, "report.json")
     report.outputs = outputs
     report.write(report_path)
     result = {
-        "key": key,
+        "key": payload["key"],
         "bbox": payload["bbox"],
         "inputs": payload["inputs"],
         "buildings": len(payload["specs"]),

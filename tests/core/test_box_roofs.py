@@ -8,7 +8,7 @@ from shapely.geometry import Polygon
 
 from UrbanWB.core.gis.decompose import decompose
 from UrbanWB.core.model import Heights
-from UrbanWB.core.roofs.plan import plan_roofs
+from UrbanWB.core.roofs.plan import RoofAsk, plan_roofs
 
 L_HOUSE = Polygon([(0, 0), (12, 0), (12, 6), (6, 6), (6, 14), (0, 14)])  # Box2 is the wing
 
@@ -19,7 +19,8 @@ def _plan(boxes=None):
         for p in decompose(L_HOUSE)
     ]
     heights = Heights(height=7.0, min_height=0.0, roof_height=0.0, storeys=2, storey_height=3.5)
-    plan = plan_roofs(pieces, heights, "gabled", pitch_deg=40.0, given_height=False, boxes=boxes)
+    ask = RoofAsk("gabled", pitch_deg=40.0, given_height=False, boxes=boxes)
+    plan = plan_roofs(pieces, heights, ask)
     return plan, {r.name: r for r in plan.pieces}
 
 

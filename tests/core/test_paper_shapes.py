@@ -13,7 +13,7 @@ from shapely.geometry.polygon import orient
 
 from UrbanWB.core.gis.decompose import decompose, has_second_division
 from UrbanWB.core.model import Heights
-from UrbanWB.core.roofs.plan import plan_roofs
+from UrbanWB.core.roofs.plan import RoofAsk, plan_roofs
 
 T_BAR = [box(0, 0, 12, 4), box(4, 4, 8, 10)]  # the bar is the larger body
 T_STEM = [box(0, 0, 12, 4), box(4, 4, 8, 14)]  # the stem, run through the bar, is larger
@@ -86,7 +86,7 @@ def _plan(pieces):
         SimpleNamespace(name=p.name, frame_rect=p.rect, roof_frame_rect=p.roof_rect) for p in pieces
     ]
     heights = Heights(height=12.0, min_height=0.0, roof_height=0.0, storeys=2, storey_height=3.0)
-    return {r.name: r for r in plan_roofs(ns, heights, "gabled", pitch_deg=40.0).pieces}
+    return {r.name: r for r in plan_roofs(ns, heights, RoofAsk("gabled", pitch_deg=40.0)).pieces}
 
 
 @pytest.mark.parametrize("name", sorted(SHAPES))

@@ -309,13 +309,13 @@ def test_pierced_wall_checked_as_planned_is_what_brepcheck_says(n):
     d = (-n[1], n[0])
     row = [(1 + 2 * i, 2 + 2 * i, 1 + 3 * j, 2.5 + 3 * j) for i in range(10) for j in range(3)]
     problems = []
-    wall = detail._pierced((5.0, 7.0), d, n, 0.0, 21.0, 0.0, 10.0, row, 0.3, problems)
+    wall = detail._pierced(((5.0, 7.0), d, n), (0.0, 21.0, 0.0, 10.0), row, 0.3, problems)
     assert problems == [] and wall.isValid()
     assert solid_volume(wall) == pytest.approx(wall.Volume, rel=1e-9)
     assert wall.Volume == pytest.approx((21 * 10 - 30 * 1.5) * 0.3 * 1e9, rel=1e-9)
     problems = []
     bad = row + [(1.5, 2.5, 1.5, 2.0)]  # overlaps the first window
-    wrong = detail._pierced((5.0, 7.0), d, n, 0.0, 21.0, 0.0, 10.0, bad, 0.3, problems)
+    wrong = detail._pierced(((5.0, 7.0), d, n), (0.0, 21.0, 0.0, 10.0), bad, 0.3, problems)
     assert any("overlap" in p for p in problems) and not wrong.isValid()
 
 

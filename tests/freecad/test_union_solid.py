@@ -18,7 +18,7 @@ from UrbanWB.cad import roofs  # noqa: E402
 from UrbanWB.cad.solids import solid_problems  # noqa: E402
 from UrbanWB.core.gis.classify import analyse  # noqa: E402
 from UrbanWB.core.model import Heights  # noqa: E402
-from UrbanWB.core.roofs.plan import plan_roofs  # noqa: E402
+from UrbanWB.core.roofs.plan import RoofAsk, plan_roofs  # noqa: E402
 
 SHAPES = ["gabled", "hipped", "skillion", "mansard", "gambrel", "pyramidal", "saltbox"]
 
@@ -34,7 +34,8 @@ def _both(poly, shape, storeys=2):
         storeys=storeys,
         storey_height=3.0,
     )
-    plan = plan_roofs(a.pieces, h, shape, a.frame_angle_deg, 35.0, None, None, False, hip_ratio=0.5)
+    ask = RoofAsk(shape, 35.0, given_height=False, hip_ratio=0.5)
+    plan = plan_roofs(a.pieces, h, ask, a.frame_angle_deg)
     solids = [s for p in plan.pieces for s in roofs.piece_solids(p, 0.0) if s is not None]
     return roofs._union_solid(solids), roofs._occ_fused(solids)
 
@@ -74,7 +75,8 @@ def test_fused_building_takes_the_union_and_turns_it(shape):
     assert union is not None
     a = analyse(poly)
     h = Heights(height=9.0, min_height=0.0, roof_height=3.0, storeys=2, storey_height=3.0)
-    plan = plan_roofs(a.pieces, h, shape, a.frame_angle_deg, 35.0, None, None, False, hip_ratio=0.5)
+    ask = RoofAsk(shape, 35.0, given_height=False, hip_ratio=0.5)
+    plan = plan_roofs(a.pieces, h, ask, a.frame_angle_deg)
     built = roofs.fused_building(plan, a.frame_angle_deg)
     assert len(built.Faces) == len(union.Faces)
     assert built.Placement.isIdentity()  # turned point by point: no placement to carry

@@ -62,102 +62,115 @@ def _compass_to_frame(direction_deg, frame_angle_deg):
     return east_ccw - math.radians(frame_angle_deg)
 
 
-def plan_roofs(
-    pieces,
-    heights,
-    shape,
-    frame_angle_deg=0.0,
-    pitch_deg=None,
-    orientation=None,
-    direction=None,
-    given_height=True,
-    hip_ratio=0.0,
-    boxes=None,
-):
-    """RoofPlan for pieces with .name, .frame_rect and .roof_frame_rect.
+@dataclass(frozen=True)
+class RoofAsk:
+    """The roof the data and the parameter set ask of a building's boxes."""
 
-    `boxes`: the method's per-box parameters, {name: {"eave_offset_m", "roof_pitch_deg"}}
-    (any of them): that box's eave moved from the building's, and its own gradient.
+    shape: str
+    pitch_deg: Optional[float] = None  # else the shape's default
+    orientation: Optional[str] = None  # "along" or "across" the longer side
+    direction: Optional[float] = None  # compass bearing the slope faces (downhill)
+    given_height: bool = True  # the height is the ridge's (else the storeys' eave)
+    hip_ratio: float = 0.0
+    boxes: Optional[dict] = None  # the method's per-box values (see plan_roofs)
+
+
+def plan_roofs(pieces, heights, ask, frame_angle_deg=0.0):
+    """RoofPlan for pieces with .name, .frame_rect and .roof_frame_rect, with the roof `ask`
+    (a RoofAsk) in a footprint frame turned `frame_angle_deg` from east.
+
+    `ask.boxes`: the method's per-box parameters, {name: {"eave_offset_m",
+    "roof_pitch_deg"}} (any of them): that box's eave moved from the building's, and its
+    own gradient.
 
     Heights: with a roof height (given or from roof:levels) the eave is height - roof height;
     without one the roof height follows from the pitch: under a given height (ridge), or on
     top of the storeys' eave when the height itself was derived.
     """
-    if shape not in roof_types.with_pieces():
-        raise ValueError(f"no piece roof for {shape!r}")
-    main = max(
-        pieces,
-        key=lambda p: (p.frame_rect[2] - p.frame_rect[0]) * (p.frame_rect[3] - p.frame_rect[1]),
-    )
-
-    def along_x(rect):
-        w, h = rect[2] - rect[0], rect[3] - rect[1]
-        if direction is not None:  # the slope faces `direction`: the ridge runs across it
-            a = _compass_to_frame(direction, frame_angle_deg)
-            return abs(math.sin(a)) >= abs(math.cos(a))
-        along = w >= h
-        return (not along) if orientation == "across" else along
-
-    def span(rect, ax):
-        return (rect[3] - rect[1]) if ax else (rect[2] - rect[0])
-
-    main_ax = along_x(main.frame_rect)
-    main_span = span(main.frame_rect, main_ax)
-    if shape == "pyramidal":
-        main_span = min(
-            main.frame_rect[2] - main.frame_rect[0], main.frame_rect[3] - main.frame_rect[1]
-        )
-    top, base = heights.height, heights.min_height
-    if heights.roof_height > 0:
-        eave = top - heights.roof_height
-        pitch = math.degrees(
-            math.atan2(heights.roof_height, main_span if shape == "skillion" else main_span / 2)
-        )
-    else:
-        pitch = pitch_deg if pitch_deg is not None else roof_types.default_pitch(shape)
-        r = rise(shape, main_span, pitch)
-        if given_height:
-            r = min(r, 0.5 * (top - base))  # keep at least half the wall under a given ridge
-            eave = top - r
-            pitch = math.degrees(math.atan2(r, main_span if shape == "skillion" else main_span / 2))
-        else:
-            eave = top
-    out = []
+    if ask.shape not in roof_types.with_pieces():
+        raise ValueError(f"no piece roof for {ask.shape!r}")
+    main = max(pieces, key=lambda p: _area(p.frame_rect))
+    axes = _Axes(ask, frame_angle_deg)
+    main_ax = axes.along_x(main.frame_rect)
+    eave, pitch = _eave_and_pitch(heights, ask, _span(main.frame_rect, main_ax, ask.shape))
     high_max = True
-    if direction is not None and shape == "skillion":
-        a = _compass_to_frame(direction, frame_angle_deg)
+    if ask.direction is not None and ask.shape == "skillion":
+        a = _compass_to_frame(ask.direction, frame_angle_deg)
         # The roof faces `direction` (downhill): its high edge is on the opposite side.
         high_max = (math.cos(a) < 0) if main_ax is False else (math.sin(a) < 0)
-    for p in pieces:
-        rect = p.roof_frame_rect or p.frame_rect
-        # a branch's ridge runs the way its roof reaches into its neighbour (to its ridge)
-        ax = (
-            along_x(p.frame_rect)
-            if p is main or p.roof_frame_rect is None
-            else (rect[0] < p.frame_rect[0] - 1e-9 or rect[2] > p.frame_rect[2] + 1e-9)
-        )
-        sp = span(p.frame_rect, ax)
-        if shape == "pyramidal":
-            sp = min(p.frame_rect[2] - p.frame_rect[0], p.frame_rect[3] - p.frame_rect[1])
-        own = (boxes or {}).get(p.name, {})
-        box_eave = eave + own.get("eave_offset_m", 0.0)
-        box_pitch = own.get("roof_pitch_deg")
-        if box_eave < base - 1e-9:  # (at its base: a vault on no walls, as without offsets)
-            raise ValueError(f"{p.name}'s eave ({box_eave:.2f} m) is under its base")
-        ridge = box_eave + rise(shape, sp, pitch if box_pitch is None else box_pitch)
-        out.append(
-            PieceRoof(
-                name=p.name,
-                body=tuple(p.frame_rect),
-                roof=tuple(rect),
-                ridge_along_x=ax,
-                base=base,
-                eave=box_eave,
-                ridge=ridge,
-                shape=shape,
-                high_side_max=high_max,
-                hip_ratio=hip_ratio,
-                pitch_deg=box_pitch,
-            )
-        )
+    out = [
+        _piece_roof(p, p is main, axes, heights.min_height, (eave, pitch, high_max), ask)
+        for p in pieces
+    ]
     return RoofPlan(pieces=out, eave=eave, pitch_deg=pitch)
+
+
+def _area(rect):
+    return (rect[2] - rect[0]) * (rect[3] - rect[1])
+
+
+def _span(rect, ax, shape):
+    """The width across the ridge (a pyramid's: the shorter side)."""
+    if shape == "pyramidal":
+        return min(rect[2] - rect[0], rect[3] - rect[1])
+    return (rect[3] - rect[1]) if ax else (rect[2] - rect[0])
+
+
+class _Axes:
+    """Which way a piece's ridge runs: across the direction its slope faces, else along the
+    longer side (or across it, where the data say so)."""
+
+    def __init__(self, ask, frame_angle_deg):
+        self.ask, self.frame_angle_deg = ask, frame_angle_deg
+
+    def along_x(self, rect):
+        if self.ask.direction is not None:  # the slope faces `direction`: ridge across it
+            a = _compass_to_frame(self.ask.direction, self.frame_angle_deg)
+            return abs(math.sin(a)) >= abs(math.cos(a))
+        along = rect[2] - rect[0] >= rect[3] - rect[1]
+        return (not along) if self.ask.orientation == "across" else along
+
+
+def _eave_and_pitch(heights, ask, main_span):
+    """(the building's eave, its roof gradient in degrees) from its heights and the main
+    piece's span."""
+    shape, top, base = ask.shape, heights.height, heights.min_height
+    run = main_span if shape == "skillion" else main_span / 2
+    if heights.roof_height > 0:
+        return top - heights.roof_height, math.degrees(math.atan2(heights.roof_height, run))
+    pitch = ask.pitch_deg if ask.pitch_deg is not None else roof_types.default_pitch(shape)
+    if not ask.given_height:
+        return top, pitch
+    r = min(rise(shape, main_span, pitch), 0.5 * (top - base))  # half the wall under a ridge
+    return top - r, math.degrees(math.atan2(r, run))
+
+
+def _piece_roof(p, is_main, axes, base, building, ask):
+    """The PieceRoof of piece `p`; `building`: (eave, pitch, high_side_max) of the whole."""
+    eave, pitch, high_max = building
+    rect = p.roof_frame_rect or p.frame_rect
+    # a branch's ridge runs the way its roof reaches into its neighbour (to its ridge)
+    ax = (
+        axes.along_x(p.frame_rect)
+        if is_main or p.roof_frame_rect is None
+        else (rect[0] < p.frame_rect[0] - 1e-9 or rect[2] > p.frame_rect[2] + 1e-9)
+    )
+    sp = _span(p.frame_rect, ax, ask.shape)
+    own = (ask.boxes or {}).get(p.name, {})
+    box_eave = eave + own.get("eave_offset_m", 0.0)
+    box_pitch = own.get("roof_pitch_deg")
+    if box_eave < base - 1e-9:  # (at its base: a vault on no walls, as without offsets)
+        raise ValueError(f"{p.name}'s eave ({box_eave:.2f} m) is under its base")
+    return PieceRoof(
+        name=p.name,
+        body=tuple(p.frame_rect),
+        roof=tuple(rect),
+        ridge_along_x=ax,
+        base=base,
+        eave=box_eave,
+        ridge=box_eave + rise(ask.shape, sp, pitch if box_pitch is None else box_pitch),
+        shape=ask.shape,
+        high_side_max=high_max,
+        hip_ratio=ask.hip_ratio,
+        pitch_deg=box_pitch,
+    )

@@ -176,16 +176,19 @@ def _make_gables(sk, faces, eave, slope, half=0.0):
             continue  # the ridge runs out past the end wall: keep the hip
         for f in around:
             faces[f] = [g if same(q, n) else q for q in faces[f]]
-        gables[eid] = (half and _half_hip(faces, around, e, g, m, eave, half, slope, same)) or [g]
+        gables[eid] = (half and _half_hip(faces, around, e, (g, m), (eave, half, slope), same)) or [
+            g
+        ]
     for key in [key for key in faces if key[0] in gables]:
         del faces[key]
     return gables
 
 
-def _half_hip(faces, around, e, g, m, eave, half, slope, same):
-    """Cut the top `half` of the gable at apex g (ridge towards m) by a hip rising inwards
-    at the roof's slope. Returns the wall's top points [over b, over a], or None where the
-    ridge is too short for it."""
+def _half_hip(faces, around, e, ridge, roof, same):
+    """Cut the top `half` of the gable at apex g (`ridge` (g, m): towards m) by a hip rising
+    inwards at the roof's slope (`roof`: (eave, half, slope)). Returns the wall's top points
+    [over b, over a], or None where the ridge is too short for it."""
+    (g, m), (eave, half, slope) = ridge, roof
     cut = eave + (1.0 - half) * (g[2] - eave)
     t = (cut - eave) / (g[2] - eave)
     qa, qb = [(c[0] + t * (g[0] - c[0]), c[1] + t * (g[1] - c[1]), cut) for c in (e.a, e.b)]
