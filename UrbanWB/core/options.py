@@ -4,12 +4,10 @@ window's import and a script are refused for the same reasons (pure core: no Fre
 
 import math
 from dataclasses import dataclass, fields, replace
-from typing import Optional, Tuple, Union
+from typing import Any, Optional, Tuple, Union
 
 from ..errors import UrbanError
 from ..formats import DEFAULT_FORMATS, check_formats
-from .gis.classify import GisOptions, parse_gis_options
-from .params import ParameterError, load_table
 
 DEFAULT_TIMEOUT_S = 120.0  # one building in the geometry kernel, in a worker process
 
@@ -26,7 +24,7 @@ class RunOptions:
     storey_height: Optional[float] = None  # metres
     params: Optional[str] = None  # the parameter-set table: a name or a JSON file
     overrides: Optional[dict] = None  # {key: value} over every building's set (--set)
-    gis_options: Optional[GisOptions] = None  # or 'name=value' strings (--gis)
+    gis_options: Optional[Any] = None  # a core.gis.classify.GisOptions, or 'name=value' (--gis)
     dem: Optional[str] = None  # a raster of ground heights
     vertical_crs: Optional[str] = None  # 'EPSG:N' of the heights' datum
     ids: Tuple[str, ...] = ()  # keep only these features (and their parts)
@@ -111,7 +109,12 @@ def _positive(flag, value, what):
 
 def _gis_options(value):
     """GisOptions from 'name=value' strings (or as given); UrbanError for a bad one."""
-    if value is None or isinstance(value, GisOptions):
+    if value is None:
+        return None
+    # here, not at the top: the workbench loads (and says what is missing) without shapely
+    from .gis.classify import GisOptions, parse_gis_options
+
+    if isinstance(value, GisOptions):
         return value
     if isinstance(value, str):
         value = [value]
@@ -125,6 +128,8 @@ def _overrides(value):
     """A copy of the --set values, checked against the parameter table; None for none."""
     if not value:
         return None
+    from .params import ParameterError, load_table
+
     value = dict(value)
     try:
         load_table("default").values("generic", value)

@@ -1,6 +1,8 @@
 """RunOptions: one validated value for every path (command line, Import panel, API), so a
 tiled run, a window's import and a script are refused for the same reasons."""
 
+import dataclasses
+
 import pytest
 
 from UrbanWB.core.gis.classify import GisOptions
@@ -58,7 +60,7 @@ def test_but_checks_the_copy_and_leaves_the_original():
     assert o.but(lod=3).lod == 3 and o.lod == 2
     with pytest.raises(UrbanError):
         o.but(lod=5)
-    with pytest.raises(Exception):  # frozen
+    with pytest.raises(dataclasses.FrozenInstanceError):
         o.lod = 3
 
 
@@ -76,3 +78,25 @@ def test_changes_rebuild_the_same_options():
     assert RunOptions(**o.changes()) == o
     assert eval(f"RunOptions(**{o.changes()!r})") == o
     assert RunOptions().changes() == {}
+
+
+def test_run_options_import_without_the_geometry_packages():
+    """The workbench's preferences page imports the Import panel, and with it RunOptions,
+    when FreeCAD loads the workbench: without shapely it must still load and say what is
+    missing (tests/gui/test_addon_install.py), so RunOptions needs shapely only to parse
+    GIS options."""
+    import subprocess
+    import sys
+
+    from conftest import REPO
+
+    code = (
+        "import sys\n"
+        "for m in ('shapely', 'numpy', 'pyproj', 'FreeCAD'):\n"
+        "    sys.modules[m] = None\n"
+        "from UrbanWB.core.options import RunOptions\n"
+        "print(RunOptions(lod=2, formats=('ifc',)).changes())\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "'lod': 2" in r.stdout
