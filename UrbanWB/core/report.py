@@ -38,6 +38,13 @@ class ReportEntry:
     defaulted: List[str] = field(default_factory=list)
 
 
+def property_id(fid):
+    """`fid` as a FreeCAD string property holds it (a Building's SourceId, and the exports
+    made from it): a C string ends at a NUL byte, so an id with one is written JSON-escaped
+    (`a\\u0000b`); any other id as it is. report.json keeps the id whole."""
+    return json.dumps(fid)[1:-1] if "\x00" in fid else fid
+
+
 @dataclass
 class Report:
     source: str
@@ -51,10 +58,13 @@ class Report:
     outputs: dict = field(default_factory=dict)
 
     def entry(self, fid):
-        """The entry of a feature id (indexed: this runs once per building)."""
+        """The entry of a feature id, or of its property_id (a Building's SourceId; indexed:
+        this runs once per building)."""
         index = self.__dict__.get("_index")
-        if index is None or len(index) != len(self.entries):
-            index = self.__dict__["_index"] = {e.id: e for e in self.entries}
+        if index is None or self.__dict__.get("_indexed") != len(self.entries):
+            index = {property_id(e.id): e for e in self.entries}
+            index.update({e.id: e for e in self.entries})
+            self.__dict__.update(_index=index, _indexed=len(self.entries))
         return index.get(fid)
 
     def summary(self):

@@ -4,6 +4,7 @@ from ..core.gis.summary import piece_rows
 from ..core.labels import label_of
 from ..core.model import ROLE_PART
 from ..core.params import load_table
+from ..core.report import property_id
 from ..core.values import colour_to_rgb
 from ..objects import views
 from ..objects.building import Building
@@ -18,7 +19,7 @@ def make_building(doc, spec, detail=1):
     )
     Building(obj)
     set_label(obj, label_of(spec))
-    obj.SourceId = spec.id
+    obj.SourceId = property_id(spec.id)  # a NUL would end it
     obj.Role = spec.role
     obj.SourceAttributes = {str(k): str(v) for k, v in spec.attrs.items()}
     obj.Footprint = spec.footprint_wkt

@@ -14,6 +14,7 @@ from ..cad.solids import shape_volume, top_z
 from ..core.build_params import from_spec
 from ..core.detail import part_names
 from ..core.plan import analyse_building, gis_results
+from ..core.report import property_id
 
 
 def solids_of(spec, lod, gis_options=None, as_brep=False, step=None):
@@ -24,7 +25,7 @@ def solids_of(spec, lod, gis_options=None, as_brep=False, step=None):
     shapes = {}
     for leaf in spec.parts or [spec]:
         r = build_shape(from_spec(leaf, lod))
-        shapes[leaf.id] = as_solid_result(r, lod) if as_brep else r
+        shapes[property_id(leaf.id)] = as_solid_result(r, lod) if as_brep else r
         if step is not None:
             step(leaf.id)
     return {"gis": gis_results(spec), "shapes": shapes}
@@ -99,7 +100,7 @@ class Clock:
             signal.setitimer(signal.ITIMER_REAL, self.seconds)
         return self
 
-    def _ring(self, signum, frame):
+    def _ring(self, signum, frame):  # noqa: ARG002 - a signal handler's
         raise BuildTimeout(f"took longer than the timeout of {self.seconds:g} s")
 
     def __exit__(self, *exc):

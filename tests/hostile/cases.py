@@ -615,3 +615,33 @@ CASES += [
         quiet=False,
     ),
 ]
+
+
+def _nul_id_whole(report, out):
+    """report.json keeps the id with a NUL whole, and its own line has its own solid's
+    volume (FreeCAD's SourceId, a C string, holds it escaped: core.report.property_id)."""
+    rows = {b["id"]: b for b in report["buildings"]}
+    assert set(rows) == {"a\x00b", "a"}
+    assert rows["a\x00b"]["volume_m3"] == 10 * 10 * 6 and rows["a"]["volume_m3"] == 10 * 10 * 9
+
+
+NUL_VERTS = CJ_VERTS + [[20, 0, 0], [30, 0, 0], [30, 10, 0], [20, 10, 0]]
+
+CASES += [
+    Case(
+        "feature id with a NUL byte",
+        {
+            "a.city.json": cityjson(
+                {
+                    "a\x00b": cj_building([[[0, 1, 2, 3]]], attributes={"measuredHeight": 6}),
+                    "a": cj_building([[[4, 5, 6, 7]]], attributes={"measuredHeight": 9}),
+                },
+                NUL_VERTS,
+            )
+        },
+        "report",
+        statuses={"a\x00b": "built", "a": "built"},
+        args=("--lod", "1"),
+        check=_nul_id_whole,
+    ),
+]

@@ -8,6 +8,8 @@ import sys
 
 import pytest
 
+from UrbanWB.core.report import property_id
+
 pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
 
 from cases import CASES  # noqa: E402
@@ -80,10 +82,11 @@ def _check_document(report, out):
             if "BuildStatus" in o.PropertiesList:
                 objs.setdefault(o.SourceId, []).append(o)
         for e in made:
-            assert len(objs.get(e["id"], [])) == 1, (e["id"], len(objs.get(e["id"], [])))
-            v = objs[e["id"]][0].Shape.Volume / 1e9
+            sid = property_id(e["id"])  # as FreeCAD holds the id (a NUL escaped)
+            assert len(objs.get(sid, [])) == 1, (e["id"], len(objs.get(sid, [])))
+            v = objs[sid][0].Shape.Volume / 1e9
             assert v == pytest.approx(e["volume_m3"], abs=2e-3, rel=1e-5), e["id"]
-        assert set(objs) <= {e["id"] for e in made}
+        assert set(objs) <= {property_id(e["id"]) for e in made}
     finally:
         FreeCAD.closeDocument(doc.Name)
 
