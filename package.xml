@@ -9,7 +9,7 @@
   <icon>icons/UrbanWB_Workbench.svg</icon>
   <freecadmin>0.20.0</freecadmin>
   <freecadmax>1.1.99</freecadmax>
-  <pythonmin>3.9</pythonmin>
+  <pythonmin>3.11</pythonmin>
   <content>
     <workbench>
       <classname>UrbanWorkbench</classname>

@@ -82,3 +82,17 @@ def test_every_third_party_import_of_the_workbench_is_a_declared_python_dependen
         if d.get("type") == "python" and d.get("optional") != "true"
     }
     assert {"shapely", "pyproj"} <= required
+
+
+def test_one_version_source_package_xml():
+    """The IFC header and UrbanWB.__version__ say the version package.xml gives, and its
+    pythonmin is the Python ruff checks the code for (ruff.toml's target-version)."""
+    import re
+
+    import UrbanWB
+
+    root = _package()
+    assert UrbanWB.__version__ == root.find("p:version", NS).text.strip()
+    assert re.fullmatch(r"\d+\.\d+\.\d+", UrbanWB.__version__)
+    target = re.search(r'target-version = "py3(\d+)"', open(os.path.join(REPO, "ruff.toml")).read())
+    assert root.find("p:pythonmin", NS).text.strip() == f"3.{target.group(1)}"

@@ -172,6 +172,11 @@ def test_profile_curves_are_closed_and_the_header_is_ifc4s(city):
     assert outlines and [area(c) for c in outlines if area(c) <= 0] == []
     description = f.header.file_description.description
     assert not any("CoordinationView" in d for d in description), description
+    # the one version source (package.xml) names the application that wrote the file
+    import UrbanWB
+
+    (app,) = f.by_type("IfcApplication")
+    assert app.Version == UrbanWB.__version__ and app.Version != "unknown"
 
 
 def test_the_express_rules_pass(city):
