@@ -117,7 +117,7 @@ def city(n, seed=1):
         rings = _shape(rng, kind, w, d)
         ox, oy = E0 + gx * PLOT, N0 + gy * PLOT
         coords = []
-        for k, ring in enumerate(rings):
+        for ring in rings:
             pts = [[round(ox + x, 3), round(oy + y, 3)] for x, y in ring]
             coords.append(pts + [pts[0]])
         btype = _pick(rng, TYPES)

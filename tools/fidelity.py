@@ -312,7 +312,7 @@ def worst_pictures(out_dir, n=10, *paths):
         rows, _ = measure(path)
         _, _, worst = pitched_summary(rows)
         tile = os.path.basename(path).split("_1_NW")[0]
-        for iou, (uid, *_rest) in worst[:n]:
+        for _iou, (uid, *_rest) in worst[:n]:
             picture(path, uid, os.path.join(out_dir, f"{tile}-{uid}.png"))
 
 

@@ -127,7 +127,7 @@ def census(text):
     part_count = collections.Counter()
     part_faces = collections.Counter()  # a reader heals each face: its time goes with them
     owned = set()
-    for i, (t, a, _) in ents.items():
+    for _i, (t, a, _) in ents.items():
         if t != "SHAPE_DEFINITION_REPRESENTATION":
             continue
         pds, rep = _refs(a)[:2]

@@ -38,7 +38,7 @@ class _Forget:
     session that opens and closes cities would otherwise keep (up to KEPT of them). The
     documents still open lose theirs too; their exports then work from the B-rep."""
 
-    def slotDeletedDocument(self, doc):  # noqa: N802 - FreeCAD's observer protocol
+    def slotDeletedDocument(self, doc):  # noqa: N802, ARG002 - FreeCAD's observer protocol
         clear()
 
 

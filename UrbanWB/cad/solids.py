@@ -285,7 +285,3 @@ def _problems(shape):
         if volume <= 0:
             problems.append(label + f"volume {volume:g} mm3 is not positive")
     return problems
-
-
-def is_valid_solid(shape):
-    return not solid_problems(shape)

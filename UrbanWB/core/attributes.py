@@ -21,8 +21,6 @@ DEFAULTS = {
     "building_type": "yes",
 }
 
-# every registered roof shape (core/roofs/types.py); synonyms resolve there
-ROOF_SHAPES = roof_types.names()
 MIN_BUILDING_M = 0.1  # a building less tall than this is a value typed wrong (1e-320, 0 levels)
 
 
@@ -53,7 +51,7 @@ def normalise_roof_shape(raw):
     return None, f"roof shape {text!r} is not known"
 
 
-def resolve(attrs, mapping, storey_height=None, default_storeys=None):
+def resolve(attrs, mapping, storey_height=None, default_storeys=None):  # noqa: C901
     """Resolve one feature's attributes through `mapping`; never raises on bad values."""
     warnings, defaulted = [], []
 

@@ -279,7 +279,7 @@ def load_table(name_or_path="default"):
 
 
 @lru_cache(maxsize=32)
-def _load(path, mtime):
+def _load(path, mtime):  # noqa: ARG001 - the cache's key: a changed file is read again
     try:
         with open(path, encoding="utf-8") as f:
             data = json.load(f)

@@ -490,7 +490,7 @@ def _unique_ids(ids):
     return out
 
 
-def _attach_parts(specs, entries):
+def _attach_parts(specs, entries):  # noqa: C901
     """Hang each part below its top-level building: the parent the file names (followed up
     through parts of parts, which CityGML nests), else the building whose footprint holds
     most of the part (OSM links parts to buildings only by position). A feature of any role

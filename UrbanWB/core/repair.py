@@ -71,7 +71,7 @@ def _clean_ring(ring, what, repairs):
     return np.vstack([open_pts, open_pts[:1]])
 
 
-def repair_footprint(polygons, min_area=MIN_AREA_M2):
+def repair_footprint(polygons, min_area=MIN_AREA_M2):  # noqa: C901
     """Check and repair a footprint given as [[outer, hole, ...], ...] in local metres."""
     result = RepairResult(geometry=None)
     if not polygons:

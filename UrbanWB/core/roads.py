@@ -6,7 +6,6 @@ from dataclasses import dataclass, field
 from typing import List, Optional
 
 import numpy as np
-from shapely import wkt
 from shapely.geometry import LineString
 
 from . import values
@@ -47,7 +46,6 @@ NOT_ROADS = (
     "elevator",
     "corridor",
 )
-SLAB_THICKNESS_M = 0.2
 
 
 @dataclass
@@ -107,11 +105,4 @@ def plan_road(source, to_local):
         width_from=origin,
         length_m=line.length,
         attrs=dict(source.attrs),
-    )
-
-
-def slab_outline(spec):
-    """The road's outline in plan: the centre line buffered by half its width, flat ends."""
-    return wkt.loads(spec.centreline_wkt).buffer(
-        spec.width_m / 2, cap_style="flat", join_style="round"
     )

@@ -67,7 +67,7 @@ class CityJSONWriter:
                 values.append(surfaces[kind])
         return shell
 
-    def _side_by_side(self, boundaries, values, parts):
+    def _side_by_side(self, boundaries, values, parts):  # noqa: C901
         """Solids of one part that meet on a whole vertical face (a storey's wall bays,
         core bay_cuts) become one solid: the faces they share go, the rest is its shell.
         Merged only where that shell is closed and manifold, each edge of its rings used

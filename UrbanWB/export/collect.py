@@ -72,7 +72,7 @@ def _volume(obj):
     return measured.Value if measured is not None and measured.Value > 0 else obj.Shape.Volume
 
 
-def building_record(obj, entry=None):
+def building_record(obj):
     """The BuildingRecord of a Building object (its parts become children)."""
     ok = obj.BuildStatus in ("built", "fallback") and not obj.Shape.isNull()
     bb = obj.Shape.BoundBox if ok else None

@@ -684,7 +684,7 @@ class IfcWriter:
         self._roof_quantities(roof, roof_areas(part.solids))
         return roof
 
-    def _level3(self, rec, parts, storeys, storey_of, contained):
+    def _level3(self, rec, parts, storeys, storey_of, contained):  # noqa: C901
         walls = parts["Walls"]
         prisms = [self.g.prism(s) for s in walls.solids]
         holes = [(p, h) for p in prisms if p is not None for h in p.holes]

@@ -54,9 +54,6 @@ def welded_faces(faces, tol=WELD_M):
     return result
 
 
-IFC_DEFLECTION_MM = 1.0  # curved faces: fine enough for the 0.1 % volume check
-
-
 class GeometryWriter:
     def __init__(self, f):
         self.f = f

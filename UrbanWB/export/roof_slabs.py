@@ -11,7 +11,7 @@ def _height(normal, p0, x, y):
     return p0[2] - (nx * (x - p0[0]) + ny * (y - p0[1])) / nz
 
 
-def slab_faces(loops, normal, z0, eps=1e-9):
+def slab_faces(loops, z0, eps=1e-9):
     """Face loops of the slab between a planar face (loops: outer counter-clockwise seen
     from outside, then holes) and the plane z = z0 below it, all oriented outward."""
     faces = [loops]
@@ -46,7 +46,7 @@ def roof_slabs(faces, z0, volume, rel_tol=1e-6):
         if v < -rel_tol * max(volume, 1e-9):
             return None
         if v > 1e-9:
-            slabs.append((slab_faces(loops, n, z0), v))
+            slabs.append((slab_faces(loops, z0), v))
     if not slabs or abs(sum(v for _, v in slabs) - volume) > rel_tol * max(volume, 1e-9):
         return None
     return slabs

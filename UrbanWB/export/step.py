@@ -85,7 +85,7 @@ class StepWriter(StepPlan):
     """The model through OCC's XCAF document: labels, names and colours, written by
     STEPCAFControl_Writer (then step_geometry's text pass shares what it repeats)."""
 
-    def __init__(self, name="City"):
+    def __init__(self):
         from OCP.TCollection import TCollection_ExtendedString
         from OCP.TDocStd import TDocStd_Document
         from OCP.XCAFApp import XCAFApp_Application

@@ -123,7 +123,7 @@ class DirectStepWriter(StepPlan):
         return self._add("ORIENTED_EDGE", f"'',*,*,#{edge}," + (".T." if forward else ".F."))
 
     # --- the B-rep of one planar solid
-    def _brep(self, solid):
+    def _brep(self, solid):  # noqa: C901
         """(MANIFOLD_SOLID_BREP, [ADVANCED_FACE in solid.Faces order]) of a closed planar
         solid, each face's loops oriented by its outward normal (the outer loop
         anticlockwise, holes clockwise, seen from outside)."""

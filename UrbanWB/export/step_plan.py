@@ -70,7 +70,7 @@ class StepPlan:
         if obj.Parts:
             kids = [self._node(p, nurbs, planar) for p in obj.Parts if not p.Shape.isNull()]
             return lambda: self._assembly(obj.SourceId, kids)
-        for_step = (lambda shape, nurbs: shape) if planar else _for_step
+        for_step = (lambda shape, nurbs: shape) if planar else _for_step  # noqa: ARG005
         parts = part_colours(obj)
         if parts:
             kids = []

@@ -29,7 +29,7 @@ class _EscWatch(QtCore.QObject):
 
     pressed = False
 
-    def eventFilter(self, obj, event):
+    def eventFilter(self, obj, event):  # noqa: N802, ARG002 - Qt's event filter
         if event.type() == QtCore.QEvent.KeyPress and event.key() == QtCore.Qt.Key_Escape:
             self.pressed = True
         return False
@@ -101,7 +101,7 @@ class ProgressBar:
             self._reclaim()
         return not self.cancelled
 
-    def _guard(self, value):
+    def _guard(self, value):  # noqa: ARG002 - the widget's valueChanged(int)
         """The widget changed: if someone else set it (see _reclaim), put it back at once,
         before it is painted or read, so the bar never jumps back."""
         if self.bar is not None:

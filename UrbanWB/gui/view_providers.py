@@ -28,7 +28,7 @@ class _ViewProvider:
     def dumps(self):
         return None
 
-    def loads(self, state):
+    def loads(self, state):  # noqa: ARG002 - FreeCAD's proxy protocol
         return None
 
     def __getstate__(self):

@@ -224,7 +224,7 @@ def _feature(obj, type_, role):
     return f
 
 
-def _pieces(obj, p, holder, plan, angle):
+def _pieces(obj, p, holder, plan, angle):  # noqa: ARG001 - a route's (obj, p, holder)
     """A Part::Box and a Part::Wedge per piece of the plan, fused."""
     holder.Eave, holder.Pitch = plan.eave * MM_PER_M, plan.pitch_deg
     h = holder.Name
@@ -245,7 +245,7 @@ def _pieces(obj, p, holder, plan, angle):
             pitch = Expr(f"{h}.Pitch") if piece.pitch_deg is None else piece.pitch_deg
             shapes += [b, _wedge_on(obj, b, box, f"Roof{i}", pitch)]
         else:
-            shapes += [b, _profile_on(obj, b, box, f"Roof{i}", h)]
+            shapes += [b, _profile_on(obj, b, box, f"Roof{i}")]
     return _fused(obj, shapes)
 
 
@@ -310,7 +310,7 @@ def _wedge_on(obj, b, box, role, pitch):
     return w
 
 
-def _profile_on(obj, b, box, role, h):
+def _profile_on(obj, b, box, role):
     """A gambrel, mansard, saltbox or barrel roof (a cross-section, no primitive): a
     Part::Feature of the solid builder's roof in its box's axes, placed by its box's
     placement and height (its shape stays as built: Regenerate after changing the box)."""
@@ -490,7 +490,7 @@ def _revolved(obj, p, holder):
         body = _round(obj, p, holder, top="Eave")
         hemisphere = rt.name == "dome" and abs(rise - a) <= 1e-9 * a
         if _is_circle(a, b) and (rt.name == "cone" or hemisphere):
-            roof = _round_primitive(obj, rt.name, body, a, rise, h)
+            roof = _round_primitive(obj, rt.name, body, rise, h)
         else:
             roof = _feature(obj, "Part::Feature", "Roof")
             roof.Shape = round_roof(rt.name, cx, cy, a, b, angle, 0.0, rise)
@@ -508,7 +508,7 @@ def _revolved(obj, p, holder):
     return fusion
 
 
-def _round_primitive(obj, shape, body, a, rise, h):
+def _round_primitive(obj, shape, body, rise, h):
     """A cone or a hemisphere on the cylinder `body`, their radius its. (Not a
     Part::Ellipsoid for other domes: it is a scaled sphere, a B-spline whose volume OCC
     integrates 1 % off; those domes are the builder's revolved quarter ellipse.)"""
@@ -543,16 +543,6 @@ def _remove(doc, o):
         for e in list(o.ExpressionEngine):
             o.setExpression(e[0], None)
         doc.removeObject(o.Name)
-
-
-def expand_all(buildings, progress=None):
-    """Expand many buildings; returns {SourceId: why it stays a solid}."""
-    kept = {}
-    for i, b in enumerate(buildings):
-        kept.update(expand(b))
-        if progress is not None:
-            progress(i + 1, len(buildings))
-    return kept
 
 
 def _level3(obj, p, holder):

@@ -33,7 +33,7 @@ class Proxy:
     def dumps(self):
         return None
 
-    def loads(self, state):
+    def loads(self, state):  # noqa: ARG002 - FreeCAD's proxy protocol
         return None
 
     def __getstate__(self):  # as dumps, for FreeCAD under Python 3.11 (see view_providers)

@@ -8,8 +8,6 @@ import os
 from .errors import InputError
 from .xml_prolog import refuse_entities
 
-FORMATS = ("geojson", "gpkg", "shp", "osm", "pbf", "citygml", "fggml", "cityjson")
-
 
 def detect_format(path):
     """The reader for a file, by its name, then its first bytes or its XML root element.

@@ -98,7 +98,7 @@ def read_osm(path):
     return result
 
 
-def _read_osm(path, osmium, bad_nodes):
+def _read_osm(path, osmium, bad_nodes):  # noqa: C901
     nodes, ways, relations, repeated = {}, {}, [], {}
     try:
         for obj in osmium.FileProcessor(path):

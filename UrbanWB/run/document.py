@@ -81,13 +81,13 @@ class _Steps:
             self()
 
 
-def build_into(doc, specs, report, options, outcomes=None, hooks=Hooks(), clock_s=None):
+def build_into(doc, specs, report, options, outcomes=None, hooks=None, clock_s=None):
     """Make a Building object per top-level spec in `doc` at `options.lod`; returns those
     that built. Buildings without a worker result (`outcomes`) are analysed and built
     here, apart from their objects (run/solids.py) on a clock of `clock_s` seconds where it
     is given (the timeout of a one-process run). Every spec ends in the report: built,
     fallback, or failed with a reason."""
-    outcomes = outcomes or Outcomes()
+    outcomes, hooks = outcomes or Outcomes(), hooks or Hooks()
     steps = _Steps(hooks.progress, sum(units_of(s) for s in specs), outcomes.cancelled)
     built = []
     for spec in specs:

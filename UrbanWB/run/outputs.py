@@ -192,7 +192,9 @@ def save_fcstd(doc, path):
         with zipfile.ZipFile(path) as z:
             z.getinfo("Document.xml")
     except (zipfile.BadZipFile, KeyError, OSError) as e:
-        raise OSError(errno.EIO, f"FreeCAD wrote an incomplete FCStd {path} (disk full?): {e}")
+        raise OSError(
+            errno.EIO, f"FreeCAD wrote an incomplete FCStd {path} (disk full?): {e}"
+        ) from None
 
 
 def _write_one(fmt, doc, city, path, stem, report, nurbs):

@@ -28,7 +28,7 @@ CHUNK_FUNC = "UrbanWB.run.work:build_chunk"
 TILE_FUNC = "UrbanWB.run.work:run_tile"
 
 
-def build_chunk(payload, failed, done, emit):
+def build_chunk(payload, failed, done, emit):  # noqa: ARG001 - the pool's job protocol
     """payload: {"specs": [top-level BuildingSpec], "lod": 1..3, "gis_options": GisOptions|None}.
     Emits per building {"gis": {id: fields}, "shapes": {leaf id: (brep, problems, note,
     volume of its solids in mm3)}}."""
@@ -42,7 +42,7 @@ def build_chunk(payload, failed, done, emit):
             payload["lod"],
             payload.get("gis_options"),
             as_brep=True,
-            step=lambda leaf, i=spec.id: emit("step", i),
+            step=lambda leaf, i=spec.id: emit("step", i),  # noqa: ARG005 - per leaf
         )
         emit("item", spec.id, item)
     return None
@@ -52,7 +52,7 @@ def tile_dir(outdir, key):
     return os.path.join(outdir, "tiles", key)
 
 
-def run_tile(payload, failed, done, emit):
+def run_tile(payload, failed, done, emit):  # noqa: ARG001 - the pool's job protocol
     """Build one tile into its own document and write its files into OUTDIR/tiles/KEY/.
 
     payload: a dict made by tiled.tile_jobs (specs, report entries, georeference, options).

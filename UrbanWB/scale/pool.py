@@ -164,7 +164,7 @@ class PoolResult:
         self.cancelled = False
 
 
-def run_jobs(
+def run_jobs(  # noqa: C901
     func_path, jobs, workers, timeout=None, progress=None, recycle_mib=RECYCLE_MIB, warm=None
 ):
     """Run [(key, payload)] on `workers` isolated processes. `timeout`: seconds one building

@@ -2,7 +2,7 @@
 top-level products and the colours set on shapes and faces."""
 
 
-def step_products(path):
+def step_products(path):  # noqa: C901
     """[(name, {rgb, ...})] of the file's top-level products; colours as rounded rgb."""
     from OCP.IFSelect import IFSelect_ReturnStatus
     from OCP.OCP.collections import Sequence_TDF_Label as TDF_LabelSequence

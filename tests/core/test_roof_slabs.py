@@ -42,7 +42,7 @@ def test_slabs_that_do_not_add_up_are_refused():
 def test_slab_faces_are_closed_and_outward():
     loops = [[(0, 0, 1.0), (4, 0, 1.0), (4, 4, 2.0), (0, 4, 2.0)]]
     normal = (0.0, -0.24253562503633297, 0.9701425001453319)
-    faces = slab_faces(loops, normal, 0.0)
+    faces = slab_faces(loops, 0.0)
     # closed: every directed edge has its reverse in another face
     edges = [(a, b) for f in faces for loop in f for a, b in zip(loop, loop[1:] + loop[:1])]
     assert all((b, a) in edges for a, b in edges)

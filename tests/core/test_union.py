@@ -132,7 +132,7 @@ def test_union_of_boxes_is_closed_and_has_their_volume(spec, frac):
     uses = edge_uses(faces)
     if all(n == 1 for n in uses.values()):
         assert_closed_manifold(faces)
-    for n, outer, holes in faces:  # loops counter-clockwise seen from outside
+    for n, outer, _holes in faces:  # loops counter-clockwise seen from outside
         p = pts[outer]
         area = 0.5 * np.sum(np.cross(p, np.roll(p, -1, axis=0)), axis=0) @ np.asarray(n)
         assert area > 0

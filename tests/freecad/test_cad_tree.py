@@ -440,7 +440,7 @@ def test_random_right_angled_houses_have_trees_of_solid_modes_volume(tmp_path):
             [E0 + x0 + x * math.cos(turn) - y * math.sin(turn), N0 + y0 + x * math.sin(turn)]
             for x, y in ring
         ]
-        for pt, (x, y) in zip(coords, ring):
+        for pt, (_x, y) in zip(coords, ring):
             pt[1] += y * math.cos(turn)
         feats.append(
             _feature(

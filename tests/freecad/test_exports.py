@@ -350,7 +350,7 @@ def test_cityjson_content(city):
                 solids_of = {}
                 for i, ring, _ in faces:
                     solids_of.setdefault(ring, set()).add(i)
-                for i, ring, kind in faces:
+                for _i, ring, kind in faces:
                     assert (kind == "ClosureSurface") == (len(solids_of[ring]) > 1)
                 assert len(set(kinds)) == len(kinds)
                 # bays merged: a solid with more than a slab's two faces with openings
@@ -1095,7 +1095,7 @@ def test_a_round_towers_walls_are_one_ring_a_storey(tmp_path):
         ground = sum(
             f.Area for s in walls for f in s.Faces if f.BoundBox.ZMax - bottom < 1e-6
         )  # the pieces' ground faces, mm2: they do not overlap
-        for (poly, z0, z1), above in zip(rings, rings[1:] + [None]):
+        for (poly, _z0, z1), above in zip(rings, rings[1:] + [None]):
             assert poly.geom_type == "Polygon" and len(poly.interiors) == 1
             assert poly.area == pytest.approx(ground / 1e6, rel=1e-9)
             assert z1 == (above[1] if above else max(s.BoundBox.ZMax for s in walls) / 1000)

@@ -143,7 +143,7 @@ def test_a_placed_copy_gets_its_prototype_prism_moved():
     proto = Part.makeBox(1200, 80, 1500)
     g = GeometryWriter(ifcopenshell.file(schema="IFC4"))
     g.prism(proto)
-    for k, (x, angle) in enumerate([(5000, 0), (9000, 90), (-3000, 37.5)]):
+    for x, angle in [(5000, 0), (9000, 90), (-3000, 37.5)]:
         copy = Part.Compound([proto]).Solids[0]  # the same geometry (TShape), placed anew
         copy.Placement = FreeCAD.Placement(V(x, 2000, 3000), FreeCAD.Rotation(V(0, 0, 1), angle))
         assert copy.isPartner(proto)

@@ -146,7 +146,7 @@ def test_workers_started_before_their_jobs_run_them_and_none_is_left_behind(tmp_
     assert sorted(p.exitcode for p in started) == [-signal.SIGKILL, 0, 0]
     bad = tmp_path / "broken.geojson"
     bad.write_text("{ not json")
-    with pytest.raises(Exception):
+    with pytest.raises(api.UrbanError):
         api.import_footprints(str(bad), jobs=2)
     assert multiprocessing.active_children() == []
 

@@ -18,7 +18,6 @@ from shapely.geometry import Polygon
 from ...units import MM_PER_M as MM
 
 DEFLECTION_MM = 5.0  # mesh deflection of curved faces (stated in the README)
-ANGULAR_DEFLECTION = 0.1  # radians
 
 Point = Tuple[float, float, float]
 

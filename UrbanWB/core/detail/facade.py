@@ -181,7 +181,7 @@ def opening_problems(s0, s1, z0, z1, holes, gap=1e-4):
             problems.append(f"opening [{h0:g}, {h1:g}] x [{v0:g}, {v1:g}] is not inside its wall")
     ordered = sorted(holes)
     for i, (h0, h1, v0, v1) in enumerate(ordered):
-        for g0, g1, w0, w1 in ordered[i + 1 :]:
+        for g0, _g1, w0, w1 in ordered[i + 1 :]:
             if g0 >= h1 + gap:
                 break  # sorted by h0: no later hole reaches back to this one
             if w0 < v1 + gap and v0 < w1 + gap:

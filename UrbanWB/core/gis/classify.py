@@ -191,7 +191,7 @@ def _pieces_out(pieces, angle):
     return out
 
 
-def _analyse_polygon(poly, opts):
+def _analyse_polygon(poly, opts):  # noqa: C901
     res = Analysis(footprint_class="general", geometry=poly)
     rings = [open_ring(poly.exterior.coords)] + [open_ring(r.coords) for r in poly.interiors]
     filtered = [
@@ -292,10 +292,11 @@ def _circle_if_round(e, points, opts):
     return Ellipse(cx, cy, r, r, 0.0, resid) if _fit_ok(resid, r, opts) else e
 
 
-def analyse(geom, opts=GisOptions()):
+def analyse(geom, opts=None):
     """Analyse a repaired footprint (Polygon or MultiPolygon) in local metres. The outline it
     would build is checked against `geom`: more than 2 % off in area, or further from it
     than the snap tolerance, and the source outline is built instead (`fallback` says why)."""
+    opts = opts if opts is not None else GisOptions()
     return _checked(_analyse(geom, opts), geom, opts)
 
 

@@ -102,7 +102,7 @@ def skeleton_building(poly, shape, base, eave, rise=None, pitch_deg=None):
     for eid, e in enumerate(sk.edges):
         edge_of[(_key(e.a), _key(e.b))] = eid
 
-    def top_of(i, a, b):
+    def top_of(i, a, b):  # noqa: ARG001 - walls_of's (edge index, start, end)
         eid = edge_of.get((_key(a), _key(b)))
         tops = [(b[0], b[1], eave)] + gables.get(eid, []) + [(a[0], a[1], eave)]
         return tops
@@ -231,7 +231,7 @@ def skillion_building(poly, base, eave, rise=None, pitch_deg=None, downhill=None
     def z(p):
         return eave + rise * (hi - (p[0] * ux + p[1] * uy)) / span
 
-    def top_of(i, a, b):
+    def top_of(i, a, b):  # noqa: ARG001 - walls_of's (edge index, start, end)
         return [(b[0], b[1], z(b)), (a[0], a[1], z(a))]
 
     walls = _walls(poly, base, top_of)
@@ -270,7 +270,7 @@ def pyramid_building(poly, base, eave, rise=None, pitch_deg=None):
         rise = inr * math.tan(math.radians(pitch_deg if pitch_deg else 35.0))
     apex = (cx, cy, eave + rise)
 
-    def top_of(i, a, b):
+    def top_of(i, a, b):  # noqa: ARG001 - walls_of's (edge index, start, end)
         return [(b[0], b[1], eave), (a[0], a[1], eave)]
 
     walls = _walls(poly, base, top_of)

@@ -155,7 +155,7 @@ def _input_rings(polygon):
     return rings
 
 
-def _events(rings, edges, t, scale):
+def _events(rings, edges, t, scale):  # noqa: C901
     """Earliest (dt, kind, data) over all rings at time t."""
     best = None
     pos = [[v.at(t) for v in ring] for ring in rings]
@@ -216,7 +216,7 @@ def _events(rings, edges, t, scale):
     return best
 
 
-def _alive(ring, edges, t, scale):
+def _alive(ring, t, scale):
     if len(ring) < 3:
         return False
     pts = [v.at(t) for v in ring]
@@ -230,7 +230,7 @@ _NEIGHBOURS = [(a, b, c) for a in (-1, 0, 1) for b in (-1, 0, 1) for c in (-1, 0
 MAX_VERTICES = 250  # the event search grows about as n^2.5 (0.2 s at 50, 25 s at 400)
 
 
-def straight_skeleton(polygon, max_events=None):
+def straight_skeleton(polygon, max_events=None):  # noqa: C901
     """SkeletonRoof of a shapely Polygon (holes allowed); raises SkeletonError, also for an
     outline of more than MAX_VERTICES vertices (its roof falls back, with the reason)."""
     rings_in = _input_rings(polygon)
@@ -359,7 +359,7 @@ def straight_skeleton(polygon, max_events=None):
                     + [a_ring[(k + 1 + i) % n] for i in range(n - 1)]
                 )
                 rings = [rg for idx, rg in enumerate(rings) if idx not in (ri, rj)] + [merged]
-        rings = [rg for rg in rings if _alive(rg, edges, t1, scale)]
+        rings = [rg for rg in rings if _alive(rg, t1, scale)]
         t = t1
     else:
         raise SkeletonError(f"no end after {limit} events")

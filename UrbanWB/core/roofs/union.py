@@ -158,7 +158,7 @@ def _groups(convexes):
     groups = []
     for i, cv in enumerate(convexes):
         for n, d, pts in cv.faces:
-            for plane, members in groups:
+            for plane, _members in groups:
                 if plane.same(n, d):
                     break
             else:
