@@ -158,7 +158,7 @@ def _groups(convexes):
     groups = []
     for i, cv in enumerate(convexes):
         for n, d, pts in cv.faces:
-            for plane, _members in groups:
+            for plane, members in groups:  # noqa: B007 - the group found is used below
                 if plane.same(n, d):
                     break
             else:
