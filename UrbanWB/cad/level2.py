@@ -75,16 +75,29 @@ def pitch_of(p, rt):
 
 
 class BoxesRefused(str):
-    """Why the set's per-box values cannot be built: said in the note even where another
-    roof stands in for the boxes (the other reasons are not: that roof is what was asked)."""
+    """Why the set's per-box values cannot be built: said in the note where another roof
+    stands in for the boxes."""
+
+
+class NotBoxes(str):
+    """Why a footprint is not built as the method's boxes where that is no fallback: the
+    skeleton's roof is the one asked for (several polygons, or hipped boxes of one eave)."""
+
+
+SEVERAL_POLYGONS = NotBoxes("a footprint of several polygons: each is built on its own")
+ONE_SKELETON = NotBoxes("hipped boxes of one eave and pitch: the straight skeleton's roof")
 
 
 def _without_boxes(p, rt, why=None):
-    """The skeleton's roof where the type has one, else flat with the reason."""
+    """The skeleton's roof where the type has one, else flat with the reason. Any reason
+    but a NotBoxes goes into the note: the boxes were asked for and are not built."""
     if rt.skeleton:
         r = _general_roofed(p, rt, why)
-        if isinstance(why, BoxesRefused) and r.solid is not None:
-            note = f"{why}: the per-box values are not built, {rt.name} roof without boxes"
+        if why and not isinstance(why, NotBoxes) and r.solid is not None:
+            if isinstance(why, BoxesRefused):
+                note = f"{why}: the per-box values are not built, {rt.name} roof without boxes"
+            else:
+                note = f"{why}: {rt.name} roof from the straight skeleton instead of boxes"
             return Roofed(r.solid, f"{note}; {r.note}" if r.note else note, r.eave, r.pitch)
         return r
     why = why or f"{rt.name} roof on a {p.footprint_class} footprint is not built yet"
@@ -97,6 +110,8 @@ def piece_plan(p, rt=None):
     rt = rt or roof_types.get(p.roof_shape)
     if p.footprint_class not in ("rectangle", "orthogonal"):
         return None, None
+    if p.footprint.startswith("MULTIPOLYGON"):  # each polygon's boxes in its own frame
+        return None, SEVERAL_POLYGONS
     analysis = analyse(shapely.from_wkt(p.footprint), GisOptions(division=p.division))
     if not analysis.pieces:
         return None, "footprint did not divide into pieces"
@@ -122,11 +137,16 @@ def piece_plan(p, rt=None):
         return None, BoxesRefused(e)
     if plan.eave < p.base - 1e-9:
         return None, "the roof is taller than the building's boxes"
+    if _skeleton_is_the_roof(rt, plan):
+        return None, ONE_SKELETON
     return plan, analysis.frame_angle_deg
 
 
 def _pieces_roofed(p, rt):
     """The method's boxes with their wedge or profile roofs, fused into one solid."""
+    geom = shapely.from_wkt(p.footprint)
+    if geom.geom_type == "MultiPolygon":
+        return _each_polygon(p, geom)
     plan, angle = piece_plan(p, rt)
     if plan is None:
         return _without_boxes(p, rt, angle)
@@ -140,7 +160,51 @@ def _pieces_roofed(p, rt):
             f"({'; '.join(problems) or 'several solids'})",
         )
     own = not plan.one_eave or any(r.pitch_deg is not None for r in plan.pieces)
-    return Roofed(solid, None, plan.lowest_eave, plan.pitch_deg, own)
+    return Roofed(solid, _unknown_boxes(p, plan), plan.lowest_eave, plan.pitch_deg, own)
+
+
+def _unknown_boxes(p, plan):
+    """The note for per-box values of boxes this footprint does not have (they are not
+    built: Box9 on a house of two boxes), or None."""
+    names = {r.name for r in plan.pieces}
+    unknown = sorted(set(p.pset.get("boxes") or {}) - names)
+    if not unknown:
+        return None
+    return (
+        f"per-box values of {', '.join(unknown)} not built: the footprint has "
+        f"{', '.join(sorted(names))}"
+    )
+
+
+def _skeleton_is_the_roof(rt, plan):
+    """Whether the method's boxes would build a roof the data do not ask for: hipped boxes
+    of one eave and one pitch, hips at that pitch, leave a level gutter where a wing's hip
+    meets the main slopes, while such a roof is unique, the straight skeleton's (the shape
+    oracle, tests/checks/oracle.py). One box is its own skeleton."""
+    return (
+        rt.name == "hipped"
+        and len(plan.pieces) > 1
+        and plan.one_eave
+        and all(r.pitch_deg is None and r.hip_ratio == 0 for r in plan.pieces)
+    )
+
+
+def _each_polygon(p, geom):
+    """The method's boxes of each polygon of a footprint, each planned and placed in its own
+    frame (the polygons are as if built alone), as one compound; a polygon whose boxes
+    cannot be built takes what it would take alone, with that note."""
+    solids, notes, eaves, pitch, own = [], [], [], None, False
+    for poly in geom.geoms:
+        cls = analyse(poly, GisOptions(division=p.division)).footprint_class
+        r = roofed(p.but(footprint=poly.wkt, footprint_class=cls))
+        if r.solid is None:
+            return Roofed(None, r.note, p.top)
+        solids += r.solid.Solids
+        if r.note and r.note not in notes:
+            notes.append(r.note)
+        eaves.append(r.eave if r.eave is not None else p.top)
+        pitch, own = pitch if r.pitch is None else r.pitch, own or r.own_boxes
+    return Roofed(Part.makeCompound(solids), "; ".join(notes) or None, min(eaves), pitch, own)
 
 
 def flat_plan(p):

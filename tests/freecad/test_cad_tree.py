@@ -79,17 +79,16 @@ def test_tree_mode_gives_solid_modes_geometry_on_the_test_city(city_tree):
 
 def test_the_booleans_are_real_features_of_freecads_own(city_tree):
     _, treed, _, doc = city_tree
-    ell = treed["ell"]
-    fusion = ell.Tree
+    house = treed["house"]
+    fusion = house.Tree
     assert fusion.TypeId == "Part::MultiFuse" and fusion.Refine
     kinds = sorted(o.TypeId for o in fusion.Shapes)
-    assert kinds == ["Part::Box", "Part::Box", "Part::Wedge", "Part::Wedge"], kinds
-    assert [o.Label for o in fusion.Shapes] == [
-        "Apartments ell Box1",
-        "Apartments ell Roof1",
-        "Apartments ell Box2",
-        "Apartments ell Roof2",
-    ]
+    assert kinds == ["Part::Box", "Part::Wedge"], kinds
+    assert [o.Label for o in fusion.Shapes] == [f"{house.Label} Box1", f"{house.Label} Roof1"]
+    # the hipped L of one eave is the straight skeleton's roof (the boxes left a gutter
+    # where the wing's hip met the main slopes): its body extruded, the roof a solid
+    ell = treed["ell"].Tree
+    assert sorted(o.TypeId for o in ell.Shapes) == ["Part::Extrusion", "Part::Feature"]
     # the courtyard block: its body less the courtyard, fused with the method's Box3 (the
     # apartments' stair house, on Box1 of the ring)
     court = treed["court"].Tree
@@ -99,7 +98,7 @@ def test_the_booleans_are_real_features_of_freecads_own(city_tree):
     assert cut.Base.TypeId == "Part::Extrusion" and cut.Base.Base.TypeId == "Part::Polygon"
     assert treed["main-west"].Tree.TypeId == "Part::MultiFuse"
     # the Building's shape is the fuse's result
-    assert ell.Shape.Volume == pytest.approx(fusion.Shape.Volume, rel=1e-12)
+    assert house.Shape.Volume == pytest.approx(fusion.Shape.Volume, rel=1e-12)
 
 
 # An L house: Box1 20 x 8 m with its ridge along x, Box2 a wing as wide out of its west
@@ -292,7 +291,7 @@ def test_a_tree_document_reopens_and_edits_in_freecad_without_urbanwb(city_tree,
     _, treed, _, doc = city_tree
     path = str(tmp_path / "tree.FCStd")
     doc.saveAs(path)
-    ell = treed["ell"]
+    ell = treed["house"]  # a gable on its box
     script = tmp_path / "plain.py"
     script.write_text(
         f"""
@@ -318,7 +317,8 @@ open({str(tmp_path / "out.json")!r}, "w").write(json.dumps(out))
     )
     home = tmp_path / "home"  # no user Mod folder: FreeCAD without the workbench
     home.mkdir()
-    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH",)}
+    # nor the tests' own FreeCAD home (make test's FREECAD_USER_HOME links the workbench)
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "FREECAD_USER_HOME")}
     env["HOME"] = str(home)
     subprocess.run(
         ["freecadcmd", str(script)], env=env, cwd=str(tmp_path), timeout=300, check=False

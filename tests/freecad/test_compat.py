@@ -3,7 +3,8 @@ was written by commit 9da251f (before the layers were reorganised) with 12 Lavra
 at level 2, one of them at level 3, and 6 roads. Its objects name UrbanWB.objects.* and
 UrbanWB.gui.view_providers; opened now, every object recomputes to the solid it was saved
 with (the level-3 one's walls now cut storey by storey and bay by bay: the same volume, and
-the faces where the storeys and bays meet)."""
+the faces where the storeys and bays meet; a hipped building of several boxes now takes the
+straight skeleton's roof, which holds the boxes' roofs and fills their gutters)."""
 
 import os
 import shutil
@@ -42,9 +43,14 @@ def test_a_document_saved_by_an_earlier_version_opens_and_recomputes_the_same(tm
         for o in buildings:
             status, volume, faces, _ = saved[o.SourceId]
             assert o.BuildStatus == status, o.SourceId
-            assert o.Shape.isValid() and o.Shape.Volume == pytest.approx(volume, rel=1e-6), (
-                o.SourceId
-            )
+            assert o.Shape.isValid(), o.SourceId
+            if o.RoofShape == "hipped" and len(o.Pieces) > 1:
+                # since then hipped boxes of one eave are the straight skeleton's roof (the
+                # boxes left a gutter where a hip met the main slopes, tests/freecad/
+                # test_oracle.py); each box's hipped roof lies under it, so it only grows
+                assert o.Shape.Volume > volume * (1 + 1e-6), o.SourceId
+                continue
+            assert o.Shape.Volume == pytest.approx(volume, rel=1e-6), o.SourceId
             if o.Detail == 3:  # since then the walls go storey by storey and bay by bay
                 plan = level3_parts(params_of(o)).plan  # (but for the plain ends of a
                 for piece in plan.pieces:  # facade of bays): each is a slab more, of 6 faces
