@@ -24,6 +24,7 @@ from shapely.geometry import LineString, Polygon, box
 
 from .patterns import NoDivision, method_rects
 from .rects import EPS, clean, cut_in_two, is_rect, l_split, ray_hit, reflex_vertices
+from .symmetry import SYMMETRIES, Placed, canonical
 
 DIVISIONS = ("method", "second", "fewest")
 
@@ -157,6 +158,7 @@ def _roof_rect(piece, other):
     return rect, ((px0 + px1) / 2, mid)
 
 
+FRAME_DIGITS = 7  # frame coordinates are exact to 0.1 um: the snapped outline's, without noise
 _MEMO = OrderedDict()  # (exact frame polygon (WKB), division) -> pieces
 _MEMO_SIZE = 256
 
@@ -170,16 +172,42 @@ def decompose(frame_poly, division="method"):
     the divisions are costly. Callers get their own copies (they rename pieces)."""
     if division not in DIVISIONS:
         raise ValueError(f"division {division!r} is not one of {', '.join(DIVISIONS)}")
+    # projected and turned outlines carry 1e-10 m of noise, which broke the rules' ties
+    # between equal edges (an L divided with a 1 m sliver where its exact copy was not)
+    frame_poly = shapely.transform(frame_poly, lambda xy: np.round(xy, FRAME_DIGITS) + 0.0)
     key = (shapely.to_wkb(frame_poly), division)
     pieces = _MEMO.get(key)
     if pieces is None:
-        pieces = _decompose(frame_poly, division)
+        pieces = _any_symmetry(frame_poly, division)
         _MEMO[key] = pieces
         if len(_MEMO) > _MEMO_SIZE:
             _MEMO.popitem(last=False)
     else:
         _MEMO.move_to_end(key)
     return copy.deepcopy(pieces)
+
+
+def _any_symmetry(frame_poly, division):
+    """The division of the polygon's canonical image (core/gis/symmetry.py) in the best of
+    its eight symmetric frames, its rectangles placed back and named here: a function of
+    the shape alone (names of branches alike go by their place, as the method's figures
+    name them). Best: the fewest boxes, then the widest narrowest box (no 1 m sliver where
+    a frame avoids it). The second candidate set is taken in the frame the first was."""
+    to_canon, canon = canonical(frame_poly)
+    first = "method" if division == "second" else division
+    cands = []
+    for sym in SYMMETRIES:
+        placed = Placed(sym, canon)
+        rects = [placed.rect_back(r) for r in _division(placed.polygon(canon), first)]
+        widths = [min(r[2] - r[0], r[3] - r[1]) for r in rects]
+        cands.append(((len(rects), -min(widths), sorted(_rounded(r) for r in rects)), placed))
+    best = min(cands, key=lambda c: c[0])[1]
+    rects = [best.rect_back(r) for r in _division(best.polygon(canon), division)]
+    return _named([box(*to_canon.rect_back(r)) for r in rects])
+
+
+def _rounded(rect):
+    return tuple(round(v, 9) + 0.0 for v in rect)
 
 
 def has_second_division(frame_poly):
@@ -220,13 +248,19 @@ def _method(frame_poly, second):
         return None
 
 
-def _decompose(frame_poly, division):
+def _division(frame_poly, division):
+    """The rectangles (xmin, ymin, xmax, ymax) of a division, unnamed."""
     rects = None
     if division != "fewest":
         rects = _method(frame_poly, division == "second")
     if rects is None:
         rects = _both_orders(frame_poly)
-    geoms = [box(*r.bounds) for r in rects]
+    return [tuple(r.bounds) for r in rects]
+
+
+def _named(geoms):
+    """Pieces of rectangles (shapely boxes): Box1 the centre, its neighbours, branches'
+    full-width and roof rectangles."""
     n = len(geoms)
     touching = [
         [j for j in range(n) if j != i and _shared_length(geoms[i], geoms[j]) > EPS]

@@ -18,7 +18,10 @@ def dominant_orientation(pts):
     a = math.atan2(
         float(np.sum(length * np.sin(4 * theta))), float(np.sum(length * np.cos(4 * theta)))
     )
-    return (a / 4.0) % (math.pi / 2)
+    a = (a / 4.0) % (math.pi / 2)
+    # an outline along the axes comes out at 0 or, by float noise, just under 90 degrees,
+    # which swapped its frame's axes against an exact copy
+    return 0.0 if a > math.pi / 2 - 1e-9 else a
 
 
 def rotate(pts, angle):

@@ -90,7 +90,7 @@ def plan_roofs(pieces, heights, ask, frame_angle_deg=0.0):
     if ask.shape not in roof_types.with_pieces():
         raise ValueError(f"no piece roof for {ask.shape!r}")
     main = max(pieces, key=lambda p: _area(p.frame_rect))
-    axes = _Axes(ask, frame_angle_deg)
+    axes = _Axes(ask, frame_angle_deg, [p.frame_rect for p in pieces])
     main_ax = axes.along_x(main.frame_rect)
     eave, pitch = _eave_and_pitch(heights, ask, _span(main.frame_rect, main_ax, ask.shape))
     high_max = True
@@ -118,17 +118,38 @@ def _span(rect, ax, shape):
 
 class _Axes:
     """Which way a piece's ridge runs: across the direction its slope faces, else along the
-    longer side (or across it, where the data say so)."""
+    longer side (or across it, where the data say so); a square piece's along the side it
+    shares with its largest neighbour (a wing's ridge runs into it), not by the frame's axes,
+    which a turn of the footprint may swap."""
 
-    def __init__(self, ask, frame_angle_deg):
-        self.ask, self.frame_angle_deg = ask, frame_angle_deg
+    def __init__(self, ask, frame_angle_deg, rects):
+        self.ask, self.frame_angle_deg, self.rects = ask, frame_angle_deg, rects
 
     def along_x(self, rect):
         if self.ask.direction is not None:  # the slope faces `direction`: ridge across it
             a = _compass_to_frame(self.ask.direction, self.frame_angle_deg)
             return abs(math.sin(a)) >= abs(math.cos(a))
-        along = rect[2] - rect[0] >= rect[3] - rect[1]
+        w, h = rect[2] - rect[0], rect[3] - rect[1]
+        along = w >= h if abs(w - h) > 1e-9 else _square_along_x(rect, self.rects)
         return (not along) if self.ask.orientation == "across" else along
+
+
+def _square_along_x(rect, rects):
+    """A square's ridge: along the side it shares with its largest neighbour, along x where
+    it has none (a square alone is the same turned by a quarter)."""
+    best, along = 0.0, True
+    for r in rects:
+        if r == rect:
+            continue
+        x_overlap = min(rect[2], r[2]) - max(rect[0], r[0])
+        y_overlap = min(rect[3], r[3]) - max(rect[1], r[1])
+        touches_x = abs(rect[1] - r[3]) < 1e-9 or abs(rect[3] - r[1]) < 1e-9  # above, below
+        touches_y = abs(rect[0] - r[2]) < 1e-9 or abs(rect[2] - r[0]) < 1e-9  # left, right
+        side = x_overlap if touches_x and x_overlap > 1e-9 else 0.0
+        side = max(side, y_overlap if touches_y and y_overlap > 1e-9 else 0.0)
+        if side > 0 and _area(r) > best:
+            best, along = _area(r), touches_x and x_overlap > 1e-9
+    return along
 
 
 def _eave_and_pitch(heights, ask, main_span):
