@@ -53,6 +53,13 @@ def _parser():
     pl.add_argument("--target-crs", help="metric CRS to work in")
     pl.add_argument("--wall", type=float, default=0.3, help="wall thickness for the contours, m")
     pl.add_argument("--gis", action="append", metavar="NAME=VALUE", help="a GIS module tolerance")
+    ck = sub.add_parser(
+        "check",
+        help="check every building of a city: a valid closed solid, on its footprint, at the "
+        "heights its parameters say",
+    )
+    ck.add_argument("fcstd", help="a FreeCAD document made by UrbanWB")
+    ck.add_argument("--json", metavar="FILE", help="also write every building's result here")
     va = sub.add_parser("variants", help="build several variants of one footprint side by side")
     va.add_argument("input")
     va.add_argument("--id", required=True, help="source id of the footprint (e.g. way/123)")
@@ -233,6 +240,32 @@ def plan_command(args):
     return 0
 
 
+def check_command(args):
+    """`check`: every building's problems, one line each, then the counts; status 1 where
+    any building has a problem (as a linter's)."""
+    import FreeCAD
+
+    from .check import check_document, summary
+
+    if not os.path.isfile(args.fcstd):
+        print(f"error: {args.fcstd}: no such file", file=sys.stderr)
+        return 1
+    doc = FreeCAD.openDocument(os.path.abspath(args.fcstd))
+    try:
+        rows = check_document(doc)
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+    for r in rows:
+        for p in r.problems:
+            print(f"{r.id}: {p}")
+    counts = summary(rows)
+    print(json.dumps(counts))
+    if args.json:
+        with open(args.json, "w", encoding="utf-8") as f:
+            json.dump({"summary": counts, "buildings": [vars(r) for r in rows]}, f, indent=1)
+    return 1 if counts["with_problems"] else 0
+
+
 def _progress_bar(quiet):
     if quiet:
         return None, None
@@ -319,7 +352,7 @@ def supervised_main(argv=None):
     or freecadcmd, whichever runs FreeCAD safely here) watched by this one, so that even a
     crash of FreeCAD itself ends in an `error:` line naming the building."""
     argv = list(sys.argv[1:] if argv is None else argv)
-    if os.environ.get(CHILD_ENV) or not argv or argv[0] not in ("generate", "variants"):
+    if os.environ.get(CHILD_ENV) or not argv or argv[0] not in ("generate", "variants", "check"):
         return main(argv)
     if "-h" in argv or "--help" in argv:
         return main(argv)
@@ -365,6 +398,8 @@ def _main(argv=None):
         return 2
     from .api import UrbanError, generate  # with FreeCAD: not needed by `plan`
 
+    if args.command == "check":
+        return check_command(args)
     if args.command == "variants":
         from .variants import make_variants
 

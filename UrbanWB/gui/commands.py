@@ -378,6 +378,37 @@ class CollapseTree:
         )
 
 
+class Check:
+    def GetResources(self):
+        return {
+            "Pixmap": icon("UrbanWB_Report"),
+            "MenuText": "Check city",
+            "ToolTip": "Check every building: a valid closed solid, on its footprint, at the "
+            "heights its parameters say; the problems go to the Report view and the "
+            "buildings that have one are selected",
+        }
+
+    def IsActive(self):
+        doc = FreeCAD.ActiveDocument
+        return doc is not None and not FreeCADGui.Control.activeDialog() and bool(_cities(doc))
+
+    def Activated(self):
+        FreeCADGui.doCommand("import UrbanWB.check")
+        FreeCADGui.doCommand("_rows = UrbanWB.check.check_document(App.ActiveDocument)")
+        FreeCADGui.doCommand("UrbanWB.check.tell(_rows)")
+        FreeCADGui.doCommand("import UrbanWB.gui.commands")
+        FreeCADGui.doCommand("UrbanWB.gui.commands.select_checked(App.ActiveDocument, _rows)")
+
+
+def select_checked(doc, rows):
+    """Select the buildings the check found a problem with."""
+    bad = {r.id for r in rows if not r.ok}
+    FreeCADGui.Selection.clearSelection()
+    for o in doc.Objects:
+        if "BuildStatus" in o.PropertiesList and o.SourceId in bad:
+            FreeCADGui.Selection.addSelection(o)
+
+
 COMMANDS = {
     "UrbanWB_Import": ImportFootprints,
     "UrbanWB_Generate": Generate,
@@ -385,6 +416,7 @@ COMMANDS = {
     "UrbanWB_Variants": Variants,
     "UrbanWB_Export": Export,
     "UrbanWB_Report": Report,
+    "UrbanWB_Check": Check,
     "UrbanWB_ExpandTree": ExpandTree,
     "UrbanWB_CollapseTree": CollapseTree,
 }

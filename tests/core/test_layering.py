@@ -103,6 +103,7 @@ LAYERS = [
     ("UrbanWB.run", "UrbanWB.preferences"),
     (
         "UrbanWB.editing",
+        "UrbanWB.check",
         "UrbanWB.variants",
         "UrbanWB.import_preview",
         "UrbanWB.exporter",
