@@ -89,6 +89,15 @@ def remove_near_duplicates(pts, tol):
     return pts[keep], len(pts) - len(keep)
 
 
+ANGLE_TOL_DEG = 1e-6  # float noise in a turn: a regular 36-gon's 10-degree turns came out
+# either side of the flat tolerance, and 8 of its 36 vertices went (13 from another start)
+
+
+def _flat(turn_deg, flat_tol_deg):
+    """Vertices whose turn is within flat_tol_deg (inclusive, up to float noise)."""
+    return np.abs(turn_deg) <= flat_tol_deg + ANGLE_TOL_DEG
+
+
 def filter_ring(ring, flat_tol_deg=10.0, round_min_run=4, spike_deg=5.0, duplicate_tol=0.05):
     """Drop near-duplicate points, spikes and isolated flat vertices; find round runs.
 
@@ -109,7 +118,7 @@ def filter_ring(ring, flat_tol_deg=10.0, round_min_run=4, spike_deg=5.0, duplica
             pts = np.delete(pts, idx, axis=0)
             changed = True
             continue
-        flat = np.abs(turn) < flat_tol_deg
+        flat = _flat(turn, flat_tol_deg)
         isolated = flat & ~np.roll(flat, 1) & ~np.roll(flat, -1)
         if isolated.all() and len(pts) <= 4:
             break
@@ -119,7 +128,7 @@ def filter_ring(ring, flat_tol_deg=10.0, round_min_run=4, spike_deg=5.0, duplica
             pts = np.delete(pts, drop, axis=0)
             changed = True
     result.points = pts
-    flat = np.abs(turns_deg(pts)) < flat_tol_deg if len(pts) >= 3 else np.zeros(len(pts), bool)
+    flat = _flat(turns_deg(pts), flat_tol_deg) if len(pts) >= 3 else np.zeros(len(pts), bool)
     result.flat = flat
     result.round_runs = [r for r in circular_runs(flat) if r[1] >= round_min_run]
     return result

@@ -191,6 +191,14 @@ def _pieces_out(pieces, angle):
     return out
 
 
+def _regular(pts, rel=0.01):
+    """Whether a ring is a regular polygon (edges equal within `rel`): a 12- or 14-sided
+    pavilion, which has no flat vertex and is no circle, however close its fit."""
+    e = np.diff(np.vstack([pts, pts[:1]]), axis=0)
+    length = np.hypot(e[:, 0], e[:, 1])
+    return bool(np.ptp(length) <= rel * np.mean(length))
+
+
 def _analyse_polygon(poly, opts):  # noqa: C901
     res = Analysis(footprint_class="general", geometry=poly)
     rings = [open_ring(poly.exterior.coords)] + [open_ring(r.coords) for r in poly.interiors]
@@ -219,7 +227,7 @@ def _analyse_polygon(poly, opts):  # noqa: C901
     # editors and surveys give) a convex ring of 12+ vertices; accepted on the fit residual.
     in_runs = sum(r[1] for r in outer.round_runs)
     hull = Polygon(outer.points).convex_hull.area
-    even = n >= 12 and hull > 0 and clean.area / hull > 0.98
+    even = n >= 12 and hull > 0 and clean.area / hull > 0.98 and not _regular(outer.points)
     if not poly.interiors and n >= 8 and (in_runs >= opts.round_share * n or even):
         try:
             e = _circle_if_round(fit_ellipse(outer.points), outer.points, opts)
