@@ -222,3 +222,30 @@ def test_the_oracle_fails_on_a_gutter_and_a_wrong_volume():
     square = shapely.geometry.box(0, 0, 10, 6)
     assert oracle.linf_distance(square, np.array([[5.0, 3.0]]))[0] == pytest.approx(3.0)
     assert math.isclose(oracle.frame_angle(oracle.turned(square, 30)), 30.0)
+
+
+@pytest.mark.parametrize(
+    "setting, status, says",
+    [
+        ("Box2.eave_offset_m=2", "fallback", "above Box1's at 8.40 m"),
+        ("Box2.roof_pitch_deg=50", "fallback", "above Box1's at 8.40 m"),
+        ("Box9.roof_pitch_deg=60", "fallback", "per-box values of Box9 not built"),
+        ("Box2.eave_offset_m=-1", "built", None),
+    ],
+)
+def test_per_box_values_never_lift_a_wing_above_its_neighbours_ridge(
+    tmp_path, doc, setting, status, says
+):
+    """Defect 6: Box2's eave raised 2 m left its roof floating over Box1 with a gap, a
+    50-degree Box2 stood a 2.04 m wall on Box1's ridge, and Box9 on a house of two boxes
+    was ignored without a word; all reported `built`."""
+    key, value = setting.split("=")
+    feats = _audit("L_only.geojson")
+    built = Built(doc, geojson(tmp_path / "l.geojson", feats), lod=2, overrides={key: value})
+    o = built.objects[feats[0][0]]
+    assert o.BuildStatus == status, o.BuildNote
+    if says:
+        assert says in o.BuildNote
+    else:
+        top = oracle.height_field(o.Shape, np.array([[16.0, 7.0]]) + [built.dx, built.dy])[0]
+        assert top <= 8.4 + 1e-6  # Box2's lowered roof stays under Box1's ridge

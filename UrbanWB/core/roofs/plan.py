@@ -102,7 +102,35 @@ def plan_roofs(pieces, heights, ask, frame_angle_deg=0.0):
         _piece_roof(p, p is main, axes, heights.min_height, (eave, pitch, high_max), ask)
         for p in pieces
     ]
+    _no_wing_above(out, pieces, main, ask)
     return RoofPlan(pieces=out, eave=eave, pitch_deg=pitch)
+
+
+def _no_wing_above(roofs, pieces, main, ask):
+    """ValueError where a box's own eave or gradient (the set's per-box values) would lift
+    a wing's roof above its neighbour's ridge: the wing's roof runs into its neighbour, and
+    it would float over it with a gap (an eave raised 2 m) or stand a wall on its ridge (a
+    gradient of 50 degrees). The builder then refuses the per-box values, with this."""
+    own = ask.boxes or {}
+    ridge = {r.name: r.ridge for r in roofs}
+    for r, p in zip(roofs, pieces):
+        if p is main or r.name not in own or p.roof_frame_rect is None:
+            continue
+        for other in pieces:
+            if other is p or not _reaches_into(p.roof_frame_rect, other.frame_rect):
+                continue
+            if r.ridge > ridge[other.name] + 1e-6:
+                raise ValueError(
+                    f"{r.name}'s own values put its ridge at {r.ridge:.2f} m, above "
+                    f"{other.name}'s at {ridge[other.name]:.2f} m, which its roof runs into"
+                )
+
+
+def _reaches_into(roof_rect, body):
+    """Whether a branch's roof rectangle overlaps another box's body (with area)."""
+    dx = min(roof_rect[2], body[2]) - max(roof_rect[0], body[0])
+    dy = min(roof_rect[3], body[3]) - max(roof_rect[1], body[1])
+    return dx > 1e-9 and dy > 1e-9
 
 
 def _area(rect):
