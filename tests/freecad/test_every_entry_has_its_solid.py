@@ -4,13 +4,16 @@ building and a relation's part; and on every shared dataset each built or fallba
 has exactly one solid of its volume in the document."""
 
 import json
+import os
 
 import pytest
 
 FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
 
-from conftest import SHARED_DATASETS, shared  # noqa: E402
+import shapely  # noqa: E402
+from conftest import REPO, SHARED_DATASETS, shared  # noqa: E402
 from invariants import assert_one_solid_per_entry  # noqa: E402
+from test_oracle import skeleton_problems  # noqa: E402
 
 from UrbanWB import api  # noqa: E402
 
@@ -170,6 +173,43 @@ def test_an_osm_building_way_that_is_also_a_relations_part(tmp_path, doc):
 @pytest.mark.slow
 @pytest.mark.parametrize("rel", sorted(SHARED_DATASETS))
 def test_every_built_entry_of_a_shared_dataset_has_one_solid_of_its_volume(rel, doc):
+    """Also: the statuses per dataset are those docs/shapes.md gives (tests/data/
+    statuses.json; they change only on purpose: URBANWB_WRITE_STATUSES=1 writes them),
+    and every hipped right-angled building of one eave is its straight skeleton."""
     city, report = api.import_footprints(shared(rel), doc, crs=SHARED_DATASETS[rel], lod=2, jobs=2)
     made = assert_one_solid_per_entry(doc, report)
-    assert made == report.summary()["built"] + report.summary()["fallback"]
+    s = report.summary()
+    assert made == s["built"] + s["fallback"]
+    counts = {k: s[k] for k in ("features", "built", "fallback", "failed", "skipped")}
+    assert _expected_statuses(rel, counts) == counts
+    for o in api.city_buildings(city):
+        for leaf in list(o.Parts) or [o]:
+            if _one_eave_hipped(leaf):
+                fp = shapely.from_wkt(leaf.CleanFootprint or leaf.Footprint)
+                assert skeleton_problems(leaf, fp, step=0.5, margin=0.5) == [], leaf.SourceId
+
+
+STATUSES = os.path.join(REPO, "tests", "data", "statuses.json")
+
+
+def _expected_statuses(rel, counts):
+    """The counts on record for `rel` at level 2 (written anew with URBANWB_WRITE_STATUSES)."""
+    data = json.load(open(STATUSES)) if os.path.exists(STATUSES) else {}
+    if os.environ.get("URBANWB_WRITE_STATUSES") == "1":
+        data[rel] = counts
+        with open(STATUSES, "w") as f:
+            json.dump(dict(sorted(data.items())), f, indent=1)
+    return data.get(rel)
+
+
+def _one_eave_hipped(o):
+    """A built hipped building of several boxes on a right-angled footprint with one eave
+    (no per-box values, no given roof height or pitch), whose roof the skeleton gives."""
+    return (
+        o.BuildStatus == "built"
+        and o.RoofShape == "hipped"
+        and o.FootprintClass == "orthogonal"
+        and not o.ParameterOverrides
+        and o.RoofHeight.Value == 0
+        and not o.HeightGiven
+    )

@@ -385,7 +385,11 @@ def gui_tree(doc, objs):
         (
             o
             for o in treed
-            if o.Role == "building" and o.Tree.TypeId == "Part::MultiFuse" and len(boxes(o)) >= 2
+            if o.Role == "building"
+            and o.Tree.TypeId == "Part::MultiFuse"
+            and boxes(o)
+            # wedges on boxes (hipped houses of several boxes are the skeleton's roof)
+            and any(s.TypeId == "Part::Wedge" for s in o.Tree.Shapes)
         ),
         key=lambda o: o.Shape.Volume,
     )
@@ -432,6 +436,7 @@ def gui_tree(doc, objs):
     r["tree_box_edit_grew"] = b.Shape.Volume > v0 * 1.01 and b.Shape.isValid()
     grab(after)
     r["tree_shots"] = [before, after]
+    r["tree_roof_colour"] = list(b.RoofColour[:3])
     doc.undo()
     doc.recompute()
     r["tree_box_edit_undone"] = abs(b.Shape.Volume - v0) < 1e-6 * v0

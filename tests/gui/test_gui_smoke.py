@@ -59,7 +59,7 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
     assert result["import_options"]["lod"] == "2" and result["import_undoable"]
     # a city under the preference's threshold imports as CAD trees
     assert result["import_options"]["tree"] == "True"
-    assert result["tree_buildings"] >= 100 and result["tree_wedges"] >= 2
+    assert result["tree_buildings"] >= 100 and result["tree_wedges"] >= 1
     for key in (
         "collapse_active",
         "expand_inactive",
@@ -70,7 +70,7 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
         "tree_collapse_undone",
     ):
         assert result[key], (key, {k: v for k, v in result.items() if k.startswith("tree")})
-    _assert_longer_in_the_view(*result["tree_shots"])
+    _assert_longer_in_the_view(*result["tree_shots"], result["tree_roof_colour"])
     # Edit building: live preview, Cancel restores, OK applies, undo restores
     for key in (
         "edit_active",
@@ -148,21 +148,29 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
     assert differs > 0.05, f"only {differs:.1%} of the window's 3-D view shows the city"
 
 
-def _roof_share(path):
-    """The share of the window's 3-D view in the roofs' red-brown (far from the grey-blue
-    background, the beige walls and FreeCAD's grey)."""
+def _roof_share(path, colour=None):
+    """The share of the window's 3-D view in a roof colour, lit or in shade (the same hue:
+    far from the grey-blue background, the beige walls and FreeCAD's grey); without a
+    `colour`, in the red-browns of most of Lavra's roofs."""
     import matplotlib.image as mpimg
+    import numpy as np
 
     img = mpimg.imread(path)[..., :3]
     h, w = img.shape[:2]
-    view = img[h // 8 : 7 * h // 8, int(w * 0.3) : int(w * 0.97)]
-    r, g, b = view[..., 0], view[..., 1], view[..., 2]
-    return ((r > g + 0.12) & (r > b + 0.12)).mean()
+    view = img[h // 8 : 7 * h // 8, int(w * 0.3) : int(w * 0.97)].reshape(-1, 3)
+    if colour is None:
+        r, g, b = view[:, 0], view[:, 1], view[:, 2]
+        return float(((r > g + 0.12) & (r > b + 0.12)).mean())
+    c = np.asarray(colour[:3], float)
+    norm = np.linalg.norm(view, axis=1) * np.linalg.norm(c)
+    same_hue = (view @ c) > 0.99 * np.maximum(norm, 1e-9)
+    saturated = view.max(axis=1) - view.min(axis=1) > 0.1
+    return float((same_hue & saturated).mean())
 
 
-def _assert_longer_in_the_view(before, after):
+def _assert_longer_in_the_view(before, after, colour):
     """Box1 5 m longer: more of the window's 3-D view shows the roof's colour (a grey view,
     or colours left on the old faces, shows less)."""
-    a, b = _roof_share(before), _roof_share(after)
+    a, b = _roof_share(before, colour), _roof_share(after, colour)
     assert a > 0.01, f"only {a:.2%} of the view is roof-coloured before the edit"
     assert b > a * 1.05, f"the longer Box1 did not show: {a:.2%} -> {b:.2%} roof pixels"
