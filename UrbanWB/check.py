@@ -136,4 +136,3 @@ def tell(rows):
         f"UrbanWB check: {s['passed']} of {s['checked']} buildings pass, "
         f"{s['with_problems']} with problems, {s['not_built']} not built\n"
     )
-
