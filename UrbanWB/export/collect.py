@@ -72,6 +72,21 @@ def _volume(obj):
     return measured.Value if measured is not None and measured.Value > 0 else obj.Shape.Volume
 
 
+def _footprint_area(obj, ok):
+    """The area (m2) the building stands on: its solid's base where its shape may have been
+    edited away from its footprint (a CAD tree: Box1 made 5 m longer), else the
+    footprint's. The quantities follow the shape at export."""
+    if not ok or getattr(obj, "Tree", None) is None:
+        return obj.FootprintArea.Value / MM**2
+    z0 = obj.Shape.BoundBox.ZMin
+    area = 0.0
+    for f in obj.Shape.Faces:
+        bb = f.BoundBox
+        if bb.ZMax - z0 < 1e-3 and bb.ZMin - z0 < 1e-3:  # a face lying on the base
+            area += f.Area
+    return area / MM**2 if area > 0 else obj.FootprintArea.Value / MM**2
+
+
 def building_record(obj):
     """The BuildingRecord of a Building object (its parts become children)."""
     ok = obj.BuildStatus in ("built", "fallback") and not obj.Shape.isNull()
@@ -90,7 +105,7 @@ def building_record(obj):
         base=(elevation_of(obj) + obj.MinHeight.Value) / MM,
         top=(bb.ZMax / MM if ok else obj.Height.Value / MM),
         eave=None,
-        footprint_area=obj.FootprintArea.Value / MM**2,
+        footprint_area=_footprint_area(obj, ok),
         volume=(_volume(obj) / MM**3 if ok else 0.0),
         detail=obj.Detail,
         parameter_set=obj.ParameterSet,

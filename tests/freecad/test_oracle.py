@@ -249,3 +249,31 @@ def test_per_box_values_never_lift_a_wing_above_its_neighbours_ridge(
     else:
         top = oracle.height_field(o.Shape, np.array([[16.0, 7.0]]) + [built.dx, built.dy])[0]
         assert top <= 8.4 + 1e-6  # Box2's lowered roof stays under Box1's ridge
+
+
+def test_quantities_follow_an_edited_tree(tmp_path, doc):
+    """Defect 5: after Box1.Length + 5 m the IFC said FootprintArea 208 m2 beside the
+    edited solid's GrossVolume (the edited footprint is 248 m2)."""
+    import ifcopenshell
+
+    from UrbanWB.export import export_file
+
+    feats = _audit("L_only.geojson")
+    built = Built(doc, geojson(tmp_path / "l.geojson", feats), lod=2, tree=True)
+    o = built.objects[feats[0][0]]
+    box1 = next(f for f in o.Tree.OutListRecursive if f.Label == f"{o.Label} Box1")
+    before = built.local(feats[0][1]).area
+    box1.Length = box1.Length.Value + 5000
+    doc.recompute()
+    grown = before + 5.0 * box1.Width.Value / 1000
+    export_file("ifc", [o], built.city, str(tmp_path / "l.ifc"))
+    f = ifcopenshell.open(str(tmp_path / "l.ifc"))
+    q = {
+        p.Name: p[3]
+        for rel in f.by_type("IfcRelDefinesByProperties")
+        if rel.RelatingPropertyDefinition.is_a("IfcElementQuantity")
+        and rel.RelatingPropertyDefinition.Name == "Qto_BuildingBaseQuantities"
+        for p in rel.RelatingPropertyDefinition.Quantities
+    }
+    assert q["FootprintArea"] == pytest.approx(grown, rel=1e-6), (q["FootprintArea"], before)
+    assert q["GrossVolume"] == pytest.approx(o.Shape.Volume / 1e9, rel=1e-6)
