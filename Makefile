@@ -48,7 +48,7 @@ compare-debian13: demo demo-debian13
 debian13-root:
 	tools/debian13.sh root
 
-# The edit-run loop: ruff and every test not marked slow or gui (under 2 minutes).
+# The edit-run loop: ruff and every test not marked slow or gui (about 2 minutes).
 test-fast: venv test-home cjval webifc lint  # the validators too: some fast tests run them
 	$(PYTEST) -q -m "not slow and not gui" tests
 
