@@ -14,7 +14,9 @@ TEST_HOME := $(CURDIR)/.tools/freecad-home
 
 # pytest inside an interpreter where FreeCAD is safe: this Python, or freecadcmd where FreeCAD
 # crashes in a plain python3 (FreeCAD 1.0 on Debian 13; UrbanWB/interpreter.py)
-PYTEST := FREECAD_USER_HOME=$(TEST_HOME) $(PY) -m UrbanWB.interpreter -m pytest --durations=30
+FREECAD_ENV := FREECAD_USER_HOME=$(TEST_HOME) FREECAD_USER_DATA=$(TEST_HOME)/data \
+	FREECAD_USER_TEMP=$(TEST_HOME)/temp
+PYTEST := $(FREECAD_ENV) $(PY) -m UrbanWB.interpreter -m pytest --durations=30
 
 .PHONY: demo test test-fast test-core lint fidelity bench system venv mod test-home clean \
 	cjval webifc \

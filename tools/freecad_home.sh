@@ -6,9 +6,9 @@
 set -euo pipefail
 home="$1"
 repo="$(cd "$(dirname "$0")/.." && pwd)"
-mkdir -p "$home"
+mkdir -p "$home/data" "$home/temp"  # FreeCAD ignores a FREECAD_USER_* folder that is missing
 home="$(cd "$home" && pwd)"
-moddir="$(FREECAD_USER_HOME="$home" freecadcmd -c \
+moddir="$(FREECAD_USER_HOME="$home" FREECAD_USER_DATA="$home/data" FREECAD_USER_TEMP="$home/temp" freecadcmd -c \
   'import FreeCAD; print("MODDIR=" + FreeCAD.getUserAppDataDir() + "Mod")' 2>/dev/null |
   sed -n 's/^MODDIR=//p')"
 case "$moddir" in

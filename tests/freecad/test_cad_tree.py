@@ -318,7 +318,11 @@ open({str(tmp_path / "out.json")!r}, "w").write(json.dumps(out))
     home = tmp_path / "home"  # no user Mod folder: FreeCAD without the workbench
     home.mkdir()
     # nor the tests' own FreeCAD home (make test's FREECAD_USER_HOME links the workbench)
-    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "FREECAD_USER_HOME")}
+    env = {
+        k: v
+        for k, v in os.environ.items()
+        if k != "PYTHONPATH" and not k.startswith("FREECAD_USER_")
+    }
     env["HOME"] = str(home)
     subprocess.run(
         ["freecadcmd", str(script)], env=env, cwd=str(tmp_path), timeout=300, check=False
