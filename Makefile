@@ -10,7 +10,9 @@ OUT := out
 
 # The tests' own FreeCAD user home (tools/freecad_home.sh): its Mod/ links this clone, so the
 # tests never touch the user's Mod folder or settings.
-TEST_HOME := $(CURDIR)/.tools/freecad-home
+# One per Debian release: CI's two lanes run side by side in one clone (0.20 and 1.0 would
+# share one user.cfg).
+TEST_HOME := $(CURDIR)/.tools/freecad-home-$(shell . /etc/os-release 2>/dev/null && echo $$VERSION_CODENAME)
 
 # pytest inside an interpreter where FreeCAD is safe: this Python, or freecadcmd where FreeCAD
 # crashes in a plain python3 (FreeCAD 1.0 on Debian 13; UrbanWB/interpreter.py)
