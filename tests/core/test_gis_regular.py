@@ -1,6 +1,7 @@
 """Float noise at the flat tolerance, and regular polygons (paper-audit edge.geojson): the
 GIS module gives the same answer from any start vertex, and keeps a regular 12- or 14-gon
-a prism (it has no flat vertex; the method's round footprint is a run of flat vertices)."""
+a prism (it has no flat vertex; the method's round footprint is a run of flat vertices; a
+regular polygon of 16 sides or more is a circle as editors draw one: test_faithful_outlines)."""
 
 import json
 import math
@@ -42,7 +43,7 @@ def test_a_box_with_an_18_segment_semicircle_is_partly_round():
     assert a.footprint_class == "partly_round" and a.removed_vertices == []
 
 
-@pytest.mark.parametrize("n", [12, 14, 16])
+@pytest.mark.parametrize("n", [12, 14])
 def test_regular_polygons_without_flat_vertices_stay_prisms(n):
     a = analyse(_regular(n, r=8.0))
     assert a.footprint_class == "general" and a.ellipse is None

@@ -436,7 +436,6 @@ def gui_tree(doc, objs):
     r["tree_box_edit_grew"] = b.Shape.Volume > v0 * 1.01 and b.Shape.isValid()
     grab(after)
     r["tree_shots"] = [before, after]
-    r["tree_roof_colour"] = list(b.RoofColour[:3])
     doc.undo()
     doc.recompute()
     r["tree_box_edit_undone"] = abs(b.Shape.Volume - v0) < 1e-6 * v0

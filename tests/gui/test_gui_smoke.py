@@ -70,7 +70,7 @@ def test_import_command_in_a_real_window(tmp_path, artifacts):
         "tree_collapse_undone",
     ):
         assert result[key], (key, {k: v for k, v in result.items() if k.startswith("tree")})
-    _assert_longer_in_the_view(*result["tree_shots"], result["tree_roof_colour"])
+    _assert_longer_in_the_view(*result["tree_shots"])
     # Edit building: live preview, Cancel restores, OK applies, undo restores
     for key in (
         "edit_active",
@@ -168,9 +168,20 @@ def _roof_share(path, colour=None):
     return float((same_hue & saturated).mean())
 
 
-def _assert_longer_in_the_view(before, after, colour):
+def _assert_longer_in_the_view(before, after):
     """Box1 5 m longer: more of the window's 3-D view shows the roof's colour (a grey view,
-    or colours left on the old faces, shows less)."""
-    a, b = _roof_share(before, colour), _roof_share(after, colour)
-    assert a > 0.01, f"only {a:.2%} of the view is roof-coloured before the edit"
-    assert b > a * 1.05, f"the longer Box1 did not show: {a:.2%} -> {b:.2%} roof pixels"
+    or colours left on the old faces, shows less). The roof's colour is read off the
+    pictures: the saturated colour of what appeared where the two differ (the property's
+    colour is not what FreeCAD 1.0 draws, lit)."""
+    import matplotlib.image as mpimg
+    import numpy as np
+
+    a, b = (mpimg.imread(p)[..., :3] for p in (before, after))
+    changed = np.abs(a - b).sum(axis=2) > 0.1
+    saturated = b.max(axis=2) - b.min(axis=2) > 0.15
+    grown = b[changed & saturated]
+    assert len(grown) > 100, f"the edit changed {changed.sum()} pixels, {len(grown)} coloured"
+    colour = np.median(grown, axis=0)
+    sa, sb = _roof_share(before, colour), _roof_share(after, colour)
+    assert sa > 0.01, f"only {sa:.2%} of the view is roof-coloured before the edit"
+    assert sb > sa * 1.05, f"the longer Box1 did not show: {sa:.2%} -> {sb:.2%} roof pixels"

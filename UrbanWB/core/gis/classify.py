@@ -191,9 +191,13 @@ def _pieces_out(pieces, angle):
     return out
 
 
+ROUND_REGULAR_MIN = 16  # a regular polygon of fewer sides is a pavilion; of 16 or more, a
+# circle as editors draw one (JOSM's, 16 and up)
+
+
 def _regular(pts, rel=0.01):
     """Whether a ring is a regular polygon (edges equal within `rel`): a 12- or 14-sided
-    pavilion, which has no flat vertex and is no circle, however close its fit."""
+    pavilion has no flat vertex and is no circle, however close its fit."""
     e = np.diff(np.vstack([pts, pts[:1]]), axis=0)
     length = np.hypot(e[:, 0], e[:, 1])
     return bool(np.ptp(length) <= rel * np.mean(length))
@@ -227,7 +231,8 @@ def _analyse_polygon(poly, opts):  # noqa: C901
     # editors and surveys give) a convex ring of 12+ vertices; accepted on the fit residual.
     in_runs = sum(r[1] for r in outer.round_runs)
     hull = Polygon(outer.points).convex_hull.area
-    even = n >= 12 and hull > 0 and clean.area / hull > 0.98 and not _regular(outer.points)
+    even = n >= 12 and hull > 0 and clean.area / hull > 0.98
+    even = even and (n >= ROUND_REGULAR_MIN or not _regular(outer.points))
     if not poly.interiors and n >= 8 and (in_runs >= opts.round_share * n or even):
         try:
             e = _circle_if_round(fit_ellipse(outer.points), outer.points, opts)
