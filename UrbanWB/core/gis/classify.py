@@ -195,9 +195,12 @@ ROUND_REGULAR_MIN = 16  # a regular polygon of fewer sides is a pavilion; of 16 
 # circle as editors draw one (JOSM's, 16 and up)
 
 
-def _regular(pts, rel=0.01):
-    """Whether a ring is a regular polygon (edges equal within `rel`): a 12- or 14-sided
-    pavilion has no flat vertex and is no circle, however close its fit."""
+def _pavilion(pts, rel=0.01):
+    """Whether a ring is a regular polygon (edges equal within `rel`) of fewer than
+    ROUND_REGULAR_MIN sides: a 12- or 14-sided pavilion has no flat vertex and is no
+    circle, however close its fit."""
+    if len(pts) >= ROUND_REGULAR_MIN:
+        return False
     e = np.diff(np.vstack([pts, pts[:1]]), axis=0)
     length = np.hypot(e[:, 0], e[:, 1])
     return bool(np.ptp(length) <= rel * np.mean(length))
@@ -231,8 +234,7 @@ def _analyse_polygon(poly, opts):  # noqa: C901
     # editors and surveys give) a convex ring of 12+ vertices; accepted on the fit residual.
     in_runs = sum(r[1] for r in outer.round_runs)
     hull = Polygon(outer.points).convex_hull.area
-    even = n >= 12 and hull > 0 and clean.area / hull > 0.98
-    even = even and (n >= ROUND_REGULAR_MIN or not _regular(outer.points))
+    even = n >= 12 and hull > 0 and clean.area / hull > 0.98 and not _pavilion(outer.points)
     if not poly.interiors and n >= 8 and (in_runs >= opts.round_share * n or even):
         try:
             e = _circle_if_round(fit_ellipse(outer.points), outer.points, opts)
