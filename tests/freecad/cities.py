@@ -92,3 +92,30 @@ CITY = [
 def write_city(path, features=None):
     path.write_text(json.dumps({"type": "FeatureCollection", "features": features or CITY}))
     return str(path)
+
+
+# An L house: Box1 20 x 8 m with its ridge along x, Box2 a wing as wide out of its west
+# end and longer than wide, so that the two ridges cross at one height.
+L_HOUSE = [
+    [
+        [E0 + 0, N0 + 0],
+        [E0 + 20, N0 + 0],
+        [E0 + 20, N0 + 8],
+        [E0 + 8, N0 + 8],
+        [E0 + 8, N0 + 18],
+        [E0 + 0, N0 + 18],
+        [E0 + 0, N0 + 0],
+    ]
+]
+
+
+def write_l_house(path):
+    """The gabled L house of two storeys, as a GeoJSON file."""
+    return write_city(
+        path,
+        [
+            _feature(
+                "l", L_HOUSE, building="house", **{"roof:shape": "gabled", "building:levels": 2}
+            )
+        ],
+    )

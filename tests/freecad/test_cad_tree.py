@@ -12,7 +12,7 @@ import pytest
 
 FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
 import Part  # noqa: E402, F401
-from cities import CITY, E0, N0, _feature, write_city  # noqa: E402
+from cities import CITY, E0, N0, _feature, write_city, write_l_house  # noqa: E402
 from conftest import SHARED_DATASETS, shared  # noqa: E402
 
 from UrbanWB import api  # noqa: E402
@@ -101,32 +101,13 @@ def test_the_booleans_are_real_features_of_freecads_own(city_tree):
     assert house.Shape.Volume == pytest.approx(fusion.Shape.Volume, rel=1e-12)
 
 
-# An L house: Box1 20 x 8 m with its ridge along x, Box2 a wing as wide out of its west
-# end and longer than wide, so that the two ridges cross at one height. (A wing shorter than
-# it is wide: test_a_wide_wing_is_a_cross_gable_with_its_valleys.)
-L_HOUSE = [
-    [
-        [E0 + 0, N0 + 0],
-        [E0 + 20, N0 + 0],
-        [E0 + 20, N0 + 8],
-        [E0 + 8, N0 + 8],
-        [E0 + 8, N0 + 18],
-        [E0 + 0, N0 + 18],
-        [E0 + 0, N0 + 0],
-    ]
-]
+# The L house of cities.py (cities.L_HOUSE). A wing shorter than it is wide:
+# test_a_wide_wing_is_a_cross_gable_with_its_valleys.
 
 
 @pytest.fixture
 def l_house(tmp_path):
-    src = write_city(
-        tmp_path / "l.geojson",
-        [
-            _feature(
-                "l", L_HOUSE, building="house", **{"roof:shape": "gabled", "building:levels": 2}
-            )
-        ],
-    )
+    src = write_l_house(tmp_path / "l.geojson")
     doc = FreeCAD.newDocument("LHouse")
     doc.UndoMode = 1
     city, report = api.import_footprints(src, doc, crs="EPSG:25832", lod=2, tree=True)
@@ -530,14 +511,7 @@ def test_a_box_with_its_own_eave_and_gradient(tmp_path, as_tree):
     from UrbanWB import editing
     from UrbanWB.cad.level2 import piece_plan
 
-    src = write_city(
-        tmp_path / "l.geojson",
-        [
-            _feature(
-                "l", L_HOUSE, building="house", **{"roof:shape": "gabled", "building:levels": 2}
-            )
-        ],
-    )
+    src = write_l_house(tmp_path / "l.geojson")
     doc = FreeCAD.newDocument("Boxes")
     try:
         city, _ = api.import_footprints(src, doc, crs="EPSG:25832", lod=2, tree=as_tree)
@@ -587,14 +561,7 @@ def test_boxes_with_their_own_eaves_at_level_3_say_what_they_give(tmp_path):
     built); every part is still valid and the envelope keeps the level-2 volume."""
     from UrbanWB import editing
 
-    src = write_city(
-        tmp_path / "l.geojson",
-        [
-            _feature(
-                "l", L_HOUSE, building="house", **{"roof:shape": "gabled", "building:levels": 2}
-            )
-        ],
-    )
+    src = write_l_house(tmp_path / "l.geojson")
     doc = FreeCAD.newDocument("Boxes3")
     try:
         city, _ = api.import_footprints(src, doc, crs="EPSG:25832", lod=3)
@@ -685,14 +652,7 @@ def test_level_3_as_features(tmp_path):
     window size's opening widens every such hole; other heights say Regenerate."""
     from UrbanWB import editing
 
-    src = write_city(
-        tmp_path / "l.geojson",
-        [
-            _feature(
-                "l", L_HOUSE, building="house", **{"roof:shape": "gabled", "building:levels": 2}
-            )
-        ],
-    )
+    src = write_l_house(tmp_path / "l.geojson")
     doc = FreeCAD.newDocument("Level3")
     try:
         city, report = api.import_footprints(src, doc, crs="EPSG:25832", lod=3, tree=True)

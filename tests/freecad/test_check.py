@@ -11,23 +11,11 @@ import pytest
 FreeCAD = pytest.importorskip("FreeCAD", reason="FreeCAD is not importable")
 import Part  # noqa: E402
 import shapely  # noqa: E402
-from cities import E0, N0, _feature, write_city  # noqa: E402
+from cities import write_city, write_l_house  # noqa: E402
 from conftest import REPO  # noqa: E402
 
 from UrbanWB import api  # noqa: E402
 from UrbanWB.check import check_document, summary  # noqa: E402
-
-L_HOUSE = [
-    [
-        [E0, N0],
-        [E0 + 20, N0],
-        [E0 + 20, N0 + 8],
-        [E0 + 8, N0 + 8],
-        [E0 + 8, N0 + 18],
-        [E0, N0 + 18],
-        [E0, N0],
-    ]
-]
 
 
 @pytest.fixture
@@ -71,14 +59,7 @@ def test_an_open_solid_and_a_wrong_height_are_found(city):
 def test_a_cad_tree_edit_past_the_footprint_is_found(tmp_path):
     """Box1 made 5 m longer by hand: the solid follows the edit, the footprint the
     building was surveyed with does not, and the check says where it left it."""
-    src = write_city(
-        tmp_path / "l.geojson",
-        [
-            _feature(
-                "l", L_HOUSE, building="house", **{"roof:shape": "gabled", "building:levels": 2}
-            )
-        ],
-    )
+    src = write_l_house(tmp_path / "l.geojson")
     doc = FreeCAD.newDocument("Edited")
     try:
         city, _ = api.import_footprints(src, doc, crs="EPSG:25832", lod=2, tree=True)

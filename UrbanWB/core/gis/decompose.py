@@ -200,9 +200,11 @@ def _any_symmetry(frame_poly, division):
         placed = Placed(sym, canon)
         rects = [placed.rect_back(r) for r in _division(placed.polygon(canon), first)]
         widths = [min(r[2] - r[0], r[3] - r[1]) for r in rects]
-        cands.append(((len(rects), -min(widths), sorted(_rounded(r) for r in rects)), placed))
-    best = min(cands, key=lambda c: c[0])[1]
-    rects = [best.rect_back(r) for r in _division(best.polygon(canon), division)]
+        score = (len(rects), -min(widths), sorted(_rounded(r) for r in rects))
+        cands.append((score, placed, rects))
+    _, best, rects = min(cands, key=lambda c: c[0])
+    if division == "second":  # the second set, in the frame the first was best in
+        rects = [best.rect_back(r) for r in _division(best.polygon(canon), division)]
     return _named([box(*to_canon.rect_back(r)) for r in rects])
 
 
